@@ -1,0 +1,3 @@
+# Benchmarks (not tests): run by scripts/bench; figures go to README.
+add_executable(bench-warp bench_warp.cpp)
+target_link_libraries(bench-warp PRIVATE ibr_testdata)

@@ -1,0 +1,71 @@
+// Cameras: the three manifest forms (thesis eyep+P, look-at, pinhole) converted to the one
+// internal form (eyep, P) in canonical scale, plus the 4x4 matrices of the warp. All
+// conventions (pixels, canonical P, matrix naming, JSON rows): core/conventions.hpp.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "core/json_io.hpp"
+#include "core/result.hpp"
+
+namespace ibr {
+
+struct Camera {
+  glm::dvec3 eyep{0.0};    // center of projection, world units
+  glm::dmat3 P{1.0};       // columns du, dv, vp; canonical scale (axis() . vp == 1)
+  int width = 0, height = 0;  // image size in pixels
+
+  // Unit optical axis n_hat: normal of the image plane, pointing away from the eye.
+  glm::dvec3 axis() const;
+  // World vector from eyep to the image-plane point at continuous pixel coords (x, y).
+  glm::dvec3 ray(double x, double y) const { return P * glm::dvec3(x, y, 1.0); }
+  glm::dmat4 world_from_image() const;  // thesis C0^-1 (conventions.hpp)
+  glm::dmat4 image_from_world() const;  // thesis C1
+  // Horizontal field of view in degrees at the image's horizontal center line.
+  double fov_x_deg() const;
+};
+
+// Builds a camera from eyep and P (any scale). Refuses non-finite values, a singular or
+// near-singular P (|det P| < 1e-9 |du||dv||vp|) and non-positive sizes.
+Result<Camera> camera_from_eyep_P(const glm::dvec3& eyep, const glm::dmat3& P, int width,
+                                  int height);
+
+struct LookAt {
+  glm::dvec3 eye, target, up;
+  double fov_deg = 60.0;  // horizontal, in (0, 180)
+};
+// thesis §4.5 / DESIGN §4: du = normalize(dir x up), dv = normalize(dir x du), n = du x dv.
+Result<Camera> camera_from_look_at(const LookAt& la, int width, int height);
+
+enum class CameraAxes { kOpenCV, kOpenGL };  // +x right,+y down,+z fwd | +x right,+y up,-z fwd
+struct Pinhole {
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels; (cx, cy) in the corner convention
+  glm::dmat4 world_from_camera{1.0};      // rigid: orthonormal rotation, det +1
+  CameraAxes axes = CameraAxes::kOpenCV;
+};
+// eyep = t, P = R_cv * K^-1 with R_cv = R (opencv) or R * diag(1,-1,-1) (opengl).
+Result<Camera> camera_from_pinhole(const Pinhole& ph, int width, int height);
+
+// Parses one camera object (exactly one form; DESIGN §5.1). `field` locates it in messages.
+// Throws ErrorException (parser-internal use; see core/result.hpp).
+Camera parse_camera(const JsonField& field, int width, int height);
+
+// Result-returning form of parse_camera for a whole document node.
+Result<Camera> camera_from_json(const Json& j, int width, int height, const std::string& source);
+
+// A stand-alone camera file: one camera object plus "width" and "height".
+Result<Camera> read_camera_file(const std::filesystem::path& path);
+
+// The thesis form {"eyep": [...], "P": [rows]} (canonical P); exact round trip in double.
+Json camera_to_json(const Camera& c);
+
+// Row-major JSON helpers shared with the importers.
+glm::dmat3 mat3_from_rows(const std::vector<std::vector<double>>& rows);
+glm::dmat4 mat4_from_rows(const std::vector<std::vector<double>>& rows);
+Json rows_of(const glm::dmat3& m);
+Json rows_of(const glm::dmat4& m);
+
+}  // namespace ibr

@@ -1,0 +1,38 @@
+// Files: bounded reads, atomic writes, paths relative to a manifest.
+// Atomic write = write a temporary file in the target's folder, flush it, rename it over the
+// target. A failure at any point leaves the previous target untouched and removes the
+// temporary file; no other path is ever written.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "core/result.hpp"
+
+namespace ibr {
+
+namespace fs = std::filesystem;
+
+// Reads a whole file ("-" = standard input), refusing more than max_bytes.
+Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes);
+
+// Writes bytes to `path` atomically ("-" = standard output, not atomic by nature).
+Status write_file_atomic(const fs::path& path, std::string_view bytes);
+
+// Runs `write_to(temp_path)` and renames the temporary file over `path` if it succeeded.
+// The temporary path keeps the target's extension, so writers that pick a format by
+// extension (OpenImageIO) still pick the right one.
+Status write_atomically(const fs::path& path, const std::function<Status(const fs::path&)>& write_to);
+
+// Fails with "<path>: cannot write: folder does not exist" (or is not writable) before any
+// work starts, so a long command fails fast and writes nothing.
+Status check_writable_target(const fs::path& path);
+
+// `target` expressed relative to the folder `base_dir` (both made absolute first), with '/'
+// separators, for writing paths into a manifest.
+std::string relative_to(const fs::path& target, const fs::path& base_dir);
+
+}  // namespace ibr

@@ -1,0 +1,69 @@
+// In-memory float images and image files (through OpenImageIO). Layout and color
+// conventions: core/conventions.hpp (top-down, row-major, interleaved; linear inside).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+
+namespace ibr {
+
+struct Image {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> pixels;  // width * height * channels values
+
+  Image() = default;
+  Image(int w, int h, int c, float fill = 0.f)
+      : width(w), height(h), channels(c),
+        pixels(static_cast<std::size_t>(w) * h * c, fill) {}
+  std::size_t index(int i, int j, int c = 0) const {
+    return (static_cast<std::size_t>(j) * width + i) * channels + c;
+  }
+  float& at(int i, int j, int c = 0) { return pixels[index(i, j, c)]; }
+  float at(int i, int j, int c = 0) const { return pixels[index(i, j, c)]; }
+};
+
+// What a file's header says, without reading pixels.
+struct ImageInfo {
+  int width = 0, height = 0, channels = 0;
+  std::vector<std::string> channel_names;
+  bool is_float = false;         // float/half data (linear) vs integer (sRGB for color)
+  double integer_max = 1.0;      // 255 for 8-bit, 65535 for 16-bit; 1 for float
+  std::string format;            // OpenImageIO format name ("png", "openexr", ...)
+  // Every float- or double-typed header attribute, flattened to its values (for ibr:eyep etc.).
+  std::map<std::string, std::vector<double>> numeric_attributes;
+};
+
+// Largest image accepted (width * height); bounds what a corrupt header may make us allocate.
+constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
+
+Result<ImageInfo> read_image_info(const std::filesystem::path& path);
+
+// Reads channel `channel` (or all channels when channel < 0) as stored: float data as is,
+// integer data as the integer values (0..255, 0..65535), not normalized.
+Result<Image> read_image_raw(const std::filesystem::path& path, int channel = -1);
+
+// Reads an RGB color image in linear floats: integer formats sRGB-decoded, gray expanded to
+// RGB, alpha dropped.
+Result<Image> read_color_image(const std::filesystem::path& path);
+
+struct WriteOptions {
+  // Extra EXR header attributes written as doubles: 3 values -> V3d, 9 values -> M33d (rows).
+  std::map<std::string, std::vector<double>> double_attributes;
+  std::vector<std::string> channel_names;  // default R,G,B,A / Y / ...
+};
+
+// Writes atomically (core/file_io.hpp). The format follows the extension: .png is 8-bit sRGB
+// (values clamped to [0,1], then encoded), .exr is 32-bit float linear (zip compression).
+Status write_image(const std::filesystem::path& path, const Image& image,
+                   const WriteOptions& options = {});
+
+float srgb_to_linear(float v);
+float linear_to_srgb(float v);
+
+}  // namespace ibr

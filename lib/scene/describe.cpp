@@ -1,0 +1,119 @@
+#include "scene/describe.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/file_io.hpp"
+
+namespace ibr {
+
+const char* depth_kind_name(DepthKind k) { return k == DepthKind::kRange ? "range" : "z"; }
+
+Result<std::vector<ComponentCheck>> check_scene(const Scene& scene) {
+  std::vector<ComponentCheck> out;
+  for (const ComponentInfo& info : scene.components) {
+    auto data = load_component(info);
+    if (!data) return fail_with(scene.manifest_path.string() + ": " + info.name, data.error());
+    ComponentCheck c;
+    c.name = info.name;
+    c.width = info.camera.width;
+    c.height = info.camera.height;
+    c.depth_kind = info.depth_kind;
+    c.valid_fraction = double(data->valid_pixels) / (double(c.width) * c.height);
+    c.depth_min = data->depth_min;
+    c.depth_max = data->depth_max;
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string format_check_line(const ComponentCheck& c, const std::string& units) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s  %dx%d  %s  valid %.2f%%  depth %.6g .. %.6g %s",
+                c.name.c_str(), c.width, c.height, depth_kind_name(c.depth_kind),
+                100.0 * c.valid_fraction, c.depth_min, c.depth_max, units.c_str());
+  return buf;
+}
+
+Json describe_scene(const Scene& scene) {
+  Json comps = Json::array();
+  fs::path base = scene.manifest_path.parent_path();
+  for (const ComponentInfo& c : scene.components) {
+    glm::dvec3 n = c.camera.axis();
+    Json cam = camera_to_json(c.camera);
+    cam["axis"] = {n.x, n.y, n.z};
+    cam["fov_x_deg"] = c.camera.fov_x_deg();
+    comps.push_back(Json{{"name", c.name},
+                         {"width", c.camera.width},
+                         {"height", c.camera.height},
+                         {"color", relative_to(c.color_path, base)},
+                         {"depth", relative_to(c.depth_path, base)},
+                         {"depth_kind", depth_kind_name(c.depth_kind)},
+                         {"depth_scale", c.depth_scale},
+                         {"camera", cam}});
+  }
+  return Json{{"name", scene.name},
+              {"units", scene.units},
+              {"manifest", scene.manifest_path.string()},
+              {"components", comps}};
+}
+
+std::string format_description(const Json& d) {
+  std::string s;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, "scene \"%s\" (%s), units %s, %zu component%s\n",
+                d["name"].get<std::string>().c_str(), d["manifest"].get<std::string>().c_str(),
+                d["units"].get<std::string>().c_str(), d["components"].size(),
+                d["components"].size() == 1 ? "" : "s");
+  s += buf;
+  int k = 0;
+  for (const Json& c : d["components"]) {
+    const Json& cam = c["camera"];
+    std::snprintf(buf, sizeof buf,
+                  "  %d %s  %dx%d  depth %s x %g  eye (%.6g, %.6g, %.6g)  axis (%.4f, %.4f, "
+                  "%.4f)  fov %.2f deg  %s + %s\n",
+                  k++, c["name"].get<std::string>().c_str(), c["width"].get<int>(),
+                  c["height"].get<int>(), c["depth_kind"].get<std::string>().c_str(),
+                  c["depth_scale"].get<double>(), cam["eyep"][0].get<double>(),
+                  cam["eyep"][1].get<double>(), cam["eyep"][2].get<double>(),
+                  cam["axis"][0].get<double>(), cam["axis"][1].get<double>(),
+                  cam["axis"][2].get<double>(), cam["fov_x_deg"].get<double>(),
+                  c["color"].get<std::string>().c_str(), c["depth"].get<std::string>().c_str());
+    s += buf;
+  }
+  return s;
+}
+
+Result<Image> contact_sheet(const Scene& scene, int thumb) {
+  const int n = static_cast<int>(scene.components.size());
+  const int cols = static_cast<int>(std::ceil(std::sqrt(double(n))));
+  const int rows = (n + cols - 1) / cols;
+  const int gap = 4, cell = thumb + gap;
+  Image sheet(cols * cell + gap, rows * cell + gap, 3, 0.05f);
+  for (int k = 0; k < n; ++k) {
+    const ComponentInfo& info = scene.components[k];
+    auto img = read_color_image(info.color_path);
+    if (!img) return fail_with(info.name, img.error());
+    // Box filter: each thumbnail pixel averages the source pixels whose centers fall in it.
+    double s = std::max(1.0, std::max(img->width, img->height) / double(thumb));
+    int tw = std::max(1, int(img->width / s)), th = std::max(1, int(img->height / s));
+    int ox = gap + (k % cols) * cell + (thumb - tw) / 2, oy = gap + (k / cols) * cell + (thumb - th) / 2;
+    for (int y = 0; y < th; ++y) {
+      int y0 = int(y * s), y1 = std::max(y0 + 1, std::min(img->height, int((y + 1) * s)));
+      for (int x = 0; x < tw; ++x) {
+        int x0 = int(x * s), x1 = std::max(x0 + 1, std::min(img->width, int((x + 1) * s)));
+        for (int c = 0; c < 3; ++c) {
+          double sum = 0;
+          for (int j = y0; j < y1; ++j) {
+            for (int i = x0; i < x1; ++i) sum += img->at(i, j, c);
+          }
+          sheet.at(ox + x, oy + y, c) = float(sum / ((x1 - x0) * (y1 - y0)));
+        }
+      }
+    }
+  }
+  return sheet;
+}
+
+}  // namespace ibr

@@ -1,0 +1,40 @@
+// Describing scenes: the per-component check of `ibr-scene --check`, the summary of
+// `ibr-info` (text and JSON) and the contact sheet of reference images (thesis Fig. 5.6).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/image.hpp"
+#include "core/json_io.hpp"
+#include "scene/scene.hpp"
+
+namespace ibr {
+
+struct ComponentCheck {
+  std::string name;
+  int width = 0, height = 0;
+  DepthKind depth_kind = DepthKind::kZ;
+  double valid_fraction = 0;             // valid depth pixels / all pixels
+  double depth_min = 0, depth_max = 0;   // scene units, over valid pixels
+};
+
+// Loads every component's pixels (color, depth) and validates them; the first failure is
+// returned as the error.
+Result<std::vector<ComponentCheck>> check_scene(const Scene& scene);
+
+// One line per component: "NAME  WxH  z  valid 97.31%  depth 1.2 .. 8.5 m".
+std::string format_check_line(const ComponentCheck& c, const std::string& units);
+
+// Header-level summary (no pixels read): scene name, units, per component files, size,
+// depth kind and scale, camera (eyep, canonical P, axis, horizontal fov).
+Json describe_scene(const Scene& scene);
+std::string format_description(const Json& description);
+
+// A grid of the reference color images, each box-filtered to fit `thumb` x `thumb` pixels,
+// ceil(sqrt(n)) per row, in manifest order, 4-pixel gaps on a dark gray ground. Linear RGB.
+Result<Image> contact_sheet(const Scene& scene, int thumb = 256);
+
+const char* depth_kind_name(DepthKind k);
+
+}  // namespace ibr

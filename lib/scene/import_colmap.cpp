@@ -1,0 +1,170 @@
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "camera/camera.hpp"
+#include "core/file_io.hpp"
+#include "core/image.hpp"
+#include "scene/importers.hpp"
+#include "scene/scene.hpp"
+
+namespace ibr {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ColmapCamera {
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+};
+
+// Lines of a COLMAP text file with their 1-based numbers, comments ('#') removed; blank
+// lines are kept because images.txt's second line of a record may be empty.
+std::vector<std::pair<int, std::string>> text_lines(const std::string& text) {
+  std::vector<std::pair<int, std::string>> lines;
+  std::istringstream in(text);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line[0] == '#') continue;
+    lines.emplace_back(n, line);
+  }
+  return lines;
+}
+
+bool blank(const std::string& s) { return s.find_first_not_of(" \t") == std::string::npos; }
+
+std::string at_line(const fs::path& p, int n) { return p.string() + ":" + std::to_string(n); }
+
+double finite_number(std::istringstream& in, const std::string& where, const char* what) {
+  double v;
+  if (!(in >> v) || !std::isfinite(v)) throw_error(where + ": expected a number for " + what);
+  return v;
+}
+
+std::map<long long, ColmapCamera> parse_cameras(const fs::path& path, const std::string& text) {
+  std::map<long long, ColmapCamera> cams;
+  for (const auto& [n, line] : text_lines(text)) {
+    if (blank(line)) continue;
+    std::istringstream in(line);
+    long long id;
+    std::string model;
+    ColmapCamera c;
+    if (!(in >> id >> model >> c.width >> c.height)) {
+      throw_error(at_line(path, n) + ": expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS...");
+    }
+    std::string where = at_line(path, n);
+    if (model == "PINHOLE") {
+      c.fx = finite_number(in, where, "fx");
+      c.fy = finite_number(in, where, "fy");
+    } else if (model == "SIMPLE_PINHOLE") {
+      c.fx = c.fy = finite_number(in, where, "f");
+    } else {
+      throw_error(where + ": camera model " + model +
+                  " is not supported (PINHOLE or SIMPLE_PINHOLE; run colmap image_undistorter)");
+    }
+    c.cx = finite_number(in, where, "cx");
+    c.cy = finite_number(in, where, "cy");
+    if (!cams.emplace(id, c).second) throw_error(where + ": duplicate CAMERA_ID " + std::to_string(id));
+  }
+  if (cams.empty()) throw_error(path.string() + ": no cameras");
+  return cams;
+}
+
+fs::path find_depth(const fs::path& dir, const std::string& name) {
+  fs::path stem = fs::path(name).replace_extension();
+  for (const fs::path& p : {dir / (name + ".geometric.bin"), dir / (name + ".photometric.bin"),
+                            dir / (stem.string() + ".exr"), dir / (name + ".exr"),
+                            dir / (stem.string() + ".png"), dir / (stem.string() + ".tif")}) {
+    std::error_code ec;
+    if (fs::exists(p, ec)) return p;
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_manifest) {
+  fs::path cam_path = in.sparse_dir / "cameras.txt", img_path = in.sparse_dir / "images.txt";
+  IBR_TRY(cam_text, read_text_file(cam_path, 64u << 20));
+  IBR_TRY(img_text, read_text_file(img_path, 1u << 30));
+  fs::path image_dir = in.image_dir;
+  if (image_dir.empty()) {
+    std::error_code ec;
+    image_dir = in.sparse_dir / ".." / "images";
+    if (!fs::is_directory(image_dir, ec)) image_dir = in.sparse_dir / ".." / ".." / "images";
+    if (!fs::is_directory(image_dir, ec)) {
+      return fail(in.sparse_dir.string() + ": no images folder beside it (give --image-dir)");
+    }
+  }
+  Json components = Json::array();
+  fs::path out_dir = out_manifest.parent_path();
+  try {
+    auto cams = parse_cameras(cam_path, cam_text);
+    auto lines = text_lines(img_text);
+    std::set<std::string> names;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const auto& [n, line] = lines[k];
+      if (blank(line)) continue;
+      ++k;  // the POINTS2D line that follows each image line
+      std::istringstream s(line);
+      std::string where = at_line(img_path, n);
+      long long image_id, cam_id;
+      double q[4], t[3];
+      std::string name;
+      if (!(s >> image_id)) throw_error(where + ": expected IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME");
+      for (double& v : q) v = finite_number(s, where, "the quaternion");
+      for (double& v : t) v = finite_number(s, where, "the translation");
+      if (!(s >> cam_id >> name)) throw_error(where + ": expected CAMERA_ID NAME after the pose");
+      auto cam = cams.find(cam_id);
+      if (cam == cams.end()) throw_error(where + ": unknown CAMERA_ID " + std::to_string(cam_id));
+      double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+      if (!(qn > 1e-12)) throw_error(where + ": zero quaternion");
+      double w = q[0] / qn, x = q[1] / qn, y = q[2] / qn, z = q[3] / qn;
+      // camera_from_world rotation of the Hamilton quaternion (w, x, y, z), rows.
+      glm::dmat3 R = mat3_from_rows({{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                                     {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                                     {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}});
+      glm::dmat3 Rt = glm::transpose(R);
+      glm::dvec3 eye = -(Rt * glm::dvec3(t[0], t[1], t[2]));
+      glm::dmat4 world_from_camera(Rt);
+      world_from_camera[3] = glm::dvec4(eye, 1.0);
+
+      fs::path color = image_dir / name;
+      fs::path depth = find_depth(in.depth_dir, name);
+      if (depth.empty()) {
+        throw_error(where + ": no depth map for " + name + " in " + in.depth_dir.string() +
+                    " (tried NAME.geometric.bin, NAME.photometric.bin, STEM.exr, STEM.png)");
+      }
+      std::string cname = fs::path(name).stem().string();
+      for (int d = 2; !names.insert(cname).second; ++d) {
+        cname = fs::path(name).stem().string() + "_" + std::to_string(d);
+      }
+      const ColmapCamera& c = cam->second;
+      Json comp{{"name", cname},
+                {"color", relative_to(color, out_dir)},
+                {"depth", relative_to(depth, out_dir)},
+                {"depth_kind", "z"},
+                {"camera",
+                 {{"pinhole",
+                   {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
+                    {"world_from_camera", rows_of(world_from_camera)}, {"axes", "opencv"}}}}}};
+      if (in.depth_scale != 1.0) comp["depth_scale"] = in.depth_scale;
+      components.push_back(std::move(comp));
+    }
+    if (components.empty()) throw_error(img_path.string() + ": no images");
+  } catch (const ErrorException& e) {
+    return std::unexpected(e.error);
+  }
+  Json out{{"ibr_scene", kSceneVersion},
+           {"name", fs::absolute(in.sparse_dir).lexically_normal().parent_path().filename().string()},
+           {"units", "m"},
+           {"components", std::move(components)}};
+  if (auto s = scene_from_json(out, out_manifest); !s) {
+    return fail(in.sparse_dir.string() + ": converted scene is invalid: " + s.error().message);
+  }
+  return out;
+}
+
+}  // namespace ibr

@@ -1,0 +1,196 @@
+#include "scene/scene.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+#include "core/file_io.hpp"
+
+namespace ibr {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_colmap_bin(const fs::path& p) { return p.extension() == ".bin"; }
+
+// COLMAP's dense depth maps: ASCII "width&height&channels&" then float32 data, row-major
+// per channel (colmap/mvs/mat.h).
+struct ColmapHeader {
+  long long width = 0, height = 0, channels = 0;
+  std::size_t data_offset = 0;
+};
+
+Result<ColmapHeader> read_colmap_header(const std::string& bytes, const fs::path& path) {
+  ColmapHeader h;
+  long long* fields[3] = {&h.width, &h.height, &h.channels};
+  std::size_t pos = 0;
+  for (auto* f : fields) {
+    std::size_t amp = bytes.find('&', pos);
+    if (amp == std::string::npos || amp - pos > 10 || amp == pos) {
+      return fail(path.string() + ": not a COLMAP depth map (bad header)");
+    }
+    for (std::size_t k = pos; k < amp; ++k) {
+      if (bytes[k] < '0' || bytes[k] > '9') return fail(path.string() + ": not a COLMAP depth map (bad header)");
+    }
+    *f = std::stoll(bytes.substr(pos, amp - pos));
+    pos = amp + 1;
+  }
+  if (h.width <= 0 || h.height <= 0 || h.channels != 1 || h.width * h.height > kMaxImagePixels) {
+    return fail(path.string() + ": COLMAP depth map has unsupported size " +
+                std::to_string(h.width) + "x" + std::to_string(h.height) + "x" +
+                std::to_string(h.channels));
+  }
+  h.data_offset = pos;
+  std::size_t need = static_cast<std::size_t>(h.width * h.height) * sizeof(float);
+  if (bytes.size() - pos < need) return fail(path.string() + ": COLMAP depth map is truncated");
+  return h;
+}
+
+Result<std::pair<int, int>> depth_size(const fs::path& path, const std::string& channel) {
+  if (is_colmap_bin(path)) {
+    IBR_TRY(bytes, read_text_file(path, std::size_t(kMaxImagePixels) * 4 + 64));
+    IBR_TRY(h, read_colmap_header(bytes, path));
+    return std::pair<int, int>(int(h.width), int(h.height));
+  }
+  IBR_TRY(info, read_image_info(path));
+  if (!channel.empty()) {
+    bool found = false;
+    for (const auto& n : info.channel_names) found = found || n == channel;
+    if (!found) {
+      std::string names;
+      for (const auto& n : info.channel_names) names += (names.empty() ? "" : ",") + n;
+      return fail(path.string() + ": no depth channel \"" + channel + "\" (has " + names + ")");
+    }
+  }
+  return std::pair<int, int>(info.width, info.height);
+}
+
+ComponentInfo parse_component(const JsonField& f, const fs::path& base) {
+  f.require_object();
+  f.allow_only({"name", "color", "depth", "depth_kind", "depth_scale", "depth_channel",
+                "depth_max", "camera"});
+  ComponentInfo c;
+  c.name = f.at("name").nonempty_string();
+  c.color_path = base / f.at("color").nonempty_string();
+  c.depth_path = base / f.at("depth").nonempty_string();
+  std::string kind = f.at("depth_kind").string();
+  if (kind == "range") {
+    c.depth_kind = DepthKind::kRange;
+  } else if (kind == "z") {
+    c.depth_kind = DepthKind::kZ;
+  } else {
+    f.at("depth_kind").error("must be \"range\" or \"z\", got \"" + kind + "\"");
+  }
+  if (auto s = f.find("depth_scale")) c.depth_scale = s->positive_number();
+  if (auto s = f.find("depth_channel")) c.depth_channel = s->nonempty_string();
+  if (auto s = f.find("depth_max")) c.depth_max = s->positive_number();
+
+  auto info = read_image_info(c.color_path);
+  if (!info) f.at("color").error(info.error().message);
+  auto dsize = depth_size(c.depth_path, c.depth_channel);
+  if (!dsize) f.at("depth").error(dsize.error().message);
+  if (dsize->first != info->width || dsize->second != info->height) {
+    f.error("color and depth sizes differ (" + std::to_string(info->width) + "x" +
+            std::to_string(info->height) + " vs " + std::to_string(dsize->first) + "x" +
+            std::to_string(dsize->second) + ")");
+  }
+  c.camera = parse_camera(f.at("camera"), info->width, info->height);
+  return c;
+}
+
+}  // namespace
+
+Result<Scene> scene_from_json(const Json& j, const fs::path& manifest) {
+  try {
+    JsonField root(j, manifest.string(), "");
+    root.require_object();
+    if (!root.has("ibr_scene")) root.error("not an ibr scene manifest (no \"ibr_scene\" field)");
+    long long version = root.at("ibr_scene").integer();
+    if (version != kSceneVersion) {
+      root.at("ibr_scene").error("unsupported manifest version " + std::to_string(version) +
+                                 " (this ibr reads " + std::to_string(kSceneVersion) + ")");
+    }
+    root.allow_only({"ibr_scene", "name", "units", "components"});
+    Scene scene;
+    scene.manifest_path = manifest;
+    scene.name = root.find("name") ? root.at("name").string() : manifest.stem().string();
+    scene.units = root.find("units") ? root.at("units").nonempty_string() : "m";
+    JsonField comps = root.at("components");
+    if (comps.size() == 0) comps.error("a scene needs at least one component");
+    fs::path base = manifest.parent_path();
+    std::set<std::string> names;
+    for (std::size_t k = 0; k < comps.size(); ++k) {
+      ComponentInfo c = parse_component(comps.at(k), base);
+      if (!names.insert(c.name).second) {
+        comps.at(k).at("name").error("duplicate component name \"" + c.name + "\"");
+      }
+      scene.components.push_back(std::move(c));
+    }
+    return scene;
+  } catch (const ErrorException& e) {
+    return std::unexpected(e.error);
+  }
+}
+
+Result<Scene> load_scene(const fs::path& manifest) {
+  IBR_TRY(j, read_json_file(manifest));
+  return scene_from_json(j, manifest);
+}
+
+Result<Image> read_depth_file(const fs::path& path, const std::string& channel) {
+  if (is_colmap_bin(path)) {
+    IBR_TRY(bytes, read_text_file(path, std::size_t(kMaxImagePixels) * 4 + 64));
+    IBR_TRY(h, read_colmap_header(bytes, path));
+    Image img(int(h.width), int(h.height), 1);
+    std::memcpy(img.pixels.data(), bytes.data() + h.data_offset, img.pixels.size() * sizeof(float));
+    return img;
+  }
+  int index = 0;
+  if (!channel.empty()) {
+    IBR_TRY(info, read_image_info(path));
+    index = -1;
+    for (std::size_t k = 0; k < info.channel_names.size(); ++k) {
+      if (info.channel_names[k] == channel) index = static_cast<int>(k);
+    }
+    if (index < 0) return fail(path.string() + ": no depth channel \"" + channel + "\"");
+  }
+  return read_image_raw(path, index);
+}
+
+Result<ComponentData> load_component(const ComponentInfo& info) {
+  ComponentData d;
+  IBR_TRY(color, read_color_image(info.color_path));
+  IBR_TRY(depth, read_depth_file(info.depth_path, info.depth_channel));
+  if (color.width != info.camera.width || color.height != info.camera.height ||
+      depth.width != color.width || depth.height != color.height) {
+    return fail(info.name + ": color and depth sizes differ (" + std::to_string(color.width) +
+                "x" + std::to_string(color.height) + " vs " + std::to_string(depth.width) +
+                "x" + std::to_string(depth.height) + ")");
+  }
+  d.disparity = disparity_map(info.camera, depth, info.depth_kind, info.depth_scale, info.depth_max);
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (std::size_t k = 0; k < depth.pixels.size(); ++k) {
+    depth.pixels[k] = static_cast<float>(depth.pixels[k] * info.depth_scale);
+    if (d.disparity.pixels[k] > 0) {
+      ++d.valid_pixels;
+      lo = std::min(lo, double(depth.pixels[k]));
+      hi = std::max(hi, double(depth.pixels[k]));
+    }
+  }
+  if (d.valid_pixels == 0) {
+    return fail(info.depth_path.string() + ": depth has no valid pixel (all <= 0, NaN, Inf" +
+                std::string(info.depth_max > 0 ? " or >= depth_max" : "") + ")");
+  }
+  d.depth_min = lo;
+  d.depth_max = hi;
+  d.color = std::move(color);
+  d.depth = std::move(depth);
+  return d;
+}
+
+Status write_manifest(const fs::path& path, const Json& manifest) {
+  return write_file_atomic(path, dump_json(manifest));
+}
+
+}  // namespace ibr

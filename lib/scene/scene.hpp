@@ -1,0 +1,69 @@
+// Scene manifests (DESIGN §5.1): parsing, validation against the image headers, and loading
+// a component's pixels on demand. A manifest is never modified by any tool.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "camera/camera.hpp"
+#include "core/image.hpp"
+#include "core/json_io.hpp"
+#include "core/result.hpp"
+#include "warp/warp.hpp"
+
+namespace ibr {
+
+constexpr int kSceneVersion = 1;
+
+// One reference image as the manifest describes it; no pixels.
+struct ComponentInfo {
+  std::string name;
+  std::filesystem::path color_path;  // resolved against the manifest's folder
+  std::filesystem::path depth_path;
+  DepthKind depth_kind = DepthKind::kZ;
+  double depth_scale = 1.0;          // stored value * depth_scale = scene units
+  std::string depth_channel;         // empty: the single or first channel
+  double depth_max = 0.0;            // > 0: stored values >= depth_max are no data (Blender 1e10)
+  Camera camera;                     // sized from the color image's header
+};
+
+struct Scene {
+  std::filesystem::path manifest_path;
+  std::string name;
+  std::string units;
+  std::vector<ComponentInfo> components;
+};
+
+// Parses and validates a manifest: fields and types, unique component names, camera forms
+// and their validity, that every referenced file opens as an image, that color and depth
+// sizes agree and that a named depth channel exists. Reads image headers only.
+Result<Scene> load_scene(const std::filesystem::path& manifest);
+
+// Same, from an already parsed document; `manifest` gives the folder paths resolve against.
+Result<Scene> scene_from_json(const Json& j, const std::filesystem::path& manifest);
+
+// A component's pixels.
+struct ComponentData {
+  Image color;      // linear RGB
+  Image depth;      // 1 channel, scene units as stored * depth_scale; no-data pixels keep
+                    // their stored value (use disparity to test validity)
+  Image disparity;  // 1 channel; 0 = no data (warp/warp.hpp)
+  std::size_t valid_pixels = 0;
+  double depth_min = 0, depth_max = 0;  // over valid pixels, scene units
+};
+
+// Reads color and depth, checks sizes against the header, computes disparity; refuses a depth
+// image with no valid pixel.
+Result<ComponentData> load_component(const ComponentInfo& info);
+
+// Reads a depth file: any image OpenImageIO reads (channel by name or the first), or a COLMAP
+// dense depth map (*.bin: "W&H&C&" header then float32 rows). Raw stored values.
+Result<Image> read_depth_file(const std::filesystem::path& path, const std::string& channel);
+
+// Writes a manifest document atomically (deterministic bytes).
+Status write_manifest(const std::filesystem::path& path, const Json& manifest);
+
+}  // namespace ibr

@@ -1,0 +1,159 @@
+#include "warp/warp.hpp"
+
+#include <algorithm>
+#include <thread>
+
+namespace ibr {
+
+double disparity_of(const Camera& cam, double x, double y, double depth, DepthKind kind) {
+  if (!(depth > 0) || !std::isfinite(depth)) return 0.0;
+  if (kind == DepthKind::kZ) return 1.0 / depth;  // n_hat . P x_hat == 1 (canonical P)
+  return glm::length(cam.ray(x, y)) / depth;
+}
+
+Image disparity_map(const Camera& cam, const Image& depth, DepthKind kind, double depth_scale,
+                    double depth_max) {
+  Image out(depth.width, depth.height, 1);
+  for (int j = 0; j < depth.height; ++j) {
+    for (int i = 0; i < depth.width; ++i) {
+      double stored = depth.at(i, j, 0);
+      if (depth_max > 0 && stored >= depth_max) continue;
+      out.at(i, j) = static_cast<float>(
+          disparity_of(cam, pixel_center(i), pixel_center(j), stored * depth_scale, kind));
+    }
+  }
+  return out;
+}
+
+glm::dvec3 world_point(const Camera& cam, double x, double y, double delta) {
+  return cam.eyep + cam.ray(x, y) / delta;
+}
+
+Projected project_h(const glm::dmat4& image_from_x, const glm::dvec4& point_h) {
+  glm::dvec4 q = image_from_x * point_h;
+  Projected p;
+  double inv_c = 1.0 / q.z;
+  double disp = q.w * inv_c;
+  p.in_front = disp > 0 && disp < HUGE_VAL;
+  if (p.in_front) {
+    p.x = q.x * inv_c;
+    p.y = q.y * inv_c;
+    p.z = 1.0 / disp;
+  }
+  return p;
+}
+
+Projected project(const Camera& cam, const glm::dvec3& world) {
+  return project_h(cam.image_from_world(), glm::dvec4(world, 1.0));
+}
+
+glm::dmat4 warp_matrix(const Camera& src, const glm::dmat4& world_from_object, const Camera& dst) {
+  return dst.image_from_world() * world_from_object * src.world_from_image();
+}
+
+namespace {
+
+// One reference row of splat_depth, pass 1: the per-pixel arithmetic of
+// for_each_warped_pixel, written without branches so that it vectorizes. Writes for each
+// pixel its destination index (-1 when it has no data, is behind the camera or lands
+// outside) and its destination disparity. IEEE +, *, / and truncation give the same bits in
+// every clone, so the result does not depend on the instruction set chosen at run time.
+__attribute__((target_clones("avx2", "default"))) void warp_row(
+    const float* __restrict disparity, int n, const double* __restrict base,
+    const double* __restrict a0, const double* __restrict a3, double W, double H, int dst_w,
+    std::int32_t* __restrict index, float* __restrict disp_out) {
+  for (int i = 0; i < n; ++i) {
+    const double d = disparity[i];
+    const double di = i;
+    const double a = base[0] + di * a0[0] + d * a3[0];
+    const double b = base[1] + di * a0[1] + d * a3[1];
+    const double c = base[2] + di * a0[2] + d * a3[2];
+    const double q = base[3] + di * a0[3] + d * a3[3];
+    const double inv_c = 1.0 / c;
+    const double disp = q * inv_c;
+    const double x = a * inv_c, y = b * inv_c;
+    const bool ok = (d > 0) & (disp > 0) & (disp < HUGE_VAL) & (x >= 0) & (x < W) & (y >= 0) &
+                    (y < H);
+    const double xs = ok ? x : 0.0, ys = ok ? y : 0.0;
+    const std::int32_t k = static_cast<std::int32_t>(ys) * dst_w + static_cast<std::int32_t>(xs);
+    index[i] = ok ? k : -1;
+    disp_out[i] = static_cast<float>(disp);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Rows [j0, j1) of one reference into `buffer`.
+std::uint64_t splat_rows(const glm::dmat4& A, const Image& disparity, int j0, int j1,
+                         DepthBuffer& buffer) {
+  const int w = disparity.width;
+  const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
+  std::vector<std::int32_t> index(w);
+  std::vector<float> disp(w);
+  float* zb = buffer.disparity.data();
+  std::uint64_t landed = 0;
+  for (int j = j0; j < j1; ++j) {
+    const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);  // center of pixel (0, j)
+    const double base[4] = {b.x, b.y, b.z, b.w};
+    warp_row(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, buffer.width,
+             buffer.height, buffer.width, index.data(), disp.data());
+    // Pass 2, the z-test, branch-free: pixels that did not land update a dummy word.
+    float dummy = 0.f;
+    for (int i = 0; i < w; ++i) {
+      const std::int32_t k = index[i];
+      const bool in = k >= 0;
+      landed += in;
+      float* slot = in ? zb + k : &dummy;
+      *slot = std::max(*slot, disp[i]);
+    }
+  }
+  return landed;
+}
+
+}  // namespace
+
+SplatStats splat_depth(const glm::dmat4& A, const Image& disparity, DepthBuffer& buffer) {
+  return SplatStats{splat_rows(A, disparity, 0, disparity.height, buffer)};
+}
+
+SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, int threads) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::size_t max_rows = 0;
+  for (const SplatJob& job : jobs) max_rows = std::max<std::size_t>(max_rows, job.disparity->height);
+  threads = static_cast<int>(std::min<std::size_t>(threads, std::max<std::size_t>(1, max_rows / 16)));
+  std::vector<DepthBuffer> extra(threads - 1, DepthBuffer(0, 0));
+  std::vector<std::uint64_t> landed(threads, 0);
+  auto band = [&](int t) {
+    DepthBuffer& buf = t == 0 ? buffer : extra[t - 1];
+    if (t > 0) buf = DepthBuffer(buffer.width, buffer.height);
+    for (const SplatJob& job : jobs) {
+      const int h = job.disparity->height;
+      landed[t] += splat_rows(job.A, *job.disparity, h * t / threads, h * (t + 1) / threads, buf);
+    }
+  };
+  auto merge = [&](int t) {  // pixels [n t / T, n (t+1) / T) of every extra buffer into buffer
+    const std::size_t n = buffer.disparity.size();
+    float* out = buffer.disparity.data();
+    for (const DepthBuffer& b : extra) {
+      const float* in = b.disparity.data();
+      for (std::size_t k = n * t / threads, e = n * (t + 1) / threads; k < e; ++k) {
+        out[k] = std::max(out[k], in[k]);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(band, t);
+  band(0);
+  for (auto& th : pool) th.join();
+  pool.clear();
+  for (int t = 1; t < threads; ++t) pool.emplace_back(merge, t);
+  merge(0);
+  for (auto& th : pool) th.join();
+  SplatStats stats;
+  for (std::uint64_t l : landed) stats.pixels_landed += l;
+  return stats;
+}
+
+}  // namespace ibr

@@ -1,0 +1,112 @@
+// McMillan & Bishop 3D image warping, as in the thesis §4.5 (with DESIGN §4's corrections).
+//   L. McMillan, G. Bishop, "Plenoptic Modeling: An Image-Based Rendering System",
+//   SIGGRAPH 1995; L. McMillan, "An Image-Based Approach to Three-Dimensional Computer
+//   Graphics", PhD thesis, UNC 1997.
+// A reference pixel (x, y) with generalized disparity delta is the homogeneous point
+// world_from_image * (x, y, 1, delta); projecting it with A = image_from_world(dst) *
+// world_from_object * world_from_image(src) gives q = A (x, y, 1, 0) + delta * A[3], so along
+// a row only delta * A[3] and one division are per-pixel work. Conventions:
+// core/conventions.hpp (pixel centers, canonical P, disparity, visibility c/w > 0).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "camera/camera.hpp"
+#include "core/conventions.hpp"
+#include "core/image.hpp"
+
+namespace ibr {
+
+enum class DepthKind { kRange, kZ };
+
+// Generalized disparity of continuous pixel (x, y) with scene-unit depth d of `kind`:
+// |P x_hat| / d for range, 1 / d for z (canonical P). Returns 0 ("no data") when d is not
+// a positive finite number.
+double disparity_of(const Camera& cam, double x, double y, double depth, DepthKind kind);
+
+// Per-pixel disparity map (1 channel, float) of a depth image; stored values are multiplied
+// by depth_scale first; values >= depth_max (when > 0) and invalid values give 0 (no data).
+Image disparity_map(const Camera& cam, const Image& depth, DepthKind kind, double depth_scale,
+                    double depth_max = 0.0);
+
+// World point (non-homogeneous) of continuous pixel (x, y) with disparity delta > 0.
+glm::dvec3 world_point(const Camera& cam, double x, double y, double delta);
+
+// Projection of a world point into a camera.
+struct Projected {
+  double x = 0, y = 0;  // continuous pixel coordinates (a/c, b/c)
+  double z = 0;         // z-depth along the camera's optical axis (c/w)
+  bool in_front = false;  // c/w > 0 and finite; when false, x, y, z are meaningless
+};
+Projected project(const Camera& cam, const glm::dvec3& world);
+Projected project_h(const glm::dmat4& image_from_x, const glm::dvec4& point_h);
+
+// A = image_from_world(dst) * world_from_object * world_from_image(src), in double.
+glm::dmat4 warp_matrix(const Camera& src, const glm::dmat4& world_from_object, const Camera& dst);
+
+// Calls f(i, j, x, y, dst_disparity) for every reference pixel (i, j) with disparity > 0 that
+// lands in front of the destination camera; (x, y) are continuous destination coordinates
+// (not bounds-checked) and dst_disparity = 1 / z_dst > 0. Rows from j0 to j1 (exclusive).
+// Per pixel: 4 fused multiply-adds, 1 division, 3 multiplies (the thesis' incremental form;
+// the row term is evaluated as base + i * A[0] so no error accumulates along the row).
+template <class F>
+inline void for_each_warped_pixel(const glm::dmat4& A, const Image& disparity, int j0, int j1,
+                                  F&& f) {
+  const int w = disparity.width;
+  const glm::dvec4 a0 = A[0], a3 = A[3];
+  for (int j = j0; j < j1; ++j) {
+    const glm::dvec4 base = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);  // center of pixel (0, j)
+    const float* row = disparity.pixels.data() + static_cast<std::size_t>(j) * w;
+    for (int i = 0; i < w; ++i) {
+      const double d = row[i];
+      if (!(d > 0)) continue;
+      const double di = i;
+      const double a = base.x + di * a0.x + d * a3.x;
+      const double b = base.y + di * a0.y + d * a3.y;
+      const double c = base.z + di * a0.z + d * a3.z;
+      const double q = base.w + di * a0.w + d * a3.w;
+      const double inv_c = 1.0 / c;
+      const double disp = q * inv_c;  // 1 / z_dst; > 0 iff in front (c/w > 0)
+      if (!(disp > 0 && disp < HUGE_VAL)) continue;
+      f(i, j, a * inv_c, b * inv_c, disp);
+    }
+  }
+}
+
+// A depth buffer of warped points: per destination pixel the largest disparity 1/z (the
+// nearest point) that landed in it; 0 = hole. Which reference pixel is visible there is
+// found by warping again and comparing (thesis §5.3.3), so the z-test touches 4 bytes.
+struct DepthBuffer {
+  int width = 0, height = 0;
+  std::vector<float> disparity;
+
+  DepthBuffer(int w, int h) : width(w), height(h), disparity(static_cast<std::size_t>(w) * h, 0.f) {}
+};
+
+struct SplatStats {
+  std::uint64_t pixels_landed = 0;  // valid reference pixels in front and inside the image
+};
+
+// Warps every valid pixel of one reference into `buffer` with a z-test (the nearest point
+// wins; the result does not depend on the order of calls), the core of point-mode rendering
+// and of classification. Same arithmetic as for_each_warped_pixel, in two passes per row: a
+// branch-free transform that vectorizes, then a branch-free max into the buffer.
+SplatStats splat_depth(const glm::dmat4& A, const Image& disparity, DepthBuffer& buffer);
+
+// One reference of a multi-reference splat: its warp matrix and disparity map.
+struct SplatJob {
+  glm::dmat4 A;
+  const Image* disparity;
+};
+// Splats several references with `threads` threads (0 = the hardware's count): each thread
+// takes a band of rows of every reference into its own buffer, then the buffers are merged
+// by max. Max is commutative, so the buffer is bit-identical to calling splat_depth on each
+// job in turn, whatever the thread count.
+SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, int threads = 0);
+
+}  // namespace ibr

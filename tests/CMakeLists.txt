@@ -1,0 +1,18 @@
+# Test support: the analytic scene (closed-form geometry) and its writer.
+add_library(ibr_testdata STATIC support/analytic.cpp)
+target_include_directories(ibr_testdata PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ibr_testdata PUBLIC ibr_scene)
+
+add_executable(make-analytic-scene support/make_analytic_scene.cpp)
+target_link_libraries(make-analytic-scene PRIVATE ibr_testdata)
+
+# Unit tests: one GoogleTest binary per library module, named after it.
+include(GoogleTest)
+foreach(t test_json_io test_image test_camera test_warp test_scene test_importers)
+  add_executable(${t} unit/${t}.cpp)
+  target_link_libraries(${t} PRIVATE ibr_testdata GTest::gtest_main)
+  gtest_discover_tests(${t} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# End-to-end tests of the real executables.
+include(cli/CMakeLists.txt)

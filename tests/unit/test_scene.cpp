@@ -1,0 +1,169 @@
+// Scene manifests: forms, depth kinds, depth_scale, depth_channel, PNG16 depth, no-data
+// depth, and the refusals that need no executable.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/file_io.hpp"
+#include "scene/describe.hpp"
+#include "scene/scene.hpp"
+#include "support/analytic.hpp"
+
+namespace ibr {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDir = "scratch/scene";
+
+class SceneTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(kDir);
+    ASSERT_TRUE(testdata::write_native_scene(kDir / "native", 4, 64, 48));
+  }
+  static Json manifest() {
+    std::ifstream in(kDir / "native" / "scene.json");
+    return Json::parse(in);
+  }
+  static Result<Scene> load(const Json& m, const std::string& name = "t.json") {
+    fs::path p = kDir / "native" / name;
+    EXPECT_TRUE(write_file_atomic(p, dump_json(m)));
+    return load_scene(p);
+  }
+};
+
+TEST_F(SceneTest, LoadsAllFormsAndKinds) {
+  auto s = load_scene(kDir / "native" / "scene.json");
+  ASSERT_TRUE(s) << s.error().message;
+  ASSERT_EQ(s->components.size(), 4u);
+  EXPECT_EQ(s->components[1].depth_kind, DepthKind::kRange);
+  EXPECT_EQ(s->components[0].camera.width, 64);
+  auto checks = check_scene(*s);
+  ASSERT_TRUE(checks);
+  for (const auto& c : *checks) {
+    EXPECT_GT(c.valid_fraction, 0.5);
+    EXPECT_GT(c.depth_min, 3.0);
+    EXPECT_LT(c.depth_max, 20.0);
+  }
+}
+
+TEST_F(SceneTest, NoDataPixelsHaveZeroDisparity) {
+  auto s = load_scene(kDir / "native" / "scene.json");
+  ASSERT_TRUE(s);
+  auto d = load_component(s->components[0]);
+  ASSERT_TRUE(d);
+  std::size_t zero_depth = 0, zero_disp = 0;
+  for (std::size_t k = 0; k < d->depth.pixels.size(); ++k) {
+    zero_depth += d->depth.pixels[k] == 0.f;
+    zero_disp += d->disparity.pixels[k] == 0.f;
+  }
+  EXPECT_GT(zero_depth, 0u);  // the view sees sky above the wall
+  EXPECT_EQ(zero_depth, zero_disp);
+  EXPECT_EQ(d->valid_pixels, d->depth.pixels.size() - zero_depth);
+}
+
+TEST_F(SceneTest, Png16DepthWithScaleAndNamedChannel) {
+  auto s = load_scene(kDir / "native" / "scene.json");
+  ASSERT_TRUE(s);
+  auto ref = load_component(s->components[0]);
+  ASSERT_TRUE(ref);
+  // Millimetres in a 16-bit PNG: depth_scale 0.001 gives metres again (to 0.5 mm).
+  {
+    std::vector<std::uint16_t> mm(ref->depth.pixels.size());
+    for (std::size_t k = 0; k < mm.size(); ++k) mm[k] = std::uint16_t(std::lround(ref->depth.pixels[k] * 1000));
+    auto out = OIIO::ImageOutput::create("d16.png");
+    OIIO::ImageSpec spec(64, 48, 1, OIIO::TypeDesc::UINT16);
+    ASSERT_TRUE(out->open((kDir / "native" / "d16.png").string(), spec));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, mm.data()));
+    out->close();
+  }
+  // A two-channel EXR whose depth sits in channel "depth.Z" (OpenImageIO sorts channels).
+  {
+    Image two(64, 48, 2);
+    for (std::size_t k = 0; k < ref->depth.pixels.size(); ++k) {
+      two.pixels[2 * k] = 7.f;
+      two.pixels[2 * k + 1] = ref->depth.pixels[k];
+    }
+    WriteOptions opt;
+    opt.channel_names = {"A.junk", "depth.Z"};
+    ASSERT_TRUE(write_image(kDir / "native" / "two.exr", two, opt));
+  }
+  Json m = manifest();
+  m["components"][0]["depth"] = "d16.png";
+  m["components"][0]["depth_scale"] = 0.001;
+  m["components"][2]["depth"] = "two.exr";
+  m["components"][2]["depth_channel"] = "depth.Z";
+  auto s2 = load(m);
+  ASSERT_TRUE(s2) << s2.error().message;
+  auto d16 = load_component(s2->components[0]);
+  ASSERT_TRUE(d16);
+  for (std::size_t k = 0; k < ref->depth.pixels.size(); ++k) {
+    EXPECT_NEAR(d16->depth.pixels[k], ref->depth.pixels[k], 0.0005 + 1e-6);
+  }
+  auto named = load_component(s2->components[2]);
+  ASSERT_TRUE(named);
+  EXPECT_EQ(named->depth.pixels, ref->depth.pixels);
+
+  m["components"][2]["depth_channel"] = "depth.W";
+  auto bad = load(m);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("no depth channel \"depth.W\""), std::string::npos);
+}
+
+TEST_F(SceneTest, RefusalsNameTheFieldAndFile) {
+  Json m = manifest();
+  m["components"][1]["name"] = "ref0";
+  auto dup = load(m);
+  ASSERT_FALSE(dup);
+  EXPECT_NE(dup.error().message.find("components[1].name: duplicate component name"), std::string::npos);
+
+  m = manifest();
+  m["components"][0]["color"] = "missing.png";
+  auto miss = load(m);
+  ASSERT_FALSE(miss);
+  EXPECT_NE(miss.error().message.find("components[0].color: scratch/scene/native/missing.png: no such file"),
+            std::string::npos) << miss.error().message;
+
+  m = manifest();
+  m["components"][0]["depht"] = "x";
+  EXPECT_NE(load(m).error().message.find("unknown field \"depht\""), std::string::npos);
+
+  m = manifest();
+  m["components"][0]["depth_kind"] = "disparity";
+  EXPECT_NE(load(m).error().message.find("depth_kind: must be"), std::string::npos);
+
+  m = manifest();
+  m["components"][0]["depth_scale"] = 0;
+  EXPECT_NE(load(m).error().message.find("depth_scale: must be positive"), std::string::npos);
+
+  m = manifest();
+  m["ibr_scene"] = 2;
+  EXPECT_NE(load(m).error().message.find("unsupported manifest version 2"), std::string::npos);
+
+  m = manifest();
+  m["components"] = Json::array();
+  EXPECT_NE(load(m).error().message.find("at least one component"), std::string::npos);
+
+  m = manifest();
+  m["components"][1]["depth"] = "ref0.png";  // same size: fine; 3-channel PNG as depth
+  EXPECT_TRUE(load(m));
+}
+
+TEST_F(SceneTest, AllInvalidDepthIsRefusedOnLoad) {
+  Image zeros(64, 48, 1);
+  ASSERT_TRUE(write_image(kDir / "native" / "zeros.exr", zeros));
+  Json m = manifest();
+  m["components"][3]["depth"] = "zeros.exr";
+  auto s = load(m);
+  ASSERT_TRUE(s);  // headers are fine
+  auto d = load_component(s->components[3]);
+  ASSERT_FALSE(d);
+  EXPECT_NE(d.error().message.find("zeros.exr: depth has no valid pixel"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ibr

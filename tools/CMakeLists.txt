@@ -1,0 +1,9 @@
+# One executable per tool; each main parses, validates and calls one library function.
+add_library(ibr_tool INTERFACE)
+target_include_directories(ibr_tool INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ibr_tool INTERFACE CLI11::CLI11)
+
+foreach(t ibr-scene ibr-info)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE ibr_scene ibr_tool)
+endforeach()

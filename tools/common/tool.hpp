@@ -1,0 +1,51 @@
+// What every ibr tool's main shares: the error line, exit codes, CLI11 setup.
+//   exit 0 ok, 1 failure (bad data, I/O), 2 usage (DESIGN §9).
+#pragma once
+
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/result.hpp"
+
+namespace ibr::tool {
+
+constexpr int kOk = 0, kFailure = 1, kUsage = 2;
+constexpr const char* kVersion = "0.1.0";
+
+// Prints "<tool>: error: <message>" as one line on stderr and returns kFailure.
+inline int report(const std::string& tool, const Error& e) {
+  std::string msg = e.message;
+  for (char& ch : msg) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  std::cerr << tool << ": error: " << msg << "\n";
+  return kFailure;
+}
+
+inline int usage_error(const std::string& tool, const std::string& msg) {
+  std::cerr << tool << ": error: " << msg << " (see " << tool << " --help)\n";
+  return kUsage;
+}
+
+// Parses argv; returns -1 to continue, else the exit code (0 after --help/--version).
+inline int parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return kOk;
+  } catch (const CLI::CallForVersion&) {
+    std::cout << app.get_name() << " " << kVersion << "\n";
+    return kOk;
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    return usage_error(app.get_name(), what);
+  }
+  return -1;
+}
+
+inline void add_version(CLI::App& app) { app.set_version_flag("--version", kVersion); }
+
+}  // namespace ibr::tool

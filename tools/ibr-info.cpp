@@ -1,0 +1,33 @@
+// ibr-info: describe a scene (text or JSON) and write a contact sheet of its references.
+#include <iostream>
+
+#include "common/tool.hpp"
+#include "core/image.hpp"
+#include "scene/describe.hpp"
+#include "scene/scene.hpp"
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-info";
+  CLI::App app{"Describe an ibr scene: components, image sizes, depth, cameras.", tool};
+  ibr::tool::add_version(app);
+  std::string scene_path, sheet;
+  bool as_json = false;
+  int thumb = 256;
+  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
+  app.add_flag("--json", as_json, "print a machine-readable JSON summary instead of text");
+  app.add_option("--sheet", sheet, "write a contact sheet of the reference images (.png or .exr)");
+  app.add_option("--thumb", thumb, "contact sheet cell size in pixels (default 256)")
+      ->check(CLI::Range(16, 4096));
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+
+  auto scene = ibr::load_scene(scene_path);
+  if (!scene) return ibr::tool::report(tool, scene.error());
+  if (!sheet.empty()) {
+    auto img = ibr::contact_sheet(*scene, thumb);
+    if (!img) return ibr::tool::report(tool, img.error());
+    if (auto w = ibr::write_image(sheet, *img); !w) return ibr::tool::report(tool, w.error());
+  }
+  ibr::Json d = ibr::describe_scene(*scene);
+  std::cout << (as_json ? ibr::dump_json(d) : ibr::format_description(d));
+  return ibr::tool::kOk;
+}

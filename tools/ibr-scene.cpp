@@ -1,0 +1,73 @@
+// ibr-scene: make, convert and validate scene manifests (DESIGN §5.1, §9).
+#include <iostream>
+
+#include "common/tool.hpp"
+#include "core/file_io.hpp"
+#include "scene/describe.hpp"
+#include "scene/importers.hpp"
+#include "scene/scene.hpp"
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-scene";
+  CLI::App app{"Convert scene descriptions to an ibr scene manifest, or check a manifest.", tool};
+  ibr::tool::add_version(app);
+  std::string transforms, colmap, list, check, output, depth_dir, image_dir;
+  double depth_scale = 1.0;
+  bool quiet = false;
+  auto* m1 = app.add_option("--from-transforms", transforms,
+                            "nerfstudio / instant-ngp transforms.json to convert");
+  auto* m2 = app.add_option("--from-colmap", colmap,
+                            "COLMAP text model folder (cameras.txt, images.txt) to convert");
+  auto* m3 = app.add_option("--from-list", list,
+                            "thesis list file of 'image depth_camera.exr' pairs to convert");
+  auto* m4 = app.add_option("--check", check,
+                            "manifest to validate: loads every file, prints one line per component");
+  m1->excludes(m2, m3, m4);
+  m2->excludes(m3, m4);
+  m3->excludes(m4);
+  app.add_option("--depth-dir", depth_dir, "with --from-colmap: folder of depth maps")
+      ->needs(m2);
+  app.add_option("--image-dir", image_dir,
+                 "with --from-colmap: folder of images (default ../images or ../../images)")
+      ->needs(m2);
+  app.add_option("--depth-scale", depth_scale,
+                 "with --from-colmap: stored depth x scale = scene units (default 1)")
+      ->needs(m2)
+      ->check(CLI::PositiveNumber);
+  app.add_option("-o,--output", output, "output manifest (conversions; '-' = stdout)");
+  app.add_flag("-q,--quiet", quiet, "print nothing on success");
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+
+  if (!check.empty()) {
+    if (!output.empty()) return ibr::tool::usage_error(tool, "--check writes no output; drop -o");
+    auto scene = ibr::load_scene(check);
+    if (!scene) return ibr::tool::report(tool, scene.error());
+    auto lines = ibr::check_scene(*scene);
+    if (!lines) return ibr::tool::report(tool, lines.error());
+    if (!quiet) {
+      for (const auto& c : *lines) std::cout << ibr::format_check_line(c, scene->units) << "\n";
+    }
+    return ibr::tool::kOk;
+  }
+  if (transforms.empty() && colmap.empty() && list.empty()) {
+    return ibr::tool::usage_error(
+        tool, "give one of --from-transforms, --from-colmap, --from-list, --check");
+  }
+  if (output.empty()) return ibr::tool::usage_error(tool, "a conversion needs -o/--output");
+  if (!colmap.empty() && depth_dir.empty()) {
+    return ibr::tool::usage_error(tool, "--from-colmap needs --depth-dir");
+  }
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+  std::filesystem::path out_path = output == "-" ? std::filesystem::path("scene.json") : std::filesystem::path(output);
+  ibr::Result<ibr::Json> manifest =
+      !transforms.empty() ? ibr::manifest_from_transforms(transforms, out_path)
+      : !colmap.empty()   ? ibr::manifest_from_colmap({colmap, depth_dir, image_dir, depth_scale}, out_path)
+                          : ibr::manifest_from_list(list, out_path);
+  if (!manifest) return ibr::tool::report(tool, manifest.error());
+  if (auto w = ibr::write_manifest(output, *manifest); !w) return ibr::tool::report(tool, w.error());
+  if (!quiet && output != "-") {
+    std::cerr << tool << ": wrote " << output << " (" << (*manifest)["components"].size()
+              << " components)\n";
+  }
+  return ibr::tool::kOk;
+}
