@@ -58,6 +58,11 @@ int main(int argc, char** argv) {
     return ibr::tool::usage_error(tool, "--from-colmap needs --depth-dir");
   }
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+  const std::string& input = !transforms.empty() ? transforms : !colmap.empty() ? colmap : list;
+  std::error_code ec;
+  if (output != "-" && std::filesystem::exists(output, ec) && std::filesystem::equivalent(output, input, ec)) {
+    return ibr::tool::report(tool, ibr::Error{output + ": refusing to overwrite the input"});
+  }
   std::filesystem::path out_path = output == "-" ? std::filesystem::path("scene.json") : std::filesystem::path(output);
   ibr::Result<ibr::Json> manifest =
       !transforms.empty() ? ibr::manifest_from_transforms(transforms, out_path)

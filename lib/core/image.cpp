@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 
@@ -11,6 +15,31 @@ namespace ibr {
 namespace {
 
 namespace OIIO = OIIO_NAMESPACE;
+
+// Some codecs (libpng) print their own line on stderr before OpenImageIO reports the error;
+// ibr's errors are one line, so stderr is pointed at /dev/null while a codec runs. The tools
+// do their image I/O on one thread.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
 
 // OpenImageIO messages may span lines; ibr errors are one line.
 std::string one_line(std::string s) {
@@ -30,6 +59,7 @@ std::string lower_ext(const std::filesystem::path& p) {
 Result<std::unique_ptr<OIIO::ImageInput>> open_input(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fail(path.string() + ": no such file");
+  QuietStderr quiet;
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) return fail(path.string() + ": unreadable image: " + one_line(OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
@@ -97,6 +127,7 @@ Result<Image> read_image_raw(const std::filesystem::path& path, int channel) {
   }
   int cb = channel < 0 ? 0 : channel, ce = channel < 0 ? spec.nchannels : channel + 1;
   Image img(spec.width, spec.height, ce - cb);
+  QuietStderr quiet;
   if (!in->read_image(0, 0, cb, ce, OIIO::TypeDesc::FLOAT, img.pixels.data())) {
     return fail(path.string() + ": unreadable image: " + one_line(in->geterror()));
   }
@@ -114,6 +145,7 @@ Result<Image> read_color_image(const std::filesystem::path& path) {
   bool is_float = spec.format.is_floating_point();
   int nch = std::min(spec.nchannels, spec.nchannels >= 3 ? 3 : 1);
   Image src(spec.width, spec.height, nch);
+  QuietStderr quiet;
   if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, src.pixels.data())) {
     return fail(path.string() + ": unreadable image: " + one_line(in->geterror()));
   }

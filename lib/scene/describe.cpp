@@ -94,7 +94,7 @@ Result<Image> contact_sheet(const Scene& scene, int thumb) {
   for (int k = 0; k < n; ++k) {
     const ComponentInfo& info = scene.components[k];
     auto img = read_color_image(info.color_path);
-    if (!img) return fail_with(info.name, img.error());
+    if (!img) return fail_with(scene.manifest_path.string() + ": " + info.name, img.error());
     // Box filter: each thumbnail pixel averages the source pixels whose centers fall in it.
     double s = std::max(1.0, std::max(img->width, img->height) / double(thumb));
     int tw = std::max(1, int(img->width / s)), th = std::max(1, int(img->height / s));

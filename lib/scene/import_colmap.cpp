@@ -33,6 +33,13 @@ std::vector<std::pair<int, std::string>> text_lines(const std::string& text) {
   return lines;
 }
 
+// The project folder's name: dense/sparse -> "dense"; trailing separators ignored.
+std::string scene_name(const fs::path& sparse_dir) {
+  fs::path p = fs::absolute(sparse_dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.parent_path().filename().string();
+}
+
 bool blank(const std::string& s) { return s.find_first_not_of(" \t") == std::string::npos; }
 
 std::string at_line(const fs::path& p, int n) { return p.string() + ":" + std::to_string(n); }
@@ -131,17 +138,25 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
       glm::dmat4 world_from_camera(Rt);
       world_from_camera[3] = glm::dvec4(eye, 1.0);
 
+      const ColmapCamera& c = cam->second;
       fs::path color = image_dir / name;
+      auto info = read_image_info(color);
+      if (!info) throw_error(where + ": " + info.error().message);
+      if (info->width != c.width || info->height != c.height) {
+        throw_error(where + ": " + color.string() + " is " + std::to_string(info->width) + "x" +
+                    std::to_string(info->height) + " but CAMERA_ID " + std::to_string(cam_id) +
+                    " in cameras.txt is " + std::to_string(c.width) + "x" + std::to_string(c.height));
+      }
       fs::path depth = find_depth(in.depth_dir, name);
       if (depth.empty()) {
         throw_error(where + ": no depth map for " + name + " in " + in.depth_dir.string() +
-                    " (tried NAME.geometric.bin, NAME.photometric.bin, STEM.exr, STEM.png)");
+                    " (tried NAME.geometric.bin, NAME.photometric.bin, STEM.exr, NAME.exr, "
+                    "STEM.png, STEM.tif)");
       }
       std::string cname = fs::path(name).stem().string();
       for (int d = 2; !names.insert(cname).second; ++d) {
         cname = fs::path(name).stem().string() + "_" + std::to_string(d);
       }
-      const ColmapCamera& c = cam->second;
       Json comp{{"name", cname},
                 {"color", relative_to(color, out_dir)},
                 {"depth", relative_to(depth, out_dir)},
@@ -158,7 +173,7 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
     return std::unexpected(e.error);
   }
   Json out{{"ibr_scene", kSceneVersion},
-           {"name", fs::absolute(in.sparse_dir).lexically_normal().parent_path().filename().string()},
+           {"name", scene_name(in.sparse_dir)},
            {"units", "m"},
            {"components", std::move(components)}};
   if (auto s = scene_from_json(out, out_manifest); !s) {

@@ -57,6 +57,7 @@ Result<Json> manifest_from_transforms(const fs::path& transforms, const fs::path
         fr.error("no depth_file_path (ibr needs depth for every reference image)");
       }
       fs::path depth = base / fr.at("depth_file_path").nonempty_string();
+      if (auto d = read_image_info(depth); !d) fr.at("depth_file_path").error(d.error().message);
 
       auto info = read_image_info(color);
       if (!info) fr.at("file_path").error(info.error().message);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <set>
 
@@ -21,7 +22,9 @@ struct ColmapHeader {
   std::size_t data_offset = 0;
 };
 
-Result<ColmapHeader> read_colmap_header(const std::string& bytes, const fs::path& path) {
+// `bytes` holds at least the header; `file_size` is the whole file's size.
+Result<ColmapHeader> read_colmap_header(const std::string& bytes, std::size_t file_size,
+                                        const fs::path& path) {
   ColmapHeader h;
   long long* fields[3] = {&h.width, &h.height, &h.channels};
   std::size_t pos = 0;
@@ -43,14 +46,19 @@ Result<ColmapHeader> read_colmap_header(const std::string& bytes, const fs::path
   }
   h.data_offset = pos;
   std::size_t need = static_cast<std::size_t>(h.width * h.height) * sizeof(float);
-  if (bytes.size() - pos < need) return fail(path.string() + ": COLMAP depth map is truncated");
+  if (file_size - pos < need) return fail(path.string() + ": COLMAP depth map is truncated");
   return h;
 }
 
 Result<std::pair<int, int>> depth_size(const fs::path& path, const std::string& channel) {
-  if (is_colmap_bin(path)) {
-    IBR_TRY(bytes, read_text_file(path, std::size_t(kMaxImagePixels) * 4 + 64));
-    IBR_TRY(h, read_colmap_header(bytes, path));
+  if (is_colmap_bin(path)) {  // the header only: at most 3 fields of 10 digits
+    std::error_code ec;
+    if (!fs::exists(path, ec)) return fail(path.string() + ": no such file");
+    std::ifstream in(path, std::ios::binary);
+    std::string head(40, '\0');
+    in.read(head.data(), head.size());
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    IBR_TRY(h, read_colmap_header(head, fs::file_size(path, ec), path));
     return std::pair<int, int>(int(h.width), int(h.height));
   }
   IBR_TRY(info, read_image_info(path));
@@ -141,7 +149,7 @@ Result<Scene> load_scene(const fs::path& manifest) {
 Result<Image> read_depth_file(const fs::path& path, const std::string& channel) {
   if (is_colmap_bin(path)) {
     IBR_TRY(bytes, read_text_file(path, std::size_t(kMaxImagePixels) * 4 + 64));
-    IBR_TRY(h, read_colmap_header(bytes, path));
+    IBR_TRY(h, read_colmap_header(bytes, bytes.size(), path));
     Image img(int(h.width), int(h.height), 1);
     std::memcpy(img.pixels.data(), bytes.data() + h.data_offset, img.pixels.size() * sizeof(float));
     return img;

@@ -1,0 +1,206 @@
+# End-to-end tests of the real executables (included from tests/CMakeLists.txt, so paths are
+# relative to tests/). Every test is named cli.*; all but the fixture run in the fixture
+# folder ${IBR_CLI_DATA}, which the fixture test cli.fixture.data fills with the analytic
+# scene in the four input formats and with broken inputs made from it
+# (cli/make-fixtures.sh). The scripts need bash, coreutils and sed only.
+#   ctest -R cli --output-on-failure
+find_program(IBR_BASH bash)
+if(NOT IBR_BASH)
+  message(WARNING "bash not found: the CLI tests (cli.*) are not added")
+  return()
+endif()
+
+set(IBR_CLI_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+set(IBR_CLI_DATA ${CMAKE_CURRENT_BINARY_DIR}/cli-data)
+
+add_test(NAME cli.fixture.data
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/make-fixtures.sh
+                 $<TARGET_FILE:make-analytic-scene> ${IBR_CLI_DATA}
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_data TIMEOUT 60
+                                                 LABELS cli)
+
+# ibr_cli_test(NAME SCRIPT ARGS...): cli.NAME runs cli/SCRIPT ARGS... in the fixture folder.
+function(ibr_cli_test name script)
+  add_test(NAME cli.${name} COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/${script} ${ARGN}
+           WORKING_DIRECTORY ${IBR_CLI_DATA})
+  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED ibr_cli_data TIMEOUT 30
+                                              LABELS cli)
+endfunction()
+
+# ibr_cli_error(NAME TOOL CODE REGEX OUTPUT ARGS...): cli.NAME runs TOOL ARGS... through
+# cli/expect-error.sh: exit status CODE, one "TOOL: error: " line on stderr matching the
+# extended regex REGEX, nothing on stdout, and OUTPUT ("-": none) not created. "@OUT@" in
+# OUTPUT and ARGS is the test's own fresh output folder, err/NAME.
+function(ibr_cli_error name tool code regex output)
+  set(dir err/${name})
+  string(REPLACE "@OUT@" "${dir}" output "${output}")
+  string(REPLACE "@OUT@" "${dir}" regex "${regex}")
+  set(args ${ARGN})
+  list(TRANSFORM args REPLACE "@OUT@" "${dir}")
+  ibr_cli_test(${name} expect-error.sh --code ${code} --fresh ${dir} ${tool} "${regex}" ${output}
+               -- $<TARGET_FILE:${tool}> ${args})
+endfunction()
+
+# --- help, version, man pages ---------------------------------------------------------------
+foreach(tool ibr-scene ibr-info)
+  string(REPLACE "ibr-" "" short ${tool})
+  ibr_cli_test(${short}.help check-help.sh $<TARGET_FILE:${tool}> ${tool})
+  ibr_cli_test(${short}.man_options check-man-options.sh $<TARGET_FILE:${tool}>
+               ${PROJECT_SOURCE_DIR}/man/${tool}.1)
+endforeach()
+ibr_cli_test(man.groff check-man-groff.sh ${PROJECT_SOURCE_DIR}/man)
+set_tests_properties(cli.man.groff PROPERTIES SKIP_RETURN_CODE 77)
+
+# --- ibr-scene: conversions and --check ------------------------------------------------------
+foreach(format transforms colmap list)
+  ibr_cli_test(scene.convert.${format} check-convert.sh $<TARGET_FILE:ibr-scene> ${format})
+endforeach()
+ibr_cli_test(scene.convert.stdout check-stdout.sh $<TARGET_FILE:ibr-scene>)
+ibr_cli_test(scene.inputs_unchanged check-inputs-unchanged.sh $<TARGET_FILE:ibr-scene>
+             $<TARGET_FILE:ibr-info>)
+ibr_cli_test(scene.keeps_existing_output check-keeps-output.sh $<TARGET_FILE:ibr-scene>
+             $<TARGET_FILE:ibr-info>)
+
+# --- ibr-info ---------------------------------------------------------------------------------
+foreach(mode text json sheet)
+  ibr_cli_test(info.${mode} check-info.sh $<TARGET_FILE:ibr-info> ${mode})
+endforeach()
+
+# --- usage errors (exit 2) --------------------------------------------------------------------
+ibr_cli_error(scene.usage.unknown_flag ibr-scene 2 [[not expected: --bogus]] -
+              --bogus)
+ibr_cli_error(scene.usage.no_mode ibr-scene 2 [[give one of --from-transforms]] -
+              -o @OUT@/scene.json)
+ibr_cli_error(scene.usage.colmap_without_depth_dir ibr-scene 2 [[--from-colmap needs --depth-dir]]
+              @OUT@/scene.json --from-colmap colmap/sparse -o @OUT@/scene.json)
+ibr_cli_error(scene.usage.conversion_without_output ibr-scene 2 [[needs -o/--output]] -
+              --from-list list/list.txt)
+ibr_cli_error(scene.usage.two_modes ibr-scene 2 [[--from-transforms excludes --from-list]]
+              @OUT@/scene.json
+              --from-transforms transforms/transforms.json --from-list list/list.txt
+              -o @OUT@/scene.json)
+ibr_cli_error(scene.usage.check_with_output ibr-scene 2 [[--check writes no output]]
+              @OUT@/scene.json --check native/scene.json -o @OUT@/scene.json)
+ibr_cli_error(scene.usage.bad_depth_scale ibr-scene 2 [[--depth-scale]] @OUT@/scene.json
+              --from-colmap colmap/sparse --depth-dir colmap/depth --depth-scale -1
+              -o @OUT@/scene.json)
+ibr_cli_error(info.usage.unknown_flag ibr-info 2 [[not expected: --bogus]] -
+              -s native/scene.json --bogus)
+ibr_cli_error(info.usage.no_scene ibr-info 2 [[--scene is required]] -)
+ibr_cli_error(info.usage.thumb_out_of_range ibr-info 2 [[--thumb.*not in range]]
+              @OUT@/sheet.png -s native/scene.json --sheet @OUT@/sheet.png --thumb 8)
+
+# --- ibr-scene --check of broken manifests (exit 1; no output to write) ------------------------
+# ibr_cli_check_error(NAME MANIFEST REGEX)
+function(ibr_cli_check_error name manifest regex)
+  ibr_cli_error(scene.error.${name} ibr-scene 1 "${regex}" - --check ${manifest})
+endfunction()
+ibr_cli_check_error(missing_color bad/missing_color.json
+                    [[missing_color\.json: components\[0\]\.color: .*native/nope\.png: no such file]])
+ibr_cli_check_error(missing_depth bad/missing_depth.json
+                    [[missing_depth\.json: components\[0\]\.depth: .*native/nope\.exr: no such file]])
+ibr_cli_check_error(size_mismatch bad/size_mismatch.json
+                    [[size_mismatch\.json: components\[0\]: color and depth sizes differ \(160x120 vs 80x60\)]])
+ibr_cli_check_error(malformed_json bad/malformed.json
+                    [[bad/malformed\.json:4:[0-9]+: syntax error]])
+ibr_cli_check_error(duplicate_key bad/duplicate_key.json
+                    [[bad/duplicate_key\.json:4:[0-9]+: duplicate key "name"]])
+ibr_cli_check_error(unknown_field bad/unknown_field.json
+                    [[unknown_field\.json: .*unknown field "colour"]])
+ibr_cli_check_error(unknown_camera_field bad/unknown_camera_field.json
+                    [[components\[0\]\.camera: unknown field "lens"]])
+ibr_cli_check_error(two_camera_forms bad/two_camera_forms.json
+                    [[components\[0\]\.camera: more than one camera form]])
+ibr_cli_check_error(no_camera_form bad/no_camera_form.json
+                    [[components\[0\]\.camera: no camera form]])
+ibr_cli_check_error(not_orthonormal bad/not_orthonormal.json
+                    [[components\[0\]\.camera: .*world_from_camera: rotation is not orthonormal]])
+ibr_cli_check_error(reflection bad/reflection.json
+                    [[components\[0\]\.camera: .*world_from_camera: rotation is a reflection \(det = -1\)]])
+ibr_cli_check_error(singular_p bad/singular_p.json
+                    [[components\[0\]\.camera: P is singular]])
+ibr_cli_check_error(zero_focal bad/zero_focal.json
+                    [[components\[0\]\.camera: .*focal length must be positive \(fx = 0]])
+ibr_cli_check_error(negative_focal bad/negative_focal.json
+                    [[components\[0\]\.camera: .*focal length must be positive \(fx = 150[.0-9]*, fy = -150]])
+ibr_cli_check_error(bad_depth_kind bad/bad_depth_kind.json
+                    [[components\[0\]\.depth_kind: must be "range" or "z", got "disparity"]])
+ibr_cli_check_error(duplicate_name bad/duplicate_name.json
+                    [[components\[1\]\.name: duplicate component name "ref0"]])
+ibr_cli_check_error(depth_all_invalid bad/depth_all_invalid.json
+                    [[depth_all_invalid\.json: ref0: .*zeros\.bin: depth has no valid pixel]])
+ibr_cli_check_error(unreadable_image bad/unreadable_image.json
+                    [[components\[0\]\.color: .*x\.png: unreadable image]])
+ibr_cli_check_error(unsupported_version bad/version_2.json
+                    [[version_2\.json: ibr_scene: unsupported manifest version 2]])
+ibr_cli_check_error(not_a_manifest bad/not_a_manifest.json
+                    [[not_a_manifest\.json: not an ibr scene manifest \(no "ibr_scene" field\)]])
+ibr_cli_check_error(no_such_manifest bad/nope.json
+                    [[bad/nope\.json: no such file]])
+
+# --- ibr-scene conversions that fail (exit 1; the output is not created) ---------------------
+ibr_cli_error(scene.error.transforms_no_depth_path ibr-scene 1
+              [[tf_no_depth_path\.json: frames\[1\]: no depth_file_path]] @OUT@/scene.json
+              --from-transforms bad/tf_no_depth_path.json -o @OUT@/scene.json)
+ibr_cli_error(scene.error.transforms_missing_color ibr-scene 1
+              [[tf_missing_color\.json: frames\[1\]\.file_path: .*images/nope\.png: no such file]]
+              @OUT@/scene.json --from-transforms bad/tf_missing_color.json -o @OUT@/scene.json)
+ibr_cli_error(scene.error.transforms_missing_depth ibr-scene 1
+              [[tf_missing_depth\.json: .*depth/nope\.exr: no such file]]
+              @OUT@/scene.json --from-transforms bad/tf_missing_depth.json -o @OUT@/scene.json)
+ibr_cli_error(scene.error.colmap_unsupported_model ibr-scene 1
+              [[cameras\.txt:2: camera model OPENCV is not supported]] @OUT@/scene.json
+              --from-colmap bad/colmap_opencv/sparse --image-dir colmap/images
+              --depth-dir colmap/depth -o @OUT@/scene.json)
+ibr_cli_error(scene.error.colmap_missing_depth ibr-scene 1
+              [[images\.txt:[0-9]+: no depth map for ref1\.png in bad/colmap_depth_missing]]
+              @OUT@/scene.json --from-colmap colmap/sparse --depth-dir bad/colmap_depth_missing
+              -o @OUT@/scene.json)
+ibr_cli_error(scene.error.list_one_path ibr-scene 1
+              [[list_one_path\.txt:3: expected two paths]] @OUT@/scene.json
+              --from-list bad/list_one_path.txt -o @OUT@/scene.json)
+ibr_cli_error(scene.error.list_no_eyep ibr-scene 1
+              [[list_no_eyep\.txt:1: .*native/ref0\.exr: no 3-number header attribute ibr:eyep]]
+              @OUT@/scene.json --from-list bad/list_no_eyep.txt -o @OUT@/scene.json)
+ibr_cli_error(scene.error.no_such_input ibr-scene 1
+              [[bad/nope\.txt: no such file]] @OUT@/scene.json
+              --from-list bad/nope.txt -o @OUT@/scene.json)
+ibr_cli_error(scene.error.output_folder_missing ibr-scene 1
+              [[@OUT@/missing/scene\.json: cannot write: folder does not exist]]
+              @OUT@/missing/scene.json --from-list list/list.txt -o @OUT@/missing/scene.json)
+ibr_cli_error(scene.error.output_is_folder ibr-scene 1
+              [[: cannot write: is a folder]] -
+              --from-list list/list.txt -o out)
+
+# --- ibr-info failures (exit 1; no sheet written) --------------------------------------------
+ibr_cli_error(info.error.missing_color ibr-info 1
+              [[components\[0\]\.color: .*native/nope\.png: no such file]] @OUT@/sheet.png
+              -s bad/missing_color.json --sheet @OUT@/sheet.png)
+ibr_cli_error(info.error.malformed_json ibr-info 1
+              [[bad/malformed\.json:4:[0-9]+: syntax error]] @OUT@/sheet.png
+              -s bad/malformed.json --sheet @OUT@/sheet.png)
+ibr_cli_error(info.error.sheet_format ibr-info 1
+              [[sheet\.txt: unsupported output format]] @OUT@/sheet.txt
+              -s native/scene.json --sheet @OUT@/sheet.txt)
+ibr_cli_error(info.error.sheet_folder_missing ibr-info 1
+              [[missing/sheet\.png: cannot write: folder does not exist]] @OUT@/missing/sheet.png
+              -s native/scene.json --sheet @OUT@/missing/sheet.png)
+
+# --- regressions of bugs found by these tests -------------------------------------------------
+# libpng printed "libpng error: ..." on stderr itself, a second line besides ibr's own.
+ibr_cli_check_error(truncated_png bad/truncated_png.json
+                    [[truncated\.png: unreadable image]])
+# COLMAP cameras.txt WIDTH HEIGHT must agree with the images' size.
+ibr_cli_error(scene.error.colmap_camera_size ibr-scene 1
+              [[320.*240|320x240]] @OUT@/scene.json
+              --from-colmap bad/colmap_wrong_size/sparse --image-dir colmap/images
+              --depth-dir colmap/depth -o @OUT@/scene.json)
+# A missing COLMAP image is reported against images.txt, not the (unwritten) output manifest.
+ibr_cli_error(scene.error.colmap_missing_color ibr-scene 1
+              [[images\.txt:[0-9]+: .*nope\.png: no such file]] @OUT@/scene.json
+              --from-colmap bad/colmap_missing_color/sparse --image-dir colmap/images
+              --depth-dir bad/colmap_missing_color -o @OUT@/scene.json)
+# -o naming the conversion's own input is refused.
+ibr_cli_test(scene.error.output_is_input check-output-is-input.sh $<TARGET_FILE:ibr-scene>)
+
