@@ -1,3 +1,5 @@
 # Benchmarks (not tests): run by scripts/bench; figures go to README.
 add_executable(bench-warp bench_warp.cpp)
 target_link_libraries(bench-warp PRIVATE ibr_testdata)
+add_executable(bench-render bench_render.cpp)
+target_link_libraries(bench-render PRIVATE ibr_render)

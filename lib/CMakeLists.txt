@@ -2,7 +2,9 @@
 #   core   — errors, JSON, images, files           (OpenImageIO, nlohmann_json)
 #   camera — camera forms, (eyep, P), matrices       (glm)
 #   warp   — McMillan-Bishop warping, point z-buffer
+#   gl     — offscreen OpenGL 4.5 core context, framebuffers, programs  (OSMesa)
 #   scene  — manifests, component loading, importers
+#   render — reference-image renderer (points, lines, triangles, skins, blending)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp)
 target_include_directories(ibr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ibr_core PUBLIC nlohmann_json::nlohmann_json PkgConfig::OIIO)
@@ -13,7 +15,19 @@ target_link_libraries(ibr_camera PUBLIC ibr_core glm::glm)
 add_library(ibr_warp STATIC warp/warp.cpp)
 target_link_libraries(ibr_warp PUBLIC ibr_camera Threads::Threads)
 
+add_library(ibr_gl STATIC gl/context_osmesa.cpp gl/framebuffer.cpp gl/program.cpp)
+target_link_libraries(ibr_gl PUBLIC ibr_core PkgConfig::OSMESA)
+
 add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/import_colmap.cpp scene/import_list.cpp
                              scene/describe.cpp)
 target_link_libraries(ibr_scene PUBLIC ibr_warp)
+
+add_library(ibr_render STATIC render/render.cpp render/points.cpp render/post.cpp
+                              render/scene_render.cpp)
+target_link_libraries(ibr_render PUBLIC ibr_scene ibr_gl)
+
+# ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
+add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp
+                             synth/scenes.cpp synth/synth.cpp)
+target_link_libraries(ibr_synth PUBLIC ibr_warp)

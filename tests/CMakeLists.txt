@@ -8,11 +8,16 @@ target_link_libraries(make-analytic-scene PRIVATE ibr_testdata)
 
 # Unit tests: one GoogleTest binary per library module, named after it.
 include(GoogleTest)
-foreach(t test_json_io test_image test_camera test_warp test_scene test_importers)
+foreach(t test_json_io test_image test_camera test_warp test_scene test_importers test_synth)
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE ibr_testdata GTest::gtest_main)
   gtest_discover_tests(${t} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endforeach()
+target_link_libraries(test_synth PRIVATE ibr_synth)
+
+add_executable(test_render unit/test_render.cpp)
+target_link_libraries(test_render PRIVATE ibr_testdata ibr_render GTest::gtest_main)
+gtest_discover_tests(test_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the real executables.
 include(cli/CMakeLists.txt)

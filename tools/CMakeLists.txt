@@ -7,3 +7,6 @@ foreach(t ibr-scene ibr-info)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE ibr_scene ibr_tool)
 endforeach()
+
+add_executable(ibr-render ibr-render.cpp)
+target_link_libraries(ibr-render PRIVATE ibr_render ibr_tool)

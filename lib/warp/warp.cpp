@@ -1,6 +1,7 @@
 #include "warp/warp.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <thread>
 
 namespace ibr {
@@ -81,7 +82,168 @@ __attribute__((target_clones("avx2", "default"))) void warp_row(
   }
 }
 
+// The same arithmetic, keeping the continuous position: x, y and the destination disparity,
+// which is 0 for pixels without data or not in front of the destination.
+__attribute__((target_clones("avx2", "default"))) void warp_row_xy(
+    const float* __restrict disparity, int n, const double* __restrict base,
+    const double* __restrict a0, const double* __restrict a3, double* __restrict x_out,
+    double* __restrict y_out, float* __restrict disp_out) {
+  for (int i = 0; i < n; ++i) {
+    const double d = disparity[i];
+    const double di = i;
+    const double a = base[0] + di * a0[0] + d * a3[0];
+    const double b = base[1] + di * a0[1] + d * a3[1];
+    const double c = base[2] + di * a0[2] + d * a3[2];
+    const double q = base[3] + di * a0[3] + d * a3[3];
+    const double inv_c = 1.0 / c;
+    const double disp = q * inv_c;
+    const bool ok = (d > 0) & (disp > 0) & (disp < HUGE_VAL);
+    x_out[i] = a * inv_c;
+    y_out[i] = b * inv_c;
+    disp_out[i] = ok ? static_cast<float>(disp) : 0.f;
+  }
+}
+
+// Runs body(t) for t in [0, threads) on `threads` threads (t = 0 on the caller's).
+template <class F>
+void parallel(int threads, F&& body) {
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(body, t);
+  body(0);
+  for (auto& th : pool) th.join();
+}
+
+int thread_count(int requested, int rows) {
+  int t = requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, std::min(t, rows / 16));
+}
+
 }  // namespace
+
+void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz, int threads) {
+  const int w = disparity.width, h = disparity.height;
+  xyz.resize(std::size_t(w) * h * 3);
+  const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
+  threads = thread_count(threads, h);
+  parallel(threads, [&](int t) {
+    std::vector<double> x(w), y(w);
+    std::vector<float> disp(w);
+    for (int j = h * t / threads; j < h * (t + 1) / threads; ++j) {
+      const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
+      const double base[4] = {b.x, b.y, b.z, b.w};
+      warp_row_xy(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, x.data(), y.data(), disp.data());
+      float* out = xyz.data() + std::size_t(j) * w * 3;
+      for (int i = 0; i < w; ++i) {
+        const bool ok = disp[i] > 0;
+        out[3 * i] = ok ? float(x[i]) : 0.f;
+        out[3 * i + 1] = ok ? float(y[i]) : 0.f;
+        out[3 * i + 2] = ok ? 1.f / disp[i] : 0.f;
+      }
+    }
+  });
+}
+
+namespace {
+
+// Rows [j0, j1) of one reference into an IdBuffer with N x N point footprints.
+std::uint64_t splat_id_rows(const SplatJob& job, std::uint32_t id_base, int n, int j0, int j1,
+                            IdBuffer& buffer) {
+  const glm::dmat4& A = job.A;
+  const Image& disparity = *job.disparity;
+  const int w = disparity.width, W = buffer.width, H = buffer.height;
+  const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
+  std::vector<double> x(w), y(w);
+  std::vector<float> disp(w);
+  std::uint64_t* zb = buffer.packed.data();
+  std::uint64_t landed = 0;
+  const double half = 0.5 * n;
+  if (n == 1) {  // one pixel per point: the branch-free index path of splat_depth
+    std::vector<std::int32_t> index(w);
+    std::uint64_t dummy = 0;
+    for (int j = j0; j < j1; ++j) {
+      const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
+      const double base[4] = {b.x, b.y, b.z, b.w};
+      warp_row(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, W, H, W,
+               index.data(), disp.data());
+      const std::uint32_t row_id = id_base + static_cast<std::uint32_t>(j * w);
+      for (int i = 0; i < w; ++i) {
+        const std::int32_t k = index[i];
+        const bool in = k >= 0;
+        landed += in;
+        std::uint32_t bits;
+        std::memcpy(&bits, &disp[i], sizeof bits);
+        const std::uint64_t p = (std::uint64_t(bits) << 32) | ~(row_id + static_cast<std::uint32_t>(i));
+        std::uint64_t* slot = in ? zb + k : &dummy;
+        *slot = std::max(*slot, p);
+      }
+    }
+    return landed;
+  }
+  for (int j = j0; j < j1; ++j) {
+    const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
+    const double base[4] = {b.x, b.y, b.z, b.w};
+    warp_row_xy(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, x.data(), y.data(), disp.data());
+    for (int i = 0; i < w; ++i) {
+      if (!(disp[i] > 0)) continue;
+      // Pixels whose centers lie in [x - n/2, x + n/2) x [y - n/2, y + n/2) (GL's square
+      // points; n = 1 is the pixel the point falls in).
+      const double fx0 = std::ceil(x[i] - half - 0.5), fy0 = std::ceil(y[i] - half - 0.5);
+      if (!(fx0 < W && fy0 < H && fx0 + n > 0 && fy0 + n > 0)) continue;
+      ++landed;
+      std::uint32_t bits;
+      std::memcpy(&bits, &disp[i], sizeof bits);
+      const std::uint64_t p = (std::uint64_t(bits) << 32) |
+                              ~(id_base + static_cast<std::uint32_t>(j * w + i));
+      const int x0 = std::max(0, int(fx0)), x1 = std::min(W, int(fx0) + n);
+      const int y0 = std::max(0, int(fy0)), y1 = std::min(H, int(fy0) + n);
+      for (int yy = y0; yy < y1; ++yy) {
+        for (int xx = x0; xx < x1; ++xx) {
+          std::uint64_t& slot = zb[std::size_t(yy) * W + xx];
+          slot = std::max(slot, p);
+        }
+      }
+    }
+  }
+  return landed;
+}
+
+}  // namespace
+
+SplatStats splat_ids(const std::vector<SplatJob>& jobs, const std::vector<std::uint32_t>& id_base,
+                     int point_size, IdBuffer& buffer, int threads) {
+  int max_rows = 0;
+  for (const SplatJob& job : jobs) max_rows = std::max(max_rows, job.disparity->height);
+  threads = thread_count(threads, max_rows);
+  std::vector<IdBuffer> extra(threads - 1, IdBuffer(0, 0));
+  std::vector<std::uint64_t> landed(threads, 0);
+  parallel(threads, [&](int t) {
+    IdBuffer& buf = t == 0 ? buffer : extra[t - 1];
+    if (t > 0) buf = IdBuffer(buffer.width, buffer.height);
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const int h = jobs[k].disparity->height;
+      landed[t] += splat_id_rows(jobs[k], id_base[k], point_size, h * t / threads,
+                                 h * (t + 1) / threads, buf);
+    }
+  });
+  parallel(threads, [&](int t) {  // merge by max: order-independent
+    const std::size_t n = buffer.packed.size();
+    for (const IdBuffer& b : extra) {
+      for (std::size_t k = n * t / threads, e = n * (t + 1) / threads; k < e; ++k) {
+        buffer.packed[k] = std::max(buffer.packed[k], b.packed[k]);
+      }
+    }
+  });
+  SplatStats stats;
+  for (std::uint64_t l : landed) stats.pixels_landed += l;
+  return stats;
+}
+
+float IdBuffer::disparity(std::size_t k) const {
+  const std::uint32_t bits = static_cast<std::uint32_t>(packed[k] >> 32);
+  float d;
+  std::memcpy(&d, &bits, sizeof d);
+  return d;
+}
 
 namespace {
 
@@ -119,21 +281,20 @@ SplatStats splat_depth(const glm::dmat4& A, const Image& disparity, DepthBuffer&
 }
 
 SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, int threads) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::size_t max_rows = 0;
-  for (const SplatJob& job : jobs) max_rows = std::max<std::size_t>(max_rows, job.disparity->height);
-  threads = static_cast<int>(std::min<std::size_t>(threads, std::max<std::size_t>(1, max_rows / 16)));
+  int max_rows = 0;
+  for (const SplatJob& job : jobs) max_rows = std::max(max_rows, job.disparity->height);
+  threads = thread_count(threads, max_rows);
   std::vector<DepthBuffer> extra(threads - 1, DepthBuffer(0, 0));
   std::vector<std::uint64_t> landed(threads, 0);
-  auto band = [&](int t) {
+  parallel(threads, [&](int t) {
     DepthBuffer& buf = t == 0 ? buffer : extra[t - 1];
     if (t > 0) buf = DepthBuffer(buffer.width, buffer.height);
     for (const SplatJob& job : jobs) {
       const int h = job.disparity->height;
       landed[t] += splat_rows(job.A, *job.disparity, h * t / threads, h * (t + 1) / threads, buf);
     }
-  };
-  auto merge = [&](int t) {  // pixels [n t / T, n (t+1) / T) of every extra buffer into buffer
+  });
+  parallel(threads, [&](int t) {  // merge by max: order-independent
     const std::size_t n = buffer.disparity.size();
     float* out = buffer.disparity.data();
     for (const DepthBuffer& b : extra) {
@@ -142,15 +303,7 @@ SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, i
         out[k] = std::max(out[k], in[k]);
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(band, t);
-  band(0);
-  for (auto& th : pool) th.join();
-  pool.clear();
-  for (int t = 1; t < threads; ++t) pool.emplace_back(merge, t);
-  merge(0);
-  for (auto& th : pool) th.join();
+  });
   SplatStats stats;
   for (std::uint64_t l : landed) stats.pixels_landed += l;
   return stats;

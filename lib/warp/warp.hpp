@@ -109,4 +109,33 @@ struct SplatJob {
 // job in turn, whatever the thread count.
 SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, int threads = 0);
 
+// Destination position of every reference pixel, 3 floats per pixel (row-major): continuous
+// x, y and z (c/w); z = 0 for pixels without data or not in front. Computed in double (the
+// arithmetic of for_each_warped_pixel), stored in float for the GPU. Any thread count gives
+// the same bytes.
+void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
+                    int threads = 0);
+
+// A z-buffer that also keeps which point won: per destination pixel one 64-bit word,
+//   bits 63..32: the point's destination disparity 1/z as float bits (positive floats order
+//                like their bit patterns; larger = nearer), 0 = hole;
+//   bits 31..0:  ~id, id = id_base of its job + reference pixel index, so an exact depth tie
+//                goes to the smaller id, whatever the order of work.
+struct IdBuffer {
+  int width = 0, height = 0;
+  std::vector<std::uint64_t> packed;
+
+  IdBuffer(int w, int h) : width(w), height(h), packed(static_cast<std::size_t>(w) * h, 0) {}
+  bool filled(std::size_t k) const { return packed[k] != 0; }
+  float disparity(std::size_t k) const;  // 0 for a hole
+  std::uint32_t id(std::size_t k) const { return ~static_cast<std::uint32_t>(packed[k]); }
+};
+
+// Point-mode splat with ids: every valid pixel of every job covers the destination pixels
+// whose centers lie in the point_size x point_size square around its position (GL's square
+// points), with the z-test above. Row bands on `threads` threads, merged by max: the same
+// bytes for any thread count.
+SplatStats splat_ids(const std::vector<SplatJob>& jobs, const std::vector<std::uint32_t>& id_base,
+                     int point_size, IdBuffer& buffer, int threads = 0);
+
 }  // namespace ibr

@@ -1,0 +1,77 @@
+// bench-render: render() of a scene from a display camera, excluding file I/O and context
+// start (the performance targets). Loads the components once, then renders each
+// mode REPEATS times and prints one JSON line per mode with the median total and per-stage
+// milliseconds and the counters.
+// usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]   (modes: point line triangle)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "render/render.hpp"
+#include "render/scene_render.hpp"
+
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ibr;
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]\n");
+    return 2;
+  }
+  auto scene = load_scene(argv[1]);
+  auto cam = read_camera_file(argv[2]);
+  if (!scene || !cam) {
+    std::fprintf(stderr, "bench-render: error: %s\n", (!scene ? scene.error() : cam.error()).message.c_str());
+    return 1;
+  }
+  const int repeats = argc > 3 ? std::atoi(argv[3]) : 7;
+  std::vector<std::string> modes;
+  for (int k = 4; k < argc; ++k) modes.push_back(argv[k]);
+  if (modes.empty()) modes = {"point", "triangle"};
+  std::vector<ComponentData> data;
+  for (const auto& c : scene->components) data.push_back(*load_component(c));
+  std::vector<DrawItem> items;
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    DrawItem it;
+    it.component = std::uint32_t(k);
+    it.info = &scene->components[k];
+    it.data = &data[k];
+    items.push_back(it);
+  }
+  auto context = gl::create_context();
+  if (!context) return 1;
+  for (const std::string& m : modes) {
+    RenderSettings s;
+    s.mode = m == "point" ? RenderMode::kPoint : m == "line" ? RenderMode::kLine : RenderMode::kTriangle;
+    std::map<std::string, std::vector<double>> t;
+    RenderStats last;
+    for (int r = 0; r < repeats; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      auto out = render(items, *cam, s, context->get());
+      double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (!out) return 1;
+      last = out->stats;
+      t["total"].push_back(ms);
+      t["mesh"].push_back(last.ms_mesh);
+      t["raster"].push_back(last.ms_raster);
+      t["readback"].push_back(last.ms_readback);
+    }
+    std::printf("{\"mode\": \"%s\", \"repeats\": %d, \"total_ms\": %.1f, \"mesh_ms\": %.1f, "
+                "\"raster_ms\": %.1f, \"readback_ms\": %.1f, \"points\": %llu, "
+                "\"triangles_drawn\": %llu, \"triangles_culled\": %llu, \"triangles_skin\": %llu}\n",
+                m.c_str(), repeats, median(t["total"]), median(t["mesh"]), median(t["raster"]),
+                median(t["readback"]), (unsigned long long)last.points_drawn,
+                (unsigned long long)last.triangles_drawn, (unsigned long long)last.triangles_culled,
+                (unsigned long long)last.triangles_skin);
+  }
+  return 0;
+}

@@ -1,0 +1,110 @@
+#include "gl/framebuffer.hpp"
+
+#include <string>
+
+namespace ibr::gl {
+namespace {
+
+GLuint texture(GLenum internal, int w, int h) {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexStorage2D(GL_TEXTURE_2D, 1, internal, w, h);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return t;
+}
+
+}  // namespace
+
+Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  if (width <= 0 || height <= 0 || width > max_size || height > max_size) {
+    return fail("render size " + std::to_string(width) + "x" + std::to_string(height) +
+                " is outside 1.." + std::to_string(max_size));
+  }
+  Framebuffer f;
+  f.width_ = width;
+  f.height_ = height;
+  f.with_ids_ = with_ids;
+  glGenFramebuffers(1, &f.fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, f.fbo_);
+  f.color_ = texture(GL_RGBA32F, width, height);
+  f.depth_linear_ = texture(GL_R32F, width, height);
+  f.depth_ = texture(GL_DEPTH_COMPONENT32F, width, height);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, f.color_, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, f.depth_linear_, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, f.depth_, 0);
+  if (with_ids) {
+    f.ids_ = texture(GL_RGBA32UI, width, height);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, f.ids_, 0);
+  }
+  const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(with_ids ? 3 : 2, bufs);
+  GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    return fail("framebuffer incomplete (status " + std::to_string(status) + ")");
+  }
+  return f;
+}
+
+Framebuffer::Framebuffer(Framebuffer&& o) noexcept
+    : width_(o.width_), height_(o.height_), with_ids_(o.with_ids_), fbo_(o.fbo_),
+      color_(o.color_), depth_linear_(o.depth_linear_), ids_(o.ids_), depth_(o.depth_) {
+  o.fbo_ = o.color_ = o.depth_linear_ = o.ids_ = o.depth_ = 0;
+}
+
+Framebuffer::~Framebuffer() {
+  if (fbo_) glDeleteFramebuffers(1, &fbo_);
+  for (GLuint t : {color_, depth_linear_, ids_, depth_}) {
+    if (t) glDeleteTextures(1, &t);
+  }
+}
+
+void Framebuffer::bind_and_clear() {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+  glViewport(0, 0, width_, height_);
+  clip_control(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER);
+  glDepthMask(GL_TRUE);
+  const float zero[4] = {0, 0, 0, 0};
+  glClearBufferfv(GL_COLOR, 0, zero);
+  glClearBufferfv(GL_COLOR, 1, zero);
+  if (with_ids_) {
+    const GLuint none[4] = {~0u, ~0u, ~0u, ~0u};
+    glClearBufferuiv(GL_COLOR, 2, none);
+  }
+  const float depth_clear = 0.f;
+  glClearBufferfv(GL_DEPTH, 0, &depth_clear);
+}
+
+Image Framebuffer::read_color() const {
+  Image img(width_, height_, 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, img.pixels.data());
+  return img;
+}
+
+Image Framebuffer::read_depth() const {
+  Image img(width_, height_, 1);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RED, GL_FLOAT, img.pixels.data());
+  return img;
+}
+
+std::vector<std::uint32_t> Framebuffer::read_ids() const {
+  std::vector<std::uint32_t> ids(static_cast<std::size_t>(width_) * height_ * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  glReadBuffer(GL_COLOR_ATTACHMENT2);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, GL_RGBA_INTEGER, GL_UNSIGNED_INT, ids.data());
+  return ids;
+}
+
+}  // namespace ibr::gl

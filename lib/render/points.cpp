@@ -1,0 +1,140 @@
+// Point-mode rendering on the CPU: thesis §4.5's generalized rendering algorithm with a
+// z-buffer, through warp/warp.hpp's splat (points.hpp).
+#include "render/points.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "warp/warp.hpp"
+
+namespace ibr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// The disparity actually drawn: off-mask pixels zeroed (a copy only when there is a mask).
+const Image& drawn_disparity(const DrawItem& item, Image& scratch) {
+  if (!item.mask) return item.data->disparity;
+  scratch = item.data->disparity;
+  for (std::size_t k = 0; k < scratch.pixels.size(); ++k) {
+    if (!(*item.mask)[k]) scratch.pixels[k] = 0.f;
+  }
+  return scratch;
+}
+
+glm::vec3 shaded(const glm::vec3& c, std::uint32_t component, bool shade) {
+  if (!shade) return c;
+  float luma = 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
+  return component_hue(component) * (0.3f + 0.7f * luma);
+}
+
+}  // namespace
+
+glm::vec3 component_hue(std::uint32_t k) {
+  double h = std::fmod(0.11 + 0.618033988749895 * k, 1.0) * 6.0;
+  double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
+  glm::dvec3 c = h < 1 ? glm::dvec3(1, x, 0) : h < 2 ? glm::dvec3(x, 1, 0) : h < 3 ? glm::dvec3(0, 1, x)
+               : h < 4 ? glm::dvec3(0, x, 1) : h < 5 ? glm::dvec3(x, 0, 1) : glm::dvec3(1, 0, x);
+  return glm::vec3(0.15 + 0.85 * c);
+}
+
+double angle_weight(const glm::dvec3& p, const glm::dvec3& ref_eye) {
+  double c = glm::dot(glm::normalize(p - ref_eye), glm::normalize(p));
+  return 1.0 / (0.01 + std::acos(std::clamp(c, -1.0, 1.0)));
+}
+
+RenderResult render_points(const std::vector<DrawItem>& items, const Camera& display,
+                           const RenderSettings& s) {
+  RenderResult out;
+  RenderStats& stats = out.stats;
+  auto t0 = Clock::now();
+  std::vector<Image> scratch(items.size());
+  std::vector<SplatJob> jobs;
+  std::vector<std::uint32_t> base;
+  std::uint32_t next = 0;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const Image& d = drawn_disparity(items[k], scratch[k]);
+    jobs.push_back({warp_matrix(items[k].info->camera, items[k].world_from_object, display), &d});
+    base.push_back(next);
+    next += static_cast<std::uint32_t>(d.pixels.size());
+    for (float v : d.pixels) stats.points_drawn += v > 0;
+  }
+  IdBuffer zb(display.width, display.height);
+  splat_ids(jobs, base, s.point_size, zb);
+  stats.ms_raster = ms_since(t0);
+
+  t0 = Clock::now();
+  const std::size_t n = zb.packed.size();
+  out.color = Image(display.width, display.height, 4);
+  out.z = Image(display.width, display.height, 1);
+  if (s.aovs.ids()) out.ids.assign(4 * n, ~0u);
+  // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
+  // gives the same bytes).
+  auto resolve = [&](std::size_t p0, std::size_t p1) {
+  for (std::size_t p = p0; p < p1; ++p) {
+    if (!zb.filled(p)) continue;
+    const std::uint32_t id = zb.id(p);
+    const std::size_t k = std::size_t(std::upper_bound(base.begin(), base.end(), id) - base.begin()) - 1;
+    const std::uint32_t pixel = id - base[k];
+    const Image& color = items[k].data->color;
+    glm::vec3 c(color.pixels[3 * pixel], color.pixels[3 * pixel + 1], color.pixels[3 * pixel + 2]);
+    c = shaded(c, items[k].component, s.shade_components);
+    out.color.pixels[4 * p] = c.x, out.color.pixels[4 * p + 1] = c.y, out.color.pixels[4 * p + 2] = c.z;
+    out.color.pixels[4 * p + 3] = 1.f;
+    out.z.pixels[p] = 1.f / zb.disparity(p);
+    if (s.aovs.ids()) {
+      out.ids[4 * p] = items[k].component;
+      out.ids[4 * p + 1] = pixel;
+      out.ids[4 * p + 2] = items[k].layer;
+    }
+  }
+  };
+  std::thread second(resolve, n / 2, n);
+  resolve(0, n / 2);
+  second.join();
+  if (s.blend == BlendMode::kWeighted) {
+    // Pass 2, one thread in a fixed order (sums do not depend on the thread count): every
+    // sample within kBlendAgreement of the z-buffer adds w * color.
+    std::vector<double> acc(4 * n, 0.0);
+    const double half = 0.5 * s.point_size;
+    std::vector<float> xyz;
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      warp_positions(jobs[k].A, *jobs[k].disparity, xyz);
+      const Image& color = items[k].data->color;
+      const glm::dvec3 ref_eye = glm::dvec3(items[k].world_from_object *
+                                            glm::dvec4(items[k].info->camera.eyep, 1.0)) - display.eyep;
+      for (std::size_t q = 0; q < xyz.size() / 3; ++q) {
+        const float z = xyz[3 * q + 2];
+        if (!(z > 0)) continue;
+        const double x = xyz[3 * q], y = xyz[3 * q + 1];
+        const double w = angle_weight(display.ray(x, y) * double(z), ref_eye);
+        glm::vec3 c = shaded(glm::vec3(color.pixels[3 * q], color.pixels[3 * q + 1], color.pixels[3 * q + 2]),
+                             items[k].component, s.shade_components);
+        const int x0 = int(std::ceil(x - half - 0.5)), y0 = int(std::ceil(y - half - 0.5));
+        for (int yy = std::max(0, y0); yy < std::min(display.height, y0 + s.point_size); ++yy) {
+          for (int xx = std::max(0, x0); xx < std::min(display.width, x0 + s.point_size); ++xx) {
+            const std::size_t p = std::size_t(yy) * display.width + xx;
+            const float zbuf = out.z.pixels[p];
+            if (!(zbuf > 0) || !(std::abs(z - zbuf) <= kBlendAgreement * zbuf)) continue;
+            acc[4 * p] += w * c.x, acc[4 * p + 1] += w * c.y, acc[4 * p + 2] += w * c.z;
+            acc[4 * p + 3] += w;
+          }
+        }
+      }
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+      if (acc[4 * p + 3] > 0) {
+        for (int c = 0; c < 3; ++c) out.color.pixels[4 * p + c] = float(acc[4 * p + c] / acc[4 * p + 3]);
+      }
+    }
+  }
+  stats.ms_readback = ms_since(t0);
+  return out;
+}
+
+}  // namespace ibr

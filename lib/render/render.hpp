@@ -1,0 +1,104 @@
+// Rendering reference images from any display camera (thesis §4.5-4.7, §5.3.5; DESIGN §6.1):
+// every on-pixel of every drawn component is warped (warp/warp.hpp) into the display and
+// drawn as a point, as the edges of its pixel-quad triangles (line mode) or as those
+// triangles with interpolated colors (triangle mode), with a z-buffer.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "camera/camera.hpp"
+#include "core/image.hpp"
+#include "core/result.hpp"
+#include "gl/context.hpp"
+#include "scene/scene.hpp"
+
+namespace ibr {
+
+enum class RenderMode { kPoint, kLine, kTriangle };
+enum class BlendMode { kZBuffer, kWeighted };
+
+// Skin test (thesis §4.7): a quad is dropped when an edge from its anchor pixel's 3D point
+// makes |cos| > threshold with the anchor's reference ray. 1 keeps every quad.
+constexpr double kDefaultSkinThreshold = 0.98;
+
+struct Aovs {
+  bool z = false, component = false, source = false, layer = false;
+  bool ids() const { return component || source || layer; }
+};
+
+struct RenderSettings {
+  RenderMode mode = RenderMode::kTriangle;
+  double skin_threshold = kDefaultSkinThreshold;
+  int point_size = 1;        // point mode: square splat of N x N display pixels
+  int supersample = 1;       // render at N x the size, box-filter down
+  BlendMode blend = BlendMode::kZBuffer;
+  bool fill_holes = false;   // nearest-background fill of the holes after rendering
+  bool shade_components = false;  // one hue per component (thesis §3.4)
+  Aovs aovs;
+};
+
+// One thing to draw: a component's pixels, an optional on/off mask (1 byte per reference
+// pixel, nonzero = on; null = every valid pixel) and the sublayer transform.
+struct DrawItem {
+  std::uint32_t component = 0;       // index in the scene (AOV "component", hue)
+  const ComponentInfo* info = nullptr;
+  const ComponentData* data = nullptr;
+  const std::vector<std::uint8_t>* mask = nullptr;
+  glm::dmat4 world_from_object{1.0};
+  std::uint32_t layer = 0;           // AOV "layer"
+};
+
+struct RenderStats {
+  std::uint64_t points_drawn = 0;      // points splatted (point mode) or drawn besides triangles
+  std::uint64_t triangles_built = 0;   // line/triangle mode: quads' triangles considered
+  std::uint64_t triangles_drawn = 0;   // submitted to the rasterizer
+  std::uint64_t triangles_skin = 0;    // dropped by the skin test
+  std::uint64_t triangles_culled = 0;  // covering no display pixel center (never drawn)
+  std::uint64_t aov_readbacks = 0;     // id/Z attachments read back
+  double ms_mesh = 0, ms_raster = 0, ms_readback = 0, ms_post = 0;
+};
+
+struct RenderResult {
+  Image color;                      // RGBA linear, alpha 0 in holes, display size
+  Image z;                          // display z, 0 in holes (only with aovs.z)
+  std::vector<std::uint32_t> ids;   // 4 per pixel: component, source, layer, unused
+  RenderStats stats;
+};
+
+// The mesh of one item (line and triangle modes, thesis §4.6): two triangles per 2x2 pixel
+// quad whose four pixels are on and valid, minus the quads the skin test drops (thesis §4.7,
+// with p3 = the quad's top-left pixel; the test uses the reference's own 3D points, so it
+// does not depend on the display camera). On, valid pixels on the mesh's border or in no
+// triangle (silhouettes, thin features, single pixels) are also listed as points, so no pixel
+// disappears from the render. Counts into `stats`.
+struct ItemMesh {
+  std::vector<std::uint32_t> triangles;  // reference pixel indices, 3 per triangle
+  std::vector<std::uint32_t> points;     // reference pixel indices
+};
+// Per-view culling: a triangle whose bounding box holds no display pixel center (or that
+// lies off the display) makes no fragment, so leaving it out changes nothing but the
+// rasterizer's work. The box is widened by 1e-3 px to absorb the GPU's rounding.
+struct ViewCull {
+  const float* xyz;  // warp_positions() of the item into the display
+  int width, height;
+  bool may_cover(std::uint32_t a, std::uint32_t b, std::uint32_t c) const;
+};
+ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
+                    const ViewCull* cull = nullptr);
+
+// Renders `items` seen by `display` (its width x height). Line and triangle modes need a
+// current GL context; point mode runs on the CPU and takes none (context may be null).
+Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& display,
+                            const RenderSettings& settings, gl::Context* context);
+
+// The camera of thesis §3.10's magnifier: the region of `display` centered on display pixel
+// (x, y), zoomed `zoom` times, at `width` x `height`.
+Result<Camera> magnified(const Camera& display, double x, double y, double zoom, int width,
+                         int height);
+
+}  // namespace ibr

@@ -1,0 +1,117 @@
+#include "render/scene_render.hpp"
+
+#include <chrono>
+#include <set>
+
+namespace ibr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+Result<Camera> resized(const Camera& c, int width, int height) {
+  if (width <= 0 || height <= 0) return fail("display size must be positive");
+  const double s = double(c.width) / width;  // old pixels per new pixel (horizontal fov kept)
+  glm::dvec3 center = c.ray(c.width / 2.0, c.height / 2.0);
+  glm::dmat3 P(c.P[0] * s, c.P[1] * s, center - (width / 2.0) * s * c.P[0] - (height / 2.0) * s * c.P[1]);
+  return camera_from_eyep_P(c.eyep, P, width, height);
+}
+
+Result<SceneRender> render_scene(const Scene& scene, const Camera& display,
+                                 const RenderSettings& settings,
+                                 const std::vector<std::string>& disabled) {
+  std::set<std::string> off(disabled.begin(), disabled.end());
+  for (const std::string& name : off) {
+    bool known = false;
+    for (const ComponentInfo& c : scene.components) known = known || c.name == name;
+    if (!known) return fail(scene.manifest_path.string() + ": no component named \"" + name + "\"");
+  }
+  SceneRender out;
+  auto t0 = Clock::now();
+  std::vector<ComponentData> data;
+  std::vector<std::uint32_t> index;
+  data.reserve(scene.components.size());
+  for (std::size_t k = 0; k < scene.components.size(); ++k) {
+    if (off.count(scene.components[k].name)) continue;  // never read from disk
+    auto d = load_component(scene.components[k]);
+    if (!d) return fail_with(scene.components[k].name, d.error());
+    out.stats.pixels_warped += d->valid_pixels;
+    data.push_back(std::move(*d));
+    index.push_back(static_cast<std::uint32_t>(k));
+  }
+  out.stats.components_loaded = data.size();
+  out.stats.ms_load = ms_since(t0);
+  std::vector<DrawItem> items;
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    DrawItem it;
+    it.component = index[k];
+    it.info = &scene.components[index[k]];
+    it.data = &data[k];
+    items.push_back(it);
+  }
+  std::unique_ptr<gl::Context> context;
+  if (settings.mode != RenderMode::kPoint) {  // point mode needs no GL (render/points.hpp)
+    t0 = Clock::now();
+    IBR_TRY(c, gl::create_context());
+    context = std::move(c);
+    out.stats.ms_context = ms_since(t0);
+  }
+  IBR_TRY(r, render(items, display, settings, context.get()));
+  out.result = std::move(r);
+  out.stats.render = out.result.stats;
+  return out;
+}
+
+Status write_render(const std::filesystem::path& path, const RenderResult& r, const Aovs& aovs) {
+  std::string ext = path.extension().string();
+  bool exr = ext == ".exr" || ext == ".EXR";
+  if (!exr && (aovs.z || aovs.ids())) {
+    return fail(path.string() + ": AOVs need an .exr output");
+  }
+  if (!exr) return write_image(path, r.color);
+  WriteOptions opt;
+  opt.channel_names = {"R", "G", "B", "A"};
+  int extra = 0;
+  if (aovs.z) opt.channel_names.push_back("Z"), ++extra;
+  const char* id_names[3] = {"component", "source", "layer"};
+  const bool id_on[3] = {aovs.component, aovs.source, aovs.layer};
+  for (int k = 0; k < 3; ++k) {
+    if (id_on[k]) opt.channel_names.push_back(id_names[k]), ++extra;
+  }
+  const int nc = 4 + extra;
+  Image img(r.color.width, r.color.height, nc);
+  const std::size_t n = std::size_t(img.width) * img.height;
+  for (std::size_t p = 0; p < n; ++p) {
+    float* o = &img.pixels[p * nc];
+    for (int c = 0; c < 4; ++c) o[c] = r.color.pixels[4 * p + c];
+    int c = 4;
+    if (aovs.z) o[c++] = r.z.pixels[p];
+    for (int k = 0; k < 3; ++k) {
+      if (!id_on[k]) continue;
+      std::uint32_t v = r.ids[4 * p + k];
+      o[c++] = v == ~0u ? -1.f : float(v);
+    }
+  }
+  return write_image(path, img, opt);
+}
+
+Json stats_json(const SceneRenderStats& s) {
+  const RenderStats& r = s.render;
+  return Json{{"components_loaded", s.components_loaded},
+              {"pixels_warped", s.pixels_warped},
+              {"points_drawn", r.points_drawn},
+              {"triangles_built", r.triangles_built},
+              {"triangles_drawn", r.triangles_drawn},
+              {"triangles_skin", r.triangles_skin},
+              {"triangles_culled", r.triangles_culled},
+              {"aov_readbacks", r.aov_readbacks},
+              {"ms", {{"context", s.ms_context}, {"load", s.ms_load}, {"mesh", r.ms_mesh},
+                      {"raster", r.ms_raster}, {"readback", r.ms_readback},
+                      {"post", r.ms_post}, {"write", s.ms_write}}}};
+}
+
+}  // namespace ibr

@@ -1,0 +1,86 @@
+// GLSL of the reference-image renderer (render.cpp). Kept apart so render.cpp reads as the
+// algorithm. Conventions: core/conventions.hpp; framebuffer layout: gl/framebuffer.hpp.
+#pragma once
+
+namespace ibr::shaders {
+
+// Line and triangle modes (point mode runs on the CPU, points.hpp). Positions arrive in
+// display pixel coordinates, warped in double on the CPU, so no large world coordinate ever
+// reaches the GPU (DESIGN §10) and the CPU's culling sees exactly what the GPU draws.
+inline constexpr const char* kWarpVertex = R"(#version 450 core
+// Per vertex = per reference pixel: its display position (x, y continuous pixels, z display
+// depth; computed in double on the CPU by warp_positions) and linear color. The pixel index
+// is gl_VertexID (= j * ref_width + i).
+layout(location = 0) in vec3 xyz;
+layout(location = 1) in vec3 color;
+uniform int ref_width;
+uniform vec2 display_size;
+uniform mat3 display_P;          // weighted blend: the display's P (eye-relative rays)
+uniform vec3 ref_eye;            // weighted blend: reference eye, display-eye-relative
+out vec3 v_color;
+out float v_z;
+out vec2 v_ref;
+out float v_angle_weight;
+flat out uint v_source;
+void main() {
+  float z = xyz.z;
+  v_color = color;
+  v_z = z;
+  v_ref = vec2(float(gl_VertexID % ref_width), float(gl_VertexID / ref_width));
+  v_source = uint(gl_VertexID);
+  gl_PointSize = 1.0;
+  v_angle_weight = 1.0;
+#ifdef WEIGHTED
+  vec3 x = z * (display_P * vec3(xyz.xy, 1.0));   // the point, relative to the display eye
+  float c = dot(normalize(x - ref_eye), normalize(x));
+  v_angle_weight = 1.0 / (0.01 + acos(clamp(c, -1.0, 1.0)));
+#endif
+  if (!(z > 0.0)) {
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume: never drawn
+  } else {
+    // Image row 0 -> framebuffer bottom row: readback is top-down (gl/framebuffer.hpp).
+    vec2 ndc = 2.0 * xyz.xy / display_size - 1.0;
+    gl_Position = vec4(ndc * z, NEAR_Z, z);  // depth = NEAR_Z / z (reversed z)
+  }
+}
+)";
+
+inline constexpr const char* kWarpFragment = R"(#version 450 core
+in vec3 v_color;
+in float v_z;
+in vec2 v_ref;
+in float v_angle_weight;
+flat in uint v_source;
+uniform vec3 tint;            // shade components: hue, else (1, 1, 1)
+uniform int shade;
+uniform uvec2 ids;            // component, layer
+uniform sampler2D zbuffer;    // weighted blend: linear z of the z-buffer pass
+uniform float agree;          // weighted blend: relative depth tolerance
+layout(location = 0) out vec4 out_color;
+layout(location = 1) out float out_z;
+#ifdef IDS
+layout(location = 2) out uvec4 out_ids;
+#endif
+void main() {
+  vec3 c = v_color;
+  if (shade != 0) c = tint * (0.3 + 0.7 * dot(c, vec3(0.2126, 0.7152, 0.0722)));
+#ifdef WEIGHTED
+  float zb = texelFetch(zbuffer, ivec2(gl_FragCoord.xy), 0).r;
+  if (!(abs(v_z - zb) <= agree * zb)) discard;
+  float w = v_angle_weight;
+  // Reference pixels per display pixel: small for stretched (skin-like) triangles. Lone
+  // points drawn with the triangles have no derivatives: weight 1.
+  float stretch = abs(determinant(mat2(dFdx(v_ref), dFdy(v_ref))));
+  w *= stretch > 0.0 ? min(stretch, 1.0) : 1.0;
+  out_color = vec4(c * w, w);
+#else
+  out_color = vec4(c, 1.0);
+#endif
+  out_z = v_z;
+#ifdef IDS
+  out_ids = uvec4(ids.x, v_source, ids.y, 0u);
+#endif
+}
+)";
+
+}  // namespace ibr::shaders

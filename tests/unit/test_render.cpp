@@ -1,0 +1,283 @@
+// The renderer against its own references and closed-form scenes: exact point-mode
+// self-views, triangle-mode PSNR, skins, AOVs and economy counters, DESIGN §8 hard cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/post.hpp"
+#include "render/render.hpp"
+#include "support/analytic.hpp"
+
+namespace ibr {
+namespace {
+
+struct Component {
+  ComponentInfo info;
+  ComponentData data;
+};
+
+Component analytic_component(const LookAt& la, int w, int h, DepthKind kind,
+                             const glm::dvec3& offset = {}, double scale = 1.0) {
+  Component c;
+  c.info.name = "ref";
+  c.info.camera = *camera_from_look_at(la, w, h);
+  c.info.depth_kind = kind;
+  testdata::Rendered r = testdata::render(c.info.camera, kind, offset, scale);
+  c.data.color = r.color;
+  c.data.depth = r.depth;
+  c.data.disparity = disparity_map(c.info.camera, r.depth, kind, 1.0);
+  for (float d : c.data.disparity.pixels) c.data.valid_pixels += d > 0;
+  return c;
+}
+
+std::vector<DrawItem> items_of(const std::vector<Component>& cs) {
+  std::vector<DrawItem> items;
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    DrawItem it;
+    it.component = std::uint32_t(k);
+    it.info = &cs[k].info;
+    it.data = &cs[k].data;
+    items.push_back(it);
+  }
+  return items;
+}
+
+double psnr(const Image& a, const Image& b, const Image& valid) {
+  double se = 0;
+  std::size_t n = 0;
+  for (int j = 0; j < a.height; ++j) {
+    for (int i = 0; i < a.width; ++i) {
+      if (valid.at(i, j) <= 0) continue;
+      for (int c = 0; c < 3; ++c) {
+        double d = linear_to_srgb(a.at(i, j, c)) - linear_to_srgb(b.at(i, j, c));
+        se += d * d;
+      }
+      n += 3;
+    }
+  }
+  return 10 * std::log10(1.0 / std::max(se / n, 1e-20));
+}
+
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto c = gl::create_context();
+    ASSERT_TRUE(c) << c.error().message;
+    context_ = std::move(*c);
+  }
+  static void TearDownTestSuite() { context_.reset(); }
+  static RenderResult run(const std::vector<Component>& cs, const Camera& display,
+                          const RenderSettings& s) {
+    auto r = render(items_of(cs), display, s, context_.get());
+    EXPECT_TRUE(r) << (r ? "" : r.error().message);
+    return r ? std::move(*r) : RenderResult{};
+  }
+  static std::unique_ptr<gl::Context> context_;
+};
+std::unique_ptr<gl::Context> RenderTest::context_;
+
+TEST_F(RenderTest, PointModeSelfViewIsExact) {
+  std::vector<Component> cs = {analytic_component(testdata::view(1), 160, 120, DepthKind::kRange)};
+  RenderSettings s;
+  s.mode = RenderMode::kPoint;
+  s.aovs.source = true;
+  RenderResult r = run(cs, cs[0].info.camera, s);
+  ASSERT_EQ(r.color.width, 160);
+  std::size_t checked = 0;
+  for (int j = 0; j < 120; ++j) {
+    for (int i = 0; i < 160; ++i) {
+      bool valid = cs[0].data.disparity.at(i, j) > 0;
+      ASSERT_EQ(r.color.at(i, j, 3), valid ? 1.f : 0.f) << i << "," << j;
+      if (!valid) continue;
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(r.color.at(i, j, c), cs[0].data.color.at(i, j, c));
+      ASSERT_EQ(r.ids[4 * (std::size_t(j) * 160 + i) + 1], std::uint32_t(j * 160 + i));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 15000u);
+  EXPECT_EQ(r.stats.triangles_built, 0u);  // economy: point mode builds no triangles
+  EXPECT_EQ(r.stats.points_drawn, checked);
+}
+
+TEST_F(RenderTest, TriangleModeSelfViewAbove40dB) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 200, 150, DepthKind::kZ)};
+  RenderSettings s;
+  RenderResult r = run(cs, cs[0].info.camera, s);
+  double p = psnr(r.color, cs[0].data.color, cs[0].data.disparity);
+  EXPECT_GE(p, 40.0);
+  EXPECT_GT(r.stats.triangles_drawn, 50000u);
+  EXPECT_EQ(r.stats.aov_readbacks, 0u);  // economy: no AOV read back unless asked
+  EXPECT_TRUE(r.z.pixels.empty());
+  EXPECT_TRUE(r.ids.empty());
+}
+
+TEST_F(RenderTest, RendersAreDeterministic) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
+  Camera d = *camera_from_look_at(testdata::view(1), 150, 100);
+  for (RenderMode m : {RenderMode::kPoint, RenderMode::kLine, RenderMode::kTriangle}) {
+    RenderSettings s;
+    s.mode = m;
+    s.aovs = {true, true, true, true};
+    RenderResult a = run(cs, d, s), b = run(cs, d, s);
+    EXPECT_EQ(a.color.pixels, b.color.pixels);
+    EXPECT_EQ(a.z.pixels, b.z.pixels);
+    EXPECT_EQ(a.ids, b.ids);
+  }
+}
+
+TEST_F(RenderTest, SkinTestDropsQuadsAcrossDepthJumps) {
+  // The sphere's silhouette against the far wall makes quads that run along the rays.
+  Component c = analytic_component(testdata::view(0), 160, 120, DepthKind::kZ);
+  DrawItem it;
+  it.info = &c.info;
+  it.data = &c.data;
+  RenderStats keep, drop;
+  ItemMesh all = build_mesh(it, 1.0, keep);
+  ItemMesh some = build_mesh(it, kDefaultSkinThreshold, drop);
+  EXPECT_EQ(keep.triangles_skin, 0u);
+  EXPECT_GT(drop.triangles_skin, 200u);
+  EXPECT_EQ(all.triangles.size() / 3, some.triangles.size() / 3 + drop.triangles_skin);
+  // Pixels the skin test leaves in no triangle are drawn as points instead.
+  EXPECT_GT(some.points.size(), all.points.size());
+  // Smooth surfaces keep almost every quad.
+  EXPECT_LT(drop.triangles_skin, drop.triangles_built / 10);
+}
+
+// DESIGN §8: the scene 1e5 units from the origin and/or in millimetres renders the same
+// image. One reference: same coverage, PSNR >= 60 dB (float rounding of the interpolation
+// only). Two overlapping references: where both see a surface the z-test between them may
+// go either way (their samples of the same surface tie within float precision), so: same
+// coverage, >= 95% of pixels within 2/255 with the z-buffer, all of them with --blend
+// weighted (which blends the tied samples instead of picking one).
+TEST_F(RenderTest, OffsetAndMillimetreScenesRenderTheSame) {
+  BlendMode blend = BlendMode::kZBuffer;
+  auto image = [&](const glm::dvec3& offset, double scale, int refs) {
+    std::vector<Component> cs = {
+        analytic_component(testdata::view(0, offset, scale), 160, 120, DepthKind::kZ, offset, scale)};
+    if (refs == 2) {
+      cs.push_back(analytic_component(testdata::view(3, offset, scale), 160, 120, DepthKind::kRange, offset, scale));
+    }
+    Camera d = *camera_from_look_at(testdata::view(1, offset, scale), 160, 120);
+    RenderSettings s;
+    s.blend = blend;
+    return run(cs, d, s).color;
+  };
+  for (int refs : {1, 2, 3}) {
+    if (refs == 3) blend = BlendMode::kWeighted, refs = 2;
+    Image base = image({0, 0, 0}, 1.0, refs);
+    for (auto [offset, scale] : {std::pair{glm::dvec3(1e5, 1e5, -1e5), 1.0},
+                                 std::pair{glm::dvec3(0.0), 1000.0},
+                                 std::pair{glm::dvec3(1e5, -1e5, 1e5), 1000.0}}) {
+      Image other = image(offset, scale, refs);
+      std::size_t alpha_differs = 0, close = 0, covered_n = 0;
+      Image covered(base.width, base.height, 1);
+      for (int j = 0; j < base.height; ++j) {
+        for (int i = 0; i < base.width; ++i) {
+          alpha_differs += base.at(i, j, 3) != other.at(i, j, 3);
+          covered.at(i, j) = base.at(i, j, 3);
+          if (base.at(i, j, 3) == 0) continue;
+          ++covered_n;
+          float worst = 0;
+          for (int c = 0; c < 3; ++c) {
+            worst = std::max(worst, std::abs(linear_to_srgb(base.at(i, j, c)) - linear_to_srgb(other.at(i, j, c))));
+          }
+          close += worst <= 2.f / 255;
+        }
+      }
+      EXPECT_EQ(alpha_differs, 0u) << refs << " refs, offset " << offset.x << " scale " << scale;
+      if (refs == 1) {
+        EXPECT_GE(psnr(base, other, covered), 60.0) << "offset " << offset.x << " scale " << scale;
+      } else {
+        // Measured: z-buffer 96.6% (the mm scene flips ties), weighted blend 100%.
+        std::size_t need = blend == BlendMode::kWeighted ? covered_n : covered_n * 95 / 100;
+        EXPECT_GE(close, need) << "blend " << int(blend) << " offset " << offset.x << " scale " << scale;
+      }
+    }
+  }
+}
+
+// Two planes 0.1% apart in depth, at 1e-3 and at 1e4 units, in one view: the nearer plane
+// wins everywhere (reversed float z keeps its relative precision over the whole range).
+TEST_F(RenderTest, DepthRangeWithoutZFighting) {
+  const int w = 64, h = 32;
+  Camera cam = *camera_from_look_at({{0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 60.0}, w, h);
+  auto plane = [&](double scale, float red) {
+    Component c;
+    c.info.camera = cam;
+    c.data.color = Image(w, h, 3, 0.f);
+    Image depth(w, h, 1);
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) {
+        depth.at(i, j) = float((i < w / 2 ? 1e-3 : 1e4) * scale);
+        c.data.color.at(i, j, 0) = red;
+      }
+    }
+    c.data.disparity = disparity_map(cam, depth, DepthKind::kZ, 1.0);
+    return c;
+  };
+  std::vector<Component> far_first = {plane(1.001, 0.25f), plane(1.0, 1.0f)};
+  std::vector<Component> near_first = {plane(1.0, 1.0f), plane(1.001, 0.25f)};
+  for (const auto& cs : {far_first, near_first}) {
+    RenderSettings s;
+    s.aovs.z = true;
+    RenderResult r = run(cs, cam, s);
+    for (int j = 1; j < h - 1; ++j) {
+      for (int i = 1; i < w - 1; ++i) {
+        if (r.color.at(i, j, 3) == 0) continue;
+        ASSERT_EQ(r.color.at(i, j, 0), 1.f) << i << "," << j;
+        double want = i < w / 2 ? 1e-3 : 1e4;
+        ASSERT_NEAR(r.z.at(i, j), want, want * 1e-5);
+      }
+    }
+  }
+}
+
+TEST_F(RenderTest, MagnifyCentersTheRegion) {
+  Camera d = *camera_from_look_at(testdata::view(0), 200, 100);
+  auto m = magnified(d, 50, 30, 4.0, 80, 60);
+  ASSERT_TRUE(m);
+  glm::dvec3 world = d.eyep + d.ray(50, 30) * 3.0;
+  Projected p = project(*m, world);
+  EXPECT_NEAR(p.x, 40, 1e-9);
+  EXPECT_NEAR(p.y, 30, 1e-9);
+  Projected q = project(*m, d.eyep + d.ray(51, 30) * 3.0);
+  EXPECT_NEAR(q.x - p.x, 4.0, 1e-9);  // one display pixel is `zoom` magnified pixels
+  EXPECT_FALSE(magnified(d, 500, 30, 2, 10, 10));
+}
+
+TEST(Post, FillHolesTakesTheBackground) {
+  // A hole between a near (z=1, red) and a far (z=5, blue) region is filled blue.
+  Image color(5, 1, 4), z(5, 1, 1);
+  auto set = [&](int i, float r, float b, float zz) {
+    color.at(i, 0, 0) = r, color.at(i, 0, 2) = b, color.at(i, 0, 3) = 1, z.at(i, 0) = zz;
+  };
+  set(0, 1, 0, 1);
+  set(4, 0, 1, 5);
+  fill_holes(color, z);
+  for (int i = 1; i < 4; ++i) {
+    EXPECT_EQ(color.at(i, 0, 3), 1.f);
+  }
+  EXPECT_EQ(color.at(2, 0, 2), 1.f);  // the middle pixel sees both fronts; the far one wins
+  EXPECT_EQ(color.at(1, 0, 0), 1.f);  // next to the near region only
+  EXPECT_EQ(color.at(3, 0, 2), 1.f);
+}
+
+TEST(Post, DownsampleAveragesCoveredSamples) {
+  Image color(4, 2, 4), z(4, 2, 1);
+  std::vector<std::uint32_t> ids(4 * 8, ~0u);
+  for (int i = 0; i < 3; ++i) {
+    color.at(i, 0, 0) = float(i), color.at(i, 0, 3) = 1, z.at(i, 0) = float(3 - i);
+    ids[4 * i] = std::uint32_t(i);
+  }
+  downsample(2, color, z, ids);
+  ASSERT_EQ(color.width, 2);
+  EXPECT_FLOAT_EQ(color.at(0, 0, 0), 0.5f);   // samples 0 and 1
+  EXPECT_FLOAT_EQ(color.at(0, 0, 3), 0.5f);   // 2 of 4 covered
+  EXPECT_FLOAT_EQ(z.at(0, 0), 2.f);           // nearest
+  EXPECT_EQ(ids[0], 1u);                      // ids of the nearest sample
+  EXPECT_FLOAT_EQ(color.at(1, 0, 3), 0.25f);
+}
+
+}  // namespace
+}  // namespace ibr

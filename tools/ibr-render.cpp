@@ -1,0 +1,117 @@
+// ibr-render: render a scene from a display camera (DESIGN §6.1, §5.3, §7).
+#include <chrono>
+#include <iostream>
+#include <sstream>
+
+#include "common/tool.hpp"
+#include "core/file_io.hpp"
+#include "render/scene_render.hpp"
+
+namespace {
+
+// "a,b" -> two numbers; "WxH" -> two integers.
+bool parse_pair(const std::string& s, char sep, double& a, double& b) {
+  std::istringstream in(s);
+  char c = 0;
+  return (in >> a >> c >> b) && c == sep && in.eof();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-render";
+  CLI::App app{"Render an ibr scene from a display camera to PNG or EXR.", tool};
+  ibr::tool::add_version(app);
+  std::string scene_path, camera_path, output, mode = "triangle", blend = "zbuffer", aov_list,
+              magnify, size;
+  int width = 0, height = 0, point_size = 1, supersample = 1;
+  double threshold = ibr::kDefaultSkinThreshold, zoom = 2;
+  bool fill_holes = false, shade = false, stats = false, quiet = false;
+  std::vector<std::string> disabled;
+  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
+  app.add_option("--camera", camera_path,
+                 "display camera file (a camera object plus width and height); default: the "
+                 "first component's camera");
+  app.add_option("-o,--output", output, "output image: .png (8-bit sRGB RGBA) or .exr (linear float)")
+      ->required();
+  app.add_option("--mode", mode, "point | line | triangle (default triangle)")
+      ->check(CLI::IsMember({"point", "line", "triangle"}));
+  app.add_option("--threshold", threshold, "skin threshold in (0, 1], 1 keeps every quad (default 0.98)");
+  app.add_option("--width", width, "display width in pixels (keeps the horizontal field of view)")
+      ->check(CLI::Range(1, 16384));
+  app.add_option("--height", height, "display height in pixels")->check(CLI::Range(1, 16384));
+  app.add_option("--point-size", point_size, "point mode: splat size in display pixels (1..64)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--supersample", supersample, "render N x N samples per pixel (1..8)")
+      ->check(CLI::Range(1, 8));
+  app.add_option("--blend", blend, "zbuffer | weighted: blend components whose depths agree")
+      ->check(CLI::IsMember({"zbuffer", "weighted"}));
+  app.add_flag("--fill-holes", fill_holes, "fill holes from the nearest background pixels");
+  app.add_flag("--shade-components", shade, "color each component with its own hue");
+  app.add_option("--disable", disabled, "component names not to draw (not read from disk)")
+      ->delimiter(',');
+  app.add_option("--magnify", magnify, "X,Y: render the region around display pixel X,Y");
+  app.add_option("--zoom", zoom, "with --magnify: zoom factor (default 2)")->check(CLI::PositiveNumber);
+  app.add_option("--size", size, "with --magnify: output size WxH (default the display size)");
+  app.add_option("--aov", aov_list, "extra EXR channels: any of Z,component,source,layer");
+  app.add_flag("--stats", stats, "print counters and per-stage times as one JSON object on stderr");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+
+  ibr::RenderSettings s;
+  s.mode = mode == "point" ? ibr::RenderMode::kPoint
+           : mode == "line" ? ibr::RenderMode::kLine : ibr::RenderMode::kTriangle;
+  s.blend = blend == "weighted" ? ibr::BlendMode::kWeighted : ibr::BlendMode::kZBuffer;
+  s.skin_threshold = threshold;
+  s.point_size = point_size;
+  s.supersample = supersample;
+  s.fill_holes = fill_holes;
+  s.shade_components = shade;
+  if (!(threshold > 0 && threshold <= 1)) return ibr::tool::usage_error(tool, "--threshold must be in (0, 1]");
+  std::istringstream aovs(aov_list);
+  for (std::string a; std::getline(aovs, a, ',');) {
+    if (a == "Z") s.aovs.z = true;
+    else if (a == "component") s.aovs.component = true;
+    else if (a == "source") s.aovs.source = true;
+    else if (a == "layer") s.aovs.layer = true;
+    else return ibr::tool::usage_error(tool, "--aov: unknown AOV \"" + a + "\" (Z, component, source, layer)");
+  }
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+  std::string ext = std::filesystem::path(output).extension().string();
+  if (ext != ".png" && ext != ".exr") return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
+  if ((s.aovs.z || s.aovs.ids()) && ext != ".exr") return ibr::tool::usage_error(tool, "--aov needs an .exr output");
+
+  auto scene = ibr::load_scene(scene_path);
+  if (!scene) return ibr::tool::report(tool, scene.error());
+  ibr::Camera display = scene->components[0].camera;
+  if (!camera_path.empty()) {
+    auto cam = ibr::read_camera_file(camera_path);
+    if (!cam) return ibr::tool::report(tool, cam.error());
+    display = *cam;
+  }
+  if (width || height) {
+    int w = width ? width : int(std::lround(double(display.width) * height / display.height));
+    int h = height ? height : int(std::lround(double(display.height) * width / display.width));
+    auto r = ibr::resized(display, std::max(w, 1), std::max(h, 1));
+    if (!r) return ibr::tool::report(tool, r.error());
+    display = *r;
+  }
+  if (!magnify.empty()) {
+    double x, y, mw = display.width, mh = display.height;
+    if (!parse_pair(magnify, ',', x, y)) return ibr::tool::usage_error(tool, "--magnify expects X,Y");
+    if (!size.empty() && (!parse_pair(size, 'x', mw, mh) || mw < 1 || mh < 1)) {
+      return ibr::tool::usage_error(tool, "--size expects WxH");
+    }
+    auto m = ibr::magnified(display, x, y, zoom, int(mw), int(mh));
+    if (!m) return ibr::tool::report(tool, m.error());
+    display = *m;
+  }
+
+  auto r = ibr::render_scene(*scene, display, s, disabled);
+  if (!r) return ibr::tool::report(tool, r.error());
+  auto t0 = std::chrono::steady_clock::now();
+  if (auto w = ibr::write_render(output, r->result, s.aovs); !w) return ibr::tool::report(tool, w.error());
+  r->stats.ms_write = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (stats) std::cerr << ibr::stats_json(r->stats).dump() << "\n";
+  return ibr::tool::kOk;
+}
