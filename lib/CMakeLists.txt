@@ -5,6 +5,7 @@
 #   gl     — offscreen OpenGL 4.5 core context, framebuffers, programs  (OSMesa)
 #   scene  — manifests, component loading, importers
 #   render — reference-image renderer (points, lines, triangles, skins, blending)
+#   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp)
 target_include_directories(ibr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ibr_core PUBLIC nlohmann_json::nlohmann_json PkgConfig::OIIO)
@@ -29,5 +30,5 @@ target_link_libraries(ibr_render PUBLIC ibr_scene ibr_gl)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp
-                             synth/scenes.cpp synth/synth.cpp)
-target_link_libraries(ibr_synth PUBLIC ibr_warp)
+                             synth/scenes.cpp synth/synth.cpp synth/raster.cpp synth/write.cpp)
+target_link_libraries(ibr_synth PUBLIC ibr_warp ibr_gl)

@@ -10,3 +10,6 @@ endforeach()
 
 add_executable(ibr-render ibr-render.cpp)
 target_link_libraries(ibr-render PRIVATE ibr_render ibr_tool)
+
+add_executable(ibr-synth ibr-synth.cpp)
+target_link_libraries(ibr-synth PRIVATE ibr_synth ibr_tool)

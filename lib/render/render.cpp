@@ -62,7 +62,7 @@ struct ItemBuffers {
 };
 
 ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& display,
-                   const RenderSettings& s, RenderStats& stats) {
+                   const RenderSettings& s, RenderStats& stats, std::vector<ItemMesh>* keep) {
   std::vector<float> xyz;
   warp_positions(A, item.data->disparity, xyz);
   const ViewCull cull{xyz.data(), display.width, display.height};
@@ -109,6 +109,7 @@ ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& disp
   std::copy(mesh.triangles.begin(), mesh.triangles.end(), idx);
   std::copy(mesh.points.begin(), mesh.points.end(), idx + mesh.triangles.size());
   glUnmapBuffer(GL_ELEMENT_ARRAY_BUFFER);
+  if (keep) keep->push_back(std::move(mesh));
   return b;
 }
 
@@ -127,7 +128,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
   std::vector<ItemBuffers> buffers;
   for (const DrawItem& item : items) {  // (build_mesh counts triangles into stats)
     glm::dmat4 A = warp_matrix(item.info->camera, item.world_from_object, display);
-    buffers.push_back(upload(item, A, display, s, stats));
+    buffers.push_back(upload(item, A, display, s, stats, s.keep_meshes ? &out.meshes : nullptr));
   }
   stats.ms_mesh = ms_since(t0);
 
@@ -148,7 +149,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
       glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
       glUniform2ui(p.uniform("ids"), item.component, item.layer);
       glBindVertexArray(buffers[k].vao);
+      glUniform1i(p.uniform("lone_points"), 0);
       glDrawElements(GL_TRIANGLES, buffers[k].triangle_indices, GL_UNSIGNED_INT, nullptr);
+      glUniform1i(p.uniform("lone_points"), 1);
       glDrawElements(GL_POINTS, buffers[k].point_indices, GL_UNSIGNED_INT,
                      reinterpret_cast<void*>(std::size_t(buffers[k].triangle_indices) * sizeof(std::uint32_t)));
     }

@@ -40,6 +40,7 @@ struct RenderSettings {
   bool fill_holes = false;   // nearest-background fill of the holes after rendering
   bool shade_components = false;  // one hue per component (thesis §3.4)
   Aovs aovs;
+  bool keep_meshes = false;  // line/triangle: return each item's culled mesh (RenderResult)
 };
 
 // One thing to draw: a component's pixels, an optional on/off mask (1 byte per reference
@@ -51,6 +52,11 @@ struct DrawItem {
   const std::vector<std::uint8_t>* mask = nullptr;
   glm::dmat4 world_from_object{1.0};
   std::uint32_t layer = 0;           // AOV "layer"
+};
+
+struct ItemMesh {
+  std::vector<std::uint32_t> triangles;  // reference pixel indices, 3 per triangle
+  std::vector<std::uint32_t> points;     // reference pixel indices
 };
 
 struct RenderStats {
@@ -66,7 +72,10 @@ struct RenderStats {
 struct RenderResult {
   Image color;                      // RGBA linear, alpha 0 in holes, display size
   Image z;                          // display z, 0 in holes (only with aovs.z)
-  std::vector<std::uint32_t> ids;   // 4 per pixel: component, source, layer, unused
+  // 4 per pixel: component, source (reference pixel index), layer, triangle (index into
+  // meshes[item].triangles / 3 in line/triangle mode; ~0 for points); ~0 in holes.
+  std::vector<std::uint32_t> ids;
+  std::vector<ItemMesh> meshes;     // with settings.keep_meshes, one per item
   RenderStats stats;
 };
 
@@ -76,10 +85,6 @@ struct RenderResult {
 // does not depend on the display camera). On, valid pixels on the mesh's border or in no
 // triangle (silhouettes, thin features, single pixels) are also listed as points, so no pixel
 // disappears from the render. Counts into `stats`.
-struct ItemMesh {
-  std::vector<std::uint32_t> triangles;  // reference pixel indices, 3 per triangle
-  std::vector<std::uint32_t> points;     // reference pixel indices
-};
 // Per-view culling: a triangle whose bounding box holds no display pixel center (or that
 // lies off the display) makes no fragment, so leaving it out changes nothing but the
 // rasterizer's work. The box is widened by 1e-3 px to absorb the GPU's rounding.

@@ -54,6 +54,7 @@ flat in uint v_source;
 uniform vec3 tint;            // shade components: hue, else (1, 1, 1)
 uniform int shade;
 uniform uvec2 ids;            // component, layer
+uniform int lone_points;      // 1 while drawing the mesh's lone points
 uniform sampler2D zbuffer;    // weighted blend: linear z of the z-buffer pass
 uniform float agree;          // weighted blend: relative depth tolerance
 layout(location = 0) out vec4 out_color;
@@ -78,7 +79,8 @@ void main() {
 #endif
   out_z = v_z;
 #ifdef IDS
-  out_ids = uvec4(ids.x, v_source, ids.y, 0u);
+  // 4th id: the triangle's index in the item's triangle list (ItemMesh), ~0 for points.
+  out_ids = uvec4(ids.x, v_source, ids.y, lone_points != 0 ? 0xffffffffu : uint(gl_PrimitiveID));
 #endif
 }
 )";

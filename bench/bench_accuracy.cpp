@@ -1,0 +1,145 @@
+// bench-accuracy: what accuracy costs in time. Renders an ibr-synth scene from novel views
+// with each accuracy setting and compares against the scene's ground truth (the same mesh
+// rasterized from the display camera). Prints CSV, one line per setting and view:
+//   setting,view,ms,psnr_db,psnr_covered_db,holes_pct,skin_pct
+// ms:        median over REPEATS of render() (no file I/O, no context start)
+// psnr_db:   over pixels where the ground truth has a surface, 8-bit sRGB, holes count as black
+// psnr_covered_db: the same over the pixels the render covered (interpolation quality)
+// holes_pct: of those pixels, the share the render left empty
+// skin_pct:  of those pixels, the share drawn by a triangle whose three reference pixels
+//            belong to different objects in the reference's object-id image
+// usage: bench-accuracy SCENE.json REPEATS CAMERA.json...
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "render/render.hpp"
+#include "scene/scene.hpp"
+#include "synth/raster.hpp"
+#include "synth/synth.hpp"
+
+namespace {
+
+using namespace ibr;
+
+struct Setting {
+  const char* name;
+  RenderSettings s;
+};
+
+std::vector<Setting> settings() {
+  auto make = [](RenderMode m, int point, int ss, BlendMode b, bool fill) {
+    RenderSettings s;
+    s.mode = m, s.point_size = point, s.supersample = ss, s.blend = b, s.fill_holes = fill;
+    s.aovs.component = s.aovs.source = true;
+    s.keep_meshes = true;
+    return s;
+  };
+  const auto Z = BlendMode::kZBuffer, W = BlendMode::kWeighted;
+  return {{"point-1", make(RenderMode::kPoint, 1, 1, Z, false)},
+          {"point-2", make(RenderMode::kPoint, 2, 1, Z, false)},
+          {"point-3", make(RenderMode::kPoint, 3, 1, Z, false)},
+          {"line", make(RenderMode::kLine, 1, 1, Z, false)},
+          {"triangle", make(RenderMode::kTriangle, 1, 1, Z, false)},
+          {"triangle+ss2", make(RenderMode::kTriangle, 1, 2, Z, false)},
+          {"triangle+weighted", make(RenderMode::kTriangle, 1, 1, W, false)},
+          {"triangle+weighted+fill", make(RenderMode::kTriangle, 1, 1, W, true)}};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: bench-accuracy SCENE.json REPEATS CAMERA.json...\n");
+    return 2;
+  }
+  auto scene = load_scene(argv[1]);
+  if (!scene) {
+    std::fprintf(stderr, "bench-accuracy: error: %s\n", scene.error().message.c_str());
+    return 1;
+  }
+  const int repeats = std::max(1, std::atoi(argv[2]));
+  auto synth_scene = synth::make_scene(scene->name);
+  if (!synth_scene) {
+    std::fprintf(stderr, "bench-accuracy: error: %s\n", synth_scene.error().message.c_str());
+    return 1;
+  }
+  auto context = gl::create_context();
+  if (!context) return 1;
+  std::vector<ComponentData> data;
+  std::vector<Image> objects;  // reference object ids, rasterized from the same mesh
+  std::vector<DrawItem> items;
+  for (const ComponentInfo& c : scene->components) {
+    data.push_back(*load_component(c));
+    objects.push_back(synth::rasterize(*synth_scene, c.camera, **context)->object);
+  }
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    DrawItem it;
+    it.component = std::uint32_t(k);
+    it.info = &scene->components[k];
+    it.data = &data[k];
+    items.push_back(it);
+  }
+  std::printf("setting,view,ms,psnr_db,psnr_covered_db,holes_pct,skin_pct\n");
+  for (int v = 3; v < argc; ++v) {
+    auto cam = read_camera_file(argv[v]);
+    if (!cam) {
+      std::fprintf(stderr, "bench-accuracy: error: %s\n", cam.error().message.c_str());
+      return 1;
+    }
+    synth::Raster gt = *synth::rasterize(*synth_scene, *cam, **context);
+    for (const Setting& st : settings()) {
+      std::vector<double> ms;
+      RenderResult r;
+      for (int k = 0; k < repeats; ++k) {
+        auto t0 = std::chrono::steady_clock::now();
+        auto out = render(items, *cam, st.s, context->get());
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        if (!out) {
+          std::fprintf(stderr, "bench-accuracy: error: %s\n", out.error().message.c_str());
+          return 1;
+        }
+        r = std::move(*out);
+      }
+      double se = 0, se_covered = 0;
+      std::size_t surface = 0, holes = 0, skins = 0;
+      for (int j = 0; j < cam->height; ++j) {
+        for (int i = 0; i < cam->width; ++i) {
+          if (gt.z.at(i, j) <= 0) continue;
+          ++surface;
+          const float a = r.color.at(i, j, 3);
+          holes += a <= 0;
+          for (int c = 0; c < 3; ++c) {
+            double got = a > 0 ? linear_to_srgb(r.color.at(i, j, c)) : 0.0;
+            double d = got - linear_to_srgb(gt.color.at(i, j, c));
+            se += d * d;
+            se_covered += a > 0 ? d * d : 0.0;
+          }
+          const std::size_t p = std::size_t(j) * cam->width + i;
+          const std::uint32_t comp = r.ids[4 * p], tri = r.ids[4 * p + 3];
+          if (a <= 0 || tri == ~0u || comp >= r.meshes.size() || st.s.mode == RenderMode::kPoint) continue;
+          const std::uint32_t* t = &r.meshes[comp].triangles[3 * std::size_t(tri)];
+          const Image& obj = objects[comp];
+          skins += !(obj.pixels[t[0]] == obj.pixels[t[1]] && obj.pixels[t[1]] == obj.pixels[t[2]]);
+        }
+      }
+      const double mse = se / (3.0 * std::max<std::size_t>(surface, 1));
+      const double mse_c = se_covered / (3.0 * std::max<std::size_t>(surface - holes, 1));
+      std::printf("%s,%d,%.2f,%.3f,%.3f,%.3f,%.3f\n", st.name, v - 3, median(ms),
+                  10 * std::log10(1.0 / std::max(mse, 1e-12)),
+                  10 * std::log10(1.0 / std::max(mse_c, 1e-12)), 100.0 * holes / surface,
+                  100.0 * skins / surface);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

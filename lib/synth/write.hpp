@@ -1,0 +1,34 @@
+// ibr-synth's two jobs: write a synthetic scene as an ibr scene (manifest, color PNG, depth
+// EXR and object-id EXR per reference view), and render the ground truth of any camera.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "camera/camera.hpp"
+#include "core/result.hpp"
+
+namespace ibr::synth {
+
+struct WriteStats {
+  std::size_t views = 0, triangles = 0;
+};
+
+// Writes DIR/scene.json and, per view k, refK.png (sRGB color), refK_depth.exr (channel Z,
+// the view's depth kind, 0 = no data) and refK_object.exr (channel "object": object id, 0 =
+// background). Creates DIR if needed; every file is written atomically.
+Result<WriteStats> write_scene(const std::string& name, const std::filesystem::path& dir,
+                               int views, int width, int height);
+
+struct GroundTruthOptions {
+  std::vector<std::string> without;  // objects left out
+  bool z = false, object = false;    // AOVs (EXR only)
+};
+
+// Renders the named scene from `camera` to `out`: .png (sRGB RGBA) or .exr (linear R, G, B, A
+// plus Z and object when asked). Alpha is 1 where a surface is hit, 0 on the background.
+Status write_ground_truth(const std::string& name, const Camera& camera,
+                          const GroundTruthOptions& options, const std::filesystem::path& out);
+
+}  // namespace ibr::synth

@@ -1,0 +1,69 @@
+// ibr-synth: synthetic scenes with ground truth (issue "rendering"; thesis Ch. 7 scenes).
+#include <iostream>
+#include <sstream>
+
+#include "common/tool.hpp"
+#include "synth/synth.hpp"
+#include "synth/write.hpp"
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-synth";
+  CLI::App app{"Write a procedural scene as an ibr scene, or render its ground truth.", tool};
+  ibr::tool::add_version(app);
+  std::string name, output, size = "640x480", camera_path, aov_list;
+  int views = 3;
+  bool list = false, quiet = false;
+  std::vector<std::string> without;
+  app.add_option("name", name, "scene: dining | teapot | statue | office");
+  app.add_option("-o,--output", output,
+                 "output folder (scene) or image (.png | .exr, with --render)");
+  app.add_option("--views", views, "number of reference views (default 3)")->check(CLI::Range(1, 64));
+  app.add_option("--size", size, "reference image size WxH (default 640x480)");
+  app.add_option("--render", camera_path, "render the ground truth seen by this camera file");
+  app.add_option("--without", without, "with --render: leave these objects out")->delimiter(',');
+  app.add_option("--aov", aov_list, "with --render: extra EXR channels: any of Z,object");
+  app.add_flag("--list", list, "print the scenes and their objects");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+
+  if (list) {
+    for (const std::string& n : ibr::synth::scene_names()) {
+      auto s = ibr::synth::make_scene(n);
+      if (!s) return ibr::tool::report(tool, s.error());
+      std::cout << n << ":";
+      for (const auto& o : s->objects) std::cout << " " << o.name;
+      std::cout << "\n";
+    }
+    return ibr::tool::kOk;
+  }
+  if (name.empty()) return ibr::tool::usage_error(tool, "give a scene name (or --list)");
+  if (output.empty()) return ibr::tool::usage_error(tool, "-o/--output is required");
+  if (camera_path.empty()) {
+    if (!without.empty() || !aov_list.empty()) {
+      return ibr::tool::usage_error(tool, "--without and --aov go with --render");
+    }
+    int w = 0, h = 0;
+    char x = 0;
+    std::istringstream in(size);
+    if (!(in >> w >> x >> h) || x != 'x' || !in.eof()) return ibr::tool::usage_error(tool, "--size expects WxH");
+    auto r = ibr::synth::write_scene(name, output, views, w, h);
+    if (!r) return ibr::tool::report(tool, r.error());
+    if (!quiet) {
+      std::cerr << tool << ": wrote " << output << "/scene.json (" << r->views << " views of "
+                << r->triangles << " triangles)\n";
+    }
+    return ibr::tool::kOk;
+  }
+  ibr::synth::GroundTruthOptions o;
+  o.without = without;
+  std::istringstream aovs(aov_list);
+  for (std::string a; std::getline(aovs, a, ',');) {
+    if (a == "Z") o.z = true;
+    else if (a == "object") o.object = true;
+    else return ibr::tool::usage_error(tool, "--aov: unknown AOV \"" + a + "\" (Z, object)");
+  }
+  auto cam = ibr::read_camera_file(camera_path);
+  if (!cam) return ibr::tool::report(tool, cam.error());
+  if (auto s = ibr::synth::write_ground_truth(name, *cam, o, output); !s) return ibr::tool::report(tool, s.error());
+  return ibr::tool::kOk;
+}
