@@ -103,7 +103,9 @@ int main(int argc, char** argv) {
       for (int k = 0; k < repeats; ++k) {
         auto t0 = std::chrono::steady_clock::now();
         auto out = render(items, *cam, st.s, context->get());
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
         if (!out) {
           std::fprintf(stderr, "bench-accuracy: error: %s\n", out.error().message.c_str());
           return 1;
@@ -126,7 +128,8 @@ int main(int argc, char** argv) {
           }
           const std::size_t p = std::size_t(j) * cam->width + i;
           const std::uint32_t comp = r.ids[4 * p], tri = r.ids[4 * p + 3];
-          if (a <= 0 || tri == ~0u || comp >= r.meshes.size() || st.s.mode == RenderMode::kPoint) continue;
+          if (a <= 0 || tri == ~0u || comp >= r.meshes.size() || st.s.mode == RenderMode::kPoint)
+            continue;
           const std::uint32_t* t = &r.meshes[comp].triangles[3 * std::size_t(tri)];
           const Image& obj = objects[comp];
           skins += !(obj.pixels[t[0]] == obj.pixels[t[1]] && obj.pixels[t[1]] == obj.pixels[t[2]]);

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   auto scene = load_scene(argv[1]);
   auto cam = read_camera_file(argv[2]);
   if (!scene || !cam) {
-    std::fprintf(stderr, "bench-render: error: %s\n", (!scene ? scene.error() : cam.error()).message.c_str());
+    std::fprintf(stderr, "bench-render: error: %s\n",
+                 (!scene ? scene.error() : cam.error()).message.c_str());
     return 1;
   }
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 7;
@@ -51,13 +52,16 @@ int main(int argc, char** argv) {
   if (!context) return 1;
   for (const std::string& m : modes) {
     RenderSettings s;
-    s.mode = m == "point" ? RenderMode::kPoint : m == "line" ? RenderMode::kLine : RenderMode::kTriangle;
+    s.mode = m == "point"  ? RenderMode::kPoint
+             : m == "line" ? RenderMode::kLine
+                           : RenderMode::kTriangle;
     std::map<std::string, std::vector<double>> t;
     RenderStats last;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = std::chrono::steady_clock::now();
       auto out = render(items, *cam, s, context->get());
-      double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (!out) return 1;
       last = out->stats;
       t["total"].push_back(ms);
@@ -65,13 +69,14 @@ int main(int argc, char** argv) {
       t["raster"].push_back(last.ms_raster);
       t["readback"].push_back(last.ms_readback);
     }
-    std::printf("{\"mode\": \"%s\", \"repeats\": %d, \"total_ms\": %.1f, \"mesh_ms\": %.1f, "
-                "\"raster_ms\": %.1f, \"readback_ms\": %.1f, \"points\": %llu, "
-                "\"triangles_drawn\": %llu, \"triangles_culled\": %llu, \"triangles_skin\": %llu}\n",
-                m.c_str(), repeats, median(t["total"]), median(t["mesh"]), median(t["raster"]),
-                median(t["readback"]), (unsigned long long)last.points_drawn,
-                (unsigned long long)last.triangles_drawn, (unsigned long long)last.triangles_culled,
-                (unsigned long long)last.triangles_skin);
+    std::printf(
+        "{\"mode\": \"%s\", \"repeats\": %d, \"total_ms\": %.1f, \"mesh_ms\": %.1f, "
+        "\"raster_ms\": %.1f, \"readback_ms\": %.1f, \"points\": %llu, "
+        "\"triangles_drawn\": %llu, \"triangles_culled\": %llu, \"triangles_skin\": %llu}\n",
+        m.c_str(), repeats, median(t["total"]), median(t["mesh"]), median(t["raster"]),
+        median(t["readback"]), (unsigned long long)last.points_drawn,
+        (unsigned long long)last.triangles_drawn, (unsigned long long)last.triangles_culled,
+        (unsigned long long)last.triangles_skin);
   }
   return 0;
 }

@@ -60,23 +60,33 @@ int main(int argc, char** argv) {
   };
   std::uint64_t landed = 0;
   std::vector<Variant> variants = {
-      {"splat_depth", [&](DepthBuffer& buf) {
+      {"splat_depth",
+       [&](DepthBuffer& buf) {
          landed = 0;
          for (int k = 0; k < 3; ++k) landed += splat_depth(A[k], disp[k], buf).pixels_landed;
-       }, {}, {}},
-      {"splat_depth_2_threads", [&](DepthBuffer& buf) {
+       },
+       {},
+       {}},
+      {"splat_depth_2_threads",
+       [&](DepthBuffer& buf) {
          std::vector<SplatJob> jobs;
          for (int k = 0; k < 3; ++k) jobs.push_back({A[k], &disp[k]});
          splat_depth(jobs, buf, 2);
-       }, {}, {}},
-      {"scalar", [&](DepthBuffer& buf) {
+       },
+       {},
+       {}},
+      {"scalar",
+       [&](DepthBuffer& buf) {
          for (int k = 0; k < 3; ++k) {
-           for_each_warped_pixel(A[k], disp[k], 0, size, [&](int, int, double x, double y, double d) {
-             zmax(buf, x, y, d);
-           });
+           for_each_warped_pixel(
+               A[k], disp[k], 0, size,
+               [&](int, int, double x, double y, double d) { zmax(buf, x, y, d); });
          }
-       }, {}, {}},
-      {"full_matrix", [&](DepthBuffer& buf) {
+       },
+       {},
+       {}},
+      {"full_matrix",
+       [&](DepthBuffer& buf) {
          for (int k = 0; k < 3; ++k) {
            for (int j = 0; j < size; ++j) {
              for (int i = 0; i < size; ++i) {
@@ -87,7 +97,9 @@ int main(int argc, char** argv) {
              }
            }
          }
-       }, {}, {}},
+       },
+       {},
+       {}},
   };
   for (int r = 0; r < repeats; ++r) {
     for (Variant& v : variants) {
@@ -99,14 +111,16 @@ int main(int argc, char** argv) {
     }
   }
   const double base = median(variants[0].ms);
-  std::printf("{\"size\": %d, \"references\": 3, \"repeats\": %d, \"pixels_valid\": %llu, "
-              "\"pixels_landed\": %llu",
-              size, repeats, (unsigned long long)valid, (unsigned long long)landed);
+  std::printf(
+      "{\"size\": %d, \"references\": 3, \"repeats\": %d, \"pixels_valid\": %llu, "
+      "\"pixels_landed\": %llu",
+      size, repeats, (unsigned long long)valid, (unsigned long long)landed);
   for (const Variant& v : variants) {
-    std::printf(",\n \"%s\": {\"ms_median\": %.3f, \"ratio_to_splat_depth\": %.2f, "
-                "\"same_buffer\": %s}",
-                v.name, median(v.ms), median(v.ms) / base,
-                v.result == variants[0].result ? "true" : "false");
+    std::printf(
+        ",\n \"%s\": {\"ms_median\": %.3f, \"ratio_to_splat_depth\": %.2f, "
+        "\"same_buffer\": %s}",
+        v.name, median(v.ms), median(v.ms) / base,
+        v.result == variants[0].result ? "true" : "false");
   }
   std::printf(",\n \"mpixels_per_s\": %.1f}\n", valid / base / 1e3);
   return 0;

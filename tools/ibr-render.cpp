@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Render an ibr scene from a display camera to PNG or EXR.", tool};
   ibr::tool::add_version(app);
   std::string scene_path, camera_path, output, mode = "triangle", blend = "zbuffer", aov_list,
-              magnify, size;
+                                               magnify, size;
   int width = 0, height = 0, point_size = 1, supersample = 1;
   double threshold = ibr::kDefaultSkinThreshold, zoom = 2;
   bool fill_holes = false, shade = false, stats = false, quiet = false;
@@ -32,11 +32,13 @@ int main(int argc, char** argv) {
   app.add_option("--camera", camera_path,
                  "display camera file (a camera object plus width and height); default: the "
                  "first component's camera");
-  app.add_option("-o,--output", output, "output image: .png (8-bit sRGB RGBA) or .exr (linear float)")
+  app.add_option("-o,--output", output,
+                 "output image: .png (8-bit sRGB RGBA) or .exr (linear float)")
       ->required();
   app.add_option("--mode", mode, "point | line | triangle (default triangle)")
       ->check(CLI::IsMember({"point", "line", "triangle"}));
-  app.add_option("--threshold", threshold, "skin threshold in (0, 1], 1 keeps every quad (default 0.98)");
+  app.add_option("--threshold", threshold,
+                 "skin threshold in (0, 1], 1 keeps every quad (default 0.98)");
   app.add_option("--width", width, "display width in pixels (keeps the horizontal field of view)")
       ->check(CLI::Range(1, 16384));
   app.add_option("--height", height, "display height in pixels")->check(CLI::Range(1, 16384));
@@ -51,7 +53,8 @@ int main(int argc, char** argv) {
   app.add_option("--disable", disabled, "component names not to draw (not read from disk)")
       ->delimiter(',');
   app.add_option("--magnify", magnify, "X,Y: render the region around display pixel X,Y");
-  app.add_option("--zoom", zoom, "with --magnify: zoom factor (default 2)")->check(CLI::PositiveNumber);
+  app.add_option("--zoom", zoom, "with --magnify: zoom factor (default 2)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--size", size, "with --magnify: output size WxH (default the display size)");
   app.add_option("--aov", aov_list, "extra EXR channels: any of Z,component,source,layer");
   app.add_flag("--stats", stats, "print counters and per-stage times as one JSON object on stderr");
@@ -59,27 +62,37 @@ int main(int argc, char** argv) {
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   ibr::RenderSettings s;
-  s.mode = mode == "point" ? ibr::RenderMode::kPoint
-           : mode == "line" ? ibr::RenderMode::kLine : ibr::RenderMode::kTriangle;
+  s.mode = mode == "point"  ? ibr::RenderMode::kPoint
+           : mode == "line" ? ibr::RenderMode::kLine
+                            : ibr::RenderMode::kTriangle;
   s.blend = blend == "weighted" ? ibr::BlendMode::kWeighted : ibr::BlendMode::kZBuffer;
   s.skin_threshold = threshold;
   s.point_size = point_size;
   s.supersample = supersample;
   s.fill_holes = fill_holes;
   s.shade_components = shade;
-  if (!(threshold > 0 && threshold <= 1)) return ibr::tool::usage_error(tool, "--threshold must be in (0, 1]");
+  if (!(threshold > 0 && threshold <= 1))
+    return ibr::tool::usage_error(tool, "--threshold must be in (0, 1]");
   std::istringstream aovs(aov_list);
   for (std::string a; std::getline(aovs, a, ',');) {
-    if (a == "Z") s.aovs.z = true;
-    else if (a == "component") s.aovs.component = true;
-    else if (a == "source") s.aovs.source = true;
-    else if (a == "layer") s.aovs.layer = true;
-    else return ibr::tool::usage_error(tool, "--aov: unknown AOV \"" + a + "\" (Z, component, source, layer)");
+    if (a == "Z")
+      s.aovs.z = true;
+    else if (a == "component")
+      s.aovs.component = true;
+    else if (a == "source")
+      s.aovs.source = true;
+    else if (a == "layer")
+      s.aovs.layer = true;
+    else
+      return ibr::tool::usage_error(
+          tool, "--aov: unknown AOV \"" + a + "\" (Z, component, source, layer)");
   }
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   std::string ext = std::filesystem::path(output).extension().string();
-  if (ext != ".png" && ext != ".exr") return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
-  if ((s.aovs.z || s.aovs.ids()) && ext != ".exr") return ibr::tool::usage_error(tool, "--aov needs an .exr output");
+  if (ext != ".png" && ext != ".exr")
+    return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
+  if ((s.aovs.z || s.aovs.ids()) && ext != ".exr")
+    return ibr::tool::usage_error(tool, "--aov needs an .exr output");
 
   auto scene = ibr::load_scene(scene_path);
   if (!scene) return ibr::tool::report(tool, scene.error());
@@ -98,7 +111,8 @@ int main(int argc, char** argv) {
   }
   if (!magnify.empty()) {
     double x, y, mw = display.width, mh = display.height;
-    if (!parse_pair(magnify, ',', x, y)) return ibr::tool::usage_error(tool, "--magnify expects X,Y");
+    if (!parse_pair(magnify, ',', x, y))
+      return ibr::tool::usage_error(tool, "--magnify expects X,Y");
     if (!size.empty() && (!parse_pair(size, 'x', mw, mh) || mw < 1 || mh < 1)) {
       return ibr::tool::usage_error(tool, "--size expects WxH");
     }
@@ -110,8 +124,10 @@ int main(int argc, char** argv) {
   auto r = ibr::render_scene(*scene, display, s, disabled);
   if (!r) return ibr::tool::report(tool, r.error());
   auto t0 = std::chrono::steady_clock::now();
-  if (auto w = ibr::write_render(output, r->result, s.aovs); !w) return ibr::tool::report(tool, w.error());
-  r->stats.ms_write = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (auto w = ibr::write_render(output, r->result, s.aovs); !w)
+    return ibr::tool::report(tool, w.error());
+  r->stats.ms_write =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (stats) std::cerr << ibr::stats_json(r->stats).dump() << "\n";
   return ibr::tool::kOk;
 }

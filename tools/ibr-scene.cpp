@@ -20,13 +20,12 @@ int main(int argc, char** argv) {
                             "COLMAP text model folder (cameras.txt, images.txt) to convert");
   auto* m3 = app.add_option("--from-list", list,
                             "thesis list file of 'image depth_camera.exr' pairs to convert");
-  auto* m4 = app.add_option("--check", check,
-                            "manifest to validate: loads every file, prints one line per component");
+  auto* m4 = app.add_option(
+      "--check", check, "manifest to validate: loads every file, prints one line per component");
   m1->excludes(m2, m3, m4);
   m2->excludes(m3, m4);
   m3->excludes(m4);
-  app.add_option("--depth-dir", depth_dir, "with --from-colmap: folder of depth maps")
-      ->needs(m2);
+  app.add_option("--depth-dir", depth_dir, "with --from-colmap: folder of depth maps")->needs(m2);
   app.add_option("--image-dir", image_dir,
                  "with --from-colmap: folder of images (default ../images or ../../images)")
       ->needs(m2);
@@ -60,16 +59,20 @@ int main(int argc, char** argv) {
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   const std::string& input = !transforms.empty() ? transforms : !colmap.empty() ? colmap : list;
   std::error_code ec;
-  if (output != "-" && std::filesystem::exists(output, ec) && std::filesystem::equivalent(output, input, ec)) {
+  if (output != "-" && std::filesystem::exists(output, ec) &&
+      std::filesystem::equivalent(output, input, ec)) {
     return ibr::tool::report(tool, ibr::Error{output + ": refusing to overwrite the input"});
   }
-  std::filesystem::path out_path = output == "-" ? std::filesystem::path("scene.json") : std::filesystem::path(output);
+  std::filesystem::path out_path =
+      output == "-" ? std::filesystem::path("scene.json") : std::filesystem::path(output);
   ibr::Result<ibr::Json> manifest =
       !transforms.empty() ? ibr::manifest_from_transforms(transforms, out_path)
-      : !colmap.empty()   ? ibr::manifest_from_colmap({colmap, depth_dir, image_dir, depth_scale}, out_path)
-                          : ibr::manifest_from_list(list, out_path);
+      : !colmap.empty()
+          ? ibr::manifest_from_colmap({colmap, depth_dir, image_dir, depth_scale}, out_path)
+          : ibr::manifest_from_list(list, out_path);
   if (!manifest) return ibr::tool::report(tool, manifest.error());
-  if (auto w = ibr::write_manifest(output, *manifest); !w) return ibr::tool::report(tool, w.error());
+  if (auto w = ibr::write_manifest(output, *manifest); !w)
+    return ibr::tool::report(tool, w.error());
   if (!quiet && output != "-") {
     std::cerr << tool << ": wrote " << output << " (" << (*manifest)["components"].size()
               << " components)\n";

@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   app.add_option("name", name, "scene: dining | teapot | statue | office");
   app.add_option("-o,--output", output,
                  "output folder (scene) or image (.png | .exr, with --render)");
-  app.add_option("--views", views, "number of reference views (default 3)")->check(CLI::Range(1, 64));
+  app.add_option("--views", views, "number of reference views (default 3)")
+      ->check(CLI::Range(1, 64));
   app.add_option("--size", size, "reference image size WxH (default 640x480)");
   app.add_option("--render", camera_path, "render the ground truth seen by this camera file");
   app.add_option("--without", without, "with --render: leave these objects out")->delimiter(',');
@@ -45,7 +46,8 @@ int main(int argc, char** argv) {
     int w = 0, h = 0;
     char x = 0;
     std::istringstream in(size);
-    if (!(in >> w >> x >> h) || x != 'x' || !in.eof()) return ibr::tool::usage_error(tool, "--size expects WxH");
+    if (!(in >> w >> x >> h) || x != 'x' || !in.eof())
+      return ibr::tool::usage_error(tool, "--size expects WxH");
     auto r = ibr::synth::write_scene(name, output, views, w, h);
     if (!r) return ibr::tool::report(tool, r.error());
     if (!quiet) {
@@ -58,12 +60,16 @@ int main(int argc, char** argv) {
   o.without = without;
   std::istringstream aovs(aov_list);
   for (std::string a; std::getline(aovs, a, ',');) {
-    if (a == "Z") o.z = true;
-    else if (a == "object") o.object = true;
-    else return ibr::tool::usage_error(tool, "--aov: unknown AOV \"" + a + "\" (Z, object)");
+    if (a == "Z")
+      o.z = true;
+    else if (a == "object")
+      o.object = true;
+    else
+      return ibr::tool::usage_error(tool, "--aov: unknown AOV \"" + a + "\" (Z, object)");
   }
   auto cam = ibr::read_camera_file(camera_path);
   if (!cam) return ibr::tool::report(tool, cam.error());
-  if (auto s = ibr::synth::write_ground_truth(name, *cam, o, output); !s) return ibr::tool::report(tool, s.error());
+  if (auto s = ibr::synth::write_ground_truth(name, *cam, o, output); !s)
+    return ibr::tool::report(tool, s.error());
   return ibr::tool::kOk;
 }

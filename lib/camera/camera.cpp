@@ -11,8 +11,7 @@ bool finite(const glm::dvec3& v) {
 }
 
 std::string size_error(int width, int height) {
-  return "image size " + std::to_string(width) + "x" + std::to_string(height) +
-         " must be positive";
+  return "image size " + std::to_string(width) + "x" + std::to_string(height) + " must be positive";
 }
 
 constexpr double kPi = 3.14159265358979323846;
@@ -168,7 +167,8 @@ Camera parse_camera(const JsonField& f, int width, int height) {
   bool thesis = f.has("eyep") || f.has("P");
   int forms = int(thesis) + int(f.has("look_at")) + int(f.has("pinhole"));
   if (forms == 0) f.error("no camera form (expected one of eyep+P, look_at, pinhole)");
-  if (forms > 1) f.error("more than one camera form (give exactly one of eyep+P, look_at, pinhole)");
+  if (forms > 1)
+    f.error("more than one camera form (give exactly one of eyep+P, look_at, pinhole)");
   auto vec3 = [](const JsonField& v) {
     auto n = v.numbers(3);
     return glm::dvec3(n[0], n[1], n[2]);

@@ -4,9 +4,8 @@
 #pragma once
 
 #include <filesystem>
-#include <string>
-
 #include <glm/glm.hpp>
+#include <string>
 
 #include "core/json_io.hpp"
 #include "core/result.hpp"
@@ -14,8 +13,8 @@
 namespace ibr {
 
 struct Camera {
-  glm::dvec3 eyep{0.0};    // center of projection, world units
-  glm::dmat3 P{1.0};       // columns du, dv, vp; canonical scale (axis() . vp == 1)
+  glm::dvec3 eyep{0.0};       // center of projection, world units
+  glm::dmat3 P{1.0};          // columns du, dv, vp; canonical scale (axis() . vp == 1)
   int width = 0, height = 0;  // image size in pixels
 
   // Unit optical axis n_hat: normal of the image plane, pointing away from the eye.

@@ -45,6 +45,8 @@
 namespace ibr {
 
 // Continuous coordinate of the center of pixel index i (see PIXELS above).
-constexpr double pixel_center(int i) { return i + 0.5; }
+constexpr double pixel_center(int i) {
+  return i + 0.5;
+}
 
 }  // namespace ibr

@@ -1,5 +1,8 @@
 #include "core/file_io.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -8,13 +11,12 @@
 #include <iterator>
 #include <sstream>
 
-#include <fcntl.h>
-#include <unistd.h>
-
 namespace ibr {
 namespace {
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+  return std::strerror(errno);
+}
 
 fs::path temp_path_for(const fs::path& path) {
   fs::path dir = path.parent_path();
@@ -34,7 +36,8 @@ Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes) 
     char buf[65536];
     while (std::cin.read(buf, sizeof buf) || std::cin.gcount() > 0) {
       text.append(buf, static_cast<std::size_t>(std::cin.gcount()));
-      if (text.size() > max_bytes) return fail("standard input: larger than " + std::to_string(max_bytes) + " bytes");
+      if (text.size() > max_bytes)
+        return fail("standard input: larger than " + std::to_string(max_bytes) + " bytes");
     }
     return text;
   }
@@ -57,8 +60,10 @@ Status check_writable_target(const fs::path& path) {
   fs::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return fail(path.string() + ": cannot write: folder does not exist");
-  if (::access(dir.c_str(), W_OK) != 0) return fail(path.string() + ": cannot write: " + errno_text());
+  if (!fs::is_directory(dir, ec))
+    return fail(path.string() + ": cannot write: folder does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    return fail(path.string() + ": cannot write: " + errno_text());
   if (fs::is_directory(path, ec)) return fail(path.string() + ": cannot write: is a folder");
   return {};
 }

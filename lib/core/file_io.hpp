@@ -25,7 +25,8 @@ Status write_file_atomic(const fs::path& path, std::string_view bytes);
 // Runs `write_to(temp_path)` and renames the temporary file over `path` if it succeeded.
 // The temporary path keeps the target's extension, so writers that pick a format by
 // extension (OpenImageIO) still pick the right one.
-Status write_atomically(const fs::path& path, const std::function<Status(const fs::path&)>& write_to);
+Status write_atomically(const fs::path& path,
+                        const std::function<Status(const fs::path&)>& write_to);
 
 // Fails with "<path>: cannot write: folder does not exist" (or is not writable) before any
 // work starts, so a long command fails fast and writes nothing.

@@ -1,13 +1,12 @@
 #include "core/image.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-
+#include <OpenImageIO/imageio.h>
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 #include "core/file_io.hpp"
 
@@ -91,9 +90,8 @@ ImageInfo info_from_spec(const OIIO::ImageSpec& spec, const std::string& format)
     std::size_t n = t.basevalues() * static_cast<std::size_t>(p.nvalues());
     std::vector<double> values(n);
     for (std::size_t k = 0; k < n; ++k) {
-      values[k] = t.basetype == OIIO::TypeDesc::FLOAT
-                      ? static_cast<const float*>(p.data())[k]
-                      : static_cast<const double*>(p.data())[k];
+      values[k] = t.basetype == OIIO::TypeDesc::FLOAT ? static_cast<const float*>(p.data())[k]
+                                                      : static_cast<const double*>(p.data())[k];
     }
     info.numeric_attributes[p.name().string()] = std::move(values);
   }
@@ -154,7 +152,8 @@ Result<Image> read_color_image(const std::filesystem::path& path) {
     // A 256-entry table keeps 8-bit decoding exact and fast.
     float table[256];
     for (int k = 0; k < 256; ++k) table[k] = srgb_to_linear(k / 255.f);
-    for (float& v : src.pixels) v = table[std::clamp(static_cast<int>(std::lround(v * 255.f)), 0, 255)];
+    for (float& v : src.pixels)
+      v = table[std::clamp(static_cast<int>(std::lround(v * 255.f)), 0, 255)];
   } else if (!is_float) {
     for (float& v : src.pixels) v = srgb_to_linear(v);
   }

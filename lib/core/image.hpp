@@ -19,8 +19,7 @@ struct Image {
 
   Image() = default;
   Image(int w, int h, int c, float fill = 0.f)
-      : width(w), height(h), channels(c),
-        pixels(static_cast<std::size_t>(w) * h * c, fill) {}
+      : width(w), height(h), channels(c), pixels(static_cast<std::size_t>(w) * h * c, fill) {}
   std::size_t index(int i, int j, int c = 0) const {
     return (static_cast<std::size_t>(j) * width + i) * channels + c;
   }
@@ -32,9 +31,9 @@ struct Image {
 struct ImageInfo {
   int width = 0, height = 0, channels = 0;
   std::vector<std::string> channel_names;
-  bool is_float = false;         // float/half data (linear) vs integer (sRGB for color)
-  double integer_max = 1.0;      // 255 for 8-bit, 65535 for 16-bit; 1 for float
-  std::string format;            // OpenImageIO format name ("png", "openexr", ...)
+  bool is_float = false;     // float/half data (linear) vs integer (sRGB for color)
+  double integer_max = 1.0;  // 255 for 8-bit, 65535 for 16-bit; 1 for float
+  std::string format;        // OpenImageIO format name ("png", "openexr", ...)
   // Every float- or double-typed header attribute, flattened to its values (for ibr:eyep etc.).
   std::map<std::string, std::vector<double>> numeric_attributes;
 };

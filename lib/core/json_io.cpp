@@ -55,8 +55,8 @@ Status scan_structure(std::string_view text, const std::string& source, int max_
       k = end;
     } else if (ch == '{' || ch == '[') {
       if (static_cast<int>(stack.size()) >= max_depth) {
-        return fail(at_pos(source, text, k) + ": nesting deeper than " +
-                    std::to_string(max_depth) + " levels");
+        return fail(at_pos(source, text, k) + ": nesting deeper than " + std::to_string(max_depth) +
+                    " levels");
       }
       stack.push_back(Frame{ch == '{', ch == '{', {}});
     } else if (ch == '}' || ch == ']') {
@@ -68,7 +68,9 @@ Status scan_structure(std::string_view text, const std::string& source, int max_
   return {};
 }
 
-std::string json_type_name(const Json& j) { return j.type_name(); }
+std::string json_type_name(const Json& j) {
+  return j.type_name();
+}
 
 }  // namespace
 
@@ -96,11 +98,17 @@ Result<Json> read_json_file(const std::filesystem::path& path, JsonLimits limits
   return parse_json(text, path.string(), limits);
 }
 
-std::string dump_json(const Json& j) { return j.dump(2) + "\n"; }
+std::string dump_json(const Json& j) {
+  return j.dump(2) + "\n";
+}
 
-std::string JsonField::where() const { return path_.empty() ? source_ : source_ + ": " + path_; }
+std::string JsonField::where() const {
+  return path_.empty() ? source_ : source_ + ": " + path_;
+}
 
-void JsonField::error(const std::string& what) const { throw_error(where() + ": " + what); }
+void JsonField::error(const std::string& what) const {
+  throw_error(where() + ": " + what);
+}
 
 void JsonField::require_object() const {
   if (!node_->is_object()) error("expected an object, got " + json_type_name(*node_));

@@ -5,12 +5,11 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/result.hpp"
 
@@ -49,7 +48,7 @@ class JsonField {
 
   bool is_object() const { return node_->is_object(); }
   bool has(const std::string& key) const;
-  JsonField at(const std::string& key) const;                  // required member
+  JsonField at(const std::string& key) const;                   // required member
   std::optional<JsonField> find(const std::string& key) const;  // optional member
   JsonField at(std::size_t index) const;                        // array element
   std::size_t size() const;                                     // array length

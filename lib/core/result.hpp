@@ -41,13 +41,13 @@ struct ErrorException {
 }  // namespace ibr
 
 // Propagates an error from an expression returning Result/Status, else yields its value.
-#define IBR_TRY(var, expr)                                      \
-  auto var##_result_ = (expr);                                  \
+#define IBR_TRY(var, expr)                                           \
+  auto var##_result_ = (expr);                                       \
   if (!var##_result_) return std::unexpected(var##_result_.error()); \
   auto var = std::move(*var##_result_)
 
-#define IBR_CHECK(expr)                                           \
-  do {                                                            \
-    auto ibr_status_ = (expr);                                    \
+#define IBR_CHECK(expr)                                            \
+  do {                                                             \
+    auto ibr_status_ = (expr);                                     \
     if (!ibr_status_) return std::unexpected(ibr_status_.error()); \
   } while (0)

@@ -50,8 +50,14 @@ Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
 }
 
 Framebuffer::Framebuffer(Framebuffer&& o) noexcept
-    : width_(o.width_), height_(o.height_), with_ids_(o.with_ids_), fbo_(o.fbo_),
-      color_(o.color_), depth_linear_(o.depth_linear_), ids_(o.ids_), depth_(o.depth_) {
+    : width_(o.width_),
+      height_(o.height_),
+      with_ids_(o.with_ids_),
+      fbo_(o.fbo_),
+      color_(o.color_),
+      depth_linear_(o.depth_linear_),
+      ids_(o.ids_),
+      depth_(o.depth_) {
   o.fbo_ = o.color_ = o.depth_linear_ = o.ids_ = o.depth_ = 0;
 }
 

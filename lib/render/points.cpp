@@ -38,8 +38,12 @@ glm::vec3 shaded(const glm::vec3& c, std::uint32_t component, bool shade) {
 glm::vec3 component_hue(std::uint32_t k) {
   double h = std::fmod(0.11 + 0.618033988749895 * k, 1.0) * 6.0;
   double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
-  glm::dvec3 c = h < 1 ? glm::dvec3(1, x, 0) : h < 2 ? glm::dvec3(x, 1, 0) : h < 3 ? glm::dvec3(0, 1, x)
-               : h < 4 ? glm::dvec3(0, x, 1) : h < 5 ? glm::dvec3(x, 0, 1) : glm::dvec3(1, 0, x);
+  glm::dvec3 c = h < 1   ? glm::dvec3(1, x, 0)
+                 : h < 2 ? glm::dvec3(x, 1, 0)
+                 : h < 3 ? glm::dvec3(0, 1, x)
+                 : h < 4 ? glm::dvec3(0, x, 1)
+                 : h < 5 ? glm::dvec3(x, 0, 1)
+                         : glm::dvec3(1, 0, x);
   return glm::vec3(0.15 + 0.85 * c);
 }
 
@@ -76,23 +80,26 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
   // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
   // gives the same bytes).
   auto resolve = [&](std::size_t p0, std::size_t p1) {
-  for (std::size_t p = p0; p < p1; ++p) {
-    if (!zb.filled(p)) continue;
-    const std::uint32_t id = zb.id(p);
-    const std::size_t k = std::size_t(std::upper_bound(base.begin(), base.end(), id) - base.begin()) - 1;
-    const std::uint32_t pixel = id - base[k];
-    const Image& color = items[k].data->color;
-    glm::vec3 c(color.pixels[3 * pixel], color.pixels[3 * pixel + 1], color.pixels[3 * pixel + 2]);
-    c = shaded(c, items[k].component, s.shade_components);
-    out.color.pixels[4 * p] = c.x, out.color.pixels[4 * p + 1] = c.y, out.color.pixels[4 * p + 2] = c.z;
-    out.color.pixels[4 * p + 3] = 1.f;
-    out.z.pixels[p] = 1.f / zb.disparity(p);
-    if (s.aovs.ids()) {
-      out.ids[4 * p] = items[k].component;
-      out.ids[4 * p + 1] = pixel;
-      out.ids[4 * p + 2] = items[k].layer;
+    for (std::size_t p = p0; p < p1; ++p) {
+      if (!zb.filled(p)) continue;
+      const std::uint32_t id = zb.id(p);
+      const std::size_t k =
+          std::size_t(std::upper_bound(base.begin(), base.end(), id) - base.begin()) - 1;
+      const std::uint32_t pixel = id - base[k];
+      const Image& color = items[k].data->color;
+      glm::vec3 c(color.pixels[3 * pixel], color.pixels[3 * pixel + 1],
+                  color.pixels[3 * pixel + 2]);
+      c = shaded(c, items[k].component, s.shade_components);
+      out.color.pixels[4 * p] = c.x, out.color.pixels[4 * p + 1] = c.y,
+                           out.color.pixels[4 * p + 2] = c.z;
+      out.color.pixels[4 * p + 3] = 1.f;
+      out.z.pixels[p] = 1.f / zb.disparity(p);
+      if (s.aovs.ids()) {
+        out.ids[4 * p] = items[k].component;
+        out.ids[4 * p + 1] = pixel;
+        out.ids[4 * p + 2] = items[k].layer;
+      }
     }
-  }
   };
   std::thread second(resolve, n / 2, n);
   resolve(0, n / 2);
@@ -106,15 +113,17 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
     for (std::size_t k = 0; k < items.size(); ++k) {
       warp_positions(jobs[k].A, *jobs[k].disparity, xyz);
       const Image& color = items[k].data->color;
-      const glm::dvec3 ref_eye = glm::dvec3(items[k].world_from_object *
-                                            glm::dvec4(items[k].info->camera.eyep, 1.0)) - display.eyep;
+      const glm::dvec3 ref_eye =
+          glm::dvec3(items[k].world_from_object * glm::dvec4(items[k].info->camera.eyep, 1.0)) -
+          display.eyep;
       for (std::size_t q = 0; q < xyz.size() / 3; ++q) {
         const float z = xyz[3 * q + 2];
         if (!(z > 0)) continue;
         const double x = xyz[3 * q], y = xyz[3 * q + 1];
         const double w = angle_weight(display.ray(x, y) * double(z), ref_eye);
-        glm::vec3 c = shaded(glm::vec3(color.pixels[3 * q], color.pixels[3 * q + 1], color.pixels[3 * q + 2]),
-                             items[k].component, s.shade_components);
+        glm::vec3 c =
+            shaded(glm::vec3(color.pixels[3 * q], color.pixels[3 * q + 1], color.pixels[3 * q + 2]),
+                   items[k].component, s.shade_components);
         const int x0 = int(std::ceil(x - half - 0.5)), y0 = int(std::ceil(y - half - 0.5));
         for (int yy = std::max(0, y0); yy < std::min(display.height, y0 + s.point_size); ++yy) {
           for (int xx = std::max(0, x0); xx < std::min(display.width, x0 + s.point_size); ++xx) {
@@ -129,7 +138,8 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
     }
     for (std::size_t p = 0; p < n; ++p) {
       if (acc[4 * p + 3] > 0) {
-        for (int c = 0; c < 3; ++c) out.color.pixels[4 * p + c] = float(acc[4 * p + c] / acc[4 * p + 3]);
+        for (int c = 0; c < 3; ++c)
+          out.color.pixels[4 * p + c] = float(acc[4 * p + c] / acc[4 * p + 3]);
       }
     }
   }

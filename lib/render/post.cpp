@@ -20,7 +20,8 @@ void downsample(int n, Image& color, Image& z, std::vector<std::uint32_t>& ids) 
           ++covered;
           for (int ch = 0; ch < 3; ++ch) sum[ch] += color.at(x, y, ch);
           float zv = z.at(x, y);
-          if (zv > 0 && (best == 0 || zv < best)) best = zv, best_k = std::size_t(y) * color.width + x;
+          if (zv > 0 && (best == 0 || zv < best))
+            best = zv, best_k = std::size_t(y) * color.width + x;
         }
       }
       if (covered == 0) continue;
@@ -76,7 +77,9 @@ void fill_holes(Image& color, Image& z) {
         }
       }
       if (best < 0) continue;
-      Fill f{k, {color.pixels[4 * best], color.pixels[4 * best + 1], color.pixels[4 * best + 2]}, best_z};
+      Fill f{k,
+             {color.pixels[4 * best], color.pixels[4 * best + 1], color.pixels[4 * best + 2]},
+             best_z};
       fills.push_back(f);
     }
     std::vector<int> next;

@@ -35,23 +35,28 @@ bool on(const DrawItem& item, std::size_t k) {
 template <class F>
 void bands(int n, int threads, F&& body) {
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back([&, t] { body(t, n * t / threads, n * (t + 1) / threads); });
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back([&, t] { body(t, n * t / threads, n * (t + 1) / threads); });
   body(0, 0, n / threads);
   for (auto& th : pool) th.join();
 }
 
-int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+int hardware_threads() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 // GPU copies of one item for one view.
 struct ItemBuffers {
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei triangle_indices = 0, point_indices = 0;
+  GLint first_vertex = 0;  // pixel index of the buffer's first vertex
   ItemBuffers() = default;
   ItemBuffers(const ItemBuffers&) = delete;
   ItemBuffers(ItemBuffers&& o) noexcept { *this = std::move(o); }
   ItemBuffers& operator=(ItemBuffers&& o) noexcept {
     std::swap(vao, o.vao), std::swap(vbo, o.vbo), std::swap(ibo, o.ibo);
     triangle_indices = o.triangle_indices, point_indices = o.point_indices;
+    first_vertex = o.first_vertex;
     return *this;
   }
   ~ItemBuffers() {
@@ -72,8 +77,13 @@ ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& disp
   b.point_indices = GLsizei(mesh.points.size());
 
   // Vertices: x, y, z (float) and linear color as 16-bit normalized RGB(A): 20 bytes, written
-  // straight into the mapped buffer by both threads.
-  const std::size_t n = item.data->disparity.pixels.size();
+  // straight into the mapped buffer by both threads; only the pixel rows the item's rows
+  // reference (row_begin .. row_end, one more for the last quads), offset by first_vertex.
+  const int w = item.data->disparity.width, h = item.data->disparity.height;
+  const int r0 = std::clamp(item.row_begin, 0, h),
+            r1 = item.row_end < 0 ? h : std::clamp(item.row_end, r0, h);
+  b.first_vertex = GLint(r0 * w);
+  const std::size_t n = std::size_t(std::min(r1 + 1, h) - r0) * w;
   constexpr std::size_t kStride = 20;
   glGenVertexArrays(1, &b.vao);
   glBindVertexArray(b.vao);
@@ -81,15 +91,17 @@ ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& disp
   glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
   glBufferStorage(GL_ARRAY_BUFFER, GLsizeiptr(n * kStride), nullptr, GL_MAP_WRITE_BIT);
   auto* v = static_cast<unsigned char*>(
-      glMapBufferRange(GL_ARRAY_BUFFER, 0, GLsizeiptr(n * kStride), GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
+      glMapBufferRange(GL_ARRAY_BUFFER, 0, GLsizeiptr(n * kStride),
+                       GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
   const float* color = item.data->color.pixels.data();
   bands(int(n), hardware_threads(), [&](int, int k0, int k1) {
     for (int k = k0; k < k1; ++k) {
       unsigned char* o = v + std::size_t(k) * kStride;
-      std::memcpy(o, &xyz[3 * std::size_t(k)], 12);
+      const std::size_t px = std::size_t(k) + std::size_t(b.first_vertex);
+      std::memcpy(o, &xyz[3 * px], 12);
       std::uint16_t c[4] = {0, 0, 0, 0};
       for (int ch = 0; ch < 3; ++ch) {
-        c[ch] = std::uint16_t(std::clamp(color[3 * std::size_t(k) + ch], 0.f, 1.f) * 65535.f + 0.5f);
+        c[ch] = std::uint16_t(std::clamp(color[3 * px + ch], 0.f, 1.f) * 65535.f + 0.5f);
       }
       std::memcpy(o + 12, c, 8);
     }
@@ -103,9 +115,11 @@ ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& disp
   const std::size_t ni = mesh.triangles.size() + mesh.points.size();
   glGenBuffers(1, &b.ibo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
-  glBufferStorage(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(std::max<std::size_t>(ni, 1) * 4), nullptr, GL_MAP_WRITE_BIT);
-  auto* idx = static_cast<std::uint32_t*>(glMapBufferRange(
-      GL_ELEMENT_ARRAY_BUFFER, 0, GLsizeiptr(std::max<std::size_t>(ni, 1) * 4), GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
+  glBufferStorage(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(std::max<std::size_t>(ni, 1) * 4), nullptr,
+                  GL_MAP_WRITE_BIT);
+  auto* idx = static_cast<std::uint32_t*>(
+      glMapBufferRange(GL_ELEMENT_ARRAY_BUFFER, 0, GLsizeiptr(std::max<std::size_t>(ni, 1) * 4),
+                       GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
   std::copy(mesh.triangles.begin(), mesh.triangles.end(), idx);
   std::copy(mesh.points.begin(), mesh.points.end(), idx + mesh.triangles.size());
   glUnmapBuffer(GL_ELEMENT_ARRAY_BUFFER);
@@ -114,7 +128,7 @@ ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& disp
 }
 
 Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera& display,
-                               const RenderSettings& s) {
+                               const RenderSettings& s, bool need_z) {
   RenderResult out;
   RenderStats& stats = out.stats;
   const bool weighted = s.blend == BlendMode::kWeighted;
@@ -142,18 +156,25 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
     glUniformMatrix3fv(p.uniform("display_P"), 1, GL_FALSE, &display_P[0][0]);
     for (std::size_t k = 0; k < items.size(); ++k) {
       const DrawItem& item = items[k];
-      glm::dvec3 eye = glm::dvec3(item.world_from_object * glm::dvec4(item.info->camera.eyep, 1.0)) - display.eyep;
+      glm::dvec3 eye =
+          glm::dvec3(item.world_from_object * glm::dvec4(item.info->camera.eyep, 1.0)) -
+          display.eyep;
       glUniform3f(p.uniform("ref_eye"), float(eye.x), float(eye.y), float(eye.z));
       glUniform1i(p.uniform("ref_width"), item.data->disparity.width);
       glm::vec3 tint = component_hue(item.component);
       glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
       glUniform2ui(p.uniform("ids"), item.component, item.layer);
       glBindVertexArray(buffers[k].vao);
+      const ItemBuffers& b = buffers[k];
+      glUniform1i(p.uniform("source_offset"), b.first_vertex);
       glUniform1i(p.uniform("lone_points"), 0);
-      glDrawElements(GL_TRIANGLES, buffers[k].triangle_indices, GL_UNSIGNED_INT, nullptr);
+      glDrawElementsBaseVertex(GL_TRIANGLES, b.triangle_indices, GL_UNSIGNED_INT, nullptr,
+                               -b.first_vertex);
       glUniform1i(p.uniform("lone_points"), 1);
-      glDrawElements(GL_POINTS, buffers[k].point_indices, GL_UNSIGNED_INT,
-                     reinterpret_cast<void*>(std::size_t(buffers[k].triangle_indices) * sizeof(std::uint32_t)));
+      glDrawElementsBaseVertex(
+          GL_POINTS, b.point_indices, GL_UNSIGNED_INT,
+          reinterpret_cast<void*>(std::size_t(b.triangle_indices) * sizeof(std::uint32_t)),
+          -b.first_vertex);
     }
   };
 
@@ -183,7 +204,8 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
     out.color = acc.read_color();
     for (std::size_t k = 0; k < out.color.pixels.size(); k += 4) {
       const float w = out.color.pixels[k + 3];
-      for (int c = 0; c < 3; ++c) out.color.pixels[k + c] = w > 0 ? out.color.pixels[k + c] / w : 0.f;
+      for (int c = 0; c < 3; ++c)
+        out.color.pixels[k + c] = w > 0 ? out.color.pixels[k + c] / w : 0.f;
       out.color.pixels[k + 3] = w > 0 ? 1.f : 0.f;
     }
   } else {
@@ -192,24 +214,90 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
     t0 = Clock::now();
     out.color = fb.read_color();
   }
-  if (s.aovs.z || s.fill_holes || s.supersample > 1) out.z = fb.read_depth();
+  if (need_z || s.aovs.z || s.fill_holes || s.supersample > 1) out.z = fb.read_depth();
   if (s.aovs.ids()) out.ids = fb.read_ids();
   stats.ms_readback = ms_since(t0);
   glBindVertexArray(0);
   return out;
 }
 
+// Line and triangle modes with the z-buffer on two GL contexts on two threads (llvmpipe sets
+// triangles up on the submitting thread, so one context keeps one core busy): each draws the
+// top or the bottom half of every item's rows, then the two are merged per pixel by depth,
+// the second winning only where strictly nearer. The split does not depend on the machine,
+// so neither do the bytes.
+Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items, const Camera& display,
+                                     const RenderSettings& s) {
+  std::vector<DrawItem> first = items, second = items;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const int h = items[k].data->disparity.height, mid = h / 2;
+    first[k].row_begin = 0, first[k].row_end = mid;
+    second[k].row_begin = mid, second[k].row_end = h;
+  }
+  Result<RenderResult> other = fail("second context did not run");
+  std::thread worker([&] {
+    auto context = gl::create_context();
+    if (!context) {
+      other = std::unexpected(context.error());
+      return;
+    }
+    other = render_gl(second, display, s, true);
+  });
+  Result<RenderResult> mine = render_gl(first, display, s, true);
+  worker.join();
+  if (!mine) return mine;
+  if (!other) return other;
+  RenderResult& a = *mine;
+  const RenderResult& b = *other;
+  const std::size_t n = a.z.pixels.size();
+  std::vector<std::uint8_t> from_second(n, 0);
+  for (std::size_t p = 0; p < n; ++p) {
+    const float zb = b.z.pixels[p], za = a.z.pixels[p];
+    if (!(zb > 0 && (za == 0 || zb < za))) continue;
+    from_second[p] = 1;
+    a.z.pixels[p] = zb;
+    std::copy_n(&b.color.pixels[4 * p], 4, &a.color.pixels[4 * p]);
+    if (!a.ids.empty()) std::copy_n(&b.ids[4 * p], 4, &a.ids[4 * p]);
+  }
+  for (std::size_t k = 0; k < b.meshes.size() && k < a.meshes.size(); ++k) {
+    // Keep one mesh per item: the second half's triangles after the first's. Triangle ids
+    // (ids[3]) of second-half pixels index into the second half; shift them.
+    const std::uint32_t shift = std::uint32_t(a.meshes[k].triangles.size() / 3);
+    for (std::size_t p = 0; p < n && !a.ids.empty(); ++p) {
+      if (a.ids[4 * p] == items[k].component && from_second[p] && a.ids[4 * p + 3] != ~0u)
+        a.ids[4 * p + 3] += shift;
+    }
+    a.meshes[k].triangles.insert(a.meshes[k].triangles.end(), b.meshes[k].triangles.begin(),
+                                 b.meshes[k].triangles.end());
+    a.meshes[k].points.insert(a.meshes[k].points.end(), b.meshes[k].points.begin(),
+                              b.meshes[k].points.end());
+  }
+  RenderStats& st = a.stats;
+  const RenderStats& o = b.stats;
+  st.points_drawn += o.points_drawn, st.triangles_built += o.triangles_built;
+  st.triangles_drawn += o.triangles_drawn, st.triangles_skin += o.triangles_skin;
+  st.triangles_culled += o.triangles_culled;
+  st.ms_mesh = std::max(st.ms_mesh, o.ms_mesh), st.ms_raster = std::max(st.ms_raster, o.ms_raster);
+  st.ms_readback = std::max(st.ms_readback, o.ms_readback);
+  return mine;
+}
+
 }  // namespace
 
 bool ViewCull::may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) const {
-  const float *a = xyz + 3 * std::size_t(ia), *b = xyz + 3 * std::size_t(ib), *c = xyz + 3 * std::size_t(ic);
+  const float *a = xyz + 3 * std::size_t(ia), *b = xyz + 3 * std::size_t(ib),
+              *c = xyz + 3 * std::size_t(ic);
   if (!(a[2] > 0 && b[2] > 0 && c[2] > 0)) return true;  // let the GPU clip it
   const float e = 1e-3f;
-  const float x0 = std::min(a[0], std::min(b[0], c[0])) - e, x1 = std::max(a[0], std::max(b[0], c[0])) + e;
-  const float y0 = std::min(a[1], std::min(b[1], c[1])) - e, y1 = std::max(a[1], std::max(b[1], c[1])) + e;
+  const float x0 = std::min(a[0], std::min(b[0], c[0])) - e,
+              x1 = std::max(a[0], std::max(b[0], c[0])) + e;
+  const float y0 = std::min(a[1], std::min(b[1], c[1])) - e,
+              y1 = std::max(a[1], std::max(b[1], c[1])) + e;
   // Pixel centers k + 0.5 inside [x0, x1] and the display.
-  const float kx0 = std::max(std::ceil(x0 - 0.5f), 0.f), kx1 = std::min(std::floor(x1 - 0.5f), float(width - 1));
-  const float ky0 = std::max(std::ceil(y0 - 0.5f), 0.f), ky1 = std::min(std::floor(y1 - 0.5f), float(height - 1));
+  const float kx0 = std::max(std::ceil(x0 - 0.5f), 0.f),
+              kx1 = std::min(std::floor(x1 - 0.5f), float(width - 1));
+  const float ky0 = std::max(std::ceil(y0 - 0.5f), 0.f),
+              ky1 = std::min(std::floor(y1 - 0.5f), float(height - 1));
   return kx0 <= kx1 && ky0 <= ky1;
 }
 
@@ -218,12 +306,17 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
   const Image& disp = item.data->disparity;
   const Camera& cam = item.info->camera;
   const int w = disp.width, h = disp.height;
+  const int r0 = std::clamp(item.row_begin, 0, h),
+            r1 = item.row_end < 0 ? h : std::clamp(item.row_end, r0, h);
   const double t2 = threshold * threshold;
   const int threads = hardware_threads();
-  // Phase 1, bands of quad rows: which quads are kept (on, valid, not a skin).
+  // Phase 1, bands of quad rows: which quads are kept (on, valid, not a skin). Quad row
+  // r0 - 1 is examined too (pixel row r0's points depend on it) but not counted or drawn.
   std::vector<std::uint8_t> kept(std::size_t(w) * h, 0);
   std::vector<std::uint64_t> built(threads, 0), skins(threads, 0);
-  bands(h - 1, threads, [&](int t, int j0, int j1) {
+  const int q0 = std::max(r0 - 1, 0), q1 = std::min(r1, h - 1);
+  bands(std::max(q1 - q0, 0), threads, [&](int t, int j0, int j1) {
+    j0 += q0, j1 += q0;
     std::vector<glm::dvec3> row0(w), row1(w);  // points relative to the eye: ray / disparity
     auto points = [&](int j, std::vector<glm::dvec3>& out) {
       for (int i = 0; i < w; ++i) {
@@ -238,7 +331,8 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
       for (int i = 0; i + 1 < w; ++i) {
         const std::size_t a = std::size_t(j) * w + i;
         if (!on(item, a) || !on(item, a + 1) || !on(item, a + w) || !on(item, a + w + 1)) continue;
-        built[t] += 2;
+        const bool mine = j >= r0;
+        built[t] += mine ? 2 : 0;
         // Thesis §4.7 with p3 = pixel (i, j): drop the quad when an edge from p3 runs along
         // p3's reference ray: (r . v)^2 > T^2 |r|^2 |v|^2.
         const glm::dvec3 r = cam.ray(pixel_center(i), pixel_center(j)), p3 = row0[i];
@@ -250,7 +344,7 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
           skin = skin || rv * rv > t2 * rr * glm::dot(v, v);
         }
         if (skin) {
-          skins[t] += 2;
+          skins[t] += mine ? 2 : 0;
         } else {
           kept[a] = 1;
         }
@@ -264,15 +358,17 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
   // depth (the z-test is strict).
   std::vector<std::vector<std::uint32_t>> tris(threads), pts(threads);
   std::vector<std::uint64_t> culled(threads, 0);
-  bands(h, threads, [&](int t, int j0, int j1) {
+  bands(r1 - r0, threads, [&](int t, int j0, int j1) {
+    j0 += r0, j1 += r0;
     std::vector<std::uint32_t>& out = tris[t];
     out.resize(std::size_t(j1 - j0) * w * 6);
     std::uint32_t* o = out.data();
     for (int j = j0; j < j1; ++j) {
       for (int i = 0; i < w; ++i) {
         const std::size_t a = std::size_t(j) * w + i;
-        if (kept[a]) {
-          const std::uint32_t ua = std::uint32_t(a), ub = ua + 1, uc = ua + std::uint32_t(w), ud = uc + 1;
+        if (kept[a] && j < h - 1) {
+          const std::uint32_t ua = std::uint32_t(a), ub = ua + 1, uc = ua + std::uint32_t(w),
+                              ud = uc + 1;
           const bool first = !cull || cull->may_cover(ua, uc, ub);
           o[0] = ua, o[1] = uc, o[2] = ub;
           o += first ? 3 : 0;
@@ -332,8 +428,11 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
   RenderResult out;
   if (points) {
     out = render_points(items, display, s);
+  } else if (s.blend == BlendMode::kZBuffer) {
+    IBR_TRY(r, render_gl_split(items, display, s));
+    out = std::move(r);
   } else {
-    IBR_TRY(r, render_gl(items, display, s));
+    IBR_TRY(r, render_gl(items, display, s, false));
     out = std::move(r);
   }
   out.stats.aov_readbacks = (s.aovs.z ? 1 : 0) + (s.aovs.ids() ? 1 : 0);

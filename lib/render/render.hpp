@@ -6,10 +6,9 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "camera/camera.hpp"
 #include "core/image.hpp"
@@ -34,10 +33,10 @@ struct Aovs {
 struct RenderSettings {
   RenderMode mode = RenderMode::kTriangle;
   double skin_threshold = kDefaultSkinThreshold;
-  int point_size = 1;        // point mode: square splat of N x N display pixels
-  int supersample = 1;       // render at N x the size, box-filter down
+  int point_size = 1;   // point mode: square splat of N x N display pixels
+  int supersample = 1;  // render at N x the size, box-filter down
   BlendMode blend = BlendMode::kZBuffer;
-  bool fill_holes = false;   // nearest-background fill of the holes after rendering
+  bool fill_holes = false;        // nearest-background fill of the holes after rendering
   bool shade_components = false;  // one hue per component (thesis §3.4)
   Aovs aovs;
   bool keep_meshes = false;  // line/triangle: return each item's culled mesh (RenderResult)
@@ -46,12 +45,13 @@ struct RenderSettings {
 // One thing to draw: a component's pixels, an optional on/off mask (1 byte per reference
 // pixel, nonzero = on; null = every valid pixel) and the sublayer transform.
 struct DrawItem {
-  std::uint32_t component = 0;       // index in the scene (AOV "component", hue)
+  std::uint32_t component = 0;  // index in the scene (AOV "component", hue)
   const ComponentInfo* info = nullptr;
   const ComponentData* data = nullptr;
   const std::vector<std::uint8_t>* mask = nullptr;
   glm::dmat4 world_from_object{1.0};
-  std::uint32_t layer = 0;           // AOV "layer"
+  std::uint32_t layer = 0;          // AOV "layer"
+  int row_begin = 0, row_end = -1;  // line/triangle: draw only these pixel rows (-1: all)
 };
 
 struct ItemMesh {
@@ -70,12 +70,12 @@ struct RenderStats {
 };
 
 struct RenderResult {
-  Image color;                      // RGBA linear, alpha 0 in holes, display size
-  Image z;                          // display z, 0 in holes (only with aovs.z)
+  Image color;  // RGBA linear, alpha 0 in holes, display size
+  Image z;      // display z, 0 in holes (only with aovs.z)
   // 4 per pixel: component, source (reference pixel index), layer, triangle (index into
   // meshes[item].triangles / 3 in line/triangle mode; ~0 for points); ~0 in holes.
   std::vector<std::uint32_t> ids;
-  std::vector<ItemMesh> meshes;     // with settings.keep_meshes, one per item
+  std::vector<ItemMesh> meshes;  // with settings.keep_meshes, one per item
   RenderStats stats;
 };
 

@@ -17,7 +17,8 @@ Result<Camera> resized(const Camera& c, int width, int height) {
   if (width <= 0 || height <= 0) return fail("display size must be positive");
   const double s = double(c.width) / width;  // old pixels per new pixel (horizontal fov kept)
   glm::dvec3 center = c.ray(c.width / 2.0, c.height / 2.0);
-  glm::dmat3 P(c.P[0] * s, c.P[1] * s, center - (width / 2.0) * s * c.P[0] - (height / 2.0) * s * c.P[1]);
+  glm::dmat3 P(c.P[0] * s, c.P[1] * s,
+               center - (width / 2.0) * s * c.P[0] - (height / 2.0) * s * c.P[1]);
   return camera_from_eyep_P(c.eyep, P, width, height);
 }
 
@@ -109,9 +110,14 @@ Json stats_json(const SceneRenderStats& s) {
               {"triangles_skin", r.triangles_skin},
               {"triangles_culled", r.triangles_culled},
               {"aov_readbacks", r.aov_readbacks},
-              {"ms", {{"context", s.ms_context}, {"load", s.ms_load}, {"mesh", r.ms_mesh},
-                      {"raster", r.ms_raster}, {"readback", r.ms_readback},
-                      {"post", r.ms_post}, {"write", s.ms_write}}}};
+              {"ms",
+               {{"context", s.ms_context},
+                {"load", s.ms_load},
+                {"mesh", r.ms_mesh},
+                {"raster", r.ms_raster},
+                {"readback", r.ms_readback},
+                {"post", r.ms_post},
+                {"write", s.ms_write}}}};
 }
 
 }  // namespace ibr

@@ -10,10 +10,11 @@ namespace ibr::shaders {
 inline constexpr const char* kWarpVertex = R"(#version 450 core
 // Per vertex = per reference pixel: its display position (x, y continuous pixels, z display
 // depth; computed in double on the CPU by warp_positions) and linear color. The pixel index
-// is gl_VertexID (= j * ref_width + i).
+// (j * ref_width + i) is gl_VertexID + source_offset.
 layout(location = 0) in vec3 xyz;
 layout(location = 1) in vec3 color;
 uniform int ref_width;
+uniform int source_offset;       // pixel index of vertex 0 (an item drawing some rows only)
 uniform vec2 display_size;
 uniform mat3 display_P;          // weighted blend: the display's P (eye-relative rays)
 uniform vec3 ref_eye;            // weighted blend: reference eye, display-eye-relative
@@ -26,8 +27,9 @@ void main() {
   float z = xyz.z;
   v_color = color;
   v_z = z;
-  v_ref = vec2(float(gl_VertexID % ref_width), float(gl_VertexID / ref_width));
-  v_source = uint(gl_VertexID);
+  int source = gl_VertexID + source_offset;
+  v_ref = vec2(float(source % ref_width), float(source / ref_width));
+  v_source = uint(source);
   gl_PointSize = 1.0;
   v_angle_weight = 1.0;
 #ifdef WEIGHTED

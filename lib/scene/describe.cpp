@@ -8,7 +8,9 @@
 
 namespace ibr {
 
-const char* depth_kind_name(DepthKind k) { return k == DepthKind::kRange ? "range" : "z"; }
+const char* depth_kind_name(DepthKind k) {
+  return k == DepthKind::kRange ? "range" : "z";
+}
 
 Result<std::vector<ComponentCheck>> check_scene(const Scene& scene) {
   std::vector<ComponentCheck> out;
@@ -98,7 +100,8 @@ Result<Image> contact_sheet(const Scene& scene, int thumb) {
     // Box filter: each thumbnail pixel averages the source pixels whose centers fall in it.
     double s = std::max(1.0, std::max(img->width, img->height) / double(thumb));
     int tw = std::max(1, int(img->width / s)), th = std::max(1, int(img->height / s));
-    int ox = gap + (k % cols) * cell + (thumb - tw) / 2, oy = gap + (k / cols) * cell + (thumb - th) / 2;
+    int ox = gap + (k % cols) * cell + (thumb - tw) / 2,
+        oy = gap + (k / cols) * cell + (thumb - th) / 2;
     for (int y = 0; y < th; ++y) {
       int y0 = int(y * s), y1 = std::max(y0 + 1, std::min(img->height, int((y + 1) * s)));
       for (int x = 0; x < tw; ++x) {

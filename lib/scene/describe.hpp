@@ -15,8 +15,8 @@ struct ComponentCheck {
   std::string name;
   int width = 0, height = 0;
   DepthKind depth_kind = DepthKind::kZ;
-  double valid_fraction = 0;             // valid depth pixels / all pixels
-  double depth_min = 0, depth_max = 0;   // scene units, over valid pixels
+  double valid_fraction = 0;            // valid depth pixels / all pixels
+  double depth_min = 0, depth_max = 0;  // scene units, over valid pixels
 };
 
 // Loads every component's pixels (color, depth) and validates them; the first failure is

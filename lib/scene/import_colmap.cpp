@@ -40,9 +40,13 @@ std::string scene_name(const fs::path& sparse_dir) {
   return p.parent_path().filename().string();
 }
 
-bool blank(const std::string& s) { return s.find_first_not_of(" \t") == std::string::npos; }
+bool blank(const std::string& s) {
+  return s.find_first_not_of(" \t") == std::string::npos;
+}
 
-std::string at_line(const fs::path& p, int n) { return p.string() + ":" + std::to_string(n); }
+std::string at_line(const fs::path& p, int n) {
+  return p.string() + ":" + std::to_string(n);
+}
 
 double finite_number(std::istringstream& in, const std::string& where, const char* what) {
   double v;
@@ -73,7 +77,8 @@ std::map<long long, ColmapCamera> parse_cameras(const fs::path& path, const std:
     }
     c.cx = finite_number(in, where, "cx");
     c.cy = finite_number(in, where, "cy");
-    if (!cams.emplace(id, c).second) throw_error(where + ": duplicate CAMERA_ID " + std::to_string(id));
+    if (!cams.emplace(id, c).second)
+      throw_error(where + ": duplicate CAMERA_ID " + std::to_string(id));
   }
   if (cams.empty()) throw_error(path.string() + ": no cameras");
   return cams;
@@ -120,7 +125,8 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
       long long image_id, cam_id;
       double q[4], t[3];
       std::string name;
-      if (!(s >> image_id)) throw_error(where + ": expected IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME");
+      if (!(s >> image_id))
+        throw_error(where + ": expected IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME");
       for (double& v : q) v = finite_number(s, where, "the quaternion");
       for (double& v : t) v = finite_number(s, where, "the translation");
       if (!(s >> cam_id >> name)) throw_error(where + ": expected CAMERA_ID NAME after the pose");
@@ -130,9 +136,10 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
       if (!(qn > 1e-12)) throw_error(where + ": zero quaternion");
       double w = q[0] / qn, x = q[1] / qn, y = q[2] / qn, z = q[3] / qn;
       // camera_from_world rotation of the Hamilton quaternion (w, x, y, z), rows.
-      glm::dmat3 R = mat3_from_rows({{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-                                     {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-                                     {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}});
+      glm::dmat3 R =
+          mat3_from_rows({{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                          {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                          {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}});
       glm::dmat3 Rt = glm::transpose(R);
       glm::dvec3 eye = -(Rt * glm::dvec3(t[0], t[1], t[2]));
       glm::dmat4 world_from_camera(Rt);
@@ -145,7 +152,8 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
       if (info->width != c.width || info->height != c.height) {
         throw_error(where + ": " + color.string() + " is " + std::to_string(info->width) + "x" +
                     std::to_string(info->height) + " but CAMERA_ID " + std::to_string(cam_id) +
-                    " in cameras.txt is " + std::to_string(c.width) + "x" + std::to_string(c.height));
+                    " in cameras.txt is " + std::to_string(c.width) + "x" +
+                    std::to_string(c.height));
       }
       fs::path depth = find_depth(in.depth_dir, name);
       if (depth.empty()) {
@@ -163,8 +171,12 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
                 {"depth_kind", "z"},
                 {"camera",
                  {{"pinhole",
-                   {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
-                    {"world_from_camera", rows_of(world_from_camera)}, {"axes", "opencv"}}}}}};
+                   {{"fx", c.fx},
+                    {"fy", c.fy},
+                    {"cx", c.cx},
+                    {"cy", c.cy},
+                    {"world_from_camera", rows_of(world_from_camera)},
+                    {"axes", "opencv"}}}}}};
       if (in.depth_scale != 1.0) comp["depth_scale"] = in.depth_scale;
       components.push_back(std::move(comp));
     }

@@ -99,8 +99,12 @@ Result<Json> manifest_from_transforms(const fs::path& transforms, const fs::path
       comp["depth_kind"] = "z";
       if (depth_scale != 1.0) comp["depth_scale"] = depth_scale;
       comp["camera"] = {{"pinhole",
-                         {{"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy},
-                          {"world_from_camera", m}, {"axes", "opengl"}}}};
+                         {{"fx", fx},
+                          {"fy", fy},
+                          {"cx", cx},
+                          {"cy", cy},
+                          {"world_from_camera", m},
+                          {"axes", "opengl"}}}};
       components.push_back(std::move(comp));
     }
     out = Json{{"ibr_scene", kSceneVersion},

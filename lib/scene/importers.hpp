@@ -29,7 +29,8 @@ struct ColmapImport {
 };
 // COLMAP text model: cameras.txt (PINHOLE, SIMPLE_PINHOLE; principal point in the corner
 // convention) and images.txt (world-to-camera Hamilton quaternion QW QX QY QZ and TX TY TZ).
-Result<Json> manifest_from_colmap(const ColmapImport& in, const std::filesystem::path& out_manifest);
+Result<Json> manifest_from_colmap(const ColmapImport& in,
+                                  const std::filesystem::path& out_manifest);
 
 // The thesis' input: one "image depth_camera.exr" pair per line ('#' starts a comment); the
 // EXR holds range depth in its first channel and the header attributes ibr:eyep (3 numbers)

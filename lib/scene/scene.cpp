@@ -13,7 +13,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool is_colmap_bin(const fs::path& p) { return p.extension() == ".bin"; }
+bool is_colmap_bin(const fs::path& p) {
+  return p.extension() == ".bin";
+}
 
 // COLMAP's dense depth maps: ASCII "width&height&channels&" then float32 data, row-major
 // per channel (colmap/mvs/mat.h).
@@ -34,7 +36,8 @@ Result<ColmapHeader> read_colmap_header(const std::string& bytes, std::size_t fi
       return fail(path.string() + ": not a COLMAP depth map (bad header)");
     }
     for (std::size_t k = pos; k < amp; ++k) {
-      if (bytes[k] < '0' || bytes[k] > '9') return fail(path.string() + ": not a COLMAP depth map (bad header)");
+      if (bytes[k] < '0' || bytes[k] > '9')
+        return fail(path.string() + ": not a COLMAP depth map (bad header)");
     }
     *f = std::stoll(bytes.substr(pos, amp - pos));
     pos = amp + 1;
@@ -76,8 +79,8 @@ Result<std::pair<int, int>> depth_size(const fs::path& path, const std::string& 
 
 ComponentInfo parse_component(const JsonField& f, const fs::path& base) {
   f.require_object();
-  f.allow_only({"name", "color", "depth", "depth_kind", "depth_scale", "depth_channel",
-                "depth_max", "camera"});
+  f.allow_only({"name", "color", "depth", "depth_kind", "depth_scale", "depth_channel", "depth_max",
+                "camera"});
   ComponentInfo c;
   c.name = f.at("name").nonempty_string();
   c.color_path = base / f.at("color").nonempty_string();
@@ -116,8 +119,9 @@ Result<Scene> scene_from_json(const Json& j, const fs::path& manifest) {
     if (!root.has("ibr_scene")) root.error("not an ibr scene manifest (no \"ibr_scene\" field)");
     long long version = root.at("ibr_scene").integer();
     if (version != kSceneVersion) {
-      root.at("ibr_scene").error("unsupported manifest version " + std::to_string(version) +
-                                 " (this ibr reads " + std::to_string(kSceneVersion) + ")");
+      root.at("ibr_scene")
+          .error("unsupported manifest version " + std::to_string(version) + " (this ibr reads " +
+                 std::to_string(kSceneVersion) + ")");
     }
     root.allow_only({"ibr_scene", "name", "units", "components"});
     Scene scene;
@@ -172,11 +176,12 @@ Result<ComponentData> load_component(const ComponentInfo& info) {
   IBR_TRY(depth, read_depth_file(info.depth_path, info.depth_channel));
   if (color.width != info.camera.width || color.height != info.camera.height ||
       depth.width != color.width || depth.height != color.height) {
-    return fail(info.name + ": color and depth sizes differ (" + std::to_string(color.width) +
-                "x" + std::to_string(color.height) + " vs " + std::to_string(depth.width) +
-                "x" + std::to_string(depth.height) + ")");
+    return fail(info.name + ": color and depth sizes differ (" + std::to_string(color.width) + "x" +
+                std::to_string(color.height) + " vs " + std::to_string(depth.width) + "x" +
+                std::to_string(depth.height) + ")");
   }
-  d.disparity = disparity_map(info.camera, depth, info.depth_kind, info.depth_scale, info.depth_max);
+  d.disparity =
+      disparity_map(info.camera, depth, info.depth_kind, info.depth_scale, info.depth_max);
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
   for (std::size_t k = 0; k < depth.pixels.size(); ++k) {
     depth.pixels[k] = static_cast<float>(depth.pixels[k] * info.depth_scale);

@@ -24,10 +24,10 @@ struct ComponentInfo {
   std::filesystem::path color_path;  // resolved against the manifest's folder
   std::filesystem::path depth_path;
   DepthKind depth_kind = DepthKind::kZ;
-  double depth_scale = 1.0;          // stored value * depth_scale = scene units
-  std::string depth_channel;         // empty: the single or first channel
-  double depth_max = 0.0;            // > 0: stored values >= depth_max are no data (Blender 1e10)
-  Camera camera;                     // sized from the color image's header
+  double depth_scale = 1.0;   // stored value * depth_scale = scene units
+  std::string depth_channel;  // empty: the single or first channel
+  double depth_max = 0.0;     // > 0: stored values >= depth_max are no data (Blender 1e10)
+  Camera camera;              // sized from the color image's header
 };
 
 struct Scene {

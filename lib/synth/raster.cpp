@@ -113,7 +113,8 @@ Result<Raster> rasterize(const Scene& scene, const Camera& camera, gl::Context&)
   r.color = Image(camera.width, camera.height, 3);
   for (std::size_t p = 0, np = std::size_t(camera.width) * camera.height; p < np; ++p) {
     bool hit = rgba.pixels[4 * p + 3] > 0;
-    for (int c = 0; c < 3; ++c) r.color.pixels[3 * p + c] = hit ? rgba.pixels[4 * p + c] : scene.background[c];
+    for (int c = 0; c < 3; ++c)
+      r.color.pixels[3 * p + c] = hit ? rgba.pixels[4 * p + c] : scene.background[c];
   }
   r.z = fb.read_depth();
   std::vector<std::uint32_t> id4 = fb.read_ids();

@@ -6,10 +6,9 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "camera/camera.hpp"
 #include "core/json_io.hpp"
@@ -28,11 +27,11 @@ enum class Pattern : std::uint8_t {
 };
 
 struct Mesh {
-  std::vector<glm::dvec3> positions;  // world units
-  std::vector<glm::vec3> colors;      // linear RGB, shading already applied
-  std::vector<std::uint8_t> patterns; // Pattern per vertex (constant over an object part)
-  std::vector<std::uint16_t> objects; // object id per vertex, index into Scene::objects + 1
-  std::vector<std::uint32_t> indices; // triangles, counter-clockwise seen from outside
+  std::vector<glm::dvec3> positions;   // world units
+  std::vector<glm::vec3> colors;       // linear RGB, shading already applied
+  std::vector<std::uint8_t> patterns;  // Pattern per vertex (constant over an object part)
+  std::vector<std::uint16_t> objects;  // object id per vertex, index into Scene::objects + 1
+  std::vector<std::uint32_t> indices;  // triangles, counter-clockwise seen from outside
 };
 
 struct Object {

@@ -18,8 +18,8 @@ struct WriteStats {
 // Writes DIR/scene.json and, per view k, refK.png (sRGB color), refK_depth.exr (channel Z,
 // the view's depth kind, 0 = no data) and refK_object.exr (channel "object": object id, 0 =
 // background). Creates DIR if needed; every file is written atomically.
-Result<WriteStats> write_scene(const std::string& name, const std::filesystem::path& dir,
-                               int views, int width, int height);
+Result<WriteStats> write_scene(const std::string& name, const std::filesystem::path& dir, int views,
+                               int width, int height);
 
 struct GroundTruthOptions {
   std::vector<std::string> without;  // objects left out

@@ -73,8 +73,8 @@ __attribute__((target_clones("avx2", "default"))) void warp_row(
     const double inv_c = 1.0 / c;
     const double disp = q * inv_c;
     const double x = a * inv_c, y = b * inv_c;
-    const bool ok = (d > 0) & (disp > 0) & (disp < HUGE_VAL) & (x >= 0) & (x < W) & (y >= 0) &
-                    (y < H);
+    const bool ok =
+        (d > 0) & (disp > 0) & (disp < HUGE_VAL) & (x >= 0) & (x < W) & (y >= 0) & (y < H);
     const double xs = ok ? x : 0.0, ys = ok ? y : 0.0;
     const std::int32_t k = static_cast<std::int32_t>(ys) * dst_w + static_cast<std::int32_t>(xs);
     index[i] = ok ? k : -1;
@@ -114,13 +114,15 @@ void parallel(int threads, F&& body) {
 }
 
 int thread_count(int requested, int rows) {
-  int t = requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int t = requested > 0 ? requested
+                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return std::max(1, std::min(t, rows / 16));
 }
 
 }  // namespace
 
-void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz, int threads) {
+void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
+                    int threads) {
   const int w = disparity.width, h = disparity.height;
   xyz.resize(std::size_t(w) * h * 3);
   const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
@@ -131,7 +133,8 @@ void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<flo
     for (int j = h * t / threads; j < h * (t + 1) / threads; ++j) {
       const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
       const double base[4] = {b.x, b.y, b.z, b.w};
-      warp_row_xy(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, x.data(), y.data(), disp.data());
+      warp_row_xy(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, x.data(), y.data(),
+                  disp.data());
       float* out = xyz.data() + std::size_t(j) * w * 3;
       for (int i = 0; i < w; ++i) {
         const bool ok = disp[i] > 0;
@@ -163,8 +166,8 @@ std::uint64_t splat_id_rows(const SplatJob& job, std::uint32_t id_base, int n, i
     for (int j = j0; j < j1; ++j) {
       const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
       const double base[4] = {b.x, b.y, b.z, b.w};
-      warp_row(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, W, H, W,
-               index.data(), disp.data());
+      warp_row(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, W, H, W, index.data(),
+               disp.data());
       const std::uint32_t row_id = id_base + static_cast<std::uint32_t>(j * w);
       for (int i = 0; i < w; ++i) {
         const std::int32_t k = index[i];
@@ -172,7 +175,8 @@ std::uint64_t splat_id_rows(const SplatJob& job, std::uint32_t id_base, int n, i
         landed += in;
         std::uint32_t bits;
         std::memcpy(&bits, &disp[i], sizeof bits);
-        const std::uint64_t p = (std::uint64_t(bits) << 32) | ~(row_id + static_cast<std::uint32_t>(i));
+        const std::uint64_t p =
+            (std::uint64_t(bits) << 32) | ~(row_id + static_cast<std::uint32_t>(i));
         std::uint64_t* slot = in ? zb + k : &dummy;
         *slot = std::max(*slot, p);
       }
@@ -182,7 +186,8 @@ std::uint64_t splat_id_rows(const SplatJob& job, std::uint32_t id_base, int n, i
   for (int j = j0; j < j1; ++j) {
     const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
     const double base[4] = {b.x, b.y, b.z, b.w};
-    warp_row_xy(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, x.data(), y.data(), disp.data());
+    warp_row_xy(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, x.data(), y.data(),
+                disp.data());
     for (int i = 0; i < w; ++i) {
       if (!(disp[i] > 0)) continue;
       // Pixels whose centers lie in [x - n/2, x + n/2) x [y - n/2, y + n/2) (GL's square
@@ -192,8 +197,8 @@ std::uint64_t splat_id_rows(const SplatJob& job, std::uint32_t id_base, int n, i
       ++landed;
       std::uint32_t bits;
       std::memcpy(&bits, &disp[i], sizeof bits);
-      const std::uint64_t p = (std::uint64_t(bits) << 32) |
-                              ~(id_base + static_cast<std::uint32_t>(j * w + i));
+      const std::uint64_t p =
+          (std::uint64_t(bits) << 32) | ~(id_base + static_cast<std::uint32_t>(j * w + i));
       const int x0 = std::max(0, int(fx0)), x1 = std::min(W, int(fx0) + n);
       const int y0 = std::max(0, int(fy0)), y1 = std::min(H, int(fy0) + n);
       for (int yy = y0; yy < y1; ++yy) {

@@ -12,9 +12,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "camera/camera.hpp"
 #include "core/conventions.hpp"
@@ -39,8 +38,8 @@ glm::dvec3 world_point(const Camera& cam, double x, double y, double delta);
 
 // Projection of a world point into a camera.
 struct Projected {
-  double x = 0, y = 0;  // continuous pixel coordinates (a/c, b/c)
-  double z = 0;         // z-depth along the camera's optical axis (c/w)
+  double x = 0, y = 0;    // continuous pixel coordinates (a/c, b/c)
+  double z = 0;           // z-depth along the camera's optical axis (c/w)
   bool in_front = false;  // c/w > 0 and finite; when false, x, y, z are meaningless
 };
 Projected project(const Camera& cam, const glm::dvec3& world);
@@ -85,7 +84,8 @@ struct DepthBuffer {
   int width = 0, height = 0;
   std::vector<float> disparity;
 
-  DepthBuffer(int w, int h) : width(w), height(h), disparity(static_cast<std::size_t>(w) * h, 0.f) {}
+  DepthBuffer(int w, int h)
+      : width(w), height(h), disparity(static_cast<std::size_t>(w) * h, 0.f) {}
 };
 
 struct SplatStats {

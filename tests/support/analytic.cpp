@@ -17,9 +17,13 @@ struct Sphere {
 };
 constexpr Sphere kSpheres[2] = {{{0.0, 1.0, 0.0}, 1.0}, {{1.6, 0.5, 0.8}, 0.5}};
 
-Status write_text(const fs::path& p, const std::string& s) { return write_file_atomic(p, s); }
+Status write_text(const fs::path& p, const std::string& s) {
+  return write_file_atomic(p, s);
+}
 
-std::string name_of(int k) { return "ref" + std::to_string(k); }
+std::string name_of(int k) {
+  return "ref" + std::to_string(k);
+}
 
 }  // namespace
 
@@ -121,22 +125,29 @@ Status write_native_scene(const fs::path& dir, int n, int w, int h) {
     Json camj;
     switch (k % 4) {
       case 0:
-        camj = {{"look_at", {{"eye", {la.eye.x, la.eye.y, la.eye.z}},
-                             {"target", {la.target.x, la.target.y, la.target.z}},
-                             {"up", {0, 1, 0}}, {"fov_deg", la.fov_deg}}}};
+        camj = {{"look_at",
+                 {{"eye", {la.eye.x, la.eye.y, la.eye.z}},
+                  {"target", {la.target.x, la.target.y, la.target.z}},
+                  {"up", {0, 1, 0}},
+                  {"fov_deg", la.fov_deg}}}};
         break;
       case 1:
       case 2: {
         Pinhole ph = pinhole_of(cam, k % 4 == 1 ? CameraAxes::kOpenCV : CameraAxes::kOpenGL);
-        camj = {{"pinhole", {{"fx", ph.fx}, {"fy", ph.fy}, {"cx", ph.cx}, {"cy", ph.cy},
-                             {"world_from_camera", rows_of(ph.world_from_camera)},
-                             {"axes", k % 4 == 1 ? "opencv" : "opengl"}}}};
+        camj = {{"pinhole",
+                 {{"fx", ph.fx},
+                  {"fy", ph.fy},
+                  {"cx", ph.cx},
+                  {"cy", ph.cy},
+                  {"world_from_camera", rows_of(ph.world_from_camera)},
+                  {"axes", k % 4 == 1 ? "opencv" : "opengl"}}}};
         break;
       }
       default:
         camj = {{"eyep", {cam.eyep.x, cam.eyep.y, cam.eyep.z}}, {"P", rows_of(cam.P * 2.5)}};
     }
-    comps.push_back(Json{{"name", name_of(k)}, {"color", name_of(k) + ".png"},
+    comps.push_back(Json{{"name", name_of(k)},
+                         {"color", name_of(k) + ".png"},
                          {"depth", name_of(k) + ".exr"},
                          {"depth_kind", kind == DepthKind::kRange ? "range" : "z"},
                          {"camera", camj}});
@@ -167,8 +178,12 @@ Status write_transforms_scene(const fs::path& dir, int n, int w, int h) {
                           {"transform_matrix", rows_of(ph.world_from_camera)}});
   }
   // No fl_x: camera_angle_x exercises the fallback; fl_y given.
-  Json t{{"camera_angle_x", 2 * std::atan(0.5 * w / fx)}, {"fl_y", fx}, {"w", w}, {"h", h},
-         {"depth_unit_scale_factor", 0.001}, {"frames", frames}};
+  Json t{{"camera_angle_x", 2 * std::atan(0.5 * w / fx)},
+         {"fl_y", fx},
+         {"w", w},
+         {"h", h},
+         {"depth_unit_scale_factor", 0.001},
+         {"frames", frames}};
   return write_text(dir / "transforms.json", dump_json(t));
 }
 
@@ -194,16 +209,20 @@ Status write_colmap_scene(const fs::path& dir, int n, int w, int h) {
     double tr = e(0, 0) + e(1, 1) + e(2, 2), qw, qx, qy, qz;
     if (tr > 0) {
       double s = 2 * std::sqrt(1 + tr);
-      qw = s / 4, qx = (e(2, 1) - e(1, 2)) / s, qy = (e(0, 2) - e(2, 0)) / s, qz = (e(1, 0) - e(0, 1)) / s;
+      qw = s / 4, qx = (e(2, 1) - e(1, 2)) / s, qy = (e(0, 2) - e(2, 0)) / s,
+      qz = (e(1, 0) - e(0, 1)) / s;
     } else if (e(0, 0) > e(1, 1) && e(0, 0) > e(2, 2)) {
       double s = 2 * std::sqrt(1 + e(0, 0) - e(1, 1) - e(2, 2));
-      qw = (e(2, 1) - e(1, 2)) / s, qx = s / 4, qy = (e(0, 1) + e(1, 0)) / s, qz = (e(0, 2) + e(2, 0)) / s;
+      qw = (e(2, 1) - e(1, 2)) / s, qx = s / 4, qy = (e(0, 1) + e(1, 0)) / s,
+      qz = (e(0, 2) + e(2, 0)) / s;
     } else if (e(1, 1) > e(2, 2)) {
       double s = 2 * std::sqrt(1 + e(1, 1) - e(0, 0) - e(2, 2));
-      qw = (e(0, 2) - e(2, 0)) / s, qx = (e(0, 1) + e(1, 0)) / s, qy = s / 4, qz = (e(1, 2) + e(2, 1)) / s;
+      qw = (e(0, 2) - e(2, 0)) / s, qx = (e(0, 1) + e(1, 0)) / s, qy = s / 4,
+      qz = (e(1, 2) + e(2, 1)) / s;
     } else {
       double s = 2 * std::sqrt(1 + e(2, 2) - e(0, 0) - e(1, 1));
-      qw = (e(1, 0) - e(0, 1)) / s, qx = (e(0, 2) + e(2, 0)) / s, qy = (e(1, 2) + e(2, 1)) / s, qz = s / 4;
+      qw = (e(1, 0) - e(0, 1)) / s, qx = (e(0, 2) + e(2, 0)) / s, qy = (e(1, 2) + e(2, 1)) / s,
+      qz = s / 4;
     }
     char line[512];
     std::snprintf(line, sizeof line, "%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g 1 %s.png\n\n",
@@ -211,8 +230,8 @@ Status write_colmap_scene(const fs::path& dir, int n, int w, int h) {
     images += line;
   }
   char cams[256];
-  std::snprintf(cams, sizeof cams, "# Camera list\n1 PINHOLE %d %d %.17g %.17g %.17g %.17g\n", w,
-                h, f, f, w / 2.0, h / 2.0);
+  std::snprintf(cams, sizeof cams, "# Camera list\n1 PINHOLE %d %d %.17g %.17g %.17g %.17g\n", w, h,
+                f, f, w / 2.0, h / 2.0);
   IBR_CHECK(write_text(dir / "sparse" / "cameras.txt", cams));
   return write_text(dir / "sparse" / "images.txt", images);
 }

@@ -5,11 +5,10 @@
 #pragma once
 
 #include <filesystem>
+#include <glm/glm.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "camera/camera.hpp"
 #include "core/image.hpp"
@@ -24,8 +23,8 @@ struct Hit {
 
 // Nearest intersection of the ray eye + t * dir, t > 0, with the scene shifted by `offset`
 // and scaled by `scale` (world = scale * (canonical point) + offset).
-std::optional<Hit> trace(const glm::dvec3& eye, const glm::dvec3& dir, const glm::dvec3& offset = {},
-                         double scale = 1.0);
+std::optional<Hit> trace(const glm::dvec3& eye, const glm::dvec3& dir,
+                         const glm::dvec3& offset = {}, double scale = 1.0);
 
 glm::dvec3 albedo(const Hit& hit, const glm::dvec3& offset = {}, double scale = 1.0);
 
@@ -33,7 +32,8 @@ struct Rendered {
   Image color;  // linear RGB
   Image depth;  // 1 channel, `kind` depth in scene units; 0 where no hit
 };
-Rendered render(const Camera& cam, DepthKind kind, const glm::dvec3& offset = {}, double scale = 1.0);
+Rendered render(const Camera& cam, DepthKind kind, const glm::dvec3& offset = {},
+                double scale = 1.0);
 
 // The cameras of the analytic scene: views looking at the spheres from around the front.
 // `offset` and `scale` move the whole scene (the §8 hard cases).

@@ -17,7 +17,10 @@ double rel_diff(const Camera& a, const Camera& b) {
 
 Json pinhole_json(const Pinhole& ph) {
   return Json{{"pinhole",
-               {{"fx", ph.fx}, {"fy", ph.fy}, {"cx", ph.cx}, {"cy", ph.cy},
+               {{"fx", ph.fx},
+                {"fy", ph.fy},
+                {"cx", ph.cx},
+                {"cy", ph.cy},
                 {"world_from_camera", rows_of(ph.world_from_camera)},
                 {"axes", ph.axes == CameraAxes::kOpenGL ? "opengl" : "opencv"}}}};
 }
@@ -40,13 +43,17 @@ TEST(Camera, AllFormsGiveIdenticalEyepAndP) {
   for (int k = 0; k < 4; ++k) {
     LookAt la = testdata::view(k, {123.0, -4.0, 1e3}, 2.0);
     int w = 320 + 16 * k, h = 240;
-    Json lj{{"look_at", {{"eye", {la.eye.x, la.eye.y, la.eye.z}},
-                         {"target", {la.target.x, la.target.y, la.target.z}},
-                         {"up", {la.up.x, la.up.y, la.up.z}}, {"fov_deg", la.fov_deg}}}};
+    Json lj{{"look_at",
+             {{"eye", {la.eye.x, la.eye.y, la.eye.z}},
+              {"target", {la.target.x, la.target.y, la.target.z}},
+              {"up", {la.up.x, la.up.y, la.up.z}},
+              {"fov_deg", la.fov_deg}}}};
     auto ref = camera_from_json(lj, w, h, "look_at");
     ASSERT_TRUE(ref) << ref.error().message;
-    auto cv = camera_from_json(pinhole_json(testdata::pinhole_of(*ref, CameraAxes::kOpenCV)), w, h, "cv");
-    auto gl = camera_from_json(pinhole_json(testdata::pinhole_of(*ref, CameraAxes::kOpenGL)), w, h, "gl");
+    auto cv =
+        camera_from_json(pinhole_json(testdata::pinhole_of(*ref, CameraAxes::kOpenCV)), w, h, "cv");
+    auto gl =
+        camera_from_json(pinhole_json(testdata::pinhole_of(*ref, CameraAxes::kOpenGL)), w, h, "gl");
     Json tj{{"eyep", {ref->eyep.x, ref->eyep.y, ref->eyep.z}}, {"P", rows_of(ref->P * 37.5)}};
     auto th = camera_from_json(tj, w, h, "thesis");
     ASSERT_TRUE(cv && gl && th);
@@ -79,22 +86,26 @@ TEST(Camera, RefusesBadCameras) {
   EXPECT_TRUE(camera_from_pinhole(ph, 100, 100));
   Pinhole zero = ph;
   zero.fx = 0;
-  EXPECT_NE(camera_from_pinhole(zero, 100, 100).error().message.find("focal length"), std::string::npos);
+  EXPECT_NE(camera_from_pinhole(zero, 100, 100).error().message.find("focal length"),
+            std::string::npos);
   Pinhole neg = ph;
   neg.fy = -3;
   EXPECT_FALSE(camera_from_pinhole(neg, 100, 100));
   Pinhole skew = ph;
   skew.world_from_camera[0][1] = 0.1;  // column 0 no longer unit / orthogonal
-  EXPECT_NE(camera_from_pinhole(skew, 100, 100).error().message.find("not orthonormal"), std::string::npos);
+  EXPECT_NE(camera_from_pinhole(skew, 100, 100).error().message.find("not orthonormal"),
+            std::string::npos);
   Pinhole refl = ph;
   refl.world_from_camera[2][2] = -1;
-  EXPECT_NE(camera_from_pinhole(refl, 100, 100).error().message.find("reflection"), std::string::npos);
+  EXPECT_NE(camera_from_pinhole(refl, 100, 100).error().message.find("reflection"),
+            std::string::npos);
   Pinhole proj = ph;
   proj.world_from_camera[0][3] = 0.5;
   EXPECT_FALSE(camera_from_pinhole(proj, 100, 100));
 
   glm::dmat3 singular(glm::dvec3(1, 0, 0), glm::dvec3(2, 0, 0), glm::dvec3(0, 0, 1));
-  EXPECT_NE(camera_from_eyep_P({0, 0, 0}, singular, 10, 10).error().message.find("singular"), std::string::npos);
+  EXPECT_NE(camera_from_eyep_P({0, 0, 0}, singular, 10, 10).error().message.find("singular"),
+            std::string::npos);
   glm::dmat3 nearly(glm::dvec3(1, 0, 0), glm::dvec3(1, 1e-11, 0), glm::dvec3(0, 0, 1));
   EXPECT_FALSE(camera_from_eyep_P({0, 0, 0}, nearly, 10, 10));
   glm::dmat3 nan(1.0);
@@ -108,8 +119,10 @@ TEST(Camera, RefusesBadCameras) {
 }
 
 TEST(Camera, JsonFormsAreExclusiveAndChecked) {
-  Json two{{"eyep", {0, 0, 0}}, {"P", rows_of(glm::dmat3(1.0))},
-           {"look_at", {{"eye", {0, 0, 0}}, {"target", {0, 0, -1}}, {"up", {0, 1, 0}}, {"fov_deg", 60}}}};
+  Json two{{"eyep", {0, 0, 0}},
+           {"P", rows_of(glm::dmat3(1.0))},
+           {"look_at",
+            {{"eye", {0, 0, 0}}, {"target", {0, 0, -1}}, {"up", {0, 1, 0}}, {"fov_deg", 60}}}};
   auto r = camera_from_json(two, 10, 10, "cam.json");
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("more than one camera form"), std::string::npos);
@@ -117,10 +130,16 @@ TEST(Camera, JsonFormsAreExclusiveAndChecked) {
   EXPECT_NE(none.error().message.find("no camera form"), std::string::npos);
   auto typo = camera_from_json(Json{{"perspective", 1}}, 10, 10, "cam.json");
   EXPECT_NE(typo.error().message.find("unknown field \"perspective\""), std::string::npos);
-  Json axes{{"pinhole", {{"fx", 1}, {"fy", 1}, {"cx", 0}, {"cy", 0},
-                         {"world_from_camera", rows_of(glm::dmat4(1.0))}, {"axes", "blender"}}}};
+  Json axes{{"pinhole",
+             {{"fx", 1},
+              {"fy", 1},
+              {"cx", 0},
+              {"cy", 0},
+              {"world_from_camera", rows_of(glm::dmat4(1.0))},
+              {"axes", "blender"}}}};
   auto ax = camera_from_json(axes, 10, 10, "cam.json");
-  EXPECT_NE(ax.error().message.find("cam.json: pinhole.axes"), std::string::npos) << ax.error().message;
+  EXPECT_NE(ax.error().message.find("cam.json: pinhole.axes"), std::string::npos)
+      << ax.error().message;
 }
 
 TEST(Camera, ThesisJsonRoundTripIsExact) {

@@ -18,7 +18,8 @@ fs::path scratch(const std::string& name) {
 
 TEST(Image, PngIsSrgbEncodedAndDecoded) {
   Image img(3, 1, 3);
-  for (int c = 0; c < 3; ++c) img.at(0, 0, c) = 0.f, img.at(1, 0, c) = 0.2158605f, img.at(2, 0, c) = 1.f;
+  for (int c = 0; c < 3; ++c)
+    img.at(0, 0, c) = 0.f, img.at(1, 0, c) = 0.2158605f, img.at(2, 0, c) = 1.f;
   ASSERT_TRUE(write_image(scratch("s.png"), img));
   auto raw = read_image_raw(scratch("s.png"));
   ASSERT_TRUE(raw);

@@ -16,7 +16,9 @@ namespace fs = std::filesystem;
 const fs::path kDir = "scratch/importers";
 constexpr int kW = 80, kH = 60, kN = 3;
 
-Camera direct(int k) { return *camera_from_look_at(testdata::view(k), kW, kH); }
+Camera direct(int k) {
+  return *camera_from_look_at(testdata::view(k), kW, kH);
+}
 
 double camera_diff(const Camera& a, const Camera& b) {
   double d = glm::length(a.eyep - b.eyep);
@@ -32,7 +34,8 @@ void check_round_trip(const Result<Json>& m, const fs::path& out, double depth_t
   auto s = load_scene(out);
   ASSERT_TRUE(s) << s.error().message;
   ASSERT_EQ(s->components.size(), std::size_t(kN));
-  for (int k = 0; k < kN; ++k) EXPECT_LT(camera_diff(s->components[k].camera, direct(k)), 1e-12) << k;
+  for (int k = 0; k < kN; ++k)
+    EXPECT_LT(camera_diff(s->components[k].camera, direct(k)), 1e-12) << k;
   // Warp ref0 -> ref2 from the imported data and from the analytic depth directly.
   auto d0 = load_component(s->components[0]);
   ASSERT_TRUE(d0) << d0.error().message;
@@ -46,7 +49,8 @@ void check_round_trip(const Result<Json>& m, const fs::path& out, double depth_t
     });
   };
   collect(warp_matrix(src, glm::dmat4(1.0), dst), disp, want);
-  collect(warp_matrix(s->components[0].camera, glm::dmat4(1.0), s->components[2].camera), d0->disparity, got);
+  collect(warp_matrix(s->components[0].camera, glm::dmat4(1.0), s->components[2].camera),
+          d0->disparity, got);
   double worst = 0;
   for (std::size_t k = 0; k < want.size(); ++k) {
     ASSERT_EQ(want[k].x < 0, got[k].x < 0) << k;
@@ -59,15 +63,17 @@ TEST(Importers, TransformsJsonRoundTrip) {
   ASSERT_TRUE(testdata::write_transforms_scene(kDir / "transforms", kN, kW, kH));
   fs::create_directories(kDir / "out");
   // Depth stored in mm (float) with depth_unit_scale_factor 0.001: 1e-4 px after rescale.
-  check_round_trip(manifest_from_transforms(kDir / "transforms" / "transforms.json", kDir / "out" / "t.json"),
-                   kDir / "out" / "t.json", 1e-4);
+  check_round_trip(
+      manifest_from_transforms(kDir / "transforms" / "transforms.json", kDir / "out" / "t.json"),
+      kDir / "out" / "t.json", 1e-4);
 }
 
 TEST(Importers, ColmapRoundTrip) {
   ASSERT_TRUE(testdata::write_colmap_scene(kDir / "colmap", kN, kW, kH));
   fs::create_directories(kDir / "out");
   ColmapImport in{kDir / "colmap" / "sparse", kDir / "colmap" / "depth", {}, 1.0};
-  check_round_trip(manifest_from_colmap(in, kDir / "out" / "c.json"), kDir / "out" / "c.json", 1e-9);
+  check_round_trip(manifest_from_colmap(in, kDir / "out" / "c.json"), kDir / "out" / "c.json",
+                   1e-9);
 }
 
 TEST(Importers, ThesisListRoundTrip) {
@@ -85,11 +91,14 @@ TEST(Importers, RefusalsNameFileAndPlace) {
   ColmapImport in{kDir / "colmap_bad" / "sparse", kDir / "colmap_bad" / "depth", {}, 1.0};
   auto r = manifest_from_colmap(in, kDir / "out" / "x.json");
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("cameras.txt:2: camera model OPENCV is not supported"), std::string::npos)
+  EXPECT_NE(r.error().message.find("cameras.txt:2: camera model OPENCV is not supported"),
+            std::string::npos)
       << r.error().message;
-  auto nodepth = manifest_from_colmap({kDir / "colmap" / "sparse", kDir / "out", {}, 1.0}, kDir / "out" / "x.json");
+  auto nodepth = manifest_from_colmap({kDir / "colmap" / "sparse", kDir / "out", {}, 1.0},
+                                      kDir / "out" / "x.json");
   ASSERT_FALSE(nodepth);
-  EXPECT_NE(nodepth.error().message.find("images.txt:2: no depth map for ref0.png"), std::string::npos)
+  EXPECT_NE(nodepth.error().message.find("images.txt:2: no depth map for ref0.png"),
+            std::string::npos)
       << nodepth.error().message;
 }
 

@@ -153,10 +153,11 @@ TEST_F(RenderTest, SkinTestDropsQuadsAcrossDepthJumps) {
 TEST_F(RenderTest, OffsetAndMillimetreScenesRenderTheSame) {
   BlendMode blend = BlendMode::kZBuffer;
   auto image = [&](const glm::dvec3& offset, double scale, int refs) {
-    std::vector<Component> cs = {
-        analytic_component(testdata::view(0, offset, scale), 160, 120, DepthKind::kZ, offset, scale)};
+    std::vector<Component> cs = {analytic_component(testdata::view(0, offset, scale), 160, 120,
+                                                    DepthKind::kZ, offset, scale)};
     if (refs == 2) {
-      cs.push_back(analytic_component(testdata::view(3, offset, scale), 160, 120, DepthKind::kRange, offset, scale));
+      cs.push_back(analytic_component(testdata::view(3, offset, scale), 160, 120, DepthKind::kRange,
+                                      offset, scale));
     }
     Camera d = *camera_from_look_at(testdata::view(1, offset, scale), 160, 120);
     RenderSettings s;
@@ -166,9 +167,9 @@ TEST_F(RenderTest, OffsetAndMillimetreScenesRenderTheSame) {
   for (int refs : {1, 2, 3}) {
     if (refs == 3) blend = BlendMode::kWeighted, refs = 2;
     Image base = image({0, 0, 0}, 1.0, refs);
-    for (auto [offset, scale] : {std::pair{glm::dvec3(1e5, 1e5, -1e5), 1.0},
-                                 std::pair{glm::dvec3(0.0), 1000.0},
-                                 std::pair{glm::dvec3(1e5, -1e5, 1e5), 1000.0}}) {
+    for (auto [offset, scale] :
+         {std::pair{glm::dvec3(1e5, 1e5, -1e5), 1.0}, std::pair{glm::dvec3(0.0), 1000.0},
+          std::pair{glm::dvec3(1e5, -1e5, 1e5), 1000.0}}) {
       Image other = image(offset, scale, refs);
       std::size_t alpha_differs = 0, close = 0, covered_n = 0;
       Image covered(base.width, base.height, 1);
@@ -180,7 +181,8 @@ TEST_F(RenderTest, OffsetAndMillimetreScenesRenderTheSame) {
           ++covered_n;
           float worst = 0;
           for (int c = 0; c < 3; ++c) {
-            worst = std::max(worst, std::abs(linear_to_srgb(base.at(i, j, c)) - linear_to_srgb(other.at(i, j, c))));
+            worst = std::max(worst, std::abs(linear_to_srgb(base.at(i, j, c)) -
+                                             linear_to_srgb(other.at(i, j, c))));
           }
           close += worst <= 2.f / 255;
         }
@@ -191,7 +193,8 @@ TEST_F(RenderTest, OffsetAndMillimetreScenesRenderTheSame) {
       } else {
         // Measured: z-buffer 96.6% (the mm scene flips ties), weighted blend 100%.
         std::size_t need = blend == BlendMode::kWeighted ? covered_n : covered_n * 95 / 100;
-        EXPECT_GE(close, need) << "blend " << int(blend) << " offset " << offset.x << " scale " << scale;
+        EXPECT_GE(close, need) << "blend " << int(blend) << " offset " << offset.x << " scale "
+                               << scale;
       }
     }
   }
@@ -272,10 +275,10 @@ TEST(Post, DownsampleAveragesCoveredSamples) {
   }
   downsample(2, color, z, ids);
   ASSERT_EQ(color.width, 2);
-  EXPECT_FLOAT_EQ(color.at(0, 0, 0), 0.5f);   // samples 0 and 1
-  EXPECT_FLOAT_EQ(color.at(0, 0, 3), 0.5f);   // 2 of 4 covered
-  EXPECT_FLOAT_EQ(z.at(0, 0), 2.f);           // nearest
-  EXPECT_EQ(ids[0], 1u);                      // ids of the nearest sample
+  EXPECT_FLOAT_EQ(color.at(0, 0, 0), 0.5f);  // samples 0 and 1
+  EXPECT_FLOAT_EQ(color.at(0, 0, 3), 0.5f);  // 2 of 4 covered
+  EXPECT_FLOAT_EQ(z.at(0, 0), 2.f);          // nearest
+  EXPECT_EQ(ids[0], 1u);                     // ids of the nearest sample
   EXPECT_FLOAT_EQ(color.at(1, 0, 3), 0.25f);
 }
 

@@ -1,8 +1,7 @@
 // Scene manifests: forms, depth kinds, depth_scale, depth_channel, PNG16 depth, no-data
 // depth, and the refusals that need no executable.
-#include <gtest/gtest.h>
-
 #include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
@@ -74,7 +73,8 @@ TEST_F(SceneTest, Png16DepthWithScaleAndNamedChannel) {
   // Millimetres in a 16-bit PNG: depth_scale 0.001 gives metres again (to 0.5 mm).
   {
     std::vector<std::uint16_t> mm(ref->depth.pixels.size());
-    for (std::size_t k = 0; k < mm.size(); ++k) mm[k] = std::uint16_t(std::lround(ref->depth.pixels[k] * 1000));
+    for (std::size_t k = 0; k < mm.size(); ++k)
+      mm[k] = std::uint16_t(std::lround(ref->depth.pixels[k] * 1000));
     auto out = OIIO::ImageOutput::create("d16.png");
     OIIO::ImageSpec spec(64, 48, 1, OIIO::TypeDesc::UINT16);
     ASSERT_TRUE(out->open((kDir / "native" / "d16.png").string(), spec));
@@ -119,14 +119,17 @@ TEST_F(SceneTest, RefusalsNameTheFieldAndFile) {
   m["components"][1]["name"] = "ref0";
   auto dup = load(m);
   ASSERT_FALSE(dup);
-  EXPECT_NE(dup.error().message.find("components[1].name: duplicate component name"), std::string::npos);
+  EXPECT_NE(dup.error().message.find("components[1].name: duplicate component name"),
+            std::string::npos);
 
   m = manifest();
   m["components"][0]["color"] = "missing.png";
   auto miss = load(m);
   ASSERT_FALSE(miss);
-  EXPECT_NE(miss.error().message.find("components[0].color: scratch/scene/native/missing.png: no such file"),
-            std::string::npos) << miss.error().message;
+  EXPECT_NE(miss.error().message.find(
+                "components[0].color: scratch/scene/native/missing.png: no such file"),
+            std::string::npos)
+      << miss.error().message;
 
   m = manifest();
   m["components"][0]["depht"] = "x";

@@ -26,9 +26,13 @@ Camera as_form(const Camera& c, int form) {
     j = {{"eyep", {c.eyep.x, c.eyep.y, c.eyep.z}}, {"P", rows_of(c.P * 0.37)}};
   } else {
     Pinhole ph = testdata::pinhole_of(c, form == 1 ? CameraAxes::kOpenCV : CameraAxes::kOpenGL);
-    j = {{"pinhole", {{"fx", ph.fx}, {"fy", ph.fy}, {"cx", ph.cx}, {"cy", ph.cy},
-                      {"world_from_camera", rows_of(ph.world_from_camera)},
-                      {"axes", form == 1 ? "opencv" : "opengl"}}}};
+    j = {{"pinhole",
+          {{"fx", ph.fx},
+           {"fy", ph.fy},
+           {"cx", ph.cx},
+           {"cy", ph.cy},
+           {"world_from_camera", rows_of(ph.world_from_camera)},
+           {"axes", form == 1 ? "opencv" : "opengl"}}}};
   }
   auto r = camera_from_json(j, c.width, c.height, "form");
   EXPECT_TRUE(r);
@@ -45,7 +49,12 @@ TEST(Warp, SelfWarpLandsOnPixelCenters) {
     std::size_t n = 0;
     for_each_warped_pixel(A, disp, 0, disp.height, [&](int i, int j, double x, double y, double d) {
       worst = std::max({worst, std::abs(x - pixel_center(i)), std::abs(y - pixel_center(j))});
-      EXPECT_NEAR(1.0 / d, r.depth.at(i, j) * (kind == DepthKind::kZ ? 1.0 : 1.0 / glm::length(cam.ray(pixel_center(i), pixel_center(j)))), 1e-4);
+      EXPECT_NEAR(
+          1.0 / d,
+          r.depth.at(i, j) * (kind == DepthKind::kZ
+                                  ? 1.0
+                                  : 1.0 / glm::length(cam.ray(pixel_center(i), pixel_center(j)))),
+          1e-4);
       ++n;
     });
     std::size_t valid = 0;
@@ -103,8 +112,8 @@ TEST(Warp, OffsetAndUnitScaleGiveSamePixelPositions) {
     return out;
   };
   auto base = positions({{0, 0, 0}, 1.0});
-  for (Frame f : {Frame{{1e5, 1e5, -1e5}, 1.0}, Frame{{0, 0, 0}, 1000.0},
-                  Frame{{1e5, -1e5, 1e5}, 1000.0}}) {
+  for (Frame f :
+       {Frame{{1e5, 1e5, -1e5}, 1.0}, Frame{{0, 0, 0}, 1000.0}, Frame{{1e5, -1e5, 1e5}, 1000.0}}) {
     auto other = positions(f);
     double worst = 0;
     int both = 0;
@@ -121,9 +130,9 @@ TEST(Warp, OffsetAndUnitScaleGiveSamePixelPositions) {
 TEST(Warp, PointsBehindOrOnTheCameraPlaneAreNotVisible) {
   Camera cam = make({{0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 90.0}, 100, 100);
   EXPECT_TRUE(project(cam, {0, 0, -1}).in_front);
-  EXPECT_FALSE(project(cam, {0, 0, 1}).in_front);      // behind
-  EXPECT_FALSE(project(cam, {1, 1, 0}).in_front);      // on the camera plane (c = 0)
-  EXPECT_FALSE(project(cam, {0, 0, 0}).in_front);      // the eye itself
+  EXPECT_FALSE(project(cam, {0, 0, 1}).in_front);  // behind
+  EXPECT_FALSE(project(cam, {1, 1, 0}).in_front);  // on the camera plane (c = 0)
+  EXPECT_FALSE(project(cam, {0, 0, 0}).in_front);  // the eye itself
   EXPECT_FALSE(project(cam, {1e-300, 0, 1e-320}).in_front);
   // A destination looking away from the whole scene gets no pixel at all, never wrapped
   // ones (a behind point's a/c, b/c can land inside the image).
@@ -181,7 +190,8 @@ TEST(Warp, ObjectTransformMovesThePoints) {
   double worst = 0;
   for_each_warped_pixel(warp_matrix(src, M, dst), disp, 0, disp.height,
                         [&](int i, int j, double x, double y, double) {
-                          glm::dvec3 p = world_point(src, pixel_center(i), pixel_center(j), disp.at(i, j));
+                          glm::dvec3 p =
+                              world_point(src, pixel_center(i), pixel_center(j), disp.at(i, j));
                           Projected q = project(dst, p + glm::dvec3(0.3, -0.2, 0.5));
                           worst = std::max({worst, std::abs(q.x - x), std::abs(q.y - y)});
                         });
@@ -225,8 +235,9 @@ TEST(Warp, SplatKeepsNearestAndIsDeterministic) {
   // Threaded: bit-identical for 1, 2, 3 and 7 threads.
   for (int threads : {1, 2, 3, 7}) {
     DepthBuffer par(d.width, d.height);
-    SplatStats s = splat_depth({{warp_matrix(a, glm::dmat4(1.0), d), &da},
-                                {warp_matrix(b, glm::dmat4(1.0), d), &db}}, par, threads);
+    SplatStats s = splat_depth(
+        {{warp_matrix(a, glm::dmat4(1.0), d), &da}, {warp_matrix(b, glm::dmat4(1.0), d), &db}}, par,
+        threads);
     EXPECT_EQ(par.disparity, one.disparity) << threads << " threads";
     EXPECT_GT(s.pixels_landed, 0u);
   }

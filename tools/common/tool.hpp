@@ -2,10 +2,9 @@
 //   exit 0 ok, 1 failure (bad data, I/O), 2 usage (DESIGN §9).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "core/result.hpp"
 
@@ -46,6 +45,8 @@ inline int parse(CLI::App& app, int argc, char** argv) {
   return -1;
 }
 
-inline void add_version(CLI::App& app) { app.set_version_flag("--version", kVersion); }
+inline void add_version(CLI::App& app) {
+  app.set_version_flag("--version", kVersion);
+}
 
 }  // namespace ibr::tool
