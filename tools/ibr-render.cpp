@@ -1,6 +1,8 @@
 // ibr-render: render a scene from a display camera (DESIGN §6.1, §5.3, §7).
 #include <chrono>
+#include <cmath>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "common/tool.hpp"
@@ -87,16 +89,29 @@ int main(int argc, char** argv) {
       return ibr::tool::usage_error(
           tool, "--aov: unknown AOV \"" + a + "\" (Z, component, source, layer)");
   }
-  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   std::string ext = std::filesystem::path(output).extension().string();
-  if (ext != ".png" && ext != ".exr")
+  if (ext != ".png" && ext != ".exr") {
     return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
-  if ((s.aovs.z || s.aovs.ids()) && ext != ".exr")
+  }
+  if ((s.aovs.z || s.aovs.ids()) && ext != ".exr") {
     return ibr::tool::usage_error(tool, "--aov needs an .exr output");
+  }
+  if (magnify.empty() && (app.count("--zoom") || app.count("--size"))) {
+    return ibr::tool::usage_error(tool, "--zoom and --size go with --magnify");
+  }
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
 
-  auto scene = ibr::load_scene(scene_path);
+  // Disabled components are never opened, but the first one's header is needed when it
+  // gives the default display camera.
+  std::set<std::string> skip(disabled.begin(), disabled.end());
+  if (camera_path.empty()) {
+    auto peek = ibr::load_scene(scene_path, skip);
+    if (!peek) return ibr::tool::report(tool, peek.error());
+    skip.erase(peek->components[0].name);
+  }
+  auto scene = ibr::load_scene(scene_path, skip);
   if (!scene) return ibr::tool::report(tool, scene.error());
-  ibr::Camera display = scene->components[0].camera;
+  ibr::Camera display = scene->components[0].camera;  // unskipped when no --camera
   if (!camera_path.empty()) {
     auto cam = ibr::read_camera_file(camera_path);
     if (!cam) return ibr::tool::report(tool, cam.error());
@@ -113,8 +128,9 @@ int main(int argc, char** argv) {
     double x, y, mw = display.width, mh = display.height;
     if (!parse_pair(magnify, ',', x, y))
       return ibr::tool::usage_error(tool, "--magnify expects X,Y");
-    if (!size.empty() && (!parse_pair(size, 'x', mw, mh) || mw < 1 || mh < 1)) {
-      return ibr::tool::usage_error(tool, "--size expects WxH");
+    if (!size.empty() && (!parse_pair(size, 'x', mw, mh) || mw < 1 || mh < 1 || mw > 16384 ||
+                          mh > 16384 || mw != std::floor(mw) || mh != std::floor(mh))) {
+      return ibr::tool::usage_error(tool, "--size expects WxH, integers in 1..16384");
     }
     auto m = ibr::magnified(display, x, y, zoom, int(mw), int(mh));
     if (!m) return ibr::tool::report(tool, m.error());

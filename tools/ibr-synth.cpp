@@ -1,4 +1,5 @@
 // ibr-synth: synthetic scenes with ground truth (issue "rendering"; thesis Ch. 7 scenes).
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -46,8 +47,9 @@ int main(int argc, char** argv) {
     int w = 0, h = 0;
     char x = 0;
     std::istringstream in(size);
-    if (!(in >> w >> x >> h) || x != 'x' || !in.eof())
-      return ibr::tool::usage_error(tool, "--size expects WxH");
+    if (!(in >> w >> x >> h) || x != 'x' || !in.eof() || w < 8 || h < 8 || w > 8192 || h > 8192) {
+      return ibr::tool::usage_error(tool, "--size expects WxH within 8x8 .. 8192x8192");
+    }
     auto r = ibr::synth::write_scene(name, output, views, w, h);
     if (!r) return ibr::tool::report(tool, r.error());
     if (!quiet) {
@@ -67,6 +69,9 @@ int main(int argc, char** argv) {
     else
       return ibr::tool::usage_error(tool, "--aov: unknown AOV \"" + a + "\" (Z, object)");
   }
+  const std::string ext = std::filesystem::path(output).extension().string();
+  if (ext != ".png" && ext != ".exr") return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
+  if ((o.z || o.object) && ext != ".exr") return ibr::tool::usage_error(tool, "--aov needs an .exr output");
   auto cam = ibr::read_camera_file(camera_path);
   if (!cam) return ibr::tool::report(tool, cam.error());
   if (auto s = ibr::synth::write_ground_truth(name, *cam, o, output); !s)

@@ -183,6 +183,9 @@ Status write_image(const std::filesystem::path& path, const Image& image,
     if (!options.channel_names.empty()) spec.channelnames = options.channel_names;
     if (!png) {
       spec.attribute("compression", "zip");
+      // OpenImageIO stamps EXRs with the current time unless given one; outputs must be
+      // the same bytes for the same inputs.
+      spec.attribute("DateTime", "1970:01:01 00:00:00");
       for (const auto& [name, v] : options.double_attributes) {
         if (v.size() == 3) {
           spec.attribute(name, OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, OIIO::TypeDesc::VEC3),

@@ -214,8 +214,14 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
     t0 = Clock::now();
     out.color = fb.read_color();
   }
-  if (need_z || s.aovs.z || s.fill_holes || s.supersample > 1) out.z = fb.read_depth();
-  if (s.aovs.ids()) out.ids = fb.read_ids();
+  if (need_z || s.aovs.z || s.fill_holes || s.supersample > 1) {
+    out.z = fb.read_depth();  // for the Z AOV, or needed inside (merge, fill, downsample)
+    stats.aov_readbacks += s.aovs.z;
+  }
+  if (s.aovs.ids()) {
+    out.ids = fb.read_ids();
+    ++stats.aov_readbacks;
+  }
   stats.ms_readback = ms_since(t0);
   glBindVertexArray(0);
   return out;
@@ -279,6 +285,7 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items, const C
   st.triangles_culled += o.triangles_culled;
   st.ms_mesh = std::max(st.ms_mesh, o.ms_mesh), st.ms_raster = std::max(st.ms_raster, o.ms_raster);
   st.ms_readback = std::max(st.ms_readback, o.ms_readback);
+  st.aov_readbacks += o.aov_readbacks;
   return mine;
 }
 
@@ -402,8 +409,10 @@ Result<Camera> magnified(const Camera& display, double x, double y, double zoom,
                          int height) {
   if (!(zoom > 0) || !std::isfinite(zoom)) return fail("magnify: zoom must be positive");
   if (!(x >= 0 && x <= display.width && y >= 0 && y <= display.height)) {
-    return fail("magnify: center " + std::to_string(x) + "," + std::to_string(y) +
-                " is outside the display");
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "--magnify %g,%g is outside the %dx%d display", x, y,
+                  display.width, display.height);
+    return fail(buf);
   }
   // New pixel (u, v) sees old (x + (u - width/2) / zoom, y + (v - height/2) / zoom).
   glm::dmat3 P = display.P;
@@ -435,7 +444,6 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     IBR_TRY(r, render_gl(items, display, s, false));
     out = std::move(r);
   }
-  out.stats.aov_readbacks = (s.aovs.z ? 1 : 0) + (s.aovs.ids() ? 1 : 0);
   auto t0 = Clock::now();
   if (ss > 1) downsample(ss, out.color, out.z, out.ids);
   if (s.fill_holes) fill_holes(out.color, out.z);

@@ -37,7 +37,7 @@ Result<SceneRender> render_scene(const Scene& scene, const Camera& display,
   std::vector<std::uint32_t> index;
   data.reserve(scene.components.size());
   for (std::size_t k = 0; k < scene.components.size(); ++k) {
-    if (off.count(scene.components[k].name)) continue;  // never read from disk
+    if (off.count(scene.components[k].name) || scene.components[k].skipped) continue;
     auto d = load_component(scene.components[k]);
     if (!d) return fail_with(scene.components[k].name, d.error());
     out.stats.pixels_warped += d->valid_pixels;

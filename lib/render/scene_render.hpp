@@ -25,7 +25,9 @@ struct SceneRender {
   SceneRenderStats stats;
 };
 
-// Renders every component not named in `disabled` (unknown names are an error).
+// Renders every component not named in `disabled` (unknown names are an error) and not
+// skipped when the scene was loaded (load_scene's `skip`: pass the disabled names there too,
+// so their files are never opened).
 Result<SceneRender> render_scene(const Scene& scene, const Camera& display,
                                  const RenderSettings& settings,
                                  const std::vector<std::string>& disabled);

@@ -77,7 +77,8 @@ Result<std::pair<int, int>> depth_size(const fs::path& path, const std::string& 
   return std::pair<int, int>(info.width, info.height);
 }
 
-ComponentInfo parse_component(const JsonField& f, const fs::path& base) {
+ComponentInfo parse_component(const JsonField& f, const fs::path& base,
+                              const std::set<std::string>& skip) {
   f.require_object();
   f.allow_only({"name", "color", "depth", "depth_kind", "depth_scale", "depth_channel", "depth_max",
                 "camera"});
@@ -96,6 +97,12 @@ ComponentInfo parse_component(const JsonField& f, const fs::path& base) {
   if (auto s = f.find("depth_scale")) c.depth_scale = s->positive_number();
   if (auto s = f.find("depth_channel")) c.depth_channel = s->nonempty_string();
   if (auto s = f.find("depth_max")) c.depth_max = s->positive_number();
+  if (skip.count(c.name)) {
+    // Not opened at all; the camera form is still checked (at a nominal 1x1 size).
+    c.skipped = true;
+    c.camera = parse_camera(f.at("camera"), 1, 1);
+    return c;
+  }
 
   auto info = read_image_info(c.color_path);
   if (!info) f.at("color").error(info.error().message);
@@ -112,7 +119,8 @@ ComponentInfo parse_component(const JsonField& f, const fs::path& base) {
 
 }  // namespace
 
-Result<Scene> scene_from_json(const Json& j, const fs::path& manifest) {
+Result<Scene> scene_from_json(const Json& j, const fs::path& manifest,
+                              const std::set<std::string>& skip) {
   try {
     JsonField root(j, manifest.string(), "");
     root.require_object();
@@ -133,7 +141,7 @@ Result<Scene> scene_from_json(const Json& j, const fs::path& manifest) {
     fs::path base = manifest.parent_path();
     std::set<std::string> names;
     for (std::size_t k = 0; k < comps.size(); ++k) {
-      ComponentInfo c = parse_component(comps.at(k), base);
+      ComponentInfo c = parse_component(comps.at(k), base, skip);
       if (!names.insert(c.name).second) {
         comps.at(k).at("name").error("duplicate component name \"" + c.name + "\"");
       }
@@ -145,9 +153,9 @@ Result<Scene> scene_from_json(const Json& j, const fs::path& manifest) {
   }
 }
 
-Result<Scene> load_scene(const fs::path& manifest) {
+Result<Scene> load_scene(const fs::path& manifest, const std::set<std::string>& skip) {
   IBR_TRY(j, read_json_file(manifest));
-  return scene_from_json(j, manifest);
+  return scene_from_json(j, manifest, skip);
 }
 
 Result<Image> read_depth_file(const fs::path& path, const std::string& channel) {
@@ -171,6 +179,7 @@ Result<Image> read_depth_file(const fs::path& path, const std::string& channel) 
 }
 
 Result<ComponentData> load_component(const ComponentInfo& info) {
+  if (info.skipped) return fail(info.name + ": component was skipped when the scene was loaded");
   ComponentData d;
   IBR_TRY(color, read_color_image(info.color_path));
   IBR_TRY(depth, read_depth_file(info.depth_path, info.depth_channel));

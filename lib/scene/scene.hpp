@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct ComponentInfo {
   std::string depth_channel;  // empty: the single or first channel
   double depth_max = 0.0;     // > 0: stored values >= depth_max are no data (Blender 1e10)
   Camera camera;              // sized from the color image's header
+  bool skipped = false;       // loaded with `skip`: no file opened, camera unsized
 };
 
 struct Scene {
@@ -39,11 +41,15 @@ struct Scene {
 
 // Parses and validates a manifest: fields and types, unique component names, camera forms
 // and their validity, that every referenced file opens as an image, that color and depth
-// sizes agree and that a named depth channel exists. Reads image headers only.
-Result<Scene> load_scene(const std::filesystem::path& manifest);
+// sizes agree and that a named depth channel exists. Reads image headers only, and none of
+// the components named in `skip` (DESIGN §7: what is not drawn is not read); those are
+// marked `skipped` and their files are never opened.
+Result<Scene> load_scene(const std::filesystem::path& manifest,
+                         const std::set<std::string>& skip = {});
 
 // Same, from an already parsed document; `manifest` gives the folder paths resolve against.
-Result<Scene> scene_from_json(const Json& j, const std::filesystem::path& manifest);
+Result<Scene> scene_from_json(const Json& j, const std::filesystem::path& manifest,
+                              const std::set<std::string>& skip = {});
 
 // A component's pixels.
 struct ComponentData {

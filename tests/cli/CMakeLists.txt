@@ -2,7 +2,9 @@
 # relative to tests/). Every test is named cli.*; all but the fixture run in the fixture
 # folder ${IBR_CLI_DATA}, which the fixture test cli.fixture.data fills with the analytic
 # scene in the four input formats and with broken inputs made from it
-# (cli/make-fixtures.sh). The scripts need bash, coreutils and sed only.
+# (cli/make-fixtures.sh). The ibr-render and ibr-synth tests also need the fixture
+# cli.synth.fixture.data, which writes two ibr-synth scenes and display camera files into
+# synth/ there (cli/make-synth-fixtures.sh). The scripts need bash, coreutils and sed only.
 #   ctest -R cli --output-on-failure
 find_program(IBR_BASH bash)
 if(NOT IBR_BASH)
@@ -20,11 +22,14 @@ add_test(NAME cli.fixture.data
 set_tests_properties(cli.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_data TIMEOUT 60
                                                  LABELS cli)
 
-# ibr_cli_test(NAME SCRIPT ARGS...): cli.NAME runs cli/SCRIPT ARGS... in the fixture folder.
+# ibr_cli_test(NAME SCRIPT ARGS...): cli.NAME runs cli/SCRIPT ARGS... in the fixture folder,
+# after the fixtures IBR_CLI_FIXTURES (default ibr_cli_data; the ibr-render and ibr-synth
+# tests also need ibr_cli_synth).
+set(IBR_CLI_FIXTURES ibr_cli_data)
 function(ibr_cli_test name script)
   add_test(NAME cli.${name} COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/${script} ${ARGN}
            WORKING_DIRECTORY ${IBR_CLI_DATA})
-  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED ibr_cli_data TIMEOUT 30
+  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED "${IBR_CLI_FIXTURES}" TIMEOUT 30
                                               LABELS cli)
 endfunction()
 
@@ -43,7 +48,7 @@ function(ibr_cli_error name tool code regex output)
 endfunction()
 
 # --- help, version, man pages ---------------------------------------------------------------
-foreach(tool ibr-scene ibr-info)
+foreach(tool ibr-scene ibr-info ibr-render ibr-synth)
   string(REPLACE "ibr-" "" short ${tool})
   ibr_cli_test(${short}.help check-help.sh $<TARGET_FILE:${tool}> ${tool})
   ibr_cli_test(${short}.man_options check-man-options.sh $<TARGET_FILE:${tool}>
@@ -204,3 +209,129 @@ ibr_cli_error(scene.error.colmap_missing_color ibr-scene 1
 # -o naming the conversion's own input is refused.
 ibr_cli_test(scene.error.output_is_input check-output-is-input.sh $<TARGET_FILE:ibr-scene>)
 
+# --- ibr-synth: scenes with ground truth (the fixture writes synth/ for the render tests) ----
+add_test(NAME cli.synth.fixture.data
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/make-synth-fixtures.sh $<TARGET_FILE:ibr-synth>
+                 $<TARGET_FILE:ibr-scene> synth
+         WORKING_DIRECTORY ${IBR_CLI_DATA})
+set_tests_properties(cli.synth.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_synth
+                     FIXTURES_REQUIRED ibr_cli_data TIMEOUT 60 LABELS cli)
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth)  # every test below needs synth/
+
+foreach(case list ground_truth without deterministic)
+  ibr_cli_test(synth.${case} check-synth.sh $<TARGET_FILE:ibr-synth> ${case})
+endforeach()
+
+ibr_cli_error(synth.usage.no_name ibr-synth 2 [[give a scene name \(or --list\)]] @OUT@/scene
+              -o @OUT@/scene)
+ibr_cli_error(synth.usage.no_output ibr-synth 2 [[-o/--output is required]] - dining)
+ibr_cli_error(synth.usage.without_without_render ibr-synth 2 [[--without and --aov go with --render]]
+              @OUT@/scene dining -o @OUT@/scene --without plate0)
+ibr_cli_error(synth.usage.aov_without_render ibr-synth 2 [[--without and --aov go with --render]]
+              @OUT@/scene dining -o @OUT@/scene --aov Z)
+ibr_cli_error(synth.usage.bad_size ibr-synth 2 [[--size expects WxH]] @OUT@/scene
+              dining -o @OUT@/scene --size 160)
+ibr_cli_error(synth.usage.bad_size_zero ibr-synth 2 [[--size]] @OUT@/scene
+              dining -o @OUT@/scene --size 0x0)
+ibr_cli_error(synth.usage.views_zero ibr-synth 2 [[--views: .*0]] @OUT@/scene
+              dining -o @OUT@/scene --views 0)
+ibr_cli_error(synth.usage.unknown_aov ibr-synth 2 [[--aov: unknown AOV "depth" \(Z, object\)]]
+              @OUT@/gt.exr dining --render synth/cam/ok.json -o @OUT@/gt.exr --aov depth)
+ibr_cli_error(synth.usage.unknown_flag ibr-synth 2 [[not expected: --bogus]] - dining --bogus)
+ibr_cli_error(synth.error.unknown_scene ibr-synth 1
+              [[unknown scene "diner" \(scenes: dining, teapot, statue, office\)]] @OUT@/scene
+              diner -o @OUT@/scene)
+ibr_cli_error(synth.error.unknown_scene_render ibr-synth 1 [[unknown scene "diner"]] @OUT@/gt.png
+              diner --render synth/cam/ok.json -o @OUT@/gt.png)
+ibr_cli_error(synth.error.unknown_object ibr-synth 1
+              [[unknown object "plate9" in scene dining \(objects: floor, .*plate0.*\)]] @OUT@/gt.png
+              dining --render synth/cam/ok.json --without plate0,plate9 -o @OUT@/gt.png)
+ibr_cli_error(synth.error.camera_width_zero ibr-synth 1
+              [[synth/cam/width_zero\.json: width and height must be in 1\.\.65536, got 0x120]]
+              @OUT@/gt.png dining --render synth/cam/width_zero.json -o @OUT@/gt.png)
+ibr_cli_error(synth.error.no_such_camera ibr-synth 1 [[synth/cam/nope\.json: no such file]]
+              @OUT@/gt.png dining --render synth/cam/nope.json -o @OUT@/gt.png)
+ibr_cli_error(synth.error.output_folder_missing ibr-synth 1
+              [[@OUT@/missing/gt\.png: cannot write: folder does not exist]] @OUT@/missing/gt.png
+              dining --render synth/cam/ok.json -o @OUT@/missing/gt.png)
+
+# --- ibr-render: modes, AOVs, --stats and the economy of DESIGN §7, determinism ----------------
+foreach(mode point line triangle)
+  ibr_cli_test(render.mode.${mode} check-render.sh $<TARGET_FILE:ibr-render> mode ${mode})
+endforeach()
+foreach(case aov stats options keeps_output)
+  ibr_cli_test(render.${case} check-render.sh $<TARGET_FILE:ibr-render> ${case})
+endforeach()
+foreach(case disable unread aov point)
+  ibr_cli_test(render.economy.${case} check-render.sh $<TARGET_FILE:ibr-render> economy_${case})
+endforeach()
+foreach(format png exr)
+  foreach(mode point triangle)
+    ibr_cli_test(render.deterministic.${mode}_${format} check-render.sh $<TARGET_FILE:ibr-render>
+                 deterministic ${format} ${mode})
+  endforeach()
+endforeach()
+foreach(mode triangle line)
+  ibr_cli_test(render.threads.${mode} check-render.sh $<TARGET_FILE:ibr-render> threads ${mode})
+endforeach()
+
+# ibr_cli_render_error(NAME CODE REGEX OUTPUT ARGS...): ibr-render -s synth/dining/scene.json
+# ARGS... fails with CODE (see ibr_cli_error).
+function(ibr_cli_render_error name code regex output)
+  ibr_cli_error(render.${name} ibr-render ${code} "${regex}" "${output}"
+                -s synth/dining/scene.json ${ARGN})
+endfunction()
+ibr_cli_render_error(usage.unknown_mode 2 [[--mode: quad not in \{point,line,triangle\}]]
+                     @OUT@/out.png --mode quad -o @OUT@/out.png)
+ibr_cli_render_error(usage.aov_png 2 [[--aov needs an \.exr output]] @OUT@/out.png
+                     --aov Z -o @OUT@/out.png)
+ibr_cli_render_error(usage.unknown_aov 2 [[--aov: unknown AOV "depth" \(Z, component, source, layer\)]]
+                     @OUT@/out.exr --aov Z,depth -o @OUT@/out.exr)
+ibr_cli_render_error(usage.output_tga 2 [[-o must end in \.png or \.exr]] @OUT@/out.tga
+                     -o @OUT@/out.tga)
+# (No "]" in a regex here: an unbalanced bracket stops CMake from splitting the list of args.)
+ibr_cli_render_error(usage.threshold_zero 2 [[--threshold must be in \(0, 1.]] @OUT@/out.png
+                     --threshold 0 -o @OUT@/out.png)
+ibr_cli_render_error(usage.threshold_above_one 2 [[--threshold must be in \(0, 1.]]
+                     @OUT@/out.png --threshold 1.5 -o @OUT@/out.png)
+ibr_cli_render_error(usage.width_zero 2 [[--width: .*0]] @OUT@/out.png
+                     --width 0 -o @OUT@/out.png)
+ibr_cli_render_error(usage.bad_magnify 2 [[--magnify expects X,Y]] @OUT@/out.png
+                     --magnify 80 -o @OUT@/out.png)
+ibr_cli_render_error(usage.no_output 2 [[--output is required]] -)
+ibr_cli_render_error(usage.unknown_flag 2 [[not expected: --bogus]] @OUT@/out.png
+                     --bogus -o @OUT@/out.png)
+ibr_cli_error(render.usage.no_scene ibr-render 2 [[--scene is required]] @OUT@/out.png
+              -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_width_zero 1
+                     [[synth/cam/width_zero\.json: width and height must be in 1\.\.65536, got 0x120]]
+                     @OUT@/out.png --camera synth/cam/width_zero.json -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_height_negative 1
+                     [[synth/cam/height_negative\.json: width and height must be in 1\.\.65536, got 160x-5]]
+                     @OUT@/out.png --camera synth/cam/height_negative.json -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_width_fraction 1
+                     [[synth/cam/width_fraction\.json: width: expected an integer, got 160\.5]]
+                     @OUT@/out.png --camera synth/cam/width_fraction.json -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_width_string 1
+                     [[synth/cam/width_string\.json: width: expected an integer, got "160"]]
+                     @OUT@/out.png --camera synth/cam/width_string.json -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_malformed 1 [[synth/cam/malformed\.json:4:[0-9]+: syntax error]]
+                     @OUT@/out.png --camera synth/cam/malformed.json -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_no_form 1 [[synth/cam/no_form\.json: no camera form]]
+                     @OUT@/out.png --camera synth/cam/no_form.json -o @OUT@/out.png)
+ibr_cli_render_error(error.no_such_camera 1 [[synth/cam/nope\.json: no such file]]
+                     @OUT@/out.png --camera synth/cam/nope.json -o @OUT@/out.png)
+ibr_cli_error(render.error.no_such_scene ibr-render 1 [[synth/nope\.json: no such file]]
+              @OUT@/out.png -s synth/nope.json -o @OUT@/out.png)
+ibr_cli_render_error(error.output_folder_missing 1
+                     [[@OUT@/missing/out\.png: cannot write: folder does not exist]]
+                     @OUT@/missing/out.png -o @OUT@/missing/out.png)
+ibr_cli_render_error(error.output_is_folder 1 [[synth/folder\.png: cannot write: is a folder]] -
+                     -o synth/folder.png)
+ibr_cli_render_error(error.disable_unknown 1
+                     [[synth/dining/scene\.json: no component named "ref9"]] @OUT@/out.png
+                     --disable ref0,ref9 -o @OUT@/out.png)
+ibr_cli_render_error(error.magnify_outside 1 [[--magnify -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
+                     @OUT@/out.png --magnify 500,500 -o @OUT@/out.png)
+ibr_cli_render_error(error.magnify_negative 1 [[--magnify -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
+                     @OUT@/out.png --magnify -1,60 -o @OUT@/out.png)

@@ -19,14 +19,19 @@ options_section=$(awk '/^\.SH/ { on = ($0 ~ /^\.SH +"?OPTIONS"?$/) } on' <<<"$te
 [[ -n $options_section ]] || fail "$page has no OPTIONS section"
 mapfile -t from_man < <(options <<<"$options_section")
 [[ ${#from_help[@]} -gt 0 ]] || fail "no long option found in --help"
+# Membership by associative arrays, not `printf ... | grep -q`: under pipefail that pipeline
+# fails at random when grep exits at its first match and printf gets SIGPIPE.
+declare -A in_help=() in_man=()
+for o in "${from_help[@]}"; do in_help[$o]=1; done
+for o in "${from_man[@]}"; do in_man[$o]=1; done
 missing=()
 for o in "${from_help[@]}"; do
-  printf '%s\n' "${from_man[@]}" | grep -qxF -- "$o" || missing+=("$o")
+  [[ -n ${in_man[$o]:-} ]] || missing+=("$o")
 done
 [[ ${#missing[@]} -eq 0 ]] || fail "$page lacks ${missing[*]} (printed by --help)"
 extra=()
 for o in "${from_man[@]}"; do
-  printf '%s\n' "${from_help[@]}" | grep -qxF -- "$o" || extra+=("$o")
+  [[ -n ${in_help[$o]:-} ]] || extra+=("$o")
 done
 [[ ${#extra[@]} -eq 0 ]] || fail "$page names ${extra[*]}, which --help does not print"
 # Short options: each "-x," of --help appears as "-x" in the page too.

@@ -41,3 +41,85 @@ new_scratch() {
   scratch=$(mktemp -d "${TMPDIR:-/tmp}/ibr-cli.XXXXXX")
   trap 'rm -rf -- "$scratch"' EXIT
 }
+
+# png_info FILE: "W H BITDEPTH COLORTYPE" from the IHDR chunk (color type 6 = RGBA), after
+# checking the PNG signature; fails the test otherwise.
+png_info() {
+  local sig b
+  sig=$(head -c 8 -- "$1" | od -An -tx1 | tr -d ' \n')
+  [[ $sig == 89504e470d0a1a0a ]] || fail "$1 is not a PNG (signature $sig)"
+  read -r -a b < <(od -An -tu1 -j16 -N10 -- "$1" | tr -s ' \n' ' ')
+  echo $(((b[0] << 24) | (b[1] << 16) | (b[2] << 8) | b[3])) \
+    $(((b[4] << 24) | (b[5] << 16) | (b[6] << 8) | b[7])) "${b[8]}" "${b[9]}"
+}
+
+# exr_channels FILE: the channel names of an OpenEXR file's header ("channels" attribute of
+# type chlist, within the first 4 KiB), one a line, in file order; returns 1 when FILE is not an
+# OpenEXR file or has no channel list. Reads the header bytes with od (no OpenEXR tool needed).
+exr_channels() {
+  local -a b
+  read -r -a b < <(od -An -v -tu1 -N 4096 -- "$1" | tr -s ' \n' ' ')
+  local n=${#b[@]} p=8 name type size end saved hex ch s
+  [[ $n -ge 8 && ${b[0]} -eq 118 && ${b[1]} -eq 47 && ${b[2]} -eq 49 && ${b[3]} -eq 1 ]] || return 1
+  # _exr_cstr: the NUL-terminated string at byte $p into $s; $p moves past its NUL.
+  _exr_cstr() {
+    s=
+    while ((p < n && b[p] != 0)); do
+      printf -v hex '%02x' "${b[p]}"
+      printf -v ch "\\x$hex"
+      s+=$ch
+      ((p++))
+    done
+    ((p++))
+  }
+  local found=1
+  while ((p < n)); do
+    _exr_cstr; name=$s
+    [[ -z $name ]] && break  # end of the header
+    _exr_cstr; type=$s
+    ((p + 4 <= n)) || return 1
+    size=$((b[p] | (b[p + 1] << 8) | (b[p + 2] << 16) | (b[p + 3] << 24)))
+    ((p += 4))
+    if [[ $name == channels && $type == chlist ]]; then
+      found=0
+      end=$((p + size))
+      saved=$p
+      while ((p < end)); do
+        _exr_cstr
+        [[ -z $s ]] && break
+        printf '%s\n' "$s"
+        ((p += 16))  # pixel type, pLinear + reserved, x and y sampling
+      done
+      p=$saved
+    fi
+    ((p += size))
+  done
+  return $found
+}
+
+# exr_mask_date IN OUT: copies the OpenEXR file IN to OUT with the value of its "capDate"
+# header attribute (a time stamp, if any) zeroed, so two files can be compared for their
+# pixels and every other header field.
+exr_mask_date() {
+  cp -- "$1" "$2" || fail "cannot copy $1"
+  local off size
+  off=$(grep -abo 'capDate' -- "$2" | head -n 1 | cut -d: -f1)
+  [[ -n $off ]] || return 0
+  # "capDate\0" "string\0" then a 4-byte little-endian size, then the value.
+  size=$(od -An -tu1 -j $((off + 15)) -N4 -- "$2" | awk '{ print $1 + 256 * ($2 + 256 * ($3 + 256 * $4)) }')
+  head -c "$size" /dev/zero | dd of="$2" bs=1 seek=$((off + 19)) conv=notrunc status=none ||
+    fail "cannot mask the time stamp of $2"
+}
+
+# wait_next_second: returns once the wall-clock second has changed (so two runs straddle a
+# time stamp boundary and a time stamp in an output shows as a difference).
+wait_next_second() {
+  local s=${EPOCHSECONDS:-$(date +%s)}
+  while [[ ${EPOCHSECONDS:-$(date +%s)} == "$s" ]]; do sleep 0.05; done
+}
+
+# json_int FILE KEY: the integer value of "KEY": N in FILE (compact or spaced JSON); empty
+# when absent.
+json_int() {
+  grep -oE "\"$2\": *-?[0-9]+" -- "$1" | head -n 1 | grep -oE -- '-?[0-9]+$'
+}

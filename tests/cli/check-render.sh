@@ -1,0 +1,218 @@
+#!/usr/bin/env bash
+# check-render.sh IBR_RENDER CASE [ARG...]   (run in the fixture folder, after
+# make-synth-fixtures.sh; the scene is synth/dining, 2 components of 160x120)
+#
+#   mode M                 --mode M (point | line | triangle) writes an 8-bit RGBA PNG of
+#                          the camera's size; nothing printed
+#   aov                    an EXR has channels R, G, B, A; with --aov Z,component,source,layer
+#                          those four more
+#   stats                  --stats prints one line on stderr: a JSON object with the counters
+#                          and the "ms" times
+#   options                --width/--height, --magnify/--zoom/--size, --supersample,
+#                          --fill-holes, --blend weighted, --shade-components, --point-size,
+#                          --threshold 1 give images of the expected size
+#   economy_disable        --disable ref1 loads one component less (DESIGN §7)
+#   economy_unread         a disabled component is not read from disk: its files deleted,
+#                          the render still succeeds
+#   economy_aov            aov_readbacks is 0 without --aov and > 0 with it
+#   economy_point          point mode builds no triangle; triangle mode does
+#   deterministic F M      the same command twice gives the same bytes (format F = png | exr,
+#                          mode M); the EXR runs straddle a second, so a time stamp shows
+#   threads M              LP_NUM_THREADS=1 and the default thread count give the same PNG
+#                          and the same EXR (time stamps masked), mode M
+#   keeps_output           failed renders leave an existing output file as it was
+set -uo pipefail
+source "$(dirname -- "$0")/lib.sh"
+
+[[ $# -ge 2 ]] || { echo "usage: check-render.sh IBR_RENDER CASE [ARG...]" >&2; exit 2; }
+ibr_render=$1
+case=$2
+shift 2
+scene=synth/dining/scene.json
+cam=synth/cam/ok.json
+dir=out/render-$case${1:+-$1}${2:+-$2}
+rm -rf -- "$dir"
+mkdir -p -- "$dir"
+new_scratch
+all_aovs=Z,component,source,layer
+
+# render ARGS...: ibr-render -s SCENE --camera CAM ARGS...; exit 0 and nothing printed
+# (stderr is kept in $scratch/stderr for --stats).
+render() {
+  run_capture "$scratch" "$ibr_render" -s "$scene" --camera "$cam" "$@"
+  expect_rc 0 "$scratch" "ibr-render $*"
+  [[ ! -s $scratch/stdout ]] || { show "$scratch" >&2; fail "ibr-render $*: printed on stdout"; }
+  if [[ " $* " != *" --stats "* && -s $scratch/stderr ]]; then
+    show "$scratch" >&2
+    fail "ibr-render $*: printed on stderr"
+  fi
+}
+# stat KEY: the counter KEY of the last --stats render.
+stat() {
+  local v
+  v=$(json_int "$scratch/stderr" "$1")
+  [[ -n $v ]] || { show "$scratch" >&2; fail "--stats: no \"$1\""; }
+  echo "$v"
+}
+expect_png() {  # FILE W H
+  [[ -s $1 ]] || fail "$1 not written"
+  [[ $(png_info "$1") == "$2 $3 8 6" ]] || fail "$1: $(png_info "$1") (W H bits type), expected $2 $3 8 6"
+}
+channels() { exr_channels "$1" | sort | tr '\n' ' '; }
+
+case $case in
+  mode)
+    mode=$1
+    render --mode "$mode" -o "$dir/$mode.png"
+    expect_png "$dir/$mode.png" 160 120
+    no_temp_files "$dir"
+    [[ $(find "$dir" -mindepth 1 | wc -l) -eq 1 ]] || fail "other files in $dir: $(ls -A "$dir")"
+    ;;
+  aov)
+    render -o "$dir/plain.exr"
+    [[ $(head -c 4 "$dir/plain.exr" | od -An -tx1 | tr -d ' \n') == 762f3101 ]] || fail "plain.exr is not an OpenEXR file"
+    [[ $(channels "$dir/plain.exr") == "A B G R " ]] || fail "plain.exr: channels $(channels "$dir/plain.exr")"
+    render -o "$dir/aov.exr" --aov "$all_aovs"
+    for name in Z component source layer; do
+      grep -aq "$name" "$dir/aov.exr" || fail "aov.exr: no \"$name\" in the header"
+    done
+    [[ $(channels "$dir/aov.exr") == "A B G R Z component layer source " ]] ||
+      fail "aov.exr: channels $(channels "$dir/aov.exr"), expected A B G R Z component layer source"
+    render --mode point -o "$dir/point.exr" --aov source
+    [[ $(channels "$dir/point.exr") == "A B G R source " ]] || fail "point.exr: channels $(channels "$dir/point.exr")"
+    no_temp_files "$dir"
+    ;;
+  stats)
+    render -o "$dir/out.png" --stats
+    mapfile -t lines <"$scratch/stderr"
+    [[ ${#lines[@]} -eq 1 ]] || { show "$scratch" >&2; fail "--stats: ${#lines[@]} lines on stderr, expected 1"; }
+    line=${lines[0]}
+    [[ $line == "{"*"}" ]] || fail "--stats: not a JSON object: $line"
+    for key in components_loaded pixels_warped points_drawn triangles_built triangles_drawn \
+      triangles_skin triangles_culled aov_readbacks; do
+      [[ $line =~ \"$key\":\ *[0-9]+ ]] || fail "--stats: no integer \"$key\": $line"
+    done
+    [[ $line =~ \"ms\":\ *\{[^}]*\} ]] || fail "--stats: no \"ms\" object: $line"
+    [[ $(tr -cd '{' <<<"$line" | wc -c) -eq $(tr -cd '}' <<<"$line" | wc -c) ]] || fail "unbalanced JSON"
+    [[ $(stat components_loaded) -eq 2 ]] || fail "components_loaded $(stat components_loaded), expected 2"
+    [[ $(stat pixels_warped) -gt 0 && $(stat triangles_drawn) -gt 0 ]] || fail "nothing warped or drawn: $line"
+    expect_png "$dir/out.png" 160 120
+    ;;
+  options)
+    render -o "$dir/w80.png" --width 80
+    expect_png "$dir/w80.png" 80 60
+    render -o "$dir/h60.png" --height 60
+    expect_png "$dir/h60.png" 80 60
+    render -o "$dir/w64h64.png" --width 64 --height 64
+    expect_png "$dir/w64h64.png" 64 64
+    render -o "$dir/mag.png" --magnify 80,60 --zoom 4 --size 64x48
+    expect_png "$dir/mag.png" 64 48
+    render -o "$dir/mag_default.png" --magnify 80,60
+    expect_png "$dir/mag_default.png" 160 120
+    render -o "$dir/ss.png" --supersample 2 --fill-holes --blend weighted --shade-components
+    expect_png "$dir/ss.png" 160 120
+    render -o "$dir/pt.png" --mode point --point-size 2 --blend weighted --fill-holes
+    expect_png "$dir/pt.png" 160 120
+    render -o "$dir/t1.png" --threshold 1 -q
+    expect_png "$dir/t1.png" 160 120
+    if cmp -s "$dir/ss.png" "$dir/t1.png"; then fail "--supersample 2 ... and --threshold 1 gave the same image"; fi
+    render -o "$dir/default_cam.png"   # without --camera: the first component's camera
+    ;;
+  economy_disable)
+    render -o "$dir/all.png" --stats
+    all_loaded=$(stat components_loaded) all_warped=$(stat pixels_warped)
+    render -o "$dir/one.png" --stats --disable ref1
+    one_loaded=$(stat components_loaded) one_warped=$(stat pixels_warped)
+    [[ $one_loaded -eq $((all_loaded - 1)) ]] ||
+      fail "--disable ref1: components_loaded $one_loaded, expected $((all_loaded - 1))"
+    [[ $one_warped -lt $all_warped ]] || fail "--disable ref1: pixels_warped $one_warped, not < $all_warped"
+    render -o "$dir/none.png" --stats --disable ref0,ref1
+    [[ $(stat components_loaded) -eq 0 && $(stat pixels_warped) -eq 0 ]] ||
+      fail "--disable ref0,ref1: $(<"$scratch/stderr")"
+    ;;
+  economy_unread)
+    mkdir -p -- "$dir/scene"
+    cp -- synth/dining/* "$dir/scene/"
+    rm -- "$dir/scene/ref1.png" "$dir/scene/ref1_depth.exr" "$dir/scene/ref1_object.exr"
+    run_capture "$scratch" "$ibr_render" -s "$dir/scene/scene.json" --camera "$cam" --disable ref1 \
+      -o "$dir/out.png" --stats
+    expect_rc 0 "$scratch" "--disable ref1 with ref1's files deleted"
+    [[ $(stat components_loaded) -eq 1 ]] || fail "components_loaded $(stat components_loaded), expected 1"
+    expect_png "$dir/out.png" 160 120
+    ;;
+  economy_aov)
+    render -o "$dir/plain.exr" --stats
+    [[ $(stat aov_readbacks) -eq 0 ]] || fail "no --aov: aov_readbacks $(stat aov_readbacks), expected 0"
+    render -o "$dir/plain.png" --stats --mode line
+    [[ $(stat aov_readbacks) -eq 0 ]] || fail "line, no --aov: aov_readbacks $(stat aov_readbacks), expected 0"
+    render -o "$dir/z.exr" --stats --aov Z
+    [[ $(stat aov_readbacks) -gt 0 ]] || fail "--aov Z: aov_readbacks 0"
+    render -o "$dir/ids.exr" --stats --aov component
+    [[ $(stat aov_readbacks) -gt 0 ]] || fail "--aov component: aov_readbacks 0"
+    ;;
+  economy_point)
+    render -o "$dir/point.png" --stats --mode point
+    for key in triangles_built triangles_drawn triangles_skin triangles_culled; do
+      [[ $(stat $key) -eq 0 ]] || fail "point mode: $key $(stat $key), expected 0"
+    done
+    [[ $(stat points_drawn) -gt 0 ]] || fail "point mode: points_drawn 0"
+    [[ $(stat points_drawn) -eq $(stat pixels_warped) ]] ||
+      fail "point mode: points_drawn $(stat points_drawn) != pixels_warped $(stat pixels_warped)"
+    render -o "$dir/triangle.png" --stats --mode triangle
+    [[ $(stat triangles_built) -gt 0 ]] || fail "triangle mode: triangles_built 0"
+    ;;
+  deterministic)
+    format=$1 mode=$2
+    extra=()
+    [[ $format == exr ]] && extra=(--aov "$all_aovs")
+    render --mode "$mode" -o "$dir/a.$format" "${extra[@]}"
+    [[ $format == exr ]] && wait_next_second
+    render --mode "$mode" -o "$dir/b.$format" "${extra[@]}"
+    if [[ $format == exr ]]; then
+      exr_mask_date "$dir/a.exr" "$dir/a.masked"
+      exr_mask_date "$dir/b.exr" "$dir/b.masked"
+      cmp -- "$dir/a.masked" "$dir/b.masked" >&2 || fail "$mode: two runs gave different EXR pixels or header"
+    fi
+    cmp -- "$dir/a.$format" "$dir/b.$format" >&2 ||
+      fail "$mode: two runs gave different .$format bytes$([[ $format == exr ]] && echo ' (only the capDate time stamp differs)')"
+    ;;
+  threads)
+    mode=$1
+    for n in 1 default; do
+      if [[ $n == 1 ]]; then
+        export LP_NUM_THREADS=1
+      else
+        unset LP_NUM_THREADS
+      fi
+      render --mode "$mode" -o "$dir/$n.png"
+      render --mode "$mode" -o "$dir/$n.exr" --aov "$all_aovs"
+      exr_mask_date "$dir/$n.exr" "$dir/$n.masked"
+    done
+    cmp -- "$dir/1.png" "$dir/default.png" >&2 || fail "$mode: LP_NUM_THREADS=1 and the default differ (PNG)"
+    cmp -- "$dir/1.masked" "$dir/default.masked" >&2 ||
+      fail "$mode: LP_NUM_THREADS=1 and the default differ (EXR with AOVs)"
+    ;;
+  keeps_output)
+    for f in out.png out.exr; do printf 'precious\n' >"$dir/$f"; done
+    # fails CODE ARGS...: ibr-render -s SCENE ARGS... exits with CODE.
+    fails() {
+      local code=$1
+      shift
+      run_capture "$scratch" "$ibr_render" -s "$scene" "$@"
+      expect_rc "$code" "$scratch" "ibr-render $*"
+    }
+    fails 1 --camera "$cam" --disable ref9 -o "$dir/out.png"
+    fails 1 --camera "$cam" --magnify 999,999 -o "$dir/out.png"
+    fails 1 --camera synth/cam/width_zero.json -o "$dir/out.png"
+    fails 1 --camera synth/cam/nope.json -o "$dir/out.exr"
+    fails 2 --camera "$cam" --aov depth -o "$dir/out.exr"
+    fails 2 --camera "$cam" --mode quad -o "$dir/out.png"
+    for f in out.png out.exr; do
+      [[ $(<"$dir/$f") == precious ]] || fail "$dir/$f was modified by a failed render"
+    done
+    no_temp_files "$dir"
+    [[ $(find "$dir" -mindepth 1 | wc -l) -eq 2 ]] || fail "files appeared in $dir: $(ls -A "$dir")"
+    ;;
+  *) fail "unknown case $case" ;;
+esac
+echo "ok: ibr-render $case $*"

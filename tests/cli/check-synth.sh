@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# check-synth.sh IBR_SYNTH CASE   (run in the fixture folder, after make-synth-fixtures.sh)
+#
+#   list           --list prints the four scenes with their objects, nothing on stderr
+#   ground_truth   --render CAM -o gt.exr --aov Z,object: an OpenEXR file with channels
+#                  R, G, B, A, Z, object; without --aov only R, G, B, A; -o gt.png: an 8-bit
+#                  RGBA PNG of the camera's size
+#   without        --render CAM --without plate0 writes an image that differs from the full
+#                  scene's; --without plate0,cup (a list) works too
+#   deterministic  the same --render twice gives the same bytes, PNG and EXR (the EXR runs
+#                  straddle a second, so a time stamp in the header shows)
+set -uo pipefail
+source "$(dirname -- "$0")/lib.sh"
+
+[[ $# -eq 2 ]] || { echo "usage: check-synth.sh IBR_SYNTH CASE" >&2; exit 2; }
+ibr_synth=$1
+case=$2
+cam=synth/cam/ok.json
+dir=out/synth-$case
+rm -rf -- "$dir"
+mkdir -p -- "$dir"
+new_scratch
+
+# ok COMMAND...: runs COMMAND; exit 0, nothing on stdout or stderr.
+ok() {
+  run_capture "$scratch" "$@"
+  expect_rc 0 "$scratch" "$(basename -- "$1") ${*:2}"
+  [[ ! -s $scratch/stdout && ! -s $scratch/stderr ]] || { show "$scratch" >&2; fail "printed: $*"; }
+}
+channels() { exr_channels "$1" | sort | tr '\n' ' '; }
+
+case $case in
+  list)
+    run_capture "$scratch" "$ibr_synth" --list
+    expect_rc 0 "$scratch" "ibr-synth --list"
+    [[ ! -s $scratch/stderr ]] || { show "$scratch" >&2; fail "--list printed on stderr"; }
+    mapfile -t lines <"$scratch/stdout"
+    [[ ${#lines[@]} -eq 4 ]] || { show "$scratch" >&2; fail "--list: ${#lines[@]} lines, expected 4"; }
+    names=()
+    for l in "${lines[@]}"; do
+      [[ $l =~ ^([a-z]+):(\ [a-z_0-9]+)+$ ]] || { show "$scratch" >&2; fail "--list: unexpected line: $l"; }
+      names+=("${BASH_REMATCH[1]}")
+    done
+    [[ ${names[*]} == "dining teapot statue office" ]] || fail "--list: scenes ${names[*]}"
+    [[ " ${lines[0]} " == *" plate0 "* && " ${lines[0]} " == *" teapot "* ]] || fail "dining lacks plate0/teapot"
+    [[ " ${lines[1]} " == *" lid "* && " ${lines[1]} " == *" spout "* ]] || fail "teapot lacks lid/spout"
+    ;;
+  ground_truth)
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/gt.exr" --aov Z,object
+    [[ $(head -c 4 "$dir/gt.exr" | od -An -tx1 | tr -d ' \n') == 762f3101 ]] || fail "gt.exr is not an OpenEXR file"
+    grep -aq object "$dir/gt.exr" || fail "gt.exr: no \"object\" in the header"
+    [[ $(channels "$dir/gt.exr") == "A B G R Z object " ]] ||
+      fail "gt.exr: channels $(channels "$dir/gt.exr"), expected A B G R Z object"
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/plain.exr"
+    [[ $(channels "$dir/plain.exr") == "A B G R " ]] ||
+      fail "plain.exr: channels $(channels "$dir/plain.exr"), expected A B G R"
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/gt.png"
+    [[ $(png_info "$dir/gt.png") == "160 120 8 6" ]] ||
+      fail "gt.png: $(png_info "$dir/gt.png"), expected 160x120 8-bit RGBA (160 120 8 6)"
+    no_temp_files "$dir"
+    ;;
+  without)
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/all.png"
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/no_plate.png" --without plate0
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/no_plate_cup.png" --without plate0,cup
+    for f in no_plate no_plate_cup; do
+      [[ $(png_info "$dir/$f.png") == "160 120 8 6" ]] || fail "$f.png: $(png_info "$dir/$f.png")"
+    done
+    if cmp -s "$dir/all.png" "$dir/no_plate.png"; then fail "--without plate0 changed nothing"; fi
+    if cmp -s "$dir/no_plate.png" "$dir/no_plate_cup.png"; then fail "--without plate0,cup = --without plate0"; fi
+    ;;
+  deterministic)
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/a.png"
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/a.exr" --aov Z,object
+    wait_next_second
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/b.png"
+    ok "$ibr_synth" dining --render "$cam" -o "$dir/b.exr" --aov Z,object
+    cmp -- "$dir/a.png" "$dir/b.png" >&2 || fail "two runs gave different PNGs"
+    exr_mask_date "$dir/a.exr" "$dir/a.masked"
+    exr_mask_date "$dir/b.exr" "$dir/b.masked"
+    cmp -- "$dir/a.masked" "$dir/b.masked" >&2 || fail "two runs gave different EXR pixels or header"
+    cmp -- "$dir/a.exr" "$dir/b.exr" >&2 ||
+      fail "two runs a second apart gave different EXR bytes (only the capDate time stamp differs)"
+    ;;
+  *) fail "unknown case $case" ;;
+esac
+echo "ok: ibr-synth $case"
