@@ -2,7 +2,8 @@
 // start (the performance targets). Loads the components once, then renders each
 // mode REPEATS times and prints one JSON line per mode with the median total and per-stage
 // milliseconds and the counters.
-// usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]   (modes: point line triangle)
+// usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]
+//   modes: point line triangle, and triangle-nocull (triangle without ViewCull's culling)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
     s.mode = m == "point"  ? RenderMode::kPoint
              : m == "line" ? RenderMode::kLine
                            : RenderMode::kTriangle;
+    s.cull_empty = m != "triangle-nocull";
     std::map<std::string, std::vector<double>> t;
     RenderStats last;
     for (int r = 0; r < repeats; ++r) {

@@ -70,8 +70,10 @@ int main(int argc, char** argv) {
       return ibr::tool::usage_error(tool, "--aov: unknown AOV \"" + a + "\" (Z, object)");
   }
   const std::string ext = std::filesystem::path(output).extension().string();
-  if (ext != ".png" && ext != ".exr") return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
-  if ((o.z || o.object) && ext != ".exr") return ibr::tool::usage_error(tool, "--aov needs an .exr output");
+  if (ext != ".png" && ext != ".exr")
+    return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
+  if ((o.z || o.object) && ext != ".exr")
+    return ibr::tool::usage_error(tool, "--aov needs an .exr output");
   auto cam = ibr::read_camera_file(camera_path);
   if (!cam) return ibr::tool::report(tool, cam.error());
   if (auto s = ibr::synth::write_ground_truth(name, *cam, o, output); !s)

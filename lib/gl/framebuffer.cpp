@@ -31,17 +31,15 @@ Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
   glGenFramebuffers(1, &f.fbo_);
   glBindFramebuffer(GL_FRAMEBUFFER, f.fbo_);
   f.color_ = texture(GL_RGBA32F, width, height);
-  f.depth_linear_ = texture(GL_R32F, width, height);
   f.depth_ = texture(GL_DEPTH_COMPONENT32F, width, height);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, f.color_, 0);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, f.depth_linear_, 0);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, f.depth_, 0);
   if (with_ids) {
     f.ids_ = texture(GL_RGBA32UI, width, height);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, f.ids_, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, f.ids_, 0);
   }
-  const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-  glDrawBuffers(with_ids ? 3 : 2, bufs);
+  const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(with_ids ? 2 : 1, bufs);
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
     return fail("framebuffer incomplete (status " + std::to_string(status) + ")");
@@ -55,15 +53,14 @@ Framebuffer::Framebuffer(Framebuffer&& o) noexcept
       with_ids_(o.with_ids_),
       fbo_(o.fbo_),
       color_(o.color_),
-      depth_linear_(o.depth_linear_),
       ids_(o.ids_),
       depth_(o.depth_) {
-  o.fbo_ = o.color_ = o.depth_linear_ = o.ids_ = o.depth_ = 0;
+  o.fbo_ = o.color_ = o.ids_ = o.depth_ = 0;
 }
 
 Framebuffer::~Framebuffer() {
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
-  for (GLuint t : {color_, depth_linear_, ids_, depth_}) {
+  for (GLuint t : {color_, ids_, depth_}) {
     if (t) glDeleteTextures(1, &t);
   }
 }
@@ -77,10 +74,9 @@ void Framebuffer::bind_and_clear() {
   glDepthMask(GL_TRUE);
   const float zero[4] = {0, 0, 0, 0};
   glClearBufferfv(GL_COLOR, 0, zero);
-  glClearBufferfv(GL_COLOR, 1, zero);
   if (with_ids_) {
     const GLuint none[4] = {~0u, ~0u, ~0u, ~0u};
-    glClearBufferuiv(GL_COLOR, 2, none);
+    glClearBufferuiv(GL_COLOR, 1, none);
   }
   const float depth_clear = 0.f;
   glClearBufferfv(GL_DEPTH, 0, &depth_clear);
@@ -98,16 +94,16 @@ Image Framebuffer::read_color() const {
 Image Framebuffer::read_depth() const {
   Image img(width_, height_, 1);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width_, height_, GL_RED, GL_FLOAT, img.pixels.data());
+  glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, img.pixels.data());
+  for (float& d : img.pixels) d = d > 0 ? kNearZ / d : 0.f;
   return img;
 }
 
 std::vector<std::uint32_t> Framebuffer::read_ids() const {
   std::vector<std::uint32_t> ids(static_cast<std::size_t>(width_) * height_ * 4);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
-  glReadBuffer(GL_COLOR_ATTACHMENT2);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_RGBA_INTEGER, GL_UNSIGNED_INT, ids.data());
   return ids;

@@ -1,11 +1,12 @@
 // The render target: a framebuffer object with
 //   attachment 0  RGBA32F  linear color, alpha 1 where something was drawn, 0 in holes
-//   attachment 1  R32F     linear depth: display-camera z (conventions.hpp), 0 in holes
-//   attachment 2  RGBA32UI ids (only when asked): component, source pixel, layer, object;
-//                          0xffffffff in holes
+//   attachment 1  RGBA32UI ids (only when asked): 4 values a shader defines; 0xffffffff in
+//                          holes
 //   depth         D32F     reversed z: depth = kNearZ / z, cleared to 0, GL_GREATER, with
 //                          glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE); float keeps its
-//                          relative precision over any depth range (1e-3 .. 1e4 in one view)
+//                          relative precision over any depth range (1e-3 .. 1e4 in one view).
+//                          Linear z (display-camera z, conventions.hpp) is kNearZ / depth: no
+//                          extra attachment, no extra varying per fragment.
 // Shaders map image row 0 to the framebuffer's bottom row, so glReadPixels' bottom-up
 // order is the images' top-down order and readback needs no flip.
 #pragma once
@@ -32,11 +33,11 @@ class Framebuffer {
   int width() const { return width_; }
   int height() const { return height_; }
   bool has_ids() const { return with_ids_; }
-  GLuint linear_depth_texture() const { return depth_linear_; }
+  GLuint depth_texture() const { return depth_; }  // sample it and take kNearZ / value
   // Binds, sets the viewport and depth state, clears every attachment.
   void bind_and_clear();
   Image read_color() const;  // 4 channels, top-down
-  Image read_depth() const;  // 1 channel: display z, 0 = hole
+  Image read_depth() const;  // 1 channel: display z (kNearZ / depth), 0 = hole
   // 4 values per pixel (component, source, layer, object), top-down; requires has_ids().
   std::vector<std::uint32_t> read_ids() const;
 
@@ -44,7 +45,7 @@ class Framebuffer {
   Framebuffer() = default;
   int width_ = 0, height_ = 0;
   bool with_ids_ = false;
-  GLuint fbo_ = 0, color_ = 0, depth_linear_ = 0, ids_ = 0, depth_ = 0;
+  GLuint fbo_ = 0, color_ = 0, ids_ = 0, depth_ = 0;
 };
 
 }  // namespace ibr::gl

@@ -66,7 +66,11 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
     jobs.push_back({warp_matrix(items[k].info->camera, items[k].world_from_object, display), &d});
     base.push_back(next);
     next += static_cast<std::uint32_t>(d.pixels.size());
-    for (float v : d.pixels) stats.points_drawn += v > 0;
+    if (items[k].mask) {
+      for (float v : d.pixels) stats.points_drawn += v > 0;
+    } else {
+      stats.points_drawn += items[k].data->valid_pixels;
+    }
   }
   IdBuffer zb(display.width, display.height);
   splat_ids(jobs, base, s.point_size, zb);
@@ -75,25 +79,32 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
   t0 = Clock::now();
   const std::size_t n = zb.packed.size();
   out.color = Image(display.width, display.height, 4);
-  out.z = Image(display.width, display.height, 1);
+  // z only where something reads it: the Z AOV, weighted blending, hole filling, supersampling.
+  const bool need_z =
+      s.aovs.z || s.blend == BlendMode::kWeighted || s.fill_holes || s.supersample > 1;
+  if (need_z) out.z = Image(display.width, display.height, 1);
   if (s.aovs.ids()) out.ids.assign(4 * n, ~0u);
+  std::vector<const float*> colors;
+  for (const DrawItem& it : items) colors.push_back(it.data->color.pixels.data());
   // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
   // gives the same bytes).
   auto resolve = [&](std::size_t p0, std::size_t p1) {
     for (std::size_t p = p0; p < p1; ++p) {
       if (!zb.filled(p)) continue;
       const std::uint32_t id = zb.id(p);
-      const std::size_t k =
-          std::size_t(std::upper_bound(base.begin(), base.end(), id) - base.begin()) - 1;
+      std::size_t k = base.size() - 1;
+      while (id < base[k]) --k;  // a handful of items: a backward scan beats a search
       const std::uint32_t pixel = id - base[k];
-      const Image& color = items[k].data->color;
-      glm::vec3 c(color.pixels[3 * pixel], color.pixels[3 * pixel + 1],
-                  color.pixels[3 * pixel + 2]);
-      c = shaded(c, items[k].component, s.shade_components);
-      out.color.pixels[4 * p] = c.x, out.color.pixels[4 * p + 1] = c.y,
-                           out.color.pixels[4 * p + 2] = c.z;
-      out.color.pixels[4 * p + 3] = 1.f;
-      out.z.pixels[p] = 1.f / zb.disparity(p);
+      const float* src = colors[k] + 3 * std::size_t(pixel);
+      float* dst = &out.color.pixels[4 * p];
+      if (s.shade_components) {
+        const glm::vec3 c = shaded(glm::vec3(src[0], src[1], src[2]), items[k].component, true);
+        dst[0] = c.x, dst[1] = c.y, dst[2] = c.z;
+      } else {
+        dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
+      }
+      dst[3] = 1.f;
+      if (need_z) out.z.pixels[p] = 1.f / zb.disparity(p);
       if (s.aovs.ids()) {
         out.ids[4 * p] = items[k].component;
         out.ids[4 * p + 1] = pixel;

@@ -68,10 +68,11 @@ struct ItemBuffers {
 
 ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& display,
                    const RenderSettings& s, RenderStats& stats, std::vector<ItemMesh>* keep) {
-  std::vector<float> xyz;
-  warp_positions(A, item.data->disparity, xyz);
+  std::vector<float> xyz;  // the rows this item draws, and the row below for its last quads
+  warp_positions(A, item.data->disparity, xyz, 0, item.row_begin,
+                 item.row_end < 0 ? -1 : item.row_end + 1);
   const ViewCull cull{xyz.data(), display.width, display.height};
-  ItemMesh mesh = build_mesh(item, s.skin_threshold, stats, &cull);
+  ItemMesh mesh = build_mesh(item, s.skin_threshold, stats, s.cull_empty ? &cull : nullptr);
   ItemBuffers b;
   b.triangle_indices = GLsizei(mesh.triangles.size());
   b.point_indices = GLsizei(mesh.points.size());
@@ -192,10 +193,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
     glDepthFunc(GL_ALWAYS);
     glDepthMask(GL_FALSE);
     glEnablei(GL_BLEND, 0);
-    glDisablei(GL_BLEND, 1);
     glBlendFunc(GL_ONE, GL_ONE);
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, fb.linear_depth_texture());
+    glBindTexture(GL_TEXTURE_2D, fb.depth_texture());
     draw_all(wprog);
     glDisablei(GL_BLEND, 0);
     glFinish();
@@ -295,17 +295,47 @@ bool ViewCull::may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) c
   const float *a = xyz + 3 * std::size_t(ia), *b = xyz + 3 * std::size_t(ib),
               *c = xyz + 3 * std::size_t(ic);
   if (!(a[2] > 0 && b[2] > 0 && c[2] > 0)) return true;  // let the GPU clip it
-  const float e = 1e-3f;
-  const float x0 = std::min(a[0], std::min(b[0], c[0])) - e,
-              x1 = std::max(a[0], std::max(b[0], c[0])) + e;
-  const float y0 = std::min(a[1], std::min(b[1], c[1])) - e,
-              y1 = std::max(a[1], std::max(b[1], c[1])) + e;
-  // Pixel centers k + 0.5 inside [x0, x1] and the display.
-  const float kx0 = std::max(std::ceil(x0 - 0.5f), 0.f),
-              kx1 = std::min(std::floor(x1 - 0.5f), float(width - 1));
-  const float ky0 = std::max(std::ceil(y0 - 0.5f), 0.f),
-              ky1 = std::min(std::floor(y1 - 0.5f), float(height - 1));
-  return kx0 <= kx1 && ky0 <= ky1;
+  // llvmpipe snaps vertices to 1/256 px; a margin of 1/64 px stays clear of any snapping.
+  const float e = 1.f / 64;
+  // The box, clamped to the display plus a margin; floor without a libm call (generic x86-64
+  // has no rounding instruction): truncation after an offset that makes the value positive.
+  const double ox = width + 8.0, oy = height + 8.0;
+  auto cx = [&](float v) { return std::clamp(double(v), -2.0, width + 2.0); };
+  auto cy = [&](float v) { return std::clamp(double(v), -2.0, height + 2.0); };
+  auto floor_x = [&](double v) { return int(v + ox) - int(ox); };
+  auto floor_y = [&](double v) { return int(v + oy) - int(oy); };
+  const double x0 = cx(std::min(a[0], std::min(b[0], c[0])) - e);
+  const double x1 = cx(std::max(a[0], std::max(b[0], c[0])) + e);
+  const double y0 = cy(std::min(a[1], std::min(b[1], c[1])) - e);
+  const double y1 = cy(std::max(a[1], std::max(b[1], c[1])) + e);
+  // Pixel centers k + 0.5 in [x0, x1]: ceil(x0 - 0.5) <= k <= floor(x1 - 0.5), inside the
+  // display; ceil(v) = -floor(-v).
+  const int kx0 = std::max(-floor_x(0.5 - x0), 0), kx1 = std::min(floor_x(x1 - 0.5), width - 1);
+  const int ky0 = std::max(-floor_y(0.5 - y0), 0), ky1 = std::min(floor_y(y1 - 0.5), height - 1);
+  if (kx0 > kx1 || ky0 > ky1) return false;
+  if ((kx1 - kx0 + 1) * (ky1 - ky0 + 1) > 4) return true;  // big enough: certainly drawn
+  // Few candidate centers: test each against the three edges. A triangle is culled only when
+  // every candidate lies outside some edge by more than e (so GL's fill rule at an edge can
+  // never be contradicted); zero-area triangles make no fragment at all.
+  const double ax = a[0], ay = a[1], bx = b[0], by = b[1], qx = c[0], qy = c[1];
+  const double area2 = (bx - ax) * (qy - ay) - (by - ay) * (qx - ax);
+  if (area2 == 0) return false;
+  const double sgn = area2 > 0 ? 1.0 : -1.0;
+  const double ex[3] = {bx - ax, qx - bx, ax - qx}, ey[3] = {by - ay, qy - by, ay - qy};
+  const double ox_[3] = {ax, bx, qx}, oy_[3] = {ay, by, qy};
+  double margin[3];
+  for (int k = 0; k < 3; ++k) margin[k] = -double(e) * std::sqrt(ex[k] * ex[k] + ey[k] * ey[k]);
+  for (int ky = ky0; ky <= ky1; ++ky) {
+    for (int kx = kx0; kx <= kx1; ++kx) {
+      const double px = kx + 0.5, py = ky + 0.5;
+      bool inside = true;
+      for (int k = 0; k < 3 && inside; ++k) {
+        inside = sgn * (ex[k] * (py - oy_[k]) - ey[k] * (px - ox_[k])) >= margin[k];
+      }
+      if (inside) return true;
+    }
+  }
+  return false;
 }
 
 ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
@@ -324,31 +354,39 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
   const int q0 = std::max(r0 - 1, 0), q1 = std::min(r1, h - 1);
   bands(std::max(q1 - q0, 0), threads, [&](int t, int j0, int j1) {
     j0 += q0, j1 += q0;
-    std::vector<glm::dvec3> row0(w), row1(w);  // points relative to the eye: ray / disparity
-    auto points = [&](int j, std::vector<glm::dvec3>& out) {
+    // Per row: the reference ray of each pixel and its point relative to the eye
+    // (ray / disparity); valid = on and with depth.
+    std::vector<glm::dvec3> ray0(w), ray1(w), pt0(w), pt1(w);
+    std::vector<std::uint8_t> ok0(w), ok1(w);
+    auto row = [&](int j, std::vector<glm::dvec3>& ray, std::vector<glm::dvec3>& pt,
+                   std::vector<std::uint8_t>& ok) {
+      const glm::dvec3 base = cam.P[2] + cam.P[1] * pixel_center(j) + cam.P[0] * 0.5;
+      const float* d = disp.pixels.data() + std::size_t(j) * w;
       for (int i = 0; i < w; ++i) {
-        const float d = disp.at(i, j);
-        out[i] = d > 0 ? cam.ray(pixel_center(i), pixel_center(j)) / double(d) : glm::dvec3(0.0);
+        ray[i] = base + cam.P[0] * double(i);
+        ok[i] = on(item, std::size_t(j) * w + i);
+        pt[i] = ok[i] ? ray[i] / double(d[i]) : glm::dvec3(0.0);
       }
     };
-    if (j0 < j1) points(j0, row1);
+    if (j0 < j1) row(j0, ray1, pt1, ok1);
     for (int j = j0; j < j1; ++j) {
-      std::swap(row0, row1);
-      points(j + 1, row1);
+      std::swap(ray0, ray1), std::swap(pt0, pt1), std::swap(ok0, ok1);
+      row(j + 1, ray1, pt1, ok1);
       for (int i = 0; i + 1 < w; ++i) {
         const std::size_t a = std::size_t(j) * w + i;
-        if (!on(item, a) || !on(item, a + 1) || !on(item, a + w) || !on(item, a + w + 1)) continue;
+        if (!(ok0[i] & ok0[i + 1] & ok1[i] & ok1[i + 1])) continue;
         const bool mine = j >= r0;
         built[t] += mine ? 2 : 0;
         // Thesis §4.7 with p3 = pixel (i, j): drop the quad when an edge from p3 runs along
         // p3's reference ray: (r . v)^2 > T^2 |r|^2 |v|^2.
-        const glm::dvec3 r = cam.ray(pixel_center(i), pixel_center(j)), p3 = row0[i];
+        const glm::dvec3& r = ray0[i];
+        const glm::dvec3& p3 = pt0[i];
         const double rr = glm::dot(r, r);
         bool skin = false;
-        for (const glm::dvec3& pk : {row0[i + 1], row1[i], row1[i + 1]}) {
-          const glm::dvec3 v = pk - p3;
+        for (const glm::dvec3* pk : {&pt0[i + 1], &pt1[i], &pt1[i + 1]}) {
+          const glm::dvec3 v = *pk - p3;
           const double rv = glm::dot(r, v);
-          skin = skin || rv * rv > t2 * rr * glm::dot(v, v);
+          skin |= rv * rv > t2 * rr * glm::dot(v, v);
         }
         if (skin) {
           skins[t] += mine ? 2 : 0;

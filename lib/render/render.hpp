@@ -40,6 +40,9 @@ struct RenderSettings {
   bool shade_components = false;  // one hue per component (thesis §3.4)
   Aovs aovs;
   bool keep_meshes = false;  // line/triangle: return each item's culled mesh (RenderResult)
+  // Line/triangle: leave out triangles that contain no pixel center (ViewCull). Changes no
+  // pixel (tested); off only to measure what it buys.
+  bool cull_empty = true;
 };
 
 // One thing to draw: a component's pixels, an optional on/off mask (1 byte per reference
@@ -85,9 +88,9 @@ struct RenderResult {
 // does not depend on the display camera). On, valid pixels on the mesh's border or in no
 // triangle (silhouettes, thin features, single pixels) are also listed as points, so no pixel
 // disappears from the render. Counts into `stats`.
-// Per-view culling: a triangle whose bounding box holds no display pixel center (or that
-// lies off the display) makes no fragment, so leaving it out changes nothing but the
-// rasterizer's work. The box is widened by 1e-3 px to absorb the GPU's rounding.
+// Per-view culling: a triangle that contains no display pixel center (or lies off the
+// display) makes no fragment, so leaving it out changes nothing but the rasterizer's work.
+// Tested with a 1/64 px margin in the triangle's favour (GPUs snap vertices to a subpixel grid).
 struct ViewCull {
   const float* xyz;  // warp_positions() of the item into the display
   int width, height;

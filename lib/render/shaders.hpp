@@ -18,21 +18,27 @@ uniform int source_offset;       // pixel index of vertex 0 (an item drawing som
 uniform vec2 display_size;
 uniform mat3 display_P;          // weighted blend: the display's P (eye-relative rays)
 uniform vec3 ref_eye;            // weighted blend: reference eye, display-eye-relative
+// Only the varyings a variant needs: llvmpipe sets up every one for every triangle.
 out vec3 v_color;
+#ifdef IDS
+flat out uint v_source;
+#endif
+#ifdef WEIGHTED
 out float v_z;
 out vec2 v_ref;
 out float v_angle_weight;
-flat out uint v_source;
+#endif
 void main() {
   float z = xyz.z;
   v_color = color;
-  v_z = z;
   int source = gl_VertexID + source_offset;
-  v_ref = vec2(float(source % ref_width), float(source / ref_width));
+#ifdef IDS
   v_source = uint(source);
+#endif
   gl_PointSize = 1.0;
-  v_angle_weight = 1.0;
 #ifdef WEIGHTED
+  v_z = z;
+  v_ref = vec2(float(source % ref_width), float(source / ref_width));
   vec3 x = z * (display_P * vec3(xyz.xy, 1.0));   // the point, relative to the display eye
   float c = dot(normalize(x - ref_eye), normalize(x));
   v_angle_weight = 1.0 / (0.01 + acos(clamp(c, -1.0, 1.0)));
@@ -49,26 +55,29 @@ void main() {
 
 inline constexpr const char* kWarpFragment = R"(#version 450 core
 in vec3 v_color;
+#ifdef IDS
+flat in uint v_source;
+#endif
+#ifdef WEIGHTED
 in float v_z;
 in vec2 v_ref;
 in float v_angle_weight;
-flat in uint v_source;
+#endif
 uniform vec3 tint;            // shade components: hue, else (1, 1, 1)
 uniform int shade;
 uniform uvec2 ids;            // component, layer
 uniform int lone_points;      // 1 while drawing the mesh's lone points
-uniform sampler2D zbuffer;    // weighted blend: linear z of the z-buffer pass
+uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEAR_Z / z)
 uniform float agree;          // weighted blend: relative depth tolerance
 layout(location = 0) out vec4 out_color;
-layout(location = 1) out float out_z;
 #ifdef IDS
-layout(location = 2) out uvec4 out_ids;
+layout(location = 1) out uvec4 out_ids;
 #endif
 void main() {
   vec3 c = v_color;
   if (shade != 0) c = tint * (0.3 + 0.7 * dot(c, vec3(0.2126, 0.7152, 0.0722)));
 #ifdef WEIGHTED
-  float zb = texelFetch(zbuffer, ivec2(gl_FragCoord.xy), 0).r;
+  float zb = NEAR_Z / texelFetch(zbuffer, ivec2(gl_FragCoord.xy), 0).r;
   if (!(abs(v_z - zb) <= agree * zb)) discard;
   float w = v_angle_weight;
   // Reference pixels per display pixel: small for stretched (skin-like) triangles. Lone
@@ -79,7 +88,6 @@ void main() {
 #else
   out_color = vec4(c, 1.0);
 #endif
-  out_z = v_z;
 #ifdef IDS
   // 4th id: the triangle's index in the item's triangle list (ItemMesh), ~0 for points.
   out_ids = uvec4(ids.x, v_source, ids.y, lone_points != 0 ? 0xffffffffu : uint(gl_PrimitiveID));

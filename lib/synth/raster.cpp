@@ -20,7 +20,6 @@ uniform mat3 image_from_rel;                 // P^-1 (conventions.hpp)
 uniform vec2 display_size;
 out vec3 v_color;
 out vec3 v_world;
-out float v_z;
 flat out uvec2 v_pattern_object;
 void main() {
   vec3 q = image_from_rel * rel_position;    // (a, b, c): c = z
@@ -28,7 +27,6 @@ void main() {
   vec2 ndc = 2.0 * (q.xy / z) / display_size - 1.0;
   v_color = color;
   v_world = world_position;
-  v_z = z;
   v_pattern_object = pattern_object;
   gl_Position = vec4(ndc * z, NEAR_Z, z);
 }
@@ -37,11 +35,9 @@ void main() {
 constexpr const char* kFragment = R"(#version 450 core
 in vec3 v_color;
 in vec3 v_world;
-in float v_z;
 flat in uvec2 v_pattern_object;
 layout(location = 0) out vec4 out_color;
-layout(location = 1) out float out_z;
-layout(location = 2) out uvec4 out_ids;
+layout(location = 1) out uvec4 out_ids;
 void main() {
   vec3 c = v_color;
   uint pattern = v_pattern_object.x;
@@ -54,7 +50,6 @@ void main() {
     c *= 0.75 + 0.25 * fract(length(v_world.xz) * 20.0);
   }
   out_color = vec4(c, 1.0);
-  out_z = v_z;
   out_ids = uvec4(v_pattern_object.y, 0u, 0u, 0u);
 }
 )";

@@ -122,15 +122,17 @@ int thread_count(int requested, int rows) {
 }  // namespace
 
 void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
-                    int threads) {
+                    int threads, int row_begin, int row_end) {
   const int w = disparity.width, h = disparity.height;
   xyz.resize(std::size_t(w) * h * 3);
+  const int r0 = std::clamp(row_begin, 0, h), r1 = row_end < 0 ? h : std::clamp(row_end, r0, h);
   const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
-  threads = thread_count(threads, h);
+  const int rows = r1 - r0;
+  threads = thread_count(threads, rows);
   parallel(threads, [&](int t) {
     std::vector<double> x(w), y(w);
     std::vector<float> disp(w);
-    for (int j = h * t / threads; j < h * (t + 1) / threads; ++j) {
+    for (int j = r0 + rows * t / threads; j < r0 + rows * (t + 1) / threads; ++j) {
       const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
       const double base[4] = {b.x, b.y, b.z, b.w};
       warp_row_xy(disparity.pixels.data() + std::size_t(j) * w, w, base, a0, a3, x.data(), y.data(),

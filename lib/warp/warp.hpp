@@ -111,10 +111,11 @@ SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, i
 
 // Destination position of every reference pixel, 3 floats per pixel (row-major): continuous
 // x, y and z (c/w); z = 0 for pixels without data or not in front. Computed in double (the
-// arithmetic of for_each_warped_pixel), stored in float for the GPU. Any thread count gives
-// the same bytes.
+// arithmetic of for_each_warped_pixel), stored in float for the GPU. Only rows [row_begin,
+// row_end) are computed (row_end < 0: to the last); `xyz` is sized for the whole image. Any
+// thread count gives the same bytes.
 void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
-                    int threads = 0);
+                    int threads = 0, int row_begin = 0, int row_end = -1);
 
 // A z-buffer that also keeps which point won: per destination pixel one 64-bit word,
 //   bits 63..32: the point's destination disparity 1/z as float bits (positive floats order

@@ -126,6 +126,23 @@ TEST_F(RenderTest, RendersAreDeterministic) {
   }
 }
 
+// Culling the triangles that contain no pixel center changes no pixel, only the work.
+TEST_F(RenderTest, CullingEmptyTrianglesChangesNoPixel) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 200, 150, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 200, 150, DepthKind::kRange)};
+  for (int size : {120, 200, 320}) {  // display coarser than, equal to and finer than the refs
+    Camera d = *camera_from_look_at(testdata::view(1), size, size * 3 / 4);
+    RenderSettings s;
+    s.aovs = {true, true, true, false};
+    RenderResult culled = run(cs, d, s);
+    s.cull_empty = false;
+    RenderResult all = run(cs, d, s);
+    EXPECT_EQ(culled.color.pixels, all.color.pixels) << size;
+    EXPECT_EQ(culled.z.pixels, all.z.pixels) << size;
+    EXPECT_GT(culled.stats.triangles_culled, all.stats.triangles_culled) << size;
+  }
+}
+
 TEST_F(RenderTest, SkinTestDropsQuadsAcrossDepthJumps) {
   // The sphere's silhouette against the far wall makes quads that run along the rays.
   Component c = analytic_component(testdata::view(0), 160, 120, DepthKind::kZ);
