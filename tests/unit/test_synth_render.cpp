@@ -62,8 +62,8 @@ TEST(SynthRender, DiningNovelViewTriangleModeRegressionGuard) {
   RenderSettings s;
   auto r = render(items, novel, s, context->get());
   ASSERT_TRUE(r);
-  // Measured 27.57 dB for this view (README, accuracy table); guard at that minus 0.5 dB.
-  EXPECT_GE(psnr_vs_truth(r->color, *gt), 27.57 - 0.5);
+  // Measured 27.56 dB for this view (scripts/accuracy-vs-time, novel0); guard: minus 0.5 dB.
+  EXPECT_GE(psnr_vs_truth(r->color, *gt), 27.56 - 0.5);
   // Point mode at 1 px on the same view: measured 25.73 dB.
   s.mode = RenderMode::kPoint;
   auto p = render(items, novel, s, nullptr);
