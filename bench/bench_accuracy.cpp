@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "render/render.hpp"
+#include "render/scene_render.hpp"
 #include "scene/scene.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"
@@ -75,20 +76,16 @@ int main(int argc, char** argv) {
   }
   auto context = gl::create_context();
   if (!context) return 1;
-  std::vector<ComponentData> data;
   std::vector<Image> objects;  // reference object ids, rasterized from the same mesh
-  std::vector<DrawItem> items;
   for (const ComponentInfo& c : scene->components) {
-    data.push_back(*load_component(c));
     objects.push_back(synth::rasterize(*synth_scene, c.camera, **context)->object);
   }
-  for (std::size_t k = 0; k < data.size(); ++k) {
-    DrawItem it;
-    it.component = std::uint32_t(k);
-    it.info = &scene->components[k];
-    it.data = &data[k];
-    items.push_back(it);
+  auto state = load_initial_state(*scene);
+  if (!state) {
+    std::fprintf(stderr, "bench-accuracy: error: %s\n", state.error().message.c_str());
+    return 1;
   }
+  const std::vector<DrawItem>& items = state->items;
   std::printf("setting,view,ms,psnr_db,psnr_covered_db,holes_pct,skin_pct\n");
   for (int v = 3; v < argc; ++v) {
     auto cam = read_camera_file(argv[v]);

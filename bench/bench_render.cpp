@@ -39,16 +39,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> modes;
   for (int k = 4; k < argc; ++k) modes.push_back(argv[k]);
   if (modes.empty()) modes = {"point", "triangle"};
-  std::vector<ComponentData> data;
-  for (const auto& c : scene->components) data.push_back(*load_component(c));
-  std::vector<DrawItem> items;
-  for (std::size_t k = 0; k < data.size(); ++k) {
-    DrawItem it;
-    it.component = std::uint32_t(k);
-    it.info = &scene->components[k];
-    it.data = &data[k];
-    items.push_back(it);
+  auto state = load_initial_state(*scene);
+  if (!state) {
+    std::fprintf(stderr, "bench-render: error: %s\n", state.error().message.c_str());
+    return 1;
   }
+  const std::vector<DrawItem>& items = state->items;
   auto context = gl::create_context();
   if (!context) return 1;
   for (const std::string& m : modes) {

@@ -22,38 +22,45 @@ Result<Camera> resized(const Camera& c, int width, int height) {
   return camera_from_eyep_P(c.eyep, P, width, height);
 }
 
-Result<SceneRender> render_scene(const Scene& scene, const Camera& display,
-                                 const RenderSettings& settings,
-                                 const std::vector<std::string>& disabled) {
+Result<InitialState> load_initial_state(const Scene& scene,
+                                        const std::vector<std::string>& disabled) {
   std::set<std::string> off(disabled.begin(), disabled.end());
   for (const std::string& name : off) {
     bool known = false;
     for (const ComponentInfo& c : scene.components) known = known || c.name == name;
     if (!known) return fail(scene.manifest_path.string() + ": no component named \"" + name + "\"");
   }
-  SceneRender out;
-  auto t0 = Clock::now();
-  std::vector<ComponentData> data;
+  InitialState st;
   std::vector<std::uint32_t> index;
-  data.reserve(scene.components.size());
+  st.data.reserve(scene.components.size());  // items point into it: no reallocation
   for (std::size_t k = 0; k < scene.components.size(); ++k) {
     if (off.count(scene.components[k].name) || scene.components[k].skipped) continue;
     auto d = load_component(scene.components[k]);
     if (!d) return fail_with(scene.components[k].name, d.error());
-    out.stats.pixels_warped += d->valid_pixels;
-    data.push_back(std::move(*d));
+    st.pixels_warped += d->valid_pixels;
+    st.data.push_back(std::move(*d));
     index.push_back(static_cast<std::uint32_t>(k));
   }
-  out.stats.components_loaded = data.size();
-  out.stats.ms_load = ms_since(t0);
-  std::vector<DrawItem> items;
-  for (std::size_t k = 0; k < data.size(); ++k) {
+  for (std::size_t k = 0; k < st.data.size(); ++k) {
     DrawItem it;
     it.component = index[k];
     it.info = &scene.components[index[k]];
-    it.data = &data[k];
-    items.push_back(it);
+    it.data = &st.data[k];
+    st.items.push_back(it);
   }
+  return st;
+}
+
+Result<SceneRender> render_scene(const Scene& scene, const Camera& display,
+                                 const RenderSettings& settings,
+                                 const std::vector<std::string>& disabled) {
+  SceneRender out;
+  auto t0 = Clock::now();
+  IBR_TRY(state, load_initial_state(scene, disabled));
+  out.stats.pixels_warped = state.pixels_warped;
+  out.stats.components_loaded = state.data.size();
+  out.stats.ms_load = ms_since(t0);
+  const std::vector<DrawItem>& items = state.items;
   std::unique_ptr<gl::Context> context;
   if (settings.mode != RenderMode::kPoint) {  // point mode needs no GL (render/points.hpp)
     t0 = Clock::now();

@@ -25,6 +25,17 @@ struct SceneRender {
   SceneRenderStats stats;
 };
 
+// The initial state's draw list: every component not named in `disabled` and not skipped,
+// loaded (pixels read), all valid pixels on, identity transforms, layer 0. `items` point into
+// `data` and into the scene, which must outlive them.
+struct InitialState {
+  std::vector<ComponentData> data;
+  std::vector<DrawItem> items;
+  std::uint64_t pixels_warped = 0;  // valid pixels of the loaded components
+};
+Result<InitialState> load_initial_state(const Scene& scene,
+                                        const std::vector<std::string>& disabled = {});
+
 // Renders every component not named in `disabled` (unknown names are an error) and not
 // skipped when the scene was loaded (load_scene's `skip`: pass the disabled names there too,
 // so their files are never opened).

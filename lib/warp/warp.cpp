@@ -54,6 +54,24 @@ glm::dmat4 warp_matrix(const Camera& src, const glm::dmat4& world_from_object, c
 
 namespace {
 
+// The per-pixel arithmetic of for_each_warped_pixel for pixel i of a row whose pixel 0 maps
+// to `base`; returns the disparity read. Inlined into the row loops below so they vectorize.
+[[gnu::always_inline]] inline double warp_pixel(float disparity, int i, const double* base,
+                                                const double* a0, const double* a3, double& x,
+                                                double& y, double& disp) {
+  const double d = disparity;
+  const double di = i;
+  const double a = base[0] + di * a0[0] + d * a3[0];
+  const double b = base[1] + di * a0[1] + d * a3[1];
+  const double c = base[2] + di * a0[2] + d * a3[2];
+  const double q = base[3] + di * a0[3] + d * a3[3];
+  const double inv_c = 1.0 / c;
+  disp = q * inv_c;
+  x = a * inv_c;
+  y = b * inv_c;
+  return d;
+}
+
 // One reference row of splat_depth, pass 1: the per-pixel arithmetic of
 // for_each_warped_pixel, written without branches so that it vectorizes. Writes for each
 // pixel its destination index (-1 when it has no data, is behind the camera or lands
@@ -64,15 +82,8 @@ __attribute__((target_clones("avx2", "default"))) void warp_row(
     const double* __restrict a0, const double* __restrict a3, double W, double H, int dst_w,
     std::int32_t* __restrict index, float* __restrict disp_out) {
   for (int i = 0; i < n; ++i) {
-    const double d = disparity[i];
-    const double di = i;
-    const double a = base[0] + di * a0[0] + d * a3[0];
-    const double b = base[1] + di * a0[1] + d * a3[1];
-    const double c = base[2] + di * a0[2] + d * a3[2];
-    const double q = base[3] + di * a0[3] + d * a3[3];
-    const double inv_c = 1.0 / c;
-    const double disp = q * inv_c;
-    const double x = a * inv_c, y = b * inv_c;
+    double x, y, disp;
+    const double d = warp_pixel(disparity[i], i, base, a0, a3, x, y, disp);
     const bool ok =
         (d > 0) & (disp > 0) & (disp < HUGE_VAL) & (x >= 0) & (x < W) & (y >= 0) & (y < H);
     const double xs = ok ? x : 0.0, ys = ok ? y : 0.0;
@@ -83,23 +94,18 @@ __attribute__((target_clones("avx2", "default"))) void warp_row(
 }
 
 // The same arithmetic, keeping the continuous position: x, y and the destination disparity,
-// which is 0 for pixels without data or not in front of the destination.
+// which is 0 for pixels without data or not in front of the destination. (GCC 12 does not
+// vectorize this loop, "control flow in loop"; it feeds the GL modes, not the splat.)
 __attribute__((target_clones("avx2", "default"))) void warp_row_xy(
     const float* __restrict disparity, int n, const double* __restrict base,
     const double* __restrict a0, const double* __restrict a3, double* __restrict x_out,
     double* __restrict y_out, float* __restrict disp_out) {
   for (int i = 0; i < n; ++i) {
-    const double d = disparity[i];
-    const double di = i;
-    const double a = base[0] + di * a0[0] + d * a3[0];
-    const double b = base[1] + di * a0[1] + d * a3[1];
-    const double c = base[2] + di * a0[2] + d * a3[2];
-    const double q = base[3] + di * a0[3] + d * a3[3];
-    const double inv_c = 1.0 / c;
-    const double disp = q * inv_c;
+    double x, y, disp;
+    const double d = warp_pixel(disparity[i], i, base, a0, a3, x, y, disp);
     const bool ok = (d > 0) & (disp > 0) & (disp < HUGE_VAL);
-    x_out[i] = a * inv_c;
-    y_out[i] = b * inv_c;
+    x_out[i] = x;
+    y_out[i] = y;
     disp_out[i] = ok ? static_cast<float>(disp) : 0.f;
   }
 }

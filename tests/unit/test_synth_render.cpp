@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "render/render.hpp"
+#include "render/scene_render.hpp"
 #include "scene/scene.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"
@@ -41,16 +42,9 @@ TEST(SynthRender, DiningNovelViewTriangleModeRegressionGuard) {
   ASSERT_TRUE(synth::write_scene("dining", dir, 5, 640, 480));
   auto scene = load_scene(dir / "scene.json");
   ASSERT_TRUE(scene) << scene.error().message;
-  std::vector<ComponentData> data;
-  std::vector<DrawItem> items;
-  for (const ComponentInfo& c : scene->components) data.push_back(*load_component(c));
-  for (std::size_t k = 0; k < data.size(); ++k) {
-    DrawItem it;
-    it.component = std::uint32_t(k);
-    it.info = &scene->components[k];
-    it.data = &data[k];
-    items.push_back(it);
-  }
+  auto state = load_initial_state(*scene);
+  ASSERT_TRUE(state) << state.error().message;
+  const std::vector<DrawItem>& items = state->items;
   Camera novel =
       *camera_from_look_at({{0.499, 1.75, 1.798}, {0, 0.9, -0.55}, {0, 1, 0}, 55.0}, 640, 480);
   auto context = gl::create_context();
