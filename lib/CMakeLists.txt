@@ -4,6 +4,7 @@
 #   warp   — McMillan-Bishop warping, point z-buffer
 #   gl     — offscreen OpenGL 4.5 core context, framebuffers, programs  (OSMesa)
 #   scene  — manifests, component loading, importers
+#   state  — the edit state: layers, sublayers, masks, views, clipboard (docs/state.md)
 #   render — reference-image renderer (points, lines, triangles, skins, blending)
 #   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp)
@@ -24,9 +25,12 @@ add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/describe.cpp)
 target_link_libraries(ibr_scene PUBLIC ibr_warp)
 
+add_library(ibr_state STATIC state/mask.cpp state/state.cpp)
+target_link_libraries(ibr_state PUBLIC ibr_scene)
+
 add_library(ibr_render STATIC render/render.cpp render/points.cpp render/post.cpp
                               render/scene_render.cpp)
-target_link_libraries(ibr_render PUBLIC ibr_scene ibr_gl)
+target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp

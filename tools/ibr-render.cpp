@@ -24,13 +24,15 @@ int main(int argc, char** argv) {
   const std::string tool = "ibr-render";
   CLI::App app{"Render an ibr scene from a display camera to PNG or EXR.", tool};
   ibr::tool::add_version(app);
-  std::string scene_path, camera_path, output, mode = "triangle", blend = "zbuffer", aov_list,
-                                               magnify, size;
+  std::string scene_path, state_path, view, camera_path, output,
+      mode = "triangle", blend = "zbuffer", aov_list, magnify, size;
   int width = 0, height = 0, point_size = 1, supersample = 1;
   double threshold = ibr::kDefaultSkinThreshold, zoom = 2;
   bool fill_holes = false, shade = false, stats = false, quiet = false;
   std::vector<std::string> disabled;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
+  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
+  app.add_option("--view", view, "display view of the state (default: its active view)");
   app.add_option("--camera", camera_path,
                  "display camera file (a camera object plus width and height); default: the "
                  "first component's camera");
@@ -104,14 +106,34 @@ int main(int argc, char** argv) {
   // Disabled components are never opened, but the first one's header is needed when it
   // gives the default display camera.
   std::set<std::string> skip(disabled.begin(), disabled.end());
-  if (camera_path.empty()) {
+  if (!camera_path.empty() && !view.empty()) {
+    return ibr::tool::usage_error(tool, "give --view or --camera, not both");
+  }
+  if (state_path.empty()) {  // the initial state's view is component 0's camera
     auto peek = ibr::load_scene(scene_path, skip);
     if (!peek) return ibr::tool::report(tool, peek.error());
     skip.erase(peek->components[0].name);
   }
   auto scene = ibr::load_scene(scene_path, skip);
   if (!scene) return ibr::tool::report(tool, scene.error());
-  ibr::Camera display = scene->components[0].camera;  // unskipped when no --camera
+  ibr::State state;
+  if (state_path.empty()) {
+    state = ibr::initial_state(*scene);
+  } else {
+    auto st = ibr::read_state(state_path, *scene);
+    if (!st) return ibr::tool::report(tool, st.error());
+    state = std::move(*st);
+  }
+  // The state's render settings, unless given here.
+  if (!app.count("--mode")) mode = state.render.mode;
+  if (!app.count("--threshold")) threshold = state.render.skin_threshold;
+  s.mode = mode == "point"  ? ibr::RenderMode::kPoint
+           : mode == "line" ? ibr::RenderMode::kLine
+                            : ibr::RenderMode::kTriangle;
+  s.skin_threshold = threshold;
+  auto v = ibr::find_view(state, view);
+  if (!v) return ibr::tool::report(tool, v.error());
+  ibr::Camera display = (*v)->camera;
   if (!camera_path.empty()) {
     auto cam = ibr::read_camera_file(camera_path);
     if (!cam) return ibr::tool::report(tool, cam.error());
@@ -137,7 +159,7 @@ int main(int argc, char** argv) {
     display = *m;
   }
 
-  auto r = ibr::render_scene(*scene, display, s, disabled);
+  auto r = ibr::render_scene(*scene, state, display, s, disabled);
   if (!r) return ibr::tool::report(tool, r.error());
   auto t0 = std::chrono::steady_clock::now();
   if (auto w = ibr::write_render(output, r->result, s.aovs); !w)

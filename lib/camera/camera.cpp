@@ -63,7 +63,9 @@ Result<Camera> camera_from_eyep_P(const glm::dvec3& eyep, const glm::dmat3& P, i
   cam.width = width;
   cam.height = height;
   double s = glm::dot(cam.axis(), P[2]);  // distance of the image plane from the eye
-  cam.P = P / s;
+  // Already canonical (within rounding): keep P bit for bit, so that writing a camera and
+  // reading it back is exact (states round-trip byte for byte).
+  if (std::abs(s - 1.0) > 1e-12) cam.P = P / s;
   return cam;
 }
 

@@ -22,45 +22,92 @@ Result<Camera> resized(const Camera& c, int width, int height) {
   return camera_from_eyep_P(c.eyep, P, width, height);
 }
 
-Result<InitialState> load_initial_state(const Scene& scene,
-                                        const std::vector<std::string>& disabled) {
-  std::set<std::string> off(disabled.begin(), disabled.end());
-  for (const std::string& name : off) {
+Result<DrawList> load_draw_list(const Scene& scene, const State& state,
+                                const std::vector<std::string>& disabled) {
+  std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
+  for (const std::string& name : disabled) {
     bool known = false;
     for (const ComponentInfo& c : scene.components) known = known || c.name == name;
     if (!known) return fail(scene.manifest_path.string() + ": no component named \"" + name + "\"");
+    off.insert(name);
   }
-  InitialState st;
-  std::vector<std::uint32_t> index;
-  st.data.reserve(scene.components.size());  // items point into it: no reallocation
-  for (std::size_t k = 0; k < scene.components.size(); ++k) {
-    if (off.count(scene.components[k].name) || scene.components[k].skipped) continue;
-    auto d = load_component(scene.components[k]);
-    if (!d) return fail_with(scene.components[k].name, d.error());
-    st.pixels_warped += d->valid_pixels;
-    st.data.push_back(std::move(*d));
-    index.push_back(static_cast<std::uint32_t>(k));
+  // Group (component, transform) -> sublayers, in first-seen order.
+  struct Group {
+    std::size_t component;
+    glm::dmat4 transform;
+    std::uint32_t layer;
+    std::vector<const std::string*> masks;
+  };
+  std::vector<Group> groups;
+  for (std::size_t l = 0; l < state.layers.size(); ++l) {
+    if (state.render.show_only_active && l != state.active_layer) continue;
+    for (const Sublayer& sub : state.layers[l].sublayers) {
+      for (std::size_t c = 0; c < state.components.size(); ++c) {
+        if (sub.masks[c] == "none" || state.components[c].scene != 0) continue;
+        Group* g = nullptr;
+        for (Group& e : groups) {
+          if (e.component == c && e.transform == sub.world_from_object) g = &e;
+        }
+        if (!g) {
+          groups.push_back({c, sub.world_from_object, std::uint32_t(l), {}});
+          g = &groups.back();
+        }
+        g->masks.push_back(&sub.masks[c]);
+      }
+    }
   }
-  for (std::size_t k = 0; k < st.data.size(); ++k) {
+  DrawList list;
+  std::vector<int> loaded(scene.components.size(), -1);
+  list.data.reserve(scene.components.size());  // items point into data and masks:
+  list.masks.reserve(groups.size());           // no reallocation
+  for (const Group& g : groups) {
+    // State component c is the scene component of the same name (checked by read_state).
+    std::size_t k = 0;
+    while (scene.components[k].name != state.components[g.component].name) ++k;
+    const ComponentInfo& info = scene.components[k];
+    if (off.count(info.name) || info.skipped) continue;
+    if (loaded[k] < 0) {
+      auto d = load_component(info);
+      if (!d) return fail_with(info.name, d.error());
+      loaded[k] = int(list.data.size());
+      list.data.push_back(std::move(*d));
+    }
     DrawItem it;
-    it.component = index[k];
-    it.info = &scene.components[index[k]];
-    it.data = &st.data[k];
-    st.items.push_back(it);
+    it.component = std::uint32_t(k);
+    it.info = &info;
+    it.data = &list.data[loaded[k]];
+    it.world_from_object = g.transform;
+    it.layer = g.layer;
+    bool all = false;
+    for (const std::string* m : g.masks) all = all || *m == "all";
+    const std::size_t n = it.data->disparity.pixels.size();
+    if (!all) {
+      Mask u(n, 0);
+      for (const std::string* m : g.masks) {
+        IBR_TRY(mask, decode_mask(*m, info.camera.width, info.camera.height));
+        for (std::size_t p = 0; p < n; ++p) u[p] |= mask[p];
+      }
+      list.masks.push_back(std::move(u));
+      it.mask = &list.masks.back();
+    }
+    for (std::size_t p = 0; p < n; ++p) {
+      list.pixels_warped += it.data->disparity.pixels[p] > 0 && (!it.mask || (*it.mask)[p]);
+    }
+    list.items.push_back(it);
   }
-  return st;
+  return list;
 }
 
-Result<SceneRender> render_scene(const Scene& scene, const Camera& display,
+Result<SceneRender> render_scene(const Scene& scene, const State& state, const Camera& display,
                                  const RenderSettings& settings,
                                  const std::vector<std::string>& disabled) {
   SceneRender out;
   auto t0 = Clock::now();
-  IBR_TRY(state, load_initial_state(scene, disabled));
-  out.stats.pixels_warped = state.pixels_warped;
-  out.stats.components_loaded = state.data.size();
+  IBR_TRY(list, load_draw_list(scene, state, disabled));
+  out.stats.pixels_warped = list.pixels_warped;
+  out.stats.components_loaded = list.data.size();
   out.stats.ms_load = ms_since(t0);
-  const std::vector<DrawItem>& items = state.items;
+  const std::vector<DrawItem>& items = list.items;
   std::unique_ptr<gl::Context> context;
   if (settings.mode != RenderMode::kPoint) {  // point mode needs no GL (render/points.hpp)
     t0 = Clock::now();

@@ -10,6 +10,7 @@
 #include "core/json_io.hpp"
 #include "render/render.hpp"
 #include "scene/scene.hpp"
+#include "state/state.hpp"
 
 namespace ibr {
 
@@ -25,21 +26,25 @@ struct SceneRender {
   SceneRenderStats stats;
 };
 
-// The initial state's draw list: every component not named in `disabled` and not skipped,
-// loaded (pixels read), all valid pixels on, identity transforms, layer 0. `items` point into
-// `data` and into the scene, which must outlive them.
-struct InitialState {
-  std::vector<ComponentData> data;
+// What a state draws (DESIGN §6.1): for every visible layer (all, or only the active one with
+// show_only_active) and sublayer, every component whose mask there is not "none" and that is
+// neither disabled (the state's list or `disabled`) nor skipped, with the mask decoded.
+// Sublayers of a component with equal transforms are drawn as one item, the union of their
+// masks (so a cut pasted back without a move leaves no seam); such an item's layer is the
+// lowest of theirs. Components drawn by no item are not read from disk (DESIGN §7). `items`
+// point into this object and into the scene, which must outlive them.
+struct DrawList {
+  std::vector<ComponentData> data;  // loaded components
+  std::vector<Mask> masks;          // decoded masks the items point to
   std::vector<DrawItem> items;
-  std::uint64_t pixels_warped = 0;  // valid pixels of the loaded components
+  std::uint64_t pixels_warped = 0;  // valid, on pixels of the items
 };
-Result<InitialState> load_initial_state(const Scene& scene,
-                                        const std::vector<std::string>& disabled = {});
+Result<DrawList> load_draw_list(const Scene& scene, const State& state,
+                                const std::vector<std::string>& disabled = {});
 
-// Renders every component not named in `disabled` (unknown names are an error) and not
-// skipped when the scene was loaded (load_scene's `skip`: pass the disabled names there too,
-// so their files are never opened).
-Result<SceneRender> render_scene(const Scene& scene, const Camera& display,
+// Renders the draw list of `state` (unknown names in `disabled` are an error). Pass the
+// disabled names to load_scene's `skip` too, so their files are never opened.
+Result<SceneRender> render_scene(const Scene& scene, const State& state, const Camera& display,
                                  const RenderSettings& settings,
                                  const std::vector<std::string>& disabled);
 

@@ -1,6 +1,7 @@
 #include "scene/scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -153,9 +154,20 @@ Result<Scene> scene_from_json(const Json& j, const fs::path& manifest,
   }
 }
 
+std::string fingerprint_of(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, 64 bit
+  for (unsigned char ch : bytes) h = (h ^ ch) * 0x100000001b3ull;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", (unsigned long long)h);
+  return buf;
+}
+
 Result<Scene> load_scene(const fs::path& manifest, const std::set<std::string>& skip) {
-  IBR_TRY(j, read_json_file(manifest));
-  return scene_from_json(j, manifest, skip);
+  IBR_TRY(text, read_text_file(manifest, JsonLimits{}.max_bytes));
+  IBR_TRY(j, parse_json(text, manifest.string()));
+  IBR_TRY(scene, scene_from_json(j, manifest, skip));
+  scene.fingerprint = fingerprint_of(text);
+  return scene;
 }
 
 Result<Image> read_depth_file(const fs::path& path, const std::string& channel) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "camera/camera.hpp"
@@ -34,6 +35,7 @@ struct ComponentInfo {
 
 struct Scene {
   std::filesystem::path manifest_path;
+  std::string fingerprint;  // "fnv1a64:<16 hex digits>" of the manifest's bytes
   std::string name;
   std::string units;
   std::vector<ComponentInfo> components;
@@ -68,6 +70,9 @@ Result<ComponentData> load_component(const ComponentInfo& info);
 // Reads a depth file: any image OpenImageIO reads (channel by name or the first), or a COLMAP
 // dense depth map (*.bin: "W&H&C&" header then float32 rows). Raw stored values.
 Result<Image> read_depth_file(const std::filesystem::path& path, const std::string& channel);
+
+// "fnv1a64:<16 hex digits>": the FNV-1a 64-bit hash of a manifest's bytes (states record it).
+std::string fingerprint_of(std::string_view bytes);
 
 // Writes a manifest document atomically (deterministic bytes).
 Status write_manifest(const std::filesystem::path& path, const Json& manifest);

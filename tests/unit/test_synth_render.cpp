@@ -42,7 +42,7 @@ TEST(SynthRender, DiningNovelViewTriangleModeRegressionGuard) {
   ASSERT_TRUE(synth::write_scene("dining", dir, 5, 640, 480));
   auto scene = load_scene(dir / "scene.json");
   ASSERT_TRUE(scene) << scene.error().message;
-  auto state = load_initial_state(*scene);
+  auto state = load_draw_list(*scene, initial_state(*scene));
   ASSERT_TRUE(state) << state.error().message;
   const std::vector<DrawItem>& items = state->items;
   Camera novel =

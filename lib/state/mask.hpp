@@ -1,0 +1,26 @@
+// Per-reference-pixel masks (DESIGN §2, §5.2): one on/off byte per pixel in memory, run-length
+// encoded in state files so that a state grows with the edits, not with the pixel count.
+//
+// Text form: "all" (every pixel on), "none" (every pixel off), or "rle:" + base64 (RFC 4648,
+// no padding) of unsigned LEB128 varints: alternating run lengths, starting with an off run
+// (possibly 0), in row-major pixel order, summing to exactly width * height. The encoding of a
+// mask is unique (shortest form, runs after the first nonzero), so equal masks give equal bytes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+
+namespace ibr {
+
+using Mask = std::vector<std::uint8_t>;  // width * height bytes, nonzero = on
+
+std::string encode_mask(const Mask& mask);
+
+// Decodes `text` for a width x height image; refuses unknown forms, bad base64, truncated
+// varints, zero-length runs after the first, and runs that do not sum to width * height.
+Result<Mask> decode_mask(const std::string& text, int width, int height);
+
+}  // namespace ibr

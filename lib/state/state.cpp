@@ -1,0 +1,248 @@
+#include "state/state.hpp"
+
+#include <set>
+
+#include "core/file_io.hpp"
+
+namespace ibr {
+
+State initial_state(const Scene& scene) {
+  State s;
+  s.scenes.push_back({scene.manifest_path.generic_string(), scene.fingerprint});
+  Sublayer sub;
+  for (const ComponentInfo& c : scene.components) {
+    s.components.push_back({0, c.name, c.camera.width, c.camera.height});
+    sub.masks.push_back("all");
+  }
+  s.layers.push_back({"layer0", {sub}});
+  s.views.push_back({"main", scene.components[0].camera});
+  return s;
+}
+
+namespace {
+
+Json sublayer_json(const Sublayer& sub, const State& s) {
+  Json masks = Json::object();
+  for (std::size_t k = 0; k < sub.masks.size(); ++k) masks[s.components[k].name] = sub.masks[k];
+  return Json{{"world_from_object", rows_of(sub.world_from_object)}, {"masks", masks}};
+}
+
+Sublayer parse_sublayer(const JsonField& f, const State& s) {
+  f.require_object();
+  f.allow_only({"world_from_object", "masks"});
+  Sublayer sub;
+  sub.world_from_object = mat4_from_rows(f.at("world_from_object").matrix(4, 4));
+  const glm::dmat4& m = sub.world_from_object;
+  if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1) {
+    f.at("world_from_object").error("last row must be [0, 0, 0, 1]");
+  }
+  if (std::abs(glm::determinant(glm::dmat3(m))) < 1e-12)
+    f.at("world_from_object").error("is singular");
+  JsonField masks = f.at("masks");
+  masks.require_object();
+  if (masks.json().size() != s.components.size()) {
+    masks.error("expected one mask per component (" + std::to_string(s.components.size()) + ")");
+  }
+  for (const ComponentRef& c : s.components) {
+    JsonField mf = masks.at(c.name);
+    std::string text = mf.string();
+    auto decoded = decode_mask(text, c.width, c.height);
+    if (!decoded) mf.error(decoded.error().message);
+    sub.masks.push_back(std::move(text));
+  }
+  return sub;
+}
+
+}  // namespace
+
+Json state_to_json(const State& s) {
+  Json scenes = Json::array(), comps = Json::array(), layers = Json::array(), views = Json::array();
+  for (const SceneRef& r : s.scenes)
+    scenes.push_back({{"path", r.path}, {"fingerprint", r.fingerprint}});
+  for (const ComponentRef& c : s.components) {
+    comps.push_back(
+        {{"scene", c.scene}, {"name", c.name}, {"width", c.width}, {"height", c.height}});
+  }
+  for (const Layer& l : s.layers) {
+    Json subs = Json::array();
+    for (const Sublayer& sub : l.sublayers) subs.push_back(sublayer_json(sub, s));
+    layers.push_back({{"name", l.name}, {"sublayers", subs}});
+  }
+  for (const DisplayView& v : s.views) {
+    Json cam = camera_to_json(v.camera);
+    cam["width"] = v.camera.width;
+    cam["height"] = v.camera.height;
+    views.push_back({{"name", v.name}, {"camera", cam}});
+  }
+  Json clip = nullptr;
+  if (s.clipboard) {
+    Json subs = Json::array();
+    for (const Sublayer& sub : s.clipboard->sublayers) subs.push_back(sublayer_json(sub, s));
+    clip = {{"source_layer", s.clipboard->source_layer}, {"sublayers", subs}};
+  }
+  return Json{{"ibr_state", kStateVersion},
+              {"scenes", scenes},
+              {"components", comps},
+              {"layers", layers},
+              {"active_layer", s.active_layer},
+              {"views", views},
+              {"active_view", s.active_view},
+              {"clipboard", clip},
+              {"render",
+               {{"mode", s.render.mode},
+                {"skin_threshold", s.render.skin_threshold},
+                {"disabled", s.render.disabled},
+                {"dim_inactive", s.render.dim_inactive},
+                {"show_only_active", s.render.show_only_active}}}};
+}
+
+Result<State> state_from_json(const Json& j, const std::string& source, const Scene& base) {
+  try {
+    JsonField root(j, source, "");
+    root.require_object();
+    if (!root.has("ibr_state")) root.error("not an ibr state (no \"ibr_state\" field)");
+    const long long version = root.at("ibr_state").integer();
+    if (version != kStateVersion) {
+      root.at("ibr_state")
+          .error("unsupported state version " + std::to_string(version) + " (this ibr reads " +
+                 std::to_string(kStateVersion) + ")");
+    }
+    root.allow_only({"ibr_state", "scenes", "components", "layers", "active_layer", "views",
+                     "active_view", "clipboard", "render"});
+    State s;
+    JsonField scenes = root.at("scenes");
+    if (scenes.size() == 0) scenes.error("no scene");
+    for (std::size_t k = 0; k < scenes.size(); ++k) {
+      JsonField f = scenes.at(k);
+      f.allow_only({"path", "fingerprint"});
+      s.scenes.push_back({f.at("path").string(), f.at("fingerprint").nonempty_string()});
+    }
+    if (s.scenes[0].fingerprint != base.fingerprint) {
+      scenes.at(0).error("the state was made from scene " + s.scenes[0].path + " (fingerprint " +
+                         s.scenes[0].fingerprint + "), not from " + base.manifest_path.string() +
+                         " (fingerprint " + base.fingerprint + ")");
+    }
+    JsonField comps = root.at("components");
+    std::set<std::string> names;
+    for (std::size_t k = 0; k < comps.size(); ++k) {
+      JsonField f = comps.at(k);
+      f.allow_only({"scene", "name", "width", "height"});
+      ComponentRef c;
+      long long sc = f.at("scene").integer();
+      if (sc < 0 || sc >= (long long)s.scenes.size()) f.at("scene").error("no such scene index");
+      c.scene = std::uint32_t(sc);
+      c.name = f.at("name").nonempty_string();
+      long long w = f.at("width").integer(), h = f.at("height").integer();
+      if (w <= 0 || h <= 0 || w * h > kMaxImagePixels) f.error("bad component size");
+      c.width = int(w), c.height = int(h);
+      if (!names.insert(c.name).second) f.at("name").error("duplicate component name");
+      if (c.scene == 0) {
+        const ComponentInfo* info = nullptr;
+        for (const ComponentInfo& ci : base.components) info = ci.name == c.name ? &ci : info;
+        if (!info)
+          f.at("name").error("no component \"" + c.name + "\" in " + base.manifest_path.string());
+        if (!info->skipped && (info->camera.width != c.width || info->camera.height != c.height)) {
+          f.error("size differs from the scene's component");
+        }
+      }
+      s.components.push_back(c);
+    }
+    JsonField layers = root.at("layers");
+    if (layers.size() == 0) layers.error("a state needs at least one layer");
+    for (std::size_t k = 0; k < layers.size(); ++k) {
+      JsonField f = layers.at(k);
+      f.allow_only({"name", "sublayers"});
+      Layer l;
+      l.name = f.at("name").nonempty_string();
+      JsonField subs = f.at("sublayers");
+      for (std::size_t q = 0; q < subs.size(); ++q)
+        l.sublayers.push_back(parse_sublayer(subs.at(q), s));
+      s.layers.push_back(std::move(l));
+    }
+    long long active = root.at("active_layer").integer();
+    if (active < 0 || active >= (long long)s.layers.size()) {
+      root.at("active_layer")
+          .error("layer " + std::to_string(active) + " out of range (0.." +
+                 std::to_string(s.layers.size() - 1) + ")");
+    }
+    s.active_layer = std::uint32_t(active);
+    JsonField views = root.at("views");
+    if (views.size() == 0) views.error("a state needs at least one display view");
+    std::set<std::string> view_names;
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      JsonField f = views.at(k);
+      f.allow_only({"name", "camera"});
+      DisplayView v;
+      v.name = f.at("name").nonempty_string();
+      JsonField cam = f.at("camera");
+      long long w = cam.at("width").integer(), h = cam.at("height").integer();
+      if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
+        cam.error("width and height must be in 1..65536");
+      v.camera = parse_camera(cam, int(w), int(h));
+      if (!view_names.insert(v.name).second) f.at("name").error("duplicate view name");
+      s.views.push_back(std::move(v));
+    }
+    s.active_view = root.at("active_view").nonempty_string();
+    if (!view_names.count(s.active_view))
+      root.at("active_view").error("no view \"" + s.active_view + "\"");
+    JsonField clip = root.at("clipboard");
+    if (!clip.json().is_null()) {
+      clip.allow_only({"source_layer", "sublayers"});
+      Clipboard c;
+      long long src = clip.at("source_layer").integer();
+      if (src < 0 || src >= (long long)s.layers.size())
+        clip.at("source_layer").error("layer out of range");
+      c.source_layer = std::uint32_t(src);
+      JsonField subs = clip.at("sublayers");
+      for (std::size_t q = 0; q < subs.size(); ++q)
+        c.sublayers.push_back(parse_sublayer(subs.at(q), s));
+      s.clipboard = std::move(c);
+    }
+    JsonField r = root.at("render");
+    r.allow_only({"mode", "skin_threshold", "disabled", "dim_inactive", "show_only_active"});
+    s.render.mode = r.at("mode").string();
+    if (s.render.mode != "point" && s.render.mode != "line" && s.render.mode != "triangle") {
+      r.at("mode").error("must be point, line or triangle");
+    }
+    s.render.skin_threshold = r.at("skin_threshold").number();
+    if (!(s.render.skin_threshold > 0 && s.render.skin_threshold <= 1)) {
+      r.at("skin_threshold").error("must be in (0, 1]");
+    }
+    JsonField dis = r.at("disabled");
+    for (std::size_t k = 0; k < dis.size(); ++k) {
+      std::string n = dis.at(k).string();
+      if (!names.count(n)) dis.at(k).error("no component \"" + n + "\"");
+      s.render.disabled.push_back(n);
+    }
+    if (!r.at("dim_inactive").json().is_boolean())
+      r.at("dim_inactive").error("expected true or false");
+    if (!r.at("show_only_active").json().is_boolean())
+      r.at("show_only_active").error("expected true or false");
+    s.render.dim_inactive = r.at("dim_inactive").json().get<bool>();
+    s.render.show_only_active = r.at("show_only_active").json().get<bool>();
+    return s;
+  } catch (const ErrorException& e) {
+    return std::unexpected(e.error);
+  }
+}
+
+Result<State> read_state(const std::filesystem::path& path, const Scene& base) {
+  IBR_TRY(j, read_json_file(path));
+  return state_from_json(j, path == "-" ? "standard input" : path.string(), base);
+}
+
+Status write_state(const std::filesystem::path& path, const State& state) {
+  return write_file_atomic(path, dump_json(state_to_json(state)));
+}
+
+Result<const DisplayView*> find_view(const State& state, const std::string& name) {
+  const std::string& want = name.empty() ? state.active_view : name;
+  for (const DisplayView& v : state.views) {
+    if (v.name == want) return &v;
+  }
+  std::string known;
+  for (const DisplayView& v : state.views) known += (known.empty() ? "" : ", ") + v.name;
+  return fail("no display view \"" + want + "\" (views: " + known + ")");
+}
+
+}  // namespace ibr

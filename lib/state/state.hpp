@@ -1,0 +1,94 @@
+// The edit state (DESIGN §5.2; layout in docs/state.md): what every editing tool reads and
+// writes. One self-contained JSON document: the scenes it was made from (with fingerprints),
+// the components in use, layers -> sublayers -> per-component masks and a world_from_object
+// transform, display views, the active layer and view, the clipboard and render settings.
+// Its size grows with the edits, not with the pixel count (masks are run-length encoded,
+// state/mask.hpp), and the same state always serializes to the same bytes.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera/camera.hpp"
+#include "core/json_io.hpp"
+#include "core/result.hpp"
+#include "scene/scene.hpp"
+#include "state/mask.hpp"
+
+namespace ibr {
+
+constexpr int kStateVersion = 1;
+
+struct SceneRef {
+  std::string path;         // as given to the tool that made the state
+  std::string fingerprint;  // Scene::fingerprint
+};
+
+struct ComponentRef {
+  std::uint32_t scene = 0;  // index into State::scenes
+  std::string name;
+  int width = 0, height = 0;
+};
+
+struct Sublayer {
+  glm::dmat4 world_from_object{1.0};
+  std::vector<std::string> masks;  // encoded (state/mask.hpp), one per State::components
+};
+
+struct Layer {
+  std::string name;
+  std::vector<Sublayer> sublayers;
+};
+
+struct DisplayView {
+  std::string name;
+  Camera camera;  // with its width and height
+};
+
+struct Clipboard {
+  std::uint32_t source_layer = 0;  // the layer the sublayers were cut or copied from
+  std::vector<Sublayer> sublayers;
+};
+
+struct StateRender {
+  std::string mode = "triangle";  // point | line | triangle
+  double skin_threshold = 0.98;
+  std::vector<std::string> disabled;  // component names
+  bool dim_inactive = false, show_only_active = false;
+};
+
+struct State {
+  std::vector<SceneRef> scenes;  // [0]: the base scene
+  std::vector<ComponentRef> components;
+  std::vector<Layer> layers;
+  std::uint32_t active_layer = 0;
+  std::vector<DisplayView> views;
+  std::string active_view = "main";
+  std::optional<Clipboard> clipboard;
+  StateRender render;
+};
+
+// The state a tool starts from without --state: one layer "layer0" with every valid pixel of
+// every component on, identity transform, one display view "main" = component 0's camera and
+// size, no clipboard, default render settings.
+State initial_state(const Scene& scene);
+
+Json state_to_json(const State& state);
+
+// Parses and checks a state against the base scene: version, fingerprint (a state made from
+// another scene, or from this manifest since changed, is refused naming it), components (names
+// and sizes), masks (decoded to check their run lengths), indices, views and settings.
+Result<State> state_from_json(const Json& j, const std::string& source, const Scene& base);
+
+// Reads ("-" = standard input) and checks a state; writes one atomically ("-" = stdout).
+Result<State> read_state(const std::filesystem::path& path, const Scene& base);
+Status write_state(const std::filesystem::path& path, const State& state);
+
+// The display view named `name`, or the active one when `name` is empty.
+Result<const DisplayView*> find_view(const State& state, const std::string& name);
+
+}  // namespace ibr

@@ -1,0 +1,163 @@
+// The edit state: mask run-length coding, deterministic bytes, size, refusals, and what a
+// state draws (sublayers with equal transforms render as one mesh; what is off is not read).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "render/scene_render.hpp"
+#include "state/mask.hpp"
+#include "state/state.hpp"
+#include "support/analytic.hpp"
+
+namespace ibr {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Mask, RoundTripsAndIsCanonical) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = 1 + int(rng() % 300), h = 1 + int(rng() % 200);
+    Mask m(std::size_t(w) * h);
+    int p = int(rng() % 100);  // runs of random lengths
+    std::uint8_t v = rng() % 2;
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      if (--p <= 0) v ^= 1, p = 1 + int(rng() % (trial < 10 ? 5 : 5000));
+      m[k] = v;
+    }
+    const std::string text = encode_mask(m);
+    auto back = decode_mask(text, w, h);
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_EQ(*back, m);
+    EXPECT_EQ(encode_mask(*back), text);
+  }
+  EXPECT_EQ(encode_mask(Mask(12, 1)), "all");
+  EXPECT_EQ(encode_mask(Mask(12, 0)), "none");
+  EXPECT_EQ(*decode_mask("all", 3, 4), Mask(12, 1));
+}
+
+TEST(Mask, IsSmallForABlob) {
+  // A disc of radius 100 px in a 1024^2 image: two runs per row it crosses.
+  Mask m(1024 * 1024, 0);
+  for (int j = 0; j < 1024; ++j) {
+    for (int i = 0; i < 1024; ++i)
+      m[std::size_t(j) * 1024 + i] = (i - 500) * (i - 500) + (j - 400) * (j - 400) < 10000;
+  }
+  EXPECT_LT(encode_mask(m).size(), 1700u);
+}
+
+TEST(Mask, RefusesCorruptData) {
+  EXPECT_NE(decode_mask("some", 2, 2).error().message.find("expected \"all\""), std::string::npos);
+  EXPECT_NE(decode_mask("rle:*", 2, 2).error().message.find("bad base64"), std::string::npos);
+  Mask m = {0, 1, 1, 0};
+  std::string ok = encode_mask(m);
+  EXPECT_TRUE(decode_mask(ok, 2, 2));
+  EXPECT_NE(decode_mask(ok, 3, 2).error().message.find("runs cover 4 of the image's 6 pixels"),
+            std::string::npos);
+  EXPECT_NE(decode_mask(ok, 1, 2).error().message.find("exceed"), std::string::npos);
+  EXPECT_FALSE(decode_mask("rle:gA", 2, 2));    // 0x80: a varint that never ends
+  EXPECT_FALSE(decode_mask("rle:AQAB", 2, 2));  // runs 1, 0, 1: an empty run after the first
+}
+
+class StateTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    ASSERT_TRUE(testdata::write_native_scene(kDir, 3, 96, 72));
+    auto s = load_scene(kDir / "scene.json");
+    ASSERT_TRUE(s) << s.error().message;
+    scene_ = new Scene(std::move(*s));
+  }
+  static void TearDownTestSuite() { delete scene_; }
+  static inline const fs::path kDir = "scratch/state/native";
+  static inline Scene* scene_ = nullptr;
+};
+
+TEST_F(StateTest, InitialStateRoundTripsByteForByte) {
+  State s = initial_state(*scene_);
+  const std::string a = dump_json(state_to_json(s));
+  auto back = state_from_json(Json::parse(a), "a.json", *scene_);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(dump_json(state_to_json(*back)), a);
+  ASSERT_TRUE(write_state(kDir / "s.json", s));
+  auto read = read_state(kDir / "s.json", *scene_);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(dump_json(state_to_json(*read)), a);
+}
+
+TEST(State, UneditedFourMegapixelSceneIsSmall) {
+  Scene scene;
+  scene.manifest_path = "big/scene.json";
+  scene.fingerprint = fingerprint_of("{}");
+  for (int k = 0; k < 4; ++k) {
+    ComponentInfo c;
+    c.name = "ref" + std::to_string(k);
+    c.camera = *camera_from_look_at(testdata::view(k), 1024, 1024);
+    scene.components.push_back(c);
+  }
+  EXPECT_LE(dump_json(state_to_json(initial_state(scene))).size(), 8192u);
+}
+
+TEST_F(StateTest, RefusesOtherScenesAndBadFields) {
+  Json good = state_to_json(initial_state(*scene_));
+  Json j = good;
+  j["scenes"][0]["fingerprint"] = "fnv1a64:0000000000000000";
+  auto other = state_from_json(j, "s.json", *scene_);
+  ASSERT_FALSE(other);
+  EXPECT_NE(other.error().message.find("s.json: scenes[0]: the state was made from scene"),
+            std::string::npos)
+      << other.error().message;
+  j = good;
+  j["active_layer"] = 3;
+  EXPECT_NE(state_from_json(j, "s.json", *scene_)
+                .error()
+                .message.find("active_layer: layer 3 out of range (0..0)"),
+            std::string::npos);
+  j = good;
+  j["layers"][0]["sublayers"][0]["masks"]["ref1"] = "rle:AQ";
+  auto bad = state_from_json(j, "s.json", *scene_);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("layers[0].sublayers[0].masks.ref1: mask: runs cover 1 of"),
+            std::string::npos)
+      << bad.error().message;
+  j = good;
+  j["ibr_state"] = 9;
+  EXPECT_FALSE(state_from_json(j, "s.json", *scene_));
+  j = good;
+  j["active_view"] = "side";
+  EXPECT_NE(state_from_json(j, "s.json", *scene_).error().message.find("no view \"side\""),
+            std::string::npos);
+}
+
+// Splitting a component's pixels over two sublayers with the same transform renders the same
+// bytes as one sublayer (they are drawn as one mesh); a component off in every sublayer is
+// not loaded.
+TEST_F(StateTest, EqualTransformSublayersRenderAsOneMesh) {
+  State base = initial_state(*scene_);
+  State split = base;
+  const ComponentRef& c0 = split.components[0];
+  Mask top(std::size_t(c0.width) * c0.height, 0), bottom = top;
+  for (std::size_t p = 0; p < top.size(); ++p) (p < top.size() / 2 ? top : bottom)[p] = 1;
+  Sublayer a = split.layers[0].sublayers[0], b = a;
+  a.masks[0] = encode_mask(top);
+  b.masks[0] = encode_mask(bottom);
+  for (std::size_t k = 1; k < b.masks.size(); ++k) b.masks[k] = "none";
+  split.layers[0].sublayers = {a};
+  split.layers.push_back({"layer1", {b}});
+  Camera view = *camera_from_look_at(testdata::view(1), 120, 90);
+  RenderSettings s;
+  auto one = render_scene(*scene_, base, view, s, {});
+  auto two = render_scene(*scene_, split, view, s, {});
+  ASSERT_TRUE(one && two);
+  EXPECT_EQ(one->result.color.pixels, two->result.color.pixels);
+  EXPECT_EQ(two->stats.components_loaded, 3u);
+
+  State off = base;
+  off.layers[0].sublayers[0].masks[2] = "none";
+  auto fewer = render_scene(*scene_, off, view, s, {});
+  ASSERT_TRUE(fewer);
+  EXPECT_EQ(fewer->stats.components_loaded, 2u);  // economy: ref2 is never read
+}
+
+}  // namespace
+}  // namespace ibr
