@@ -2,6 +2,6 @@
 add_executable(bench-warp bench_warp.cpp)
 target_link_libraries(bench-warp PRIVATE ibr_testdata)
 add_executable(bench-render bench_render.cpp)
-target_link_libraries(bench-render PRIVATE ibr_render)
+target_link_libraries(bench-render PRIVATE ibr_edit)
 add_executable(bench-accuracy bench_accuracy.cpp)
 target_link_libraries(bench-accuracy PRIVATE ibr_render ibr_synth)

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
   for (const ComponentInfo& c : scene->components) {
     objects.push_back(synth::rasterize(*synth_scene, c.camera, **context)->object);
   }
-  auto state = load_initial_state(*scene);
+  auto state = load_draw_list(*scene, initial_state(*scene));
   if (!state) {
     std::fprintf(stderr, "bench-accuracy: error: %s\n", state.error().message.c_str());
     return 1;

@@ -3,7 +3,8 @@
 // mode REPEATS times and prints one JSON line per mode with the median total and per-stage
 // milliseconds and the counters.
 // usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]
-//   modes: point line triangle, and triangle-nocull (triangle without ViewCull's culling)
+//   modes: point line triangle, triangle-nocull (triangle without ViewCull's culling), and cut
+//   (classify the view's central quarter against a triangle z-buffer and cut it)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "edit/classify.hpp"
+#include "edit/cut.hpp"
 #include "render/render.hpp"
 #include "render/scene_render.hpp"
 
@@ -39,15 +42,38 @@ int main(int argc, char** argv) {
   std::vector<std::string> modes;
   for (int k = 4; k < argc; ++k) modes.push_back(argv[k]);
   if (modes.empty()) modes = {"point", "triangle"};
-  auto state = load_initial_state(*scene);
-  if (!state) {
-    std::fprintf(stderr, "bench-render: error: %s\n", state.error().message.c_str());
+  auto state_list = load_draw_list(*scene, initial_state(*scene));
+  if (!state_list) {
+    std::fprintf(stderr, "bench-render: error: %s\n", state_list.error().message.c_str());
     return 1;
   }
-  const std::vector<DrawItem>& items = state->items;
+  const std::vector<DrawItem>& items = state_list->items;
   auto context = gl::create_context();
   if (!context) return 1;
+  State state = initial_state(*scene);
+  DisplayView view{"bench", *cam};
+  Selection box{cam->width, cam->height,
+                std::vector<std::uint8_t>(std::size_t(cam->width) * cam->height, 0)};
+  add_box(box, {cam->width * 0.25, cam->height * 0.25, cam->width * 0.75, cam->height * 0.75});
   for (const std::string& m : modes) {
+    if (m == "cut") {  // classify the central quarter of the view and cut it (triangle z-buffer)
+      std::vector<double> ms;
+      std::uint64_t hits = 0;
+      for (int r = 0; r < repeats; ++r) {
+        State st = state;
+        auto t0 = std::chrono::steady_clock::now();
+        auto h = classify(st, *state_list, view, box, kDefaultTolerance, context->get());
+        if (!h) return 1;
+        apply_cut(st, *h, {});
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+        hits = h->count;
+      }
+      std::printf("{\"mode\": \"cut\", \"repeats\": %d, \"total_ms\": %.1f, \"hits\": %llu}\n",
+                  repeats, median(ms), (unsigned long long)hits);
+      continue;
+    }
     RenderSettings s;
     s.mode = m == "point"  ? RenderMode::kPoint
              : m == "line" ? RenderMode::kLine

@@ -6,6 +6,7 @@
 #   scene  — manifests, component loading, importers
 #   state  — the edit state: layers, sublayers, masks, views, clipboard (docs/state.md)
 #   render — reference-image renderer (points, lines, triangles, skins, blending)
+#   edit   — selections, classification, cut / copy / more / paste
 #   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp)
 target_include_directories(ibr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -31,6 +32,10 @@ target_link_libraries(ibr_state PUBLIC ibr_scene)
 add_library(ibr_render STATIC render/render.cpp render/points.cpp render/post.cpp
                               render/scene_render.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
+
+# Edit operations: selections, classification, cut / copy / paste.
+add_library(ibr_edit STATIC edit/select.cpp edit/classify.cpp edit/cut.cpp)
+target_link_libraries(ibr_edit PUBLIC ibr_render)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp

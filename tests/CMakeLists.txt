@@ -23,6 +23,10 @@ add_executable(test_state unit/test_state.cpp)
 target_link_libraries(test_state PRIVATE ibr_testdata ibr_render GTest::gtest_main)
 gtest_discover_tests(test_state WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
+add_executable(test_edit unit/test_edit.cpp)
+target_link_libraries(test_edit PRIVATE ibr_edit ibr_synth GTest::gtest_main)
+gtest_discover_tests(test_edit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
 add_executable(test_synth_render unit/test_synth_render.cpp)
 target_link_libraries(test_synth_render PRIVATE ibr_render ibr_synth GTest::gtest_main)
 gtest_discover_tests(test_synth_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

@@ -3,13 +3,18 @@ add_library(ibr_tool INTERFACE)
 target_include_directories(ibr_tool INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ibr_tool INTERFACE CLI11::CLI11)
 
-foreach(t ibr-scene ibr-info)
-  add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE ibr_scene ibr_tool)
-endforeach()
+add_executable(ibr-scene ibr-scene.cpp)
+target_link_libraries(ibr-scene PRIVATE ibr_scene ibr_tool)
+add_executable(ibr-info ibr-info.cpp)
+target_link_libraries(ibr-info PRIVATE ibr_state ibr_tool)
 
 add_executable(ibr-render ibr-render.cpp)
 target_link_libraries(ibr-render PRIVATE ibr_render ibr_tool)
 
 add_executable(ibr-synth ibr-synth.cpp)
 target_link_libraries(ibr-synth PRIVATE ibr_synth ibr_tool)
+
+foreach(t ibr-cut ibr-paste)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE ibr_edit ibr_tool)
+endforeach()

@@ -5,15 +5,17 @@
 #include "core/image.hpp"
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
+#include "state/state.hpp"
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-info";
   CLI::App app{"Describe an ibr scene: components, image sizes, depth, cameras.", tool};
   ibr::tool::add_version(app);
-  std::string scene_path, sheet;
+  std::string scene_path, state_path, sheet;
   bool as_json = false;
   int thumb = 256;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
+  app.add_option("-i,--state", state_path, "also describe this edit state ('-' = stdin)");
   app.add_flag("--json", as_json, "print a machine-readable JSON summary instead of text");
   app.add_option("--sheet", sheet, "write a contact sheet of the reference images (.png or .exr)");
   app.add_option("--thumb", thumb, "contact sheet cell size in pixels (default 256)")
@@ -28,6 +30,14 @@ int main(int argc, char** argv) {
     if (auto w = ibr::write_image(sheet, *img); !w) return ibr::tool::report(tool, w.error());
   }
   ibr::Json d = ibr::describe_scene(*scene);
-  std::cout << (as_json ? ibr::dump_json(d) : ibr::format_description(d));
+  std::string state_text;
+  if (!state_path.empty()) {
+    auto state = ibr::read_state(state_path, *scene);
+    if (!state) return ibr::tool::report(tool, state.error());
+    ibr::Json sd = ibr::describe_state(*state);
+    state_text = ibr::format_state(sd);
+    d["state"] = sd;
+  }
+  std::cout << (as_json ? ibr::dump_json(d) : ibr::format_description(d) + state_text);
   return ibr::tool::kOk;
 }

@@ -2,7 +2,8 @@
 // (gl/framebuffer.hpp), never into the context's own buffer, so the backend only has to
 // provide a current context: today OSMesa (Mesa's llvmpipe); an EGL surfaceless backend can
 // implement the same interface (OSMesa is gone from Mesa 25.1).
-// One context per thread; a context is current on the thread that created it.
+// A context is current on the thread that created it; contexts nest: when one is destroyed,
+// the context that was current before it was created is current again.
 #pragma once
 
 #include <memory>

@@ -12,8 +12,20 @@ namespace {
 
 class OsMesaContext final : public Context {
  public:
-  explicit OsMesaContext(OSMesaContext ctx) : ctx_(ctx) {}
-  ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
+  explicit OsMesaContext(OSMesaContext ctx) : ctx_(ctx) {
+    // Contexts nest on a thread: remember the one that was current, to make it current again
+    // when this one goes (a library call may create and drop its own context).
+    prev_ = OSMesaGetCurrentContext();
+    if (prev_) {
+      GLint format = 0;
+      OSMesaGetColorBuffer(prev_, &prev_w_, &prev_h_, &format, &prev_buffer_);
+    }
+  }
+  ~OsMesaContext() override {
+    OSMesaDestroyContext(ctx_);
+    if (prev_ && prev_buffer_)
+      OSMesaMakeCurrent(prev_, prev_buffer_, GL_UNSIGNED_BYTE, prev_w_, prev_h_);
+  }
   std::string renderer() const override {
     const GLubyte* r = glGetString(GL_RENDERER);
     return r ? reinterpret_cast<const char*>(r) : "unknown";
@@ -22,6 +34,9 @@ class OsMesaContext final : public Context {
 
  private:
   OSMesaContext ctx_;
+  OSMesaContext prev_ = nullptr;
+  void* prev_buffer_ = nullptr;
+  GLint prev_w_ = 0, prev_h_ = 0;
 };
 
 }  // namespace

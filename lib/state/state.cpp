@@ -235,6 +235,77 @@ Status write_state(const std::filesystem::path& path, const State& state) {
   return write_file_atomic(path, dump_json(state_to_json(state)));
 }
 
+namespace {
+
+Json describe_sublayers(const std::vector<Sublayer>& subs, const State& s) {
+  Json out = Json::array();
+  for (const Sublayer& sub : subs) {
+    Json on = Json::object();
+    for (std::size_t c = 0; c < s.components.size(); ++c) {
+      const ComponentRef& cr = s.components[c];
+      std::uint64_t n = 0;
+      const Mask mask = *decode_mask(sub.masks[c], cr.width, cr.height);  // valid: checked on read
+      for (std::uint8_t v : mask) n += v != 0;
+      on[cr.name] = n;
+    }
+    const glm::dmat4& m = sub.world_from_object;
+    out.push_back({{"on_pixels", on},
+                   {"moved", m != glm::dmat4(1.0)},
+                   {"translation", {m[3].x, m[3].y, m[3].z}}});
+  }
+  return out;
+}
+
+}  // namespace
+
+Json describe_state(const State& s) {
+  Json layers = Json::array();
+  for (const Layer& l : s.layers)
+    layers.push_back({{"name", l.name}, {"sublayers", describe_sublayers(l.sublayers, s)}});
+  Json views = Json::array();
+  for (const DisplayView& v : s.views) {
+    views.push_back({{"name", v.name}, {"width", v.camera.width}, {"height", v.camera.height}});
+  }
+  Json clip = nullptr;
+  if (s.clipboard) {
+    clip = {{"source_layer", s.clipboard->source_layer},
+            {"sublayers", describe_sublayers(s.clipboard->sublayers, s)}};
+  }
+  return Json{{"layers", layers},  {"active_layer", s.active_layer},
+              {"views", views},    {"active_view", s.active_view},
+              {"clipboard", clip}, {"render", state_to_json(s)["render"]}};
+}
+
+std::string format_state(const Json& d) {
+  std::string out;
+  auto subs = [&](const Json& list) {
+    for (std::size_t q = 0; q < list.size(); ++q) {
+      out += "    sublayer " + std::to_string(q) +
+             (list[q]["moved"].get<bool>() ? " (moved)" : "") + ":";
+      for (auto it = list[q]["on_pixels"].begin(); it != list[q]["on_pixels"].end(); ++it) {
+        out += " " + it.key() + " " + std::to_string(it.value().get<std::uint64_t>());
+      }
+      out += "\n";
+    }
+  };
+  const Json& layers = d["layers"];
+  out += "state: " + std::to_string(layers.size()) + " layer" + (layers.size() == 1 ? "" : "s") +
+         ", active " + std::to_string(d["active_layer"].get<std::uint32_t>()) + "; view \"" +
+         d["active_view"].get<std::string>() + "\" of " + std::to_string(d["views"].size()) + "\n";
+  for (std::size_t k = 0; k < layers.size(); ++k) {
+    out += "  " + std::to_string(k) + " " + layers[k]["name"].get<std::string>() + "\n";
+    subs(layers[k]["sublayers"]);
+  }
+  if (d["clipboard"].is_null()) {
+    out += "  clipboard: empty\n";
+  } else {
+    out += "  clipboard (from layer " +
+           std::to_string(d["clipboard"]["source_layer"].get<std::uint32_t>()) + "):\n";
+    subs(d["clipboard"]["sublayers"]);
+  }
+  return out;
+}
+
 Result<const DisplayView*> find_view(const State& state, const std::string& name) {
   const std::string& want = name.empty() ? state.active_view : name;
   for (const DisplayView& v : state.views) {

@@ -88,6 +88,11 @@ Result<State> state_from_json(const Json& j, const std::string& source, const Sc
 Result<State> read_state(const std::filesystem::path& path, const Scene& base);
 Status write_state(const std::filesystem::path& path, const State& state);
 
+// A summary for ibr-info: layers with their sublayers' on-pixel counts per component, the
+// clipboard likewise, views, the active layer and view, render settings.
+Json describe_state(const State& state);
+std::string format_state(const Json& description);
+
 // The display view named `name`, or the active one when `name` is empty.
 Result<const DisplayView*> find_view(const State& state, const std::string& name);
 

@@ -1,0 +1,81 @@
+#include "edit/classify.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/scene_render.hpp"
+#include "warp/warp.hpp"
+
+namespace ibr {
+
+Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
+                      const Selection& sel, double tolerance, gl::Context* context) {
+  const Camera& display = view.camera;
+  if (sel.width != display.width || sel.height != display.height) {
+    return fail("selection size differs from the display view");
+  }
+  RenderSettings rs;
+  // The state's mode; line mode is a wireframe, not surfaces: classify against triangles.
+  rs.mode = state.render.mode == "point" ? RenderMode::kPoint : RenderMode::kTriangle;
+  rs.skin_threshold = state.render.skin_threshold;
+  rs.aovs.z = true;
+  IBR_TRY(r, render(list.items, display, rs, context));
+  const Image& zb = r.z;
+  const int W = display.width, H = display.height;
+  // Allowed depth difference per display pixel.
+  std::vector<float> allow(std::size_t(W) * H, -1.f);
+  for (int j = 0; j < H; ++j) {
+    for (int i = 0; i < W; ++i) {
+      const float z = zb.at(i, j);
+      if (!(z > 0) || !sel.selected[std::size_t(j) * W + i]) continue;
+      float slope = 0;
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4; ++k) {
+        const int x = i + di[k], y = j + dj[k];
+        if (x < 0 || x >= W || y < 0 || y >= H || !(zb.at(x, y) > 0)) continue;
+        slope = std::max(slope, std::abs(zb.at(x, y) - z));
+      }
+      allow[std::size_t(j) * W + i] = float(tolerance) * z + slope;
+    }
+  }
+  Hits hits;
+  hits.render = r.stats;
+  const Layer& layer = state.layers[state.active_layer];
+  hits.masks.resize(layer.sublayers.size());
+  for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
+    const Sublayer& sub = layer.sublayers[q];
+    hits.masks[q].resize(state.components.size());
+    for (std::size_t c = 0; c < state.components.size(); ++c) {
+      if (sub.masks[c] == "none" || state.components[c].scene != 0) continue;
+      // The component's pixels, from the draw list (not drawn: not visible, not hit).
+      const ComponentInfo* info = nullptr;
+      const ComponentData* data = nullptr;
+      for (const DrawItem& it : list.items) {
+        if (it.info->name == state.components[c].name) info = it.info, data = it.data;
+      }
+      if (!data) continue;
+      IBR_TRY(mask, decode_mask(sub.masks[c], info->camera.width, info->camera.height));
+      Mask hit(mask.size(), 0);
+      std::uint64_t n = 0;
+      const glm::dmat4 A = warp_matrix(info->camera, sub.world_from_object, display);
+      for_each_warped_pixel(A, data->disparity, 0, data->disparity.height,
+                            [&](int i, int j, double x, double y, double disp) {
+                              const std::size_t p = std::size_t(j) * data->disparity.width + i;
+                              if (!mask[p]) return;
+                              ++hits.pixels_tested;
+                              if (!(x >= 0 && x < W && y >= 0 && y < H)) return;
+                              const std::size_t k = std::size_t(int(y)) * W + std::size_t(int(x));
+                              const float a = allow[k];
+                              if (a < 0) return;
+                              if (std::abs(1.0 / disp - zb.pixels[k]) <= a) hit[p] = 1, ++n;
+                            });
+      if (n) {
+        hits.masks[q][c] = std::move(hit);
+        hits.count += n;
+      }
+    }
+  }
+  return hits;
+}
+
+}  // namespace ibr

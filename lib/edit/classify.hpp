@@ -1,0 +1,40 @@
+// Classification (thesis §5.3.3, DESIGN §6.3), the core of every edit: which reference pixels
+// of the active layer a display-space selection hits. The display view is rendered (all
+// visible layers, the state's mode) for its z-buffer; every on-pixel of the active layer's
+// sublayers is warped into the display, and it is a hit when it lands in a selected pixel
+// and its depth matches the z-buffer there: |z - z_buffer| <= tolerance * z_buffer + slope,
+// slope = the largest z step from that pixel to its 4 neighbours (so grazing surfaces, whose
+// depth changes fast across a pixel, are hit without speckles). Only visible pixels are hit.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "edit/select.hpp"
+#include "gl/context.hpp"
+#include "render/render.hpp"
+#include "render/scene_render.hpp"
+#include "scene/scene.hpp"
+#include "state/state.hpp"
+
+namespace ibr {
+
+// Default relative depth tolerance: 1% of the z-buffer depth (plus the local slope). At 1%
+// the plate-on-table cut of the tests takes >= 99% of the plate and < 0.1% of the table.
+constexpr double kDefaultTolerance = 0.01;
+
+struct Hits {
+  // [sublayer of the active layer][component]: a mask of hit reference pixels, empty when
+  // nothing of that component was hit.
+  std::vector<std::vector<Mask>> masks;
+  std::uint64_t count = 0;          // hit reference pixels
+  std::uint64_t pixels_tested = 0;  // on-pixels of the active layer warped
+  RenderStats render;               // of the z-buffer render
+};
+
+// `list` is load_draw_list(scene, state) (render/scene_render.hpp): what the view shows, and
+// the loaded pixels. Components it does not draw (disabled) are not hit.
+Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
+                      const Selection& selection, double tolerance, gl::Context* context);
+
+}  // namespace ibr

@@ -1,0 +1,119 @@
+#include "edit/select.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace ibr {
+
+std::size_t Selection::count() const {
+  std::size_t n = 0;
+  for (std::uint8_t v : selected) n += v != 0;
+  return n;
+}
+
+Result<std::vector<double>> parse_numbers(const std::string& option, const std::string& text,
+                                          std::size_t count) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::istringstream num(item);
+    double d;
+    if (!(num >> d) || !(num >> std::ws).eof() || !std::isfinite(d)) {
+      return fail(option + ": \"" + text + "\" is not " + std::to_string(count) +
+                  " comma-separated numbers");
+    }
+    v.push_back(d);
+  }
+  if (v.size() != count) {
+    return fail(option + ": \"" + text + "\" is not " + std::to_string(count) +
+                " comma-separated numbers");
+  }
+  return v;
+}
+
+Result<std::vector<double>> parse_points(const std::string& option, const std::string& text,
+                                         std::size_t min_points) {
+  std::vector<double> xy;
+  std::stringstream in(text);
+  std::string point;
+  while (std::getline(in, point, ';')) {
+    auto p = parse_numbers(option, point, 2);
+    if (!p) return fail(option + ": \"" + text + "\": expected \"x,y;x,y;...\"");
+    xy.insert(xy.end(), p->begin(), p->end());
+  }
+  if (xy.size() / 2 < min_points) {
+    return fail(option + ": needs at least " + std::to_string(min_points) + " points, got " +
+                std::to_string(xy.size() / 2));
+  }
+  return xy;
+}
+
+void add_box(Selection& s, const std::vector<double>& b) {
+  const double x0 = std::min(b[0], b[2]), x1 = std::max(b[0], b[2]);
+  const double y0 = std::min(b[1], b[3]), y1 = std::max(b[1], b[3]);
+  for (int j = 0; j < s.height; ++j) {
+    for (int i = 0; i < s.width; ++i) {
+      const double x = i + 0.5, y = j + 0.5;
+      if (x >= x0 && x <= x1 && y >= y0 && y <= y1) s.selected[std::size_t(j) * s.width + i] = 1;
+    }
+  }
+}
+
+void add_ellipse(Selection& s, const std::vector<double>& e) {
+  for (int j = 0; j < s.height; ++j) {
+    for (int i = 0; i < s.width; ++i) {
+      const double dx = (i + 0.5 - e[0]) / e[2], dy = (j + 0.5 - e[1]) / e[3];
+      if (dx * dx + dy * dy <= 1.0) s.selected[std::size_t(j) * s.width + i] = 1;
+    }
+  }
+}
+
+void add_polygon(Selection& s, const std::vector<double>& xy) {
+  const std::size_t n = xy.size() / 2;
+  for (int j = 0; j < s.height; ++j) {
+    const double y = j + 0.5;
+    for (int i = 0; i < s.width; ++i) {
+      const double x = i + 0.5;
+      bool in = false;  // even-odd rule
+      for (std::size_t a = 0, b = n - 1; a < n; b = a++) {
+        const double xa = xy[2 * a], ya = xy[2 * a + 1], xb = xy[2 * b], yb = xy[2 * b + 1];
+        if ((ya > y) != (yb > y) && x < (xb - xa) * (y - ya) / (yb - ya) + xa) in = !in;
+      }
+      if (in) s.selected[std::size_t(j) * s.width + i] = 1;
+    }
+  }
+}
+
+Status add_mask_file(Selection& s, const std::filesystem::path& path) {
+  IBR_TRY(img, read_image_raw(path));
+  if (img.width != s.width || img.height != s.height) {
+    return fail(path.string() + ": mask is " + std::to_string(img.width) + "x" +
+                std::to_string(img.height) + ", the display view is " + std::to_string(s.width) +
+                "x" + std::to_string(s.height));
+  }
+  for (std::size_t p = 0; p < s.selected.size(); ++p) {
+    for (int c = 0; c < img.channels; ++c) {
+      if (img.pixels[p * img.channels + c] != 0) s.selected[p] = 1;
+    }
+  }
+  return {};
+}
+
+bool outside(const Selection& s, const std::vector<double>& xy) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (std::size_t k = 0; k + 1 < xy.size(); k += 2) {
+    x0 = std::min(x0, xy[k]), x1 = std::max(x1, xy[k]);
+    y0 = std::min(y0, xy[k + 1]), y1 = std::max(y1, xy[k + 1]);
+  }
+  return x1 < 0 || y1 < 0 || x0 > s.width || y0 > s.height;
+}
+
+Status save_selection(const std::filesystem::path& path, const Selection& s) {
+  Image img(s.width, s.height, 1);
+  for (std::size_t p = 0; p < s.selected.size(); ++p) img.pixels[p] = s.selected[p] ? 1.f : 0.f;
+  return write_image(path, img);
+}
+
+}  // namespace ibr

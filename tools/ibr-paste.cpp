@@ -1,0 +1,25 @@
+// ibr-paste: a new layer from the clipboard, with the transforms it was cut with
+// (thesis §5.7, DESIGN §6.4).
+#include "common/state_io.hpp"
+#include "common/tool.hpp"
+#include "core/file_io.hpp"
+#include "edit/cut.hpp"
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-paste";
+  CLI::App app{"Paste the clipboard as a new layer (nothing moves until you move it).", tool};
+  ibr::tool::add_version(app);
+  std::string scene_path, state_path, output, name;
+  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
+  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
+  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
+  app.add_option("--name", name, "name of the new layer (default layerN)");
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+  auto loaded = ibr::tool::load_scene_and_state(scene_path, state_path);
+  if (!loaded) return ibr::tool::report(tool, loaded.error());
+  if (auto s = ibr::apply_paste(loaded->state, name); !s) return ibr::tool::report(tool, s.error());
+  if (auto w = ibr::write_state(output, loaded->state); !w)
+    return ibr::tool::report(tool, w.error());
+  return ibr::tool::kOk;
+}
