@@ -18,3 +18,6 @@ foreach(t ibr-cut ibr-paste)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE ibr_edit ibr_tool)
 endforeach()
+
+add_executable(ibr-layer ibr-layer.cpp)
+target_link_libraries(ibr-layer PRIVATE ibr_edit ibr_tool)

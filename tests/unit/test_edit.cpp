@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
+#include "edit/layers.hpp"
 #include "render/scene_render.hpp"
 #include "synth/raster.hpp"
 #include "synth/write.hpp"
@@ -146,6 +148,103 @@ TEST_F(EditTest, CopyKeepsThePixelsAndMoreAddsToTheClipboard) {
   apply_cut(twice, *hits, {true, true});
   // Adding the same hits again changes nothing (union).
   EXPECT_EQ(dump_json(state_to_json(twice)), dump_json(state_to_json(copied)));
+}
+
+TEST_F(EditTest, PasteThenMoveLandsWherePredictedInTwoViews) {
+  State state = initial_state(*scene_);
+  auto hits = classify(state, *load_draw_list(*scene_, state), state.views[0],
+                       plate_selection(state.views[0].camera), kDefaultTolerance, context_.get());
+  ASSERT_TRUE(hits);
+  apply_cut(state, *hits, {});
+  ASSERT_TRUE(apply_paste(state, "plate"));
+  // Lift the plate 0.15 m (up = -y in the view's camera axes) and slide it 0.1 m right.
+  const glm::dmat4 motion = translation_in_camera(state.views[0].camera, {0.1, -0.15, 0.0});
+  transform_layer(state, state.active_layer, motion);
+  for (const Camera& view :
+       {state.views[0].camera,
+        *camera_from_look_at({{-0.7, 1.5, 1.6}, {0, 0.8, -0.5}, {0, 1, 0}, 50.0}, 320, 240)}) {
+    RenderSettings s;
+    s.aovs.component = s.aovs.source = s.aovs.layer = true;
+    auto r = render_scene(*scene_, state, view, s, {});
+    ASSERT_TRUE(r);
+    glm::dvec2 measured(0.0), predicted(0.0);
+    std::size_t n = 0;
+    std::vector<ComponentData> data;
+    for (const ComponentInfo& c : scene_->components) data.push_back(*load_component(c));
+    for (int j = 0; j < view.height; ++j) {
+      for (int i = 0; i < view.width; ++i) {
+        const std::uint32_t* id = &r->result.ids[4 * (std::size_t(j) * view.width + i)];
+        if (id[2] != state.active_layer) continue;
+        const ComponentInfo& info = scene_->components[id[0]];
+        const int w = info.camera.width;
+        const glm::dvec3 x =
+            world_point(info.camera, pixel_center(int(id[1] % w)), pixel_center(int(id[1] / w)),
+                        data[id[0]].disparity.pixels[id[1]]);
+        const Projected p = project(view, glm::dvec3(motion * glm::dvec4(x, 1.0)));
+        measured += glm::dvec2(i + 0.5, j + 0.5);
+        predicted += glm::dvec2(p.x, p.y);
+        ++n;
+      }
+    }
+    ASSERT_GT(n, 200u);
+    EXPECT_LT(glm::length(measured / double(n) - predicted / double(n)), 0.5);
+  }
+}
+
+TEST(HandTool, ThousandSmallRotationsAndTheirInversesReturnToIdentity) {
+  Camera cam = *camera_from_look_at({{0.3, 1.7, 2.0}, {0, 0.8, -0.5}, {0, 1, 0}, 55.0}, 320, 240);
+  std::mt19937 rng(3);
+  std::vector<glm::dmat4> steps;
+  glm::dmat4 m(1.0);
+  m[3] = glm::dvec4(1e5, -2.0, 3.0, 1.0);  // start far from the origin, as DESIGN §8 asks
+  const glm::dmat4 start = m;
+  const char axes[3] = {'x', 'y', 'z'};
+  for (int k = 0; k < 1000; ++k) {
+    const char a = axes[rng() % 3];
+    const double deg = (double(rng() % 2000) - 1000.0) / 1000.0;  // within +-1 degree
+    const glm::dvec3 pivot(double(rng() % 100) / 10.0, 1.0, -0.5);
+    steps.push_back(rotation_in_camera(cam, a, -deg, pivot));  // its inverse, applied later
+    m = rotation_in_camera(cam, a, deg, pivot) * m;
+  }
+  for (auto it = steps.rbegin(); it != steps.rend(); ++it) m = *it * m;
+  double worst = 0;
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r)
+      worst = std::max(worst, std::abs(m[c][r] - start[c][r]) / (c == 3 && r == 0 ? 1e5 : 1.0));
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(HandTool, ScaleAboutTheEyeLeavesTheViewUnchanged) {
+  Camera cam = *camera_from_look_at({{0.3, 1.7, 2.0}, {0, 0.8, -0.5}, {0, 1, 0}, 55.0}, 320, 240);
+  const glm::dmat4 s = scaling_about(2.5, cam.eyep);
+  for (const glm::dvec3& x : {glm::dvec3(0, 0.7, -0.4), glm::dvec3(1, 0.2, -2)}) {
+    const Projected a = project(cam, x), b = project(cam, glm::dvec3(s * glm::dvec4(x, 1.0)));
+    EXPECT_NEAR(a.x, b.x, 1e-9);
+    EXPECT_NEAR(a.y, b.y, 1e-9);
+    EXPECT_NEAR(b.z, 2.5 * a.z, 1e-9);
+  }
+}
+
+TEST(Layers, CombineDeleteRenameAndAddressing) {
+  State s;
+  s.layers = {{"a", {Sublayer{}}}, {"b", {Sublayer{}, Sublayer{}}}, {"c", {Sublayer{}}}};
+  EXPECT_EQ(*find_layer(s, "1"), 1u);
+  EXPECT_EQ(*find_layer(s, "c"), 2u);
+  EXPECT_NE(find_layer(s, "7").error().message.find("layer 7 out of range (0..2)"),
+            std::string::npos);
+  EXPECT_FALSE(find_layer(s, "zz"));
+  ASSERT_TRUE(combine_layers(s, {2, 0}));
+  ASSERT_EQ(s.layers.size(), 2u);
+  EXPECT_EQ(s.layers[1].name, "c");
+  EXPECT_EQ(s.layers[1].sublayers.size(), 2u);
+  EXPECT_EQ(s.active_layer, 1u);
+  EXPECT_FALSE(combine_layers(s, {1, 1}));
+  ASSERT_TRUE(rename_layer(s, 0, "plates"));
+  EXPECT_FALSE(rename_layer(s, 0, "c"));
+  ASSERT_TRUE(delete_layer(s, 0));
+  EXPECT_EQ(s.active_layer, 0u);
+  EXPECT_FALSE(delete_layer(s, 0));  // the only layer
 }
 
 }  // namespace

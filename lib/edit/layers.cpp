@@ -1,0 +1,140 @@
+#include "edit/layers.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "warp/warp.hpp"
+
+namespace ibr {
+
+Result<std::uint32_t> find_layer(const State& s, const std::string& which) {
+  const std::string range = "0.." + std::to_string(s.layers.size() - 1);
+  if (!which.empty() && which.find_first_not_of("0123456789") == std::string::npos) {
+    const unsigned long long k = std::stoull(which.size() > 9 ? "999999999" : which);
+    if (k >= s.layers.size()) return fail("layer " + which + " out of range (" + range + ")");
+    return std::uint32_t(k);
+  }
+  for (std::size_t k = 0; k < s.layers.size(); ++k) {
+    if (s.layers[k].name == which) return std::uint32_t(k);
+  }
+  return fail("no layer \"" + which + "\" (layers " + range + ")");
+}
+
+Status combine_layers(State& s, const std::vector<std::uint32_t>& layers) {
+  if (layers.size() < 2) return fail("combine needs at least two layers");
+  for (std::size_t a = 0; a < layers.size(); ++a) {
+    for (std::size_t b = a + 1; b < layers.size(); ++b) {
+      if (layers[a] == layers[b])
+        return fail("layer " + std::to_string(layers[a]) + " is given twice");
+    }
+  }
+  Layer& into = s.layers[layers[0]];
+  for (std::size_t k = 1; k < layers.size(); ++k) {
+    const Layer& from = s.layers[layers[k]];
+    into.sublayers.insert(into.sublayers.end(), from.sublayers.begin(), from.sublayers.end());
+  }
+  const std::string keep = into.name;
+  // Delete the others, highest index first; the combined layer becomes active.
+  std::vector<std::uint32_t> gone(layers.begin() + 1, layers.end());
+  std::sort(gone.rbegin(), gone.rend());
+  for (std::uint32_t g : gone) {
+    s.layers.erase(s.layers.begin() + g);
+    if (s.clipboard && s.clipboard->source_layer >= g && s.clipboard->source_layer > 0)
+      --s.clipboard->source_layer;
+  }
+  for (std::size_t k = 0; k < s.layers.size(); ++k) {
+    if (s.layers[k].name == keep) s.active_layer = std::uint32_t(k);
+  }
+  return {};
+}
+
+Status delete_layer(State& s, std::uint32_t layer) {
+  if (s.layers.size() == 1) return fail("cannot delete the only layer");
+  s.layers.erase(s.layers.begin() + layer);
+  if (s.active_layer >= layer && s.active_layer > 0) --s.active_layer;
+  if (s.clipboard && s.clipboard->source_layer >= layer && s.clipboard->source_layer > 0) {
+    --s.clipboard->source_layer;
+  }
+  return {};
+}
+
+Status rename_layer(State& s, std::uint32_t layer, const std::string& name) {
+  if (name.empty()) return fail("a layer name must not be empty");
+  for (std::size_t k = 0; k < s.layers.size(); ++k) {
+    if (k != layer && s.layers[k].name == name)
+      return fail("a layer named \"" + name + "\" exists already");
+  }
+  s.layers[layer].name = name;
+  return {};
+}
+
+glm::dmat3 camera_axes(const Camera& c) {
+  const glm::dvec3 x = glm::normalize(c.P[0]);
+  const glm::dvec3 z = c.axis();
+  const glm::dvec3 y = glm::normalize(glm::cross(z, x));  // down, orthogonal even with skew
+  return glm::dmat3(x, y, z);
+}
+
+void transform_layer(State& s, std::uint32_t layer, const glm::dmat4& motion) {
+  for (Sublayer& sub : s.layers[layer].sublayers)
+    sub.world_from_object = motion * sub.world_from_object;
+}
+
+glm::dmat4 translation_in_camera(const Camera& c, const glm::dvec3& t) {
+  glm::dmat4 m(1.0);
+  m[3] = glm::dvec4(camera_axes(c) * t, 1.0);
+  return m;
+}
+
+glm::dmat4 rotation_in_camera(const Camera& c, char axis, double degrees, const glm::dvec3& pivot) {
+  const glm::dmat3 ax = camera_axes(c);
+  const glm::dvec3 u = ax[axis == 'x' ? 0 : axis == 'y' ? 1 : 2];
+  const double a = degrees * 3.14159265358979323846 / 180.0, cs = std::cos(a), sn = std::sin(a);
+  // Rodrigues: R = cos I + sin [u]x + (1 - cos) u u^T (right-handed about u).
+  glm::dmat3 R(0.0);
+  for (int col = 0; col < 3; ++col) {
+    for (int row = 0; row < 3; ++row)
+      R[col][row] = (1 - cs) * u[row] * u[col] + (row == col ? cs : 0.0);
+  }
+  R[1][0] -= sn * u.z, R[2][0] += sn * u.y, R[0][1] += sn * u.z;
+  R[2][1] -= sn * u.x, R[0][2] -= sn * u.y, R[1][2] += sn * u.x;
+  glm::dmat4 m(R);
+  m[3] = glm::dvec4(pivot - R * pivot, 1.0);
+  return m;
+}
+
+glm::dmat4 scaling_about(double f, const glm::dvec3& pivot) {
+  glm::dmat4 m(f);
+  m[3] = glm::dvec4(pivot * (1.0 - f), 1.0);
+  return m;
+}
+
+Result<glm::dvec3> layer_centroid(const Scene& scene, const State& s, std::uint32_t layer) {
+  glm::dvec3 sum(0.0);
+  double n = 0;
+  for (const Sublayer& sub : s.layers[layer].sublayers) {
+    for (std::size_t c = 0; c < s.components.size(); ++c) {
+      if (sub.masks[c] == "none" || s.components[c].scene != 0) continue;
+      const ComponentInfo* info = nullptr;
+      for (const ComponentInfo& ci : scene.components)
+        info = ci.name == s.components[c].name ? &ci : info;
+      if (!info) continue;
+      IBR_TRY(d, load_component(*info));
+      IBR_TRY(mask, decode_mask(sub.masks[c], info->camera.width, info->camera.height));
+      for (int j = 0; j < d.disparity.height; ++j) {
+        for (int i = 0; i < d.disparity.width; ++i) {
+          const std::size_t p = std::size_t(j) * d.disparity.width + i;
+          const float disp = d.disparity.pixels[p];
+          if (!(disp > 0) || !mask[p]) continue;
+          const glm::dvec3 w = world_point(info->camera, pixel_center(i), pixel_center(j), disp);
+          sum += glm::dvec3(sub.world_from_object * glm::dvec4(w, 1.0));
+          n += 1;
+        }
+      }
+    }
+  }
+  if (n == 0) return fail("layer \"" + s.layers[layer].name + "\" has no pixel on");
+  return sum / n;
+}
+
+}  // namespace ibr

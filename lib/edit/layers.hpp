@@ -1,0 +1,41 @@
+// Layer operations (thesis §3.5, §3.7, §3.12, §5.8, §5.9, §6.1; DESIGN §6.4-6.5): address,
+// activate, combine, delete, rename, and the hand tool: move and scale a layer with motion
+// typed in a display camera's axes, applied to the sublayer transforms so that every display
+// view sees the same 3D motion.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+#include "render/scene_render.hpp"
+#include "state/state.hpp"
+
+namespace ibr {
+
+// A layer by 0-based index ("2") or by name; out of range / unknown is an error naming the
+// valid range.
+Result<std::uint32_t> find_layer(const State& state, const std::string& which);
+
+Status combine_layers(State& state, const std::vector<std::uint32_t>& layers);  // into the first
+Status delete_layer(State& state, std::uint32_t layer);
+Status rename_layer(State& state, std::uint32_t layer, const std::string& name);
+
+// The camera's axes in world space, orthonormal: +x right (du), +y down (dv), +z forward (axis).
+glm::dmat3 camera_axes(const Camera& camera);
+
+// Left-multiplies every sublayer transform of `layer` by `world_motion` (an affine 4x4).
+void transform_layer(State& state, std::uint32_t layer, const glm::dmat4& world_motion);
+
+// The hand tool's motions, in world space. translate: t in the camera's axes, scene units.
+// rotate: about the camera's x, y or z axis through `pivot`, degrees. scale: uniformly about
+// `pivot` (thesis §3.12 scales about the display eye, so that view looks unchanged).
+glm::dmat4 translation_in_camera(const Camera& camera, const glm::dvec3& t);
+glm::dmat4 rotation_in_camera(const Camera& camera, char axis, double degrees,
+                              const glm::dvec3& pivot);
+glm::dmat4 scaling_about(double factor, const glm::dvec3& pivot);
+
+// The 3D centroid of a layer's on, valid reference pixels (world space, after transforms).
+Result<glm::dvec3> layer_centroid(const Scene& scene, const State& state, std::uint32_t layer);
+
+}  // namespace ibr
