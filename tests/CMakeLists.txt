@@ -3,6 +3,11 @@ add_library(ibr_testdata STATIC support/analytic.cpp)
 target_include_directories(ibr_testdata PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ibr_testdata PUBLIC ibr_scene)
 
+# Ground-truth evaluation shared by the tests and the benchmarks.
+add_library(ibr_evaluate STATIC support/skin_score.cpp)
+target_include_directories(ibr_evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ibr_evaluate PUBLIC ibr_render ibr_synth)
+
 add_executable(make-analytic-scene support/make_analytic_scene.cpp)
 target_link_libraries(make-analytic-scene PRIVATE ibr_testdata)
 
@@ -24,7 +29,7 @@ target_link_libraries(test_state PRIVATE ibr_testdata ibr_render GTest::gtest_ma
 gtest_discover_tests(test_state WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 add_executable(test_edit unit/test_edit.cpp)
-target_link_libraries(test_edit PRIVATE ibr_edit ibr_synth GTest::gtest_main)
+target_link_libraries(test_edit PRIVATE ibr_edit ibr_evaluate GTest::gtest_main)
 gtest_discover_tests(test_edit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 add_executable(test_synth_render unit/test_synth_render.cpp)

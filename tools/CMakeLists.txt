@@ -21,3 +21,5 @@ endforeach()
 
 add_executable(ibr-layer ibr-layer.cpp)
 target_link_libraries(ibr-layer PRIVATE ibr_edit ibr_tool)
+add_executable(ibr-skin ibr-skin.cpp)
+target_link_libraries(ibr-skin PRIVATE ibr_edit ibr_tool)

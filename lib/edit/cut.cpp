@@ -32,6 +32,7 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
     }
     if (any) taken.push_back(std::move(clip));
   }
+  if (o.discard) return;
   if (!o.more || !state.clipboard) {
     state.clipboard = Clipboard{state.active_layer, std::move(taken)};
     return;

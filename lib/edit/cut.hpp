@@ -11,6 +11,7 @@ namespace ibr {
 struct CutOptions {
   bool copy = false;  // set the clipboard only; the active layer keeps its pixels
   bool more = false;  // add to the clipboard instead of replacing it
+  bool discard = false;  // the scalpel (thesis §5.6): remove the hits, clipboard untouched
 };
 
 // Moves (or, with copy, copies) the hit pixels of the active layer to the clipboard; each

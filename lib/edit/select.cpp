@@ -86,6 +86,19 @@ void add_polygon(Selection& s, const std::vector<double>& xy) {
   }
 }
 
+void add_polyline(Selection& s, const std::vector<double>& xy) {
+  for (std::size_t k = 0; k + 3 < xy.size(); k += 2) {
+    const double x0 = xy[k], y0 = xy[k + 1], x1 = xy[k + 2], y1 = xy[k + 3];
+    const int steps = 1 + int(4.0 * std::max(std::abs(x1 - x0), std::abs(y1 - y0)));
+    for (int t = 0; t <= steps; ++t) {
+      const double x = x0 + (x1 - x0) * t / steps, y = y0 + (y1 - y0) * t / steps;
+      if (x >= 0 && x < s.width && y >= 0 && y < s.height) {
+        s.selected[std::size_t(int(y)) * s.width + std::size_t(int(x))] = 1;
+      }
+    }
+  }
+}
+
 Status add_mask_file(Selection& s, const std::filesystem::path& path) {
   IBR_TRY(img, read_image_raw(path));
   if (img.width != s.width || img.height != s.height) {

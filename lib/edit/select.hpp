@@ -32,6 +32,9 @@ Result<std::vector<double>> parse_points(const std::string& option, const std::s
 void add_box(Selection& s, const std::vector<double>& box);
 void add_ellipse(Selection& s, const std::vector<double>& ellipse);
 void add_polygon(Selection& s, const std::vector<double>& xy);  // x0, y0, x1, y1, ...
+// A one-pixel-wide polyline (thesis §5.6's scalpel): every pixel a segment passes through,
+// sampled at quarter-pixel steps along it.
+void add_polyline(Selection& s, const std::vector<double>& xy);
 // A mask image of the display's size: any nonzero channel selects.
 Status add_mask_file(Selection& s, const std::filesystem::path& path);
 

@@ -11,6 +11,7 @@
 #include "edit/layers.hpp"
 #include "render/scene_render.hpp"
 #include "synth/raster.hpp"
+#include "support/skin_score.hpp"
 #include "synth/write.hpp"
 
 namespace ibr {
@@ -189,6 +190,18 @@ TEST_F(EditTest, PasteThenMoveLandsWherePredictedInTwoViews) {
     ASSERT_GT(n, 200u);
     EXPECT_LT(glm::length(measured / double(n) - predicted / double(n)), 0.5);
   }
+}
+
+// The default Threshold lever removes >= 90% of skins (quads spanning two objects across a
+// depth jump) and <= 1% of single-object quads (scripts' bench-skins table: 100% and 0.39%
+// on the 5-view dining room).
+TEST_F(EditTest, DefaultSkinThresholdRemovesSkinsNotSurfaces) {
+  auto list = load_draw_list(*scene_, initial_state(*scene_));
+  ASSERT_TRUE(list);
+  const testdata::SkinScore s = testdata::score_skin_test(list->items, objects_, kDefaultSkinThreshold);
+  ASSERT_GT(s.skins, 1000u);
+  EXPECT_GE(double(s.skins_removed), 0.90 * double(s.skins));
+  EXPECT_LE(double(s.surfaces_removed), 0.01 * double(s.surfaces));
 }
 
 TEST(HandTool, ThousandSmallRotationsAndTheirInversesReturnToIdentity) {

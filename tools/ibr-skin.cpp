@@ -1,0 +1,69 @@
+// ibr-skin: skin removal (thesis §4.7, §5.6): set the Threshold lever, or cut along a
+// one-pixel-wide polyline with the scalpel (the cut pixels are discarded, not kept).
+#include <iostream>
+
+#include "common/state_io.hpp"
+#include "common/tool.hpp"
+#include "core/file_io.hpp"
+#include "edit/classify.hpp"
+#include "edit/cut.hpp"
+#include "edit/select.hpp"
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-skin";
+  CLI::App app{"Set the skin threshold, or cut skins with the scalpel.", tool};
+  ibr::tool::add_version(app);
+  std::string scene_path, state_path, output, view, scalpel;
+  double threshold = 0, tolerance = ibr::kDefaultTolerance;
+  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
+  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
+  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
+  app.add_option("--view", view, "display view the scalpel is drawn in (default: the active one)");
+  auto* t = app.add_option("--threshold", threshold,
+                           "the Threshold lever in (0, 1]: drop quads whose edges run this close "
+                           "to the reference ray (cosine); 1 keeps every quad");
+  auto* k = app.add_option("--scalpel", scalpel, "cut along the polyline \"x,y;x,y;...\" (display pixels)");
+  app.add_option("--tolerance", tolerance, "scalpel: relative depth tolerance (default 0.01)")
+      ->check(CLI::PositiveNumber);
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+  if (!t->count() && !k->count()) return ibr::tool::usage_error(tool, "give --threshold or --scalpel");
+  if (t->count() && !(threshold > 0 && threshold <= 1)) {
+    return ibr::tool::usage_error(tool, "--threshold must be in (0, 1]");
+  }
+  std::vector<double> line;
+  if (k->count()) {
+    auto v = ibr::parse_points("--scalpel", scalpel, 2);
+    if (!v) return ibr::tool::usage_error(tool, v.error().message);
+    line = *v;
+  }
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+  auto loaded = ibr::tool::load_scene_and_state(scene_path, state_path);
+  if (!loaded) return ibr::tool::report(tool, loaded.error());
+  auto& [scene, state] = *loaded;
+  if (t->count()) state.render.skin_threshold = threshold;
+  if (!line.empty()) {
+    auto v = ibr::find_view(state, view);
+    if (!v) return ibr::tool::report(tool, v.error());
+    const ibr::Camera& cam = (*v)->camera;
+    ibr::Selection sel{cam.width, cam.height, std::vector<std::uint8_t>(std::size_t(cam.width) * cam.height, 0)};
+    if (ibr::outside(sel, line)) {
+      return ibr::tool::report(tool, ibr::Error{"--scalpel lies outside the display view \"" + (*v)->name + "\""});
+    }
+    ibr::add_polyline(sel, line);
+    std::unique_ptr<ibr::gl::Context> context;
+    if (state.render.mode != "point") {
+      auto c = ibr::gl::create_context();
+      if (!c) return ibr::tool::report(tool, c.error());
+      context = std::move(*c);
+    }
+    auto list = ibr::load_draw_list(scene, state);
+    if (!list) return ibr::tool::report(tool, list.error());
+    auto hits = ibr::classify(state, *list, **v, sel, tolerance, context.get());
+    if (!hits) return ibr::tool::report(tool, hits.error());
+    ibr::CutOptions o;
+    o.discard = true;
+    ibr::apply_cut(state, *hits, o);
+  }
+  if (auto w = ibr::write_state(output, state); !w) return ibr::tool::report(tool, w.error());
+  return ibr::tool::kOk;
+}
