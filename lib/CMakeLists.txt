@@ -34,7 +34,8 @@ add_library(ibr_render STATIC render/render.cpp render/points.cpp render/post.cp
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 
 # Edit operations: selections, classification, cut / copy / paste.
-add_library(ibr_edit STATIC edit/select.cpp edit/classify.cpp edit/cut.cpp edit/layers.cpp)
+add_library(ibr_edit STATIC edit/select.cpp edit/classify.cpp edit/cut.cpp edit/layers.cpp
+                            edit/views.cpp)
 target_link_libraries(ibr_edit PUBLIC ibr_render)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).

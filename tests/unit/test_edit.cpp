@@ -9,9 +9,10 @@
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/layers.hpp"
+#include "edit/views.hpp"
 #include "render/scene_render.hpp"
-#include "synth/raster.hpp"
 #include "support/skin_score.hpp"
+#include "synth/raster.hpp"
 #include "synth/write.hpp"
 
 namespace ibr {
@@ -198,7 +199,8 @@ TEST_F(EditTest, PasteThenMoveLandsWherePredictedInTwoViews) {
 TEST_F(EditTest, DefaultSkinThresholdRemovesSkinsNotSurfaces) {
   auto list = load_draw_list(*scene_, initial_state(*scene_));
   ASSERT_TRUE(list);
-  const testdata::SkinScore s = testdata::score_skin_test(list->items, objects_, kDefaultSkinThreshold);
+  const testdata::SkinScore s =
+      testdata::score_skin_test(list->items, objects_, kDefaultSkinThreshold);
   ASSERT_GT(s.skins, 1000u);
   EXPECT_GE(double(s.skins_removed), 0.90 * double(s.skins));
   EXPECT_LE(double(s.surfaces_removed), 0.01 * double(s.surfaces));
@@ -237,6 +239,32 @@ TEST(HandTool, ScaleAboutTheEyeLeavesTheViewUnchanged) {
     EXPECT_NEAR(a.y, b.y, 1e-9);
     EXPECT_NEAR(b.z, 2.5 * a.z, 1e-9);
   }
+}
+
+TEST(CameraTool, MotionsDoWhatTheySay) {
+  const Camera c =
+      *camera_from_look_at({{0.3, 1.7, 2.0}, {0, 0.8, -0.5}, {0, 1, 0}, 55.0}, 320, 240);
+  const glm::dmat3 ax = camera_axes(c);
+  EXPECT_LT(glm::length(panned(c, 0.5, -0.25).eyep - (c.eyep + 0.5 * ax[0] - 0.25 * ax[1])), 1e-12);
+  EXPECT_LT(glm::length(dollied(c, 1.5).eyep - (c.eyep + 1.5 * ax[2])), 1e-12);
+  // Orbiting keeps the pivot where the view sees it.
+  const glm::dvec3 pivot(0.1, 0.7, -0.4);
+  const Projected before = project(c, pivot), after = project(orbited(c, 25, -10, pivot), pivot);
+  EXPECT_NEAR(before.x, after.x, 1e-9);
+  EXPECT_NEAR(before.y, after.y, 1e-9);
+  EXPECT_NEAR(before.z, after.z, 1e-9);
+  // Looking at a point puts it at the image center (the principal point of this camera).
+  const Camera l = *looking_at(c, {1.0, 0.2, -1.0});
+  const Projected t = project(l, {1.0, 0.2, -1.0});
+  EXPECT_NEAR(t.x, 160.0, 1e-9);
+  EXPECT_NEAR(t.y, 120.0, 1e-9);
+  EXPECT_FALSE(looking_at(c, c.eyep));
+  // 36 spins of 10 degrees come back, and so do 36 twists.
+  Camera s = c;
+  for (int k = 0; k < 36; ++k) s = spun(s, 10.0);
+  for (int k = 0; k < 36; ++k) s = twisted(s, 10.0);
+  EXPECT_LT(glm::length(s.eyep - c.eyep), 1e-12);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(glm::length(s.P[k] - c.P[k]), 1e-12);
 }
 
 TEST(Layers, CombineDeleteRenameAndAddressing) {
