@@ -7,6 +7,7 @@
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
+#include "edit/scissors.hpp"
 #include "edit/select.hpp"
 
 int main(int argc, char** argv) {
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Cut or copy the pixels a display-space selection hits to the clipboard.", tool};
   ibr::tool::add_version(app);
   std::string scene_path, state_path, output, view, mask_path, save_path;
-  std::vector<std::string> boxes, ellipses, polygons;
+  std::vector<std::string> boxes, ellipses, polygons, scissors;
   bool copy = false, more = false, allow_empty = false, stats = false;
   double tolerance = ibr::kDefaultTolerance;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
@@ -26,6 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--ellipse", ellipses, "select the ellipse cx,cy,rx,ry (repeatable)");
   app.add_option("--polygon", polygons, "select the polygon \"x,y;x,y;...\" (repeatable)");
   app.add_option("--mask", mask_path, "select the nonzero pixels of an image of the view's size");
+  app.add_option("--scissors", scissors,
+                 "intelligent scissors through seeds \"x,y;x,y;...\" on the rendered view, "
+                 "closed back to the first (repeatable)");
   app.add_flag("--copy", copy, "copy to the clipboard; the active layer keeps its pixels");
   app.add_flag("--more", more, "add to the clipboard instead of replacing it");
   app.add_option("--tolerance", tolerance,
@@ -35,8 +39,10 @@ int main(int argc, char** argv) {
   app.add_option("--save-selection", save_path, "write the display-space selection as a PNG");
   app.add_flag("--stats", stats, "print counters as one JSON object on stderr");
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
-  if (boxes.empty() && ellipses.empty() && polygons.empty() && mask_path.empty()) {
-    return ibr::tool::usage_error(tool, "give a selection: --box, --ellipse, --polygon or --mask");
+  if (boxes.empty() && ellipses.empty() && polygons.empty() && mask_path.empty() &&
+      scissors.empty()) {
+    return ibr::tool::usage_error(
+        tool, "give a selection: --box, --ellipse, --polygon, --mask or --scissors");
   }
   // Shapes are parsed before any file is read: malformed syntax is a usage error.
   std::vector<std::vector<double>> b, e, p;
@@ -57,6 +63,12 @@ int main(int argc, char** argv) {
     auto v = ibr::parse_points("--polygon", t, 3);
     if (!v) return ibr::tool::usage_error(tool, v.error().message);
     p.push_back(*v);
+  }
+  std::vector<std::vector<double>> sc;
+  for (const auto& t : scissors) {
+    auto v = ibr::parse_points("--scissors", t, 2);
+    if (!v) return ibr::tool::usage_error(tool, v.error().message);
+    sc.push_back(*v);
   }
   for (const std::string& out : {output, save_path}) {
     if (out.empty()) continue;
@@ -93,6 +105,17 @@ int main(int argc, char** argv) {
   }
   if (!mask_path.empty()) {
     if (auto s = ibr::add_mask_file(sel, mask_path); !s) return ibr::tool::report(tool, s.error());
+  }
+  if (!sc.empty()) {  // the scissors follow the edges of the view as rendered
+    for (const auto& x : sc) {
+      if (int rc = check_inside("--scissors", x); rc >= 0) return rc;
+    }
+    ibr::RenderSettings rs;
+    rs.mode = state.render.mode == "point" ? ibr::RenderMode::kPoint : ibr::RenderMode::kTriangle;
+    rs.skin_threshold = state.render.skin_threshold;
+    auto shown = ibr::render_scene(scene, state, cam, rs, {});
+    if (!shown) return ibr::tool::report(tool, shown.error());
+    for (const auto& x : sc) ibr::add_scissors(sel, shown->result.color, x);
   }
   if (sel.count() == 0 && !allow_empty)
     return ibr::tool::report(tool, ibr::Error{"selection is empty"});

@@ -9,6 +9,7 @@
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/layers.hpp"
+#include "edit/scissors.hpp"
 #include "edit/views.hpp"
 #include "render/scene_render.hpp"
 #include "support/skin_score.hpp"
@@ -204,6 +205,44 @@ TEST_F(EditTest, DefaultSkinThresholdRemovesSkinsNotSurfaces) {
   ASSERT_GT(s.skins, 1000u);
   EXPECT_GE(double(s.skins_removed), 0.90 * double(s.skins));
   EXPECT_LE(double(s.surfaces_removed), 0.01 * double(s.surfaces));
+}
+
+// Intelligent scissors with 8 seeds on the plate's outline in the rendered view: IoU with the
+// ground-truth mask >= 0.9.
+TEST_F(EditTest, ScissorsOnAPlateOutlineMatchTheGroundTruth) {
+  State state = initial_state(*scene_);
+  // The view at 640x480 (the references are 320x240): the plate spans ~1800 pixels.
+  const Camera view = *resized(state.views[0].camera, 640, 480);
+  RenderSettings s;
+  auto r = render_scene(*scene_, state, view, s, {});
+  ASSERT_TRUE(r);
+  const Selection truth = plate_selection(view);
+  // Seeds: the outermost truth pixel in 8 directions from its centroid.
+  double cx = 0, cy = 0;
+  for (std::size_t p = 0; p < truth.selected.size(); ++p) {
+    if (truth.selected[p]) cx += p % view.width + 0.5, cy += p / view.width + 0.5;
+  }
+  cx /= double(truth.count()), cy /= double(truth.count());
+  std::vector<double> seeds;
+  for (int k = 0; k < 8; ++k) {
+    const double a = k * 3.14159265358979323846 / 4;
+    double best_x = cx, best_y = cy;
+    for (double t = 0; t < 200; t += 0.25) {
+      const double x = cx + t * std::cos(a), y = cy + t * std::sin(a);
+      if (x < 0 || y < 0 || x >= view.width || y >= view.height) break;
+      if (truth.selected[std::size_t(int(y)) * view.width + int(x)]) best_x = x, best_y = y;
+    }
+    seeds.push_back(best_x), seeds.push_back(best_y);
+  }
+  Selection sel{view.width, view.height, std::vector<std::uint8_t>(truth.selected.size(), 0)};
+  add_scissors(sel, r->result.color, seeds);
+  std::size_t inter = 0, uni = 0;
+  for (std::size_t p = 0; p < sel.selected.size(); ++p) {
+    inter += sel.selected[p] && truth.selected[p];
+    uni += sel.selected[p] || truth.selected[p];
+  }
+  std::printf("scissors IoU %.3f (%zu pixels)\n", double(inter) / double(uni), truth.count());
+  EXPECT_GE(double(inter) / double(uni), 0.9);
 }
 
 TEST(HandTool, ThousandSmallRotationsAndTheirInversesReturnToIdentity) {
