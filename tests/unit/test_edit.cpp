@@ -245,6 +245,59 @@ TEST_F(EditTest, ScissorsOnAPlateOutlineMatchTheGroundTruth) {
   EXPECT_GE(double(inter) / double(uni), 0.9);
 }
 
+// --more from a second view takes what the first could not see: afterwards, renders of the
+// active layer from 8 views around the table show no pixel of the plate.
+TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
+  State state = initial_state(*scene_);
+  // View "edge" sees only the left part of the plate (the rest is off its right border; the
+  // plate is near x = 230 in the main view); "main" sees the whole plate.
+  const Camera main = state.views[0].camera;
+  state.views[0] = {"edge", *magnified(main, 230 - 150, 120, 1.0, 320, 240)};
+  state.views.push_back({"main", main});
+  for (const DisplayView& v : state.views) {
+    // The plate's mask grown by one pixel, as a person's lasso would be: the rim's reference
+    // pixels land just outside the ground-truth mask.
+    Selection sel = plate_selection(v.camera), grown = sel;
+    for (int j = 0; j < sel.height; ++j) {
+      for (int i = 0; i < sel.width; ++i) {
+        for (int dj = -1; dj <= 1; ++dj) {
+          for (int di = -1; di <= 1; ++di) {
+            const int x = i + di, y = j + dj;
+            if (x >= 0 && x < sel.width && y >= 0 && y < sel.height &&
+                sel.selected[std::size_t(y) * sel.width + x]) {
+              grown.selected[std::size_t(j) * sel.width + i] = 1;
+            }
+          }
+        }
+      }
+    }
+    auto hits = classify(state, *load_draw_list(*scene_, state), v, grown, kDefaultTolerance,
+                         context_.get());
+    ASSERT_TRUE(hits);
+    apply_cut(state, *hits, {false, true});
+  }
+  std::size_t plate_pixels = 0;
+  // (With the first view alone, plate pixels remain: checked when the test was written.)
+  for (int k = 0; k < 8; ++k) {
+    const double a = (-60.0 + 120.0 * k / 7) * 3.14159265358979323846 / 180;
+    const Camera v = *camera_from_look_at(
+        {{0.3 + 2.2 * std::sin(a), 1.3 + 0.1 * (k % 3), -0.5 + 2.2 * std::cos(a)},
+         {0, 0.75, -0.5},
+         {0, 1, 0},
+         50.0},
+        160, 120);
+    RenderSettings s;
+    s.aovs.component = s.aovs.source = true;
+    auto r = render_scene(*scene_, state, v, s, {});
+    ASSERT_TRUE(r);
+    for (std::size_t p = 0; p < r->result.ids.size() / 4; ++p) {
+      const std::uint32_t comp = r->result.ids[4 * p], src = r->result.ids[4 * p + 1];
+      if (comp != ~0u) plate_pixels += objects_[comp].pixels[src] == plate_;
+    }
+  }
+  EXPECT_EQ(plate_pixels, 0u);
+}
+
 TEST(HandTool, ThousandSmallRotationsAndTheirInversesReturnToIdentity) {
   Camera cam = *camera_from_look_at({{0.3, 1.7, 2.0}, {0, 0.8, -0.5}, {0, 1, 0}, 55.0}, 320, 240);
   std::mt19937 rng(3);
