@@ -6,7 +6,7 @@ target_link_libraries(ibr_tool INTERFACE CLI11::CLI11)
 add_executable(ibr-scene ibr-scene.cpp)
 target_link_libraries(ibr-scene PRIVATE ibr_scene ibr_tool)
 add_executable(ibr-info ibr-info.cpp)
-target_link_libraries(ibr-info PRIVATE ibr_state ibr_tool)
+target_link_libraries(ibr-info PRIVATE ibr_render ibr_tool)
 
 add_executable(ibr-render ibr-render.cpp)
 target_link_libraries(ibr-render PRIVATE ibr_render ibr_tool)

@@ -1,8 +1,10 @@
 // ibr-info: describe a scene (text or JSON) and write a contact sheet of its references.
 #include <iostream>
+#include <optional>
 
 #include "common/tool.hpp"
 #include "core/image.hpp"
+#include "render/scene_render.hpp"
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
 #include "state/state.hpp"
@@ -17,23 +19,30 @@ int main(int argc, char** argv) {
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "also describe this edit state ('-' = stdin)");
   app.add_flag("--json", as_json, "print a machine-readable JSON summary instead of text");
-  app.add_option("--sheet", sheet, "write a contact sheet of the reference images (.png or .exr)");
+  app.add_option("--sheet", sheet,
+                 "write a contact sheet of the reference images (.png or .exr); with -i, the "
+                 "state's masks over them, a row per layer");
   app.add_option("--thumb", thumb, "contact sheet cell size in pixels (default 256)")
       ->check(CLI::Range(16, 4096));
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   auto scene = ibr::load_scene(scene_path);
   if (!scene) return ibr::tool::report(tool, scene.error());
+  std::optional<ibr::State> state;
+  if (!state_path.empty()) {
+    auto st = ibr::read_state(state_path, *scene);
+    if (!st) return ibr::tool::report(tool, st.error());
+    state = std::move(*st);
+  }
   if (!sheet.empty()) {
-    auto img = ibr::contact_sheet(*scene, thumb);
+    // With a state: its masks over the references (thesis Fig. 5.6), a row per layer.
+    auto img = state ? ibr::mask_sheet(*scene, *state, thumb) : ibr::contact_sheet(*scene, thumb);
     if (!img) return ibr::tool::report(tool, img.error());
     if (auto w = ibr::write_image(sheet, *img); !w) return ibr::tool::report(tool, w.error());
   }
   ibr::Json d = ibr::describe_scene(*scene);
   std::string state_text;
-  if (!state_path.empty()) {
-    auto state = ibr::read_state(state_path, *scene);
-    if (!state) return ibr::tool::report(tool, state.error());
+  if (state) {
     ibr::Json sd = ibr::describe_state(*state);
     state_text = ibr::format_state(sd);
     d["state"] = sd;

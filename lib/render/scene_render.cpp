@@ -1,7 +1,10 @@
 #include "render/scene_render.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <set>
+
+#include "render/points.hpp"
 
 namespace ibr {
 namespace {
@@ -119,6 +122,49 @@ Result<SceneRender> render_scene(const Scene& scene, const State& state, const C
   out.result = std::move(r);
   out.stats.render = out.result.stats;
   return out;
+}
+
+Result<Image> mask_sheet(const Scene& scene, const State& state, int thumb) {
+  std::vector<const std::vector<Sublayer>*> rows;
+  for (const Layer& l : state.layers) rows.push_back(&l.sublayers);
+  if (state.clipboard && !state.clipboard->sublayers.empty())
+    rows.push_back(&state.clipboard->sublayers);
+  const int cols = int(state.components.size()), gap = 4, cell = thumb + gap;
+  Image sheet(cols * cell + gap, int(rows.size()) * cell + gap, 3, 0.05f);
+  for (int c = 0; c < cols; ++c) {
+    const ComponentRef& cr = state.components[c];
+    const ComponentInfo* info = nullptr;
+    for (const ComponentInfo& ci : scene.components) info = ci.name == cr.name ? &ci : info;
+    if (!info || cr.scene != 0) continue;
+    IBR_TRY(img, read_color_image(info->color_path));
+    const glm::vec3 hue = component_hue(std::uint32_t(c));
+    const double s = std::max(1.0, std::max(img.width, img.height) / double(thumb));
+    const int tw = std::max(1, int(img.width / s)), th = std::max(1, int(img.height / s));
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      Mask on(std::size_t(cr.width) * cr.height, 0);
+      for (const Sublayer& sub : *rows[r]) {
+        IBR_TRY(m, decode_mask(sub.masks[c], cr.width, cr.height));
+        for (std::size_t p = 0; p < on.size(); ++p) on[p] |= m[p];
+      }
+      const int ox = gap + c * cell + (thumb - tw) / 2, oy = gap + int(r) * cell + (thumb - th) / 2;
+      for (int y = 0; y < th; ++y) {
+        const int y0 = int(y * s), y1 = std::max(y0 + 1, std::min(img.height, int((y + 1) * s)));
+        for (int x = 0; x < tw; ++x) {
+          const int x0 = int(x * s), x1 = std::max(x0 + 1, std::min(img.width, int((x + 1) * s)));
+          double sum[3] = {0, 0, 0};
+          for (int j = y0; j < y1; ++j) {
+            for (int i = x0; i < x1; ++i) {
+              if (!on[std::size_t(j) * img.width + i]) continue;
+              for (int ch = 0; ch < 3; ++ch) sum[ch] += 0.5 * img.at(i, j, ch) + 0.5 * hue[ch];
+            }
+          }
+          const double n = double(x1 - x0) * (y1 - y0);
+          for (int ch = 0; ch < 3; ++ch) sheet.at(ox + x, oy + y, ch) = float(sum[ch] / n);
+        }
+      }
+    }
+  }
+  return sheet;
 }
 
 Status write_render(const std::filesystem::path& path, const RenderResult& r, const Aovs& aovs) {

@@ -52,6 +52,12 @@ Result<SceneRender> render_scene(const Scene& scene, const State& state, const C
 // field of view, centered.
 Result<Camera> resized(const Camera& camera, int width, int height);
 
+// Thesis Fig. 5.6: the masks of every layer over the reference images, one row per layer
+// (then one for the clipboard, when it holds anything), one column per component, each cell
+// box-filtered to fit thumb x thumb: off pixels black, on pixels the reference color tinted
+// with the component's hue. Reads the components' color images.
+Result<Image> mask_sheet(const Scene& scene, const State& state, int thumb);
+
 // Writes a render: .png is 8-bit sRGB RGBA (holes alpha 0); .exr linear float R, G, B, A plus
 // the requested AOVs: Z (display z, 0 in holes), component, source (reference pixel index
 // j * width + i), layer (ids as floats, exact below 2^24; -1 in holes). AOVs need .exr.
