@@ -1,5 +1,7 @@
 // ibr-cut: cut (or copy) what a display-space selection hits to the clipboard
 // (thesis §5.3-5.5, DESIGN §6.2-6.4).
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "common/state_io.hpp"
@@ -34,7 +36,13 @@ int main(int argc, char** argv) {
   app.add_flag("--more", more, "add to the clipboard instead of replacing it");
   app.add_option("--tolerance", tolerance,
                  "relative depth tolerance of a hit, plus the local depth slope (default 0.01)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            char* end = nullptr;
+            const double d = std::strtod(v.c_str(), &end);
+            return end != v.c_str() && *end == 0 && d > 0 ? std::string() : "must be a number > 0";
+          },
+          "POSITIVE"));
   app.add_flag("--allow-empty", allow_empty, "an empty selection or no hit is not an error");
   app.add_option("--save-selection", save_path, "write the display-space selection as a PNG");
   app.add_flag("--stats", stats, "print counters as one JSON object on stderr");
@@ -69,6 +77,9 @@ int main(int argc, char** argv) {
     auto v = ibr::parse_points("--scissors", t, 2);
     if (!v) return ibr::tool::usage_error(tool, v.error().message);
     sc.push_back(*v);
+  }
+  if (!save_path.empty() && std::filesystem::path(save_path).extension() != ".png") {
+    return ibr::tool::usage_error(tool, "--save-selection must end in .png");
   }
   for (const std::string& out : {output, save_path}) {
     if (out.empty()) continue;

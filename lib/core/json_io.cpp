@@ -95,7 +95,7 @@ Result<Json> parse_json(std::string_view text, const std::string& source, JsonLi
 
 Result<Json> read_json_file(const std::filesystem::path& path, JsonLimits limits) {
   IBR_TRY(text, read_text_file(path, limits.max_bytes));
-  return parse_json(text, path.string(), limits);
+  return parse_json(text, path == "-" ? "standard input" : path.string(), limits);
 }
 
 std::string dump_json(const Json& j) {

@@ -12,6 +12,7 @@ std::string or_masks(const std::string& encoded, const Mask& add, int w, int h) 
 }  // namespace
 
 void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
+  if (hits.count == 0) return;  // nothing hit: layers and clipboard stay as they are
   Layer& layer = state.layers[state.active_layer];
   std::vector<Sublayer> taken;
   for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {

@@ -17,7 +17,7 @@ struct CutOptions {
 // Moves (or, with copy, copies) the hit pixels of the active layer to the clipboard; each
 // clipboard sublayer keeps the transform of the sublayer its pixels came from. With more,
 // hits are added to the clipboard sublayer of equal transform (or appended), and the
-// clipboard's source layer stays as it was.
+// clipboard's source layer stays as it was. No hit changes nothing (the clipboard is kept).
 void apply_cut(State& state, const Hits& hits, const CutOptions& options);
 
 // Makes a new layer from the clipboard (nothing moves: the sublayers keep their transforms)

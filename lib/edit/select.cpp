@@ -106,8 +106,10 @@ Status add_mask_file(Selection& s, const std::filesystem::path& path) {
                 std::to_string(img.height) + ", the display view is " + std::to_string(s.width) +
                 "x" + std::to_string(s.height));
   }
+  // Alpha (the last of 2 or 4 channels) does not select: a render used as a mask is opaque.
+  const int used = (img.channels == 2 || img.channels == 4) ? img.channels - 1 : img.channels;
   for (std::size_t p = 0; p < s.selected.size(); ++p) {
-    for (int c = 0; c < img.channels; ++c) {
+    for (int c = 0; c < used; ++c) {
       if (img.pixels[p * img.channels + c] != 0) s.selected[p] = 1;
     }
   }

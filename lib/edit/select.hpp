@@ -35,7 +35,7 @@ void add_polygon(Selection& s, const std::vector<double>& xy);  // x0, y0, x1, y
 // A one-pixel-wide polyline (thesis §5.6's scalpel): every pixel a segment passes through,
 // sampled at quarter-pixel steps along it.
 void add_polyline(Selection& s, const std::vector<double>& xy);
-// A mask image of the display's size: any nonzero channel selects.
+// A mask image of the display's size: any nonzero color channel selects (alpha does not).
 Status add_mask_file(Selection& s, const std::filesystem::path& path);
 
 // True when the shape's bounding box misses the display entirely (a likely mistake: the

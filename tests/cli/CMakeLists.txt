@@ -4,7 +4,9 @@
 # scene in the four input formats and with broken inputs made from it
 # (cli/make-fixtures.sh). The ibr-render and ibr-synth tests also need the fixture
 # cli.synth.fixture.data, which writes two ibr-synth scenes and display camera files into
-# synth/ there (cli/make-synth-fixtures.sh). The scripts need bash, coreutils and sed only.
+# synth/ there (cli/make-synth-fixtures.sh); the ibr-cut and ibr-paste tests also the fixture
+# cli.cut.fixture.data, which writes edit states into edit/ (cli/make-edit-fixtures.sh).
+# The scripts need bash, coreutils and sed only.
 #   ctest -R cli --output-on-failure
 find_program(IBR_BASH bash)
 if(NOT IBR_BASH)
@@ -48,7 +50,7 @@ function(ibr_cli_error name tool code regex output)
 endfunction()
 
 # --- help, version, man pages ---------------------------------------------------------------
-foreach(tool ibr-scene ibr-info ibr-render ibr-synth)
+foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste)
   string(REPLACE "ibr-" "" short ${tool})
   ibr_cli_test(${short}.help check-help.sh $<TARGET_FILE:${tool}> ${tool})
   ibr_cli_test(${short}.man_options check-man-options.sh $<TARGET_FILE:${tool}>
@@ -335,3 +337,106 @@ ibr_cli_render_error(error.magnify_outside 1 [[--magnify -?[0-9]+,-?[0-9]+ is ou
                      @OUT@/out.png --magnify 500,500 -o @OUT@/out.png)
 ibr_cli_render_error(error.magnify_negative 1 [[--magnify -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
                      @OUT@/out.png --magnify -1,60 -o @OUT@/out.png)
+
+# --- ibr-cut, ibr-paste: selections, classification, the clipboard, layers (DESIGN §6.2-6.4) --
+# The fixture writes edit states of synth/dining (and broken ones) into edit/.
+add_test(NAME cli.cut.fixture.data
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/make-edit-fixtures.sh $<TARGET_FILE:ibr-cut>
+                 $<TARGET_FILE:ibr-paste> $<TARGET_FILE:ibr-render> edit
+         WORKING_DIRECTORY ${IBR_CLI_DATA})
+set_tests_properties(cli.cut.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_edit
+                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 60 LABELS cli)
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_edit)
+
+foreach(case box copy more stats selection_png shapes deterministic inputs_unchanged keeps_output
+             render)
+  ibr_cli_test(cut.${case} check-cut.sh $<TARGET_FILE:ibr-cut> $<TARGET_FILE:ibr-paste>
+               $<TARGET_FILE:ibr-render> ${case})
+endforeach()
+foreach(case layers pipe render)
+  ibr_cli_test(paste.${case} check-cut.sh $<TARGET_FILE:ibr-cut> $<TARGET_FILE:ibr-paste>
+               $<TARGET_FILE:ibr-render> paste_${case})
+endforeach()
+
+# ibr_cli_cut_error(NAME CODE REGEX ARGS...): ibr-cut -s synth/dining/scene.json ARGS...
+# -o @OUT@/state.json fails with CODE and writes no state (see ibr_cli_error); likewise
+# ibr_cli_paste_error for ibr-paste. A ";" in an argument is written $<SEMICOLON> (CMake
+# splits lists at ";").
+function(ibr_cli_cut_error name code regex)
+  ibr_cli_error(cut.${name} ibr-cut ${code} "${regex}" @OUT@/state.json
+                -s synth/dining/scene.json ${ARGN} -o @OUT@/state.json)
+endfunction()
+function(ibr_cli_paste_error name code regex)
+  ibr_cli_error(paste.${name} ibr-paste ${code} "${regex}" @OUT@/state.json
+                -s synth/dining/scene.json ${ARGN} -o @OUT@/state.json)
+endfunction()
+# Usage errors (exit 2): malformed selections are refused before any file is read.
+ibr_cli_cut_error(usage.no_selection 2 [[give a selection: --box, --ellipse, --polygon.* --mask]])
+ibr_cli_cut_error(usage.box_three_numbers 2 [[--box: "1,2,3" is not 4 comma-separated numbers]]
+                  --box 1,2,3)
+ibr_cli_cut_error(usage.polygon_bad_point 2 [[--polygon: "1,2.3": expected "x,y.x,y.\.\.\."]]
+                  --polygon 1,2$<SEMICOLON>3)
+ibr_cli_cut_error(usage.polygon_two_points 2 [[--polygon: needs at least 3 points, got 2]]
+                  --polygon 1,2$<SEMICOLON>3,4)
+ibr_cli_cut_error(usage.scissors_one_point 2 [[--scissors: needs at least 2 points, got 1]]
+                  --scissors 45,70)
+ibr_cli_cut_error(usage.ellipse_zero_radius 2 [[--ellipse: radii must be positive]]
+                  --ellipse 1,2,0,3)
+ibr_cli_cut_error(usage.tolerance_zero 2 [[--tolerance]] --box 40,40,100,90 --tolerance 0)
+# Failures (exit 1).
+ibr_cli_cut_error(error.other_scene 1
+                  [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+                  -i edit/teapot.json --box 40,40,100,90)
+ibr_cli_cut_error(error.active_layer_out_of_range 1
+                  [[edit/active_layer_3\.json: active_layer: layer 3 out of range \(0\.\.0\)]]
+                  -i edit/active_layer_3.json --box 40,40,100,90)
+ibr_cli_cut_error(error.mask_short 1
+                  [[edit/mask_short\.json: layers\[0\]\.sublayers\[0\]\.masks\.ref0: .*1 of .*19200 pixels]]
+                  -i edit/mask_short.json --box 40,40,100,90)
+ibr_cli_cut_error(error.mask_base64 1
+                  [[edit/mask_base64\.json: layers\[0\]\.sublayers\[0\]\.masks\.ref1: .*base64]]
+                  -i edit/mask_base64.json --box 40,40,100,90)
+ibr_cli_cut_error(error.box_outside 1 [[--box lies outside the 160x120 display view "main"]]
+                  --box 1000,1000,2000,2000)
+ibr_cli_cut_error(error.ellipse_outside 1 [[--ellipse lies outside the 160x120 display view "main"]]
+                  --ellipse -50,60,20,20)
+ibr_cli_cut_error(error.empty_selection 1 [[selection is empty]] --box 10.1,10.1,10.2,10.2)
+ibr_cli_cut_error(error.no_hit 1 [[the selection hits no pixel of the active layer "plates"]]
+                  -i edit/paste.json --box 120,95,150,115)
+ibr_cli_cut_error(error.no_such_state 1 [[edit/nope\.json: no such file]]
+                  -i edit/nope.json --box 40,40,100,90)
+ibr_cli_cut_error(error.unknown_view 1 [[no display view "side" \(views: main\)]]
+                  --view side --box 40,40,100,90)
+ibr_cli_cut_error(error.mask_wrong_size 1
+                  [[edit/small\.png: mask is 80x60, the display view is 160x120]]
+                  --mask edit/small.png)
+ibr_cli_cut_error(error.no_such_mask 1 [[edit/nope\.png: no such file]] --mask edit/nope.png)
+ibr_cli_error(cut.error.output_folder_missing ibr-cut 1
+              [[@OUT@/missing/state\.json: cannot write: folder does not exist]]
+              @OUT@/missing/state.json
+              -s synth/dining/scene.json --box 40,40,100,90 -o @OUT@/missing/state.json)
+ibr_cli_cut_error(error.selection_folder_missing 1
+                  [[@OUT@/missing/sel\.png: cannot write: folder does not exist]]
+                  --box 40,40,100,90 --save-selection @OUT@/missing/sel.png)
+ibr_cli_cut_error(error.selection_format 2 [[--save-selection must end in \.png]]
+                  --box 40,40,100,90 --save-selection @OUT@/sel.txt)
+
+ibr_cli_error(paste.usage.no_output ibr-paste 2 [[--output is required]] -
+              -s synth/dining/scene.json -i edit/cut.json)
+ibr_cli_paste_error(error.empty_clipboard 1 [[the clipboard is empty]])
+ibr_cli_paste_error(error.other_scene 1
+                    [[edit/native\.json: scenes\[0\]: the state was made from scene native/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+                    -i edit/native.json)
+ibr_cli_paste_error(error.active_layer_out_of_range 1
+                    [[edit/active_layer_negative\.json: active_layer: layer -1 out of range \(0\.\.0\)]]
+                    -i edit/active_layer_negative.json)
+ibr_cli_paste_error(error.clipboard_mask_base64 1
+                    [[edit/clipboard_base64\.json: clipboard\.sublayers\[0\]\.masks\.ref0: .*base64]]
+                    -i edit/clipboard_base64.json)
+ibr_cli_paste_error(error.name_taken 1 [[a layer named "layer0" exists already]]
+                    -i edit/cut.json --name layer0)
+ibr_cli_error(paste.error.output_folder_missing ibr-paste 1
+              [[@OUT@/missing/state\.json: cannot write: folder does not exist]]
+              @OUT@/missing/state.json
+              -s synth/dining/scene.json -i edit/cut.json -o @OUT@/missing/state.json)
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth)  # tests added below need no edit/
