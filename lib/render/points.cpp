@@ -97,11 +97,12 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
       const std::uint32_t pixel = id - base[k];
       const float* src = colors[k] + 3 * std::size_t(pixel);
       float* dst = &out.color.pixels[4 * p];
+      const float f = items[k].dim;
       if (s.shade_components) {
         const glm::vec3 c = shaded(glm::vec3(src[0], src[1], src[2]), items[k].component, true);
-        dst[0] = c.x, dst[1] = c.y, dst[2] = c.z;
+        dst[0] = f * c.x, dst[1] = f * c.y, dst[2] = f * c.z;
       } else {
-        dst[0] = src[0], dst[1] = src[1], dst[2] = src[2];
+        dst[0] = f * src[0], dst[1] = f * src[1], dst[2] = f * src[2];
       }
       dst[3] = 1.f;
       if (need_z) out.z.pixels[p] = 1.f / zb.disparity(p);
@@ -132,7 +133,8 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
         if (!(z > 0)) continue;
         const double x = xyz[3 * q], y = xyz[3 * q + 1];
         const double w = angle_weight(display.ray(x, y) * double(z), ref_eye);
-        glm::vec3 c =
+        const glm::vec3 c =
+            items[k].dim *
             shaded(glm::vec3(color.pixels[3 * q], color.pixels[3 * q + 1], color.pixels[3 * q + 2]),
                    items[k].component, s.shade_components);
         const int x0 = int(std::ceil(x - half - 0.5)), y0 = int(std::ceil(y - half - 0.5));

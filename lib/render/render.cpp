@@ -165,6 +165,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
       glm::vec3 tint = component_hue(item.component);
       glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
       glUniform2ui(p.uniform("ids"), item.component, item.layer);
+      glUniform1f(p.uniform("dim"), item.dim);
       glBindVertexArray(buffers[k].vao);
       const ItemBuffers& b = buffers[k];
       glUniform1i(p.uniform("source_offset"), b.first_vertex);

@@ -25,6 +25,9 @@ enum class BlendMode { kZBuffer, kWeighted };
 // makes |cos| > threshold with the anchor's reference ray. 1 keeps every quad.
 constexpr double kDefaultSkinThreshold = 0.98;
 
+// Color factor of inactive layers when the state asks to dim them (thesis §3.5).
+constexpr float kDimFactor = 0.35f;
+
 struct Aovs {
   bool z = false, component = false, source = false, layer = false;
   bool ids() const { return component || source || layer; }
@@ -55,6 +58,7 @@ struct DrawItem {
   glm::dmat4 world_from_object{1.0};
   std::uint32_t layer = 0;          // AOV "layer"
   int row_begin = 0, row_end = -1;  // line/triangle: draw only these pixel rows (-1: all)
+  float dim = 1.f;                  // color factor (dimmed inactive layers: kDimFactor)
 };
 
 struct ItemMesh {

@@ -39,6 +39,7 @@ Result<DrawList> load_draw_list(const Scene& scene, const State& state,
     std::size_t component;
     glm::dmat4 transform;
     std::uint32_t layer;
+    bool dimmed;  // inactive while the state dims inactive layers: never merged with the active
     std::vector<const std::string*> masks;
   };
   std::vector<Group> groups;
@@ -47,12 +48,14 @@ Result<DrawList> load_draw_list(const Scene& scene, const State& state,
     for (const Sublayer& sub : state.layers[l].sublayers) {
       for (std::size_t c = 0; c < state.components.size(); ++c) {
         if (sub.masks[c] == "none" || state.components[c].scene != 0) continue;
+        const bool dimmed = state.render.dim_inactive && l != state.active_layer;
         Group* g = nullptr;
         for (Group& e : groups) {
-          if (e.component == c && e.transform == sub.world_from_object) g = &e;
+          if (e.component == c && e.transform == sub.world_from_object && e.dimmed == dimmed)
+            g = &e;
         }
         if (!g) {
-          groups.push_back({c, sub.world_from_object, std::uint32_t(l), {}});
+          groups.push_back({c, sub.world_from_object, std::uint32_t(l), dimmed, {}});
           g = &groups.back();
         }
         g->masks.push_back(&sub.masks[c]);
@@ -81,6 +84,7 @@ Result<DrawList> load_draw_list(const Scene& scene, const State& state,
     it.data = &list.data[loaded[k]];
     it.world_from_object = g.transform;
     it.layer = g.layer;
+    it.dim = g.dimmed ? kDimFactor : 1.f;
     bool all = false;
     for (const std::string* m : g.masks) all = all || *m == "all";
     const std::size_t n = it.data->disparity.pixels.size();

@@ -31,8 +31,10 @@ struct SceneRender {
 // neither disabled (the state's list or `disabled`) nor skipped, with the mask decoded.
 // Sublayers of a component with equal transforms are drawn as one item, the union of their
 // masks (so a cut pasted back without a move leaves no seam); such an item's layer is the
-// lowest of theirs. Components drawn by no item are not read from disk (DESIGN §7). `items`
-// point into this object and into the scene, which must outlive them.
+// lowest of theirs. With dim_inactive, inactive layers' items are drawn at kDimFactor of
+// their color (and not merged with the active layer's). Components drawn by no item are not read
+// from disk (DESIGN §7). `items` point into this object and into the scene, which must outlive
+// them.
 struct DrawList {
   std::vector<ComponentData> data;  // loaded components
   std::vector<Mask> masks;          // decoded masks the items point to

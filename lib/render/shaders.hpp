@@ -65,6 +65,7 @@ in float v_angle_weight;
 #endif
 uniform vec3 tint;            // shade components: hue, else (1, 1, 1)
 uniform int shade;
+uniform float dim;            // color factor of the item (dimmed inactive layers)
 uniform uvec2 ids;            // component, layer
 uniform int lone_points;      // 1 while drawing the mesh's lone points
 uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEAR_Z / z)
@@ -76,6 +77,7 @@ layout(location = 1) out uvec4 out_ids;
 void main() {
   vec3 c = v_color;
   if (shade != 0) c = tint * (0.3 + 0.7 * dot(c, vec3(0.2126, 0.7152, 0.0722)));
+  c *= dim;
 #ifdef WEIGHTED
   float zb = NEAR_Z / texelFetch(zbuffer, ivec2(gl_FragCoord.xy), 0).r;
   if (!(abs(v_z - zb) <= agree * zb)) discard;

@@ -132,6 +132,11 @@ TEST_F(EditTest, CutThenPasteRendersTheSameBytes) {
   ASSERT_TRUE(before && after);
   // Same transform: the two layers' masks of a component are drawn as one mesh (their union).
   EXPECT_EQ(before->result.color.pixels, after->result.color.pixels);
+  // And after combining the two layers into one.
+  ASSERT_TRUE(combine_layers(cut, {0, 1}));
+  auto combined = render_scene(*scene_, cut, other_view, s, {});
+  ASSERT_TRUE(combined);
+  EXPECT_EQ(before->result.color.pixels, combined->result.color.pixels);
   // Pasting an empty clipboard is refused.
   State fresh = initial_state(*scene_);
   EXPECT_NE(apply_paste(fresh, "").error().message.find("clipboard is empty"), std::string::npos);
@@ -296,6 +301,35 @@ TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
     }
   }
   EXPECT_EQ(plate_pixels, 0u);
+}
+
+// DESIGN §5.2 / the issue: a 4 x 1024^2 scene's state after a plate cut stays under 64 KB.
+TEST(EditSize, PlateCutStateOfAFourMegapixelSceneIsSmall) {
+  const fs::path dir = "scratch/edit/dining1024";
+  ASSERT_TRUE(synth::write_scene("dining", dir, 4, 1024, 1024));
+  Scene scene = *load_scene(dir / "scene.json");
+  synth::Scene truth = *synth::make_scene("dining");
+  auto context = gl::create_context();
+  ASSERT_TRUE(context);
+  State state = initial_state(scene);
+  EXPECT_LE(dump_json(state_to_json(state)).size(), 8192u);
+  const Camera& view = state.views[0].camera;
+  synth::Raster gt = *synth::rasterize(truth, view, **context);
+  float plate = 0;
+  for (const synth::Object& o : truth.objects) plate = o.name == "plate0" ? o.id : plate;
+  Selection sel{view.width, view.height,
+                std::vector<std::uint8_t>(std::size_t(view.width) * view.height)};
+  for (std::size_t p = 0; p < sel.selected.size(); ++p)
+    sel.selected[p] = gt.object.pixels[p] == plate;
+  auto hits = classify(state, *load_draw_list(scene, state), state.views[0], sel, kDefaultTolerance,
+                       context->get());
+  ASSERT_TRUE(hits);
+  ASSERT_GT(hits->count, 10000u);
+  apply_cut(state, *hits, {});
+  const std::size_t bytes = dump_json(state_to_json(state)).size();
+  std::printf("4 x 1024x1024 dining: %zu bytes after the plate cut (%llu pixels cut)\n", bytes,
+              (unsigned long long)hits->count);
+  EXPECT_LE(bytes, 65536u);
 }
 
 TEST(HandTool, ThousandSmallRotationsAndTheirInversesReturnToIdentity) {

@@ -159,5 +159,29 @@ TEST_F(StateTest, EqualTransformSublayersRenderAsOneMesh) {
   EXPECT_EQ(fewer->stats.components_loaded, 2u);  // economy: ref2 is never read
 }
 
+// Dimming inactive layers scales their colors by kDimFactor (the active layer keeps its own).
+TEST_F(StateTest, DimInactiveLayersScalesTheirColors) {
+  State s = initial_state(*scene_);
+  Sublayer none = s.layers[0].sublayers[0];
+  for (std::string& m : none.masks) m = "none";
+  s.layers.push_back({"empty", {none}});
+  s.active_layer = 1;  // layer0 is inactive
+  Camera view = *camera_from_look_at(testdata::view(1), 120, 90);
+  RenderSettings rs;
+  rs.mode = RenderMode::kPoint;
+  auto plain = render_scene(*scene_, s, view, rs, {});
+  s.render.dim_inactive = true;
+  auto dimmed = render_scene(*scene_, s, view, rs, {});
+  ASSERT_TRUE(plain && dimmed);
+  std::size_t lit = 0;
+  for (std::size_t k = 0; k < plain->result.color.pixels.size(); k += 4) {
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(dimmed->result.color.pixels[k + c], kDimFactor * plain->result.color.pixels[k + c]);
+    }
+    lit += plain->result.color.pixels[k + 3] > 0;
+  }
+  EXPECT_GT(lit, 5000u);
+}
+
 }  // namespace
 }  // namespace ibr
