@@ -1,5 +1,5 @@
 # Test support: the analytic scene (closed-form geometry) and its writer.
-add_library(ibr_testdata STATIC support/analytic.cpp)
+add_library(ibr_testdata STATIC support/analytic.cpp support/scratch.cpp)
 target_include_directories(ibr_testdata PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ibr_testdata PUBLIC ibr_scene)
 
@@ -29,11 +29,11 @@ target_link_libraries(test_state PRIVATE ibr_testdata ibr_render GTest::gtest_ma
 gtest_discover_tests(test_state WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 add_executable(test_edit unit/test_edit.cpp)
-target_link_libraries(test_edit PRIVATE ibr_edit ibr_evaluate GTest::gtest_main)
+target_link_libraries(test_edit PRIVATE ibr_testdata ibr_edit ibr_evaluate GTest::gtest_main)
 gtest_discover_tests(test_edit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 add_executable(test_synth_render unit/test_synth_render.cpp)
-target_link_libraries(test_synth_render PRIVATE ibr_render ibr_synth GTest::gtest_main)
+target_link_libraries(test_synth_render PRIVATE ibr_testdata ibr_render ibr_synth GTest::gtest_main)
 gtest_discover_tests(test_synth_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the real executables.

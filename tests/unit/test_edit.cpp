@@ -12,6 +12,7 @@
 #include "edit/scissors.hpp"
 #include "edit/views.hpp"
 #include "render/scene_render.hpp"
+#include "support/scratch.hpp"
 #include "support/skin_score.hpp"
 #include "synth/raster.hpp"
 #include "synth/write.hpp"
@@ -24,7 +25,7 @@ namespace fs = std::filesystem;
 class EditTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const fs::path dir = "scratch/edit/dining";
+    const fs::path dir = testdata::scratch("edit/dining");
     ASSERT_TRUE(synth::write_scene("dining", dir, 3, 320, 240));
     scene_ = new Scene(*load_scene(dir / "scene.json"));
     synth_ = new synth::Scene(*synth::make_scene("dining"));
@@ -305,7 +306,7 @@ TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
 
 // DESIGN §5.2 / the issue: a 4 x 1024^2 scene's state after a plate cut stays under 64 KB.
 TEST(EditSize, PlateCutStateOfAFourMegapixelSceneIsSmall) {
-  const fs::path dir = "scratch/edit/dining1024";
+  const fs::path dir = testdata::scratch("edit/dining1024");
   ASSERT_TRUE(synth::write_scene("dining", dir, 4, 1024, 1024));
   Scene scene = *load_scene(dir / "scene.json");
   synth::Scene truth = *synth::make_scene("dining");

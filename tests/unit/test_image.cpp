@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/image.hpp"
+#include "support/scratch.hpp"
 
 namespace ibr {
 namespace {
@@ -11,8 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  fs::path d = fs::path("scratch") / "image";
-  fs::create_directories(d);
+  static const fs::path d = testdata::scratch("image");
   return d / name;
 }
 
@@ -66,7 +66,7 @@ TEST(Image, FailedWriteLeavesTargetAndNoTemporary) {
   ASSERT_TRUE(write_image(scratch("keep.png"), img));
   auto before = fs::file_size(scratch("keep.png"));
   EXPECT_FALSE(write_image(scratch("keep.tga"), img));  // unsupported extension
-  EXPECT_FALSE(write_image(fs::path("scratch/no/such/dir/x.png"), img));
+  EXPECT_FALSE(write_image(scratch("no/such/dir/x.png"), img));
   EXPECT_EQ(fs::file_size(scratch("keep.png")), before);
   for (const auto& e : fs::directory_iterator(scratch("").parent_path())) {
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();

@@ -8,12 +8,13 @@
 #include "scene/importers.hpp"
 #include "scene/scene.hpp"
 #include "support/analytic.hpp"
+#include "support/scratch.hpp"
 
 namespace ibr {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kDir = "scratch/importers";
+const fs::path kDir = testdata::scratch("importers");
 constexpr int kW = 80, kH = 60, kN = 3;
 
 Camera direct(int k) {
@@ -85,6 +86,7 @@ TEST(Importers, ThesisListRoundTrip) {
 }
 
 TEST(Importers, RefusalsNameFileAndPlace) {
+  ASSERT_TRUE(testdata::write_colmap_scene(kDir / "colmap", kN, kW, kH));
   ASSERT_TRUE(testdata::write_colmap_scene(kDir / "colmap_bad", kN, kW, kH));
   ASSERT_TRUE(write_file_atomic(kDir / "colmap_bad" / "sparse" / "cameras.txt",
                                 "# c\n1 OPENCV 80 60 70 70 40 30 0.1 0 0 0\n"));

@@ -10,13 +10,14 @@
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
 #include "support/analytic.hpp"
+#include "support/scratch.hpp"
 
 namespace ibr {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kDir = "scratch/scene";
+const fs::path kDir = testdata::scratch("scene");
 
 class SceneTest : public ::testing::Test {
  protected:
@@ -126,9 +127,10 @@ TEST_F(SceneTest, RefusalsNameTheFieldAndFile) {
   m["components"][0]["color"] = "missing.png";
   auto miss = load(m);
   ASSERT_FALSE(miss);
-  EXPECT_NE(miss.error().message.find(
-                "components[0].color: scratch/scene/native/missing.png: no such file"),
-            std::string::npos)
+  EXPECT_NE(
+      miss.error().message.find(
+          "components[0].color: " + (kDir / "native" / "missing.png").string() + ": no such file"),
+      std::string::npos)
       << miss.error().message;
 
   m = manifest();

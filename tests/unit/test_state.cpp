@@ -9,6 +9,7 @@
 #include "state/mask.hpp"
 #include "state/state.hpp"
 #include "support/analytic.hpp"
+#include "support/scratch.hpp"
 
 namespace ibr {
 namespace {
@@ -69,7 +70,7 @@ class StateTest : public ::testing::Test {
     scene_ = new Scene(std::move(*s));
   }
   static void TearDownTestSuite() { delete scene_; }
-  static inline const fs::path kDir = "scratch/state/native";
+  static inline const fs::path kDir = testdata::scratch("state") / "native";
   static inline Scene* scene_ = nullptr;
 };
 

@@ -8,6 +8,7 @@
 #include "render/render.hpp"
 #include "render/scene_render.hpp"
 #include "scene/scene.hpp"
+#include "support/scratch.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"
 #include "synth/write.hpp"
@@ -38,7 +39,7 @@ double psnr_vs_truth(const Image& render, const synth::Raster& gt) {
 
 TEST(SynthRender, DiningNovelViewTriangleModeRegressionGuard) {
   // scripts/accuracy-vs-time's scene and its first novel view.
-  const fs::path dir = "scratch/synth_render/dining";
+  const fs::path dir = testdata::scratch("synth_render/dining");
   ASSERT_TRUE(synth::write_scene("dining", dir, 5, 640, 480));
   auto scene = load_scene(dir / "scene.json");
   ASSERT_TRUE(scene) << scene.error().message;
@@ -68,7 +69,7 @@ TEST(SynthRender, DiningNovelViewTriangleModeRegressionGuard) {
 TEST(SynthRender, ReferenceSelfViewMatchesGroundTruth) {
   // A reference rendered from its own camera in point mode is its own image: the synthetic
   // references are exactly the ground truth of their cameras (to 8-bit quantization).
-  const fs::path dir = "scratch/synth_render/teapot";
+  const fs::path dir = testdata::scratch("synth_render/teapot");
   ASSERT_TRUE(synth::write_scene("teapot", dir, 2, 160, 120));
   auto scene = load_scene(dir / "scene.json");
   ASSERT_TRUE(scene);
