@@ -36,13 +36,7 @@ int main(int argc, char** argv) {
   app.add_flag("--more", more, "add to the clipboard instead of replacing it");
   app.add_option("--tolerance", tolerance,
                  "relative depth tolerance of a hit, plus the local depth slope (default 0.01)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            char* end = nullptr;
-            const double d = std::strtod(v.c_str(), &end);
-            return end != v.c_str() && *end == 0 && d > 0 ? std::string() : "must be a number > 0";
-          },
-          "POSITIVE"));
+      ->check(ibr::tool::positive_finite());
   app.add_flag("--allow-empty", allow_empty, "an empty selection or no hit is not an error");
   app.add_option("--save-selection", save_path, "write the display-space selection as a PNG");
   app.add_flag("--stats", stats, "print counters as one JSON object on stderr");

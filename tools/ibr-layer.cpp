@@ -49,7 +49,9 @@ int main(int argc, char** argv) {
   move->add_option("--rotate", rotate, "AXIS,DEG: x|y|z axis of the view's camera, degrees");
   move->add_option("--pivot", pivot, "rotation center: centroid | eye | x,y,z (default centroid)");
   auto* scale = app.add_subcommand("scale", "scale the active layer");
-  scale->add_option("factor", factor, "scale factor")->required()->check(CLI::PositiveNumber);
+  scale->add_option("factor", factor, "scale factor")
+      ->required()
+      ->check(ibr::tool::positive_finite());
   scale->add_option("--about", about, "eye (default; the view looks unchanged) | centroid")
       ->check(CLI::IsMember({"eye", "centroid"}));
   auto* show = app.add_subcommand("show-only", "render only the active layer: on | off");

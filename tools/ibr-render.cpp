@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_option("--magnify", magnify, "X,Y: render the region around display pixel X,Y");
   app.add_option("--zoom", zoom, "with --magnify: zoom factor (default 2)")
-      ->check(CLI::PositiveNumber);
+      ->check(ibr::tool::positive_finite());
   app.add_option("--size", size, "with --magnify: output size WxH (default the display size)");
   app.add_option("--aov", aov_list, "extra EXR channels: any of Z,component,source,layer");
   app.add_flag("--stats", stats, "print counters and per-stage times as one JSON object on stderr");

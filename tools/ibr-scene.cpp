@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--depth-scale", depth_scale,
                  "with --from-colmap: stored depth x scale = scene units (default 1)")
       ->needs(m2)
-      ->check(CLI::PositiveNumber);
+      ->check(ibr::tool::positive_finite());
   app.add_option("-o,--output", output, "output manifest (conversions; '-' = stdout)");
   app.add_flag("-q,--quiet", quiet, "print nothing on success");
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;

@@ -22,11 +22,13 @@ int main(int argc, char** argv) {
   auto* t = app.add_option("--threshold", threshold,
                            "the Threshold lever in (0, 1]: drop quads whose edges run this close "
                            "to the reference ray (cosine); 1 keeps every quad");
-  auto* k = app.add_option("--scalpel", scalpel, "cut along the polyline \"x,y;x,y;...\" (display pixels)");
+  auto* k = app.add_option("--scalpel", scalpel,
+                           "cut along the polyline \"x,y;x,y;...\" (display pixels)");
   app.add_option("--tolerance", tolerance, "scalpel: relative depth tolerance (default 0.01)")
-      ->check(CLI::PositiveNumber);
+      ->check(ibr::tool::positive_finite());
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
-  if (!t->count() && !k->count()) return ibr::tool::usage_error(tool, "give --threshold or --scalpel");
+  if (!t->count() && !k->count())
+    return ibr::tool::usage_error(tool, "give --threshold or --scalpel");
   if (t->count() && !(threshold > 0 && threshold <= 1)) {
     return ibr::tool::usage_error(tool, "--threshold must be in (0, 1]");
   }
@@ -45,9 +47,11 @@ int main(int argc, char** argv) {
     auto v = ibr::find_view(state, view);
     if (!v) return ibr::tool::report(tool, v.error());
     const ibr::Camera& cam = (*v)->camera;
-    ibr::Selection sel{cam.width, cam.height, std::vector<std::uint8_t>(std::size_t(cam.width) * cam.height, 0)};
+    ibr::Selection sel{cam.width, cam.height,
+                       std::vector<std::uint8_t>(std::size_t(cam.width) * cam.height, 0)};
     if (ibr::outside(sel, line)) {
-      return ibr::tool::report(tool, ibr::Error{"--scalpel lies outside the display view \"" + (*v)->name + "\""});
+      return ibr::tool::report(
+          tool, ibr::Error{"--scalpel lies outside the display view \"" + (*v)->name + "\""});
     }
     ibr::add_polyline(sel, line);
     std::unique_ptr<ibr::gl::Context> context;

@@ -1,5 +1,7 @@
 #include "edit/cut.hpp"
 
+#include "edit/layers.hpp"
+
 namespace ibr {
 namespace {
 
@@ -68,9 +70,7 @@ Status apply_paste(State& state, const std::string& name) {
       if (!used) break;
     }
   }
-  for (const Layer& l : state.layers) {
-    if (l.name == n) return fail("a layer named \"" + n + "\" exists already");
-  }
+  IBR_CHECK(check_layer_name(state, n, -1));
   state.layers.push_back({n, state.clipboard->sublayers});
   state.active_layer = std::uint32_t(state.layers.size() - 1);
   return {};

@@ -9,8 +9,8 @@
 namespace ibr {
 
 struct CutOptions {
-  bool copy = false;  // set the clipboard only; the active layer keeps its pixels
-  bool more = false;  // add to the clipboard instead of replacing it
+  bool copy = false;     // set the clipboard only; the active layer keeps its pixels
+  bool more = false;     // add to the clipboard instead of replacing it
   bool discard = false;  // the scalpel (thesis §5.6): remove the hits, clipboard untouched
 };
 

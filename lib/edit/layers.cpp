@@ -33,18 +33,22 @@ Status combine_layers(State& s, const std::vector<std::uint32_t>& layers) {
     const Layer& from = s.layers[layers[k]];
     into.sublayers.insert(into.sublayers.end(), from.sublayers.begin(), from.sublayers.end());
   }
-  const std::string keep = into.name;
-  // Delete the others, highest index first; the combined layer becomes active.
+  // Delete the others, highest index first; the combined layer becomes active. The
+  // clipboard's source follows its layer: into the combined one when it was merged.
   std::vector<std::uint32_t> gone(layers.begin() + 1, layers.end());
   std::sort(gone.rbegin(), gone.rend());
+  std::uint32_t combined = layers[0];
+  bool source_merged = false;
+  if (s.clipboard) {
+    for (std::uint32_t l : layers) source_merged = source_merged || s.clipboard->source_layer == l;
+  }
   for (std::uint32_t g : gone) {
     s.layers.erase(s.layers.begin() + g);
-    if (s.clipboard && s.clipboard->source_layer >= g && s.clipboard->source_layer > 0)
-      --s.clipboard->source_layer;
+    if (g < combined) --combined;
+    if (s.clipboard && !source_merged && s.clipboard->source_layer > g) --s.clipboard->source_layer;
   }
-  for (std::size_t k = 0; k < s.layers.size(); ++k) {
-    if (s.layers[k].name == keep) s.active_layer = std::uint32_t(k);
-  }
+  if (source_merged) s.clipboard->source_layer = combined;
+  s.active_layer = combined;
   return {};
 }
 
@@ -52,14 +56,30 @@ Status delete_layer(State& s, std::uint32_t layer) {
   if (s.layers.size() == 1) return fail("cannot delete the only layer");
   s.layers.erase(s.layers.begin() + layer);
   if (s.active_layer >= layer && s.active_layer > 0) --s.active_layer;
-  if (s.clipboard && s.clipboard->source_layer >= layer && s.clipboard->source_layer > 0) {
-    --s.clipboard->source_layer;
+  // The clipboard keeps its pixels; its source index follows the layers below it, and is
+  // layer 0 when its own source layer is the one deleted.
+  if (s.clipboard) {
+    std::uint32_t& src = s.clipboard->source_layer;
+    src = src == layer ? 0 : src > layer ? src - 1 : src;
+  }
+  return {};
+}
+
+Status check_layer_name(const State& s, const std::string& name, std::int64_t except) {
+  if (name.empty()) return fail("a layer name must not be empty");
+  if (name.find_first_not_of("0123456789") == std::string::npos) {
+    return fail("layer name \"" + name + "\" is all digits (it would read as an index)");
+  }
+  for (std::size_t k = 0; k < s.layers.size(); ++k) {
+    if (std::int64_t(k) != except && s.layers[k].name == name) {
+      return fail("a layer named \"" + name + "\" exists already");
+    }
   }
   return {};
 }
 
 Status rename_layer(State& s, std::uint32_t layer, const std::string& name) {
-  if (name.empty()) return fail("a layer name must not be empty");
+  IBR_CHECK(check_layer_name(s, name, layer));
   for (std::size_t k = 0; k < s.layers.size(); ++k) {
     if (k != layer && s.layers[k].name == name)
       return fail("a layer named \"" + name + "\" exists already");

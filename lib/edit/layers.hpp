@@ -20,6 +20,8 @@ Result<std::uint32_t> find_layer(const State& state, const std::string& which);
 Status combine_layers(State& state, const std::vector<std::uint32_t>& layers);  // into the first
 Status delete_layer(State& state, std::uint32_t layer);
 Status rename_layer(State& state, std::uint32_t layer, const std::string& name);
+// Names are nonempty, unique (`except` = the layer being renamed, or -1) and not all digits.
+Status check_layer_name(const State& state, const std::string& name, std::int64_t except);
 
 // The camera's axes in world space, orthonormal: +x right (du), +y down (dv), +z forward (axis).
 glm::dmat3 camera_axes(const Camera& camera);

@@ -14,6 +14,8 @@ std::size_t Selection::count() const {
 
 Result<std::vector<double>> parse_numbers(const std::string& option, const std::string& text,
                                           std::size_t count) {
+  const std::string want =
+      count == 1 ? "a number" : std::to_string(count) + " comma-separated numbers";
   std::vector<double> v;
   std::stringstream in(text);
   std::string item;
@@ -21,15 +23,11 @@ Result<std::vector<double>> parse_numbers(const std::string& option, const std::
     std::istringstream num(item);
     double d;
     if (!(num >> d) || !(num >> std::ws).eof() || !std::isfinite(d)) {
-      return fail(option + ": \"" + text + "\" is not " + std::to_string(count) +
-                  " comma-separated numbers");
+      return fail(option + ": \"" + text + "\" is not " + want);
     }
     v.push_back(d);
   }
-  if (v.size() != count) {
-    return fail(option + ": \"" + text + "\" is not " + std::to_string(count) +
-                " comma-separated numbers");
-  }
+  if (v.size() != count) return fail(option + ": \"" + text + "\" is not " + want);
   return v;
 }
 

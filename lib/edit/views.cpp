@@ -1,5 +1,7 @@
 #include "edit/views.hpp"
 
+#include <algorithm>
+
 #include "edit/layers.hpp"
 
 namespace ibr {
@@ -35,7 +37,9 @@ Camera twisted(const Camera& c, double deg) {
 
 Result<Camera> looking_at(const Camera& c, const glm::dvec3& target) {
   const glm::dvec3 dir = target - c.eyep;
-  if (!(glm::length(dir) > 0)) return fail("look-at: the target is the eye");
+  if (!(glm::length(dir) > 1e-9 * std::max(1.0, glm::length(c.eyep)))) {
+    return fail("look-at: the target is the eye");
+  }
   const glm::dmat3 old = camera_axes(c);
   const glm::dvec3 z = glm::normalize(dir);
   glm::dvec3 x = glm::cross(old[1], z);

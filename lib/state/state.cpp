@@ -1,5 +1,6 @@
 #include "state/state.hpp"
 
+#include <cmath>
 #include <set>
 
 #include "core/file_io.hpp"
@@ -232,6 +233,27 @@ Result<State> read_state(const std::filesystem::path& path, const Scene& base) {
 }
 
 Status write_state(const std::filesystem::path& path, const State& state) {
+  // A motion that overflowed (or a NaN factor) must not produce a file no tool can read.
+  auto finite = [](const double* v, int n) {
+    for (int k = 0; k < n; ++k) {
+      if (!std::isfinite(v[k])) return false;
+    }
+    return true;
+  };
+  auto check = [&](const std::vector<Sublayer>& subs, const std::string& where) -> Status {
+    for (const Sublayer& sub : subs) {
+      if (!finite(&sub.world_from_object[0][0], 16))
+        return fail(where + ": a transform is not finite");
+    }
+    return {};
+  };
+  for (const Layer& l : state.layers) IBR_CHECK(check(l.sublayers, "layer \"" + l.name + "\""));
+  if (state.clipboard) IBR_CHECK(check(state.clipboard->sublayers, "clipboard"));
+  for (const DisplayView& v : state.views) {
+    if (!finite(&v.camera.eyep[0], 3) || !finite(&v.camera.P[0][0], 9)) {
+      return fail("view \"" + v.name + "\": the camera is not finite");
+    }
+  }
   return write_file_atomic(path, dump_json(state_to_json(state)));
 }
 

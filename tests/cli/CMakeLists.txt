@@ -50,10 +50,17 @@ function(ibr_cli_error name tool code regex output)
 endfunction()
 
 # --- help, version, man pages ---------------------------------------------------------------
-foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste)
+foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste ibr-layer ibr-skin
+             ibr-view)
   string(REPLACE "ibr-" "" short ${tool})
   ibr_cli_test(${short}.help check-help.sh $<TARGET_FILE:${tool}> ${tool})
   ibr_cli_test(${short}.man_options check-man-options.sh $<TARGET_FILE:${tool}>
+               ${PROJECT_SOURCE_DIR}/man/${tool}.1)
+endforeach()
+# The tools with subcommands: their man page describes each, and its options.
+foreach(tool ibr-layer ibr-view)
+  string(REPLACE "ibr-" "" short ${tool})
+  ibr_cli_test(${short}.man_subcommands check-man-subcommands.sh $<TARGET_FILE:${tool}>
                ${PROJECT_SOURCE_DIR}/man/${tool}.1)
 endforeach()
 ibr_cli_test(man.groff check-man-groff.sh ${PROJECT_SOURCE_DIR}/man)
@@ -440,3 +447,95 @@ ibr_cli_error(paste.error.output_folder_missing ibr-paste 1
               @OUT@/missing/state.json
               -s synth/dining/scene.json -i edit/cut.json -o @OUT@/missing/state.json)
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth)  # tests added below need no edit/
+
+# --- ibr-layer, ibr-skin, ibr-view, ibr-info -i: layers, the hand and camera tools, skins ----
+# (DESIGN §6.5, §6.6) on the edit states of edit/ (make-edit-fixtures.sh).
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_edit)
+foreach(case list activate rename delete combine move rotate scale show_only dim)
+  ibr_cli_test(layer.${case} check-layer.sh $<TARGET_FILE:ibr-layer> $<TARGET_FILE:ibr-render>
+               ${case})
+endforeach()
+foreach(case threshold scalpel scalpel_layers)
+  ibr_cli_test(skin.${case} check-skin.sh $<TARGET_FILE:ibr-skin> $<TARGET_FILE:ibr-render>
+               ${case})
+endforeach()
+foreach(case manage moves reset render)
+  ibr_cli_test(view.${case} check-view.sh $<TARGET_FILE:ibr-view> $<TARGET_FILE:ibr-render>
+               ${case})
+endforeach()
+foreach(mode state_text state_json state_sheet)
+  ibr_cli_test(info.${mode} check-info.sh $<TARGET_FILE:ibr-info> ${mode})
+endforeach()
+
+# ibr_cli_layer_error(NAME CODE REGEX ARGS...): ibr-layer -s synth/dining/scene.json
+# -o @OUT@/state.json ARGS... (options, then the subcommand) fails with CODE and writes no
+# state (see ibr_cli_error); likewise ibr_cli_skin_error and ibr_cli_view_error.
+function(ibr_cli_layer_error name code regex)
+  ibr_cli_error(layer.${name} ibr-layer ${code} "${regex}" @OUT@/state.json
+                -s synth/dining/scene.json -o @OUT@/state.json ${ARGN})
+endfunction()
+function(ibr_cli_skin_error name code regex)
+  ibr_cli_error(skin.${name} ibr-skin ${code} "${regex}" @OUT@/state.json
+                -s synth/dining/scene.json -o @OUT@/state.json ${ARGN})
+endfunction()
+function(ibr_cli_view_error name code regex)
+  ibr_cli_error(view.${name} ibr-view ${code} "${regex}" @OUT@/state.json
+                -s synth/dining/scene.json -o @OUT@/state.json ${ARGN})
+endfunction()
+ibr_cli_layer_error(error.unknown_name 1 [[no layer "dishes" \(layers 0\.\.1\)]]
+                    -i edit/paste.json activate dishes)
+ibr_cli_layer_error(error.out_of_range 1 [[layer 2 out of range \(0\.\.1\)]]
+                    -i edit/paste.json activate 2)
+ibr_cli_layer_error(error.delete_only 1 [[cannot delete the only layer]] delete 0)
+ibr_cli_layer_error(error.rename_taken 1 [[a layer named "plates" exists already]]
+                    -i edit/paste.json rename 0 plates)
+ibr_cli_layer_error(error.combine_twice 1 [[layer 0 is given twice]]
+                    -i edit/paste.json combine 0 layer0)
+ibr_cli_layer_error(error.other_scene 1
+                    [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json]]
+                    -i edit/teapot.json activate 0)
+ibr_cli_layer_error(usage.combine_one 2 [[layers: At least 2 required but received 1]]
+                    -i edit/paste.json combine 1)
+ibr_cli_layer_error(usage.move_nothing 2 [[move needs --translate and/or --rotate]]
+                    -i edit/paste.json move)
+ibr_cli_layer_error(usage.rotate_axis 2 [[--rotate expects x\|y\|z,DEG, got "w,30"]]
+                    move --rotate w,30)
+ibr_cli_layer_error(usage.bad_pivot 2 [[--pivot expects centroid, eye or x,y,z]]
+                    move --rotate y,30 --pivot middle)
+ibr_cli_layer_error(usage.scale_zero 2 [[factor: must be a finite number > 0]] scale 0)
+ibr_cli_error(layer.usage.no_output ibr-layer 2 [[-o/--output is required]] -
+              -s synth/dining/scene.json -i edit/paste.json activate 0)
+
+ibr_cli_skin_error(usage.no_option 2 [[give --threshold or --scalpel]])
+ibr_cli_skin_error(usage.threshold_zero 2 [[--threshold must be in \(0, 1.]] --threshold 0)
+ibr_cli_skin_error(usage.threshold_above_one 2 [[--threshold must be in \(0, 1.]]
+                   --threshold 1.5)
+ibr_cli_skin_error(usage.scalpel_one_point 2 [[--scalpel: needs at least 2 points, got 1]]
+                   --scalpel 10,60)
+ibr_cli_skin_error(error.scalpel_outside 1 [[--scalpel lies outside the display view "main"]]
+                   --scalpel 1000,1000$<SEMICOLON>2000,2000)
+
+ibr_cli_view_error(error.unknown_view 1 [[no display view "side" \(views: main\)]]
+                   --view side pan 1,2)
+ibr_cli_view_error(error.add_existing 1 [[a display view named "main" exists already]]
+                   add main --from main)
+ibr_cli_view_error(error.remove_only 1 [[cannot remove the only display view]] remove main)
+# The eye of "main" (ref0's) exactly as the state stores it, 1.8499999999999999 (one ulp below
+# 1.85; "look-at 0,1.75,1.85", the eye as "ibr-view list" prints it, is not refused).
+ibr_cli_view_error(error.look_at_eye 1 [[look-at: the target is the eye]]
+                   look-at 0,1.75,1.8499999999999999)
+ibr_cli_view_error(usage.add_neither 2 [[add needs exactly one of --camera, --from]] add side)
+ibr_cli_view_error(usage.add_both 2 [[add needs exactly one of --camera, --from]]
+                   add side --from main --camera synth/cam/ok.json)
+ibr_cli_view_error(usage.pan_one_number 2 [[pan: "1" is not 2 comma-separated numbers]] pan 1)
+ibr_cli_view_error(usage.look_at_two_numbers 2 [[look-at: "1,2" is not 3 comma-separated numbers]]
+                   look-at 1,2)
+
+ibr_cli_error(info.state_error.other_scene ibr-info 1
+              [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json]]
+              @OUT@/sheet.png -s synth/dining/scene.json -i edit/teapot.json --sheet @OUT@/sheet.png)
+
+# Regressions: no state that no tool can read back; names that would read as indices.
+ibr_cli_layer_error(usage.scale_nan 2 [[factor: must be a finite number > 0]] scale nan)
+ibr_cli_error(paste.error.digit_name ibr-paste 1 [[layer name "5" is all digits]] @OUT@/out.json
+              -s synth/dining/scene.json -i edit/copy.json --name 5 -o @OUT@/out.json)

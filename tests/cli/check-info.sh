@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# check-info.sh IBR_INFO MODE   (run in the fixture folder; MODE = text | json | sheet)
+# check-info.sh IBR_INFO MODE   (run in the fixture folder; MODE = text | json | sheet |
+# state_text | state_json | state_sheet)
 #
 # ibr-info on the analytic native scene (native/scene.json, 3 components of 160x120):
 #   text   the summary: a scene line and one line per component;
@@ -7,10 +8,19 @@
 #          too when one is installed);
 #   sheet  --sheet: a PNG (and an EXR) contact sheet of the expected size, written
 #          atomically (no temporary file left), the summary still printed.
+# ibr-info -i on edit states of synth/dining (2 components of 160x120; after
+# make-synth-fixtures.sh and make-edit-fixtures.sh):
+#   state_text   the scene summary, then the state's: a "state:" line, the layers (layer0,
+#                plates) with their sublayers' on-pixels, the clipboard; -i - the same
+#   state_json   --json: the summary with a "state" member (layers, on_pixels, clipboard)
+#   state_sheet  --sheet --thumb 32: the mask sheet, a column per component and a row per
+#                layer plus one for a non-empty clipboard, cells of 32 plus 4-px gaps:
+#                edit/paste.json (2 layers + clipboard) 76x112, edit/cut.json 76x76, cut.json
+#                without its clipboard 76x40; the summary still printed
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
 
-[[ $# -eq 2 ]] || { echo "usage: check-info.sh IBR_INFO text|json|sheet" >&2; exit 2; }
+[[ $# -eq 2 ]] || { echo "usage: check-info.sh IBR_INFO text|json|sheet|state_text|state_json|state_sheet" >&2; exit 2; }
 ibr_info=$1
 mode=$2
 scene=native/scene.json
@@ -85,6 +95,61 @@ case $mode in
     expect_rc 0 "$scratch" "ibr-info --sheet x.exr --thumb 16 --json"
     grep -q '"components"' "$scratch/stdout" || fail "--sheet --json: no JSON summary"
     [[ $(head -c 4 "$dir/sheet.exr" | od -An -tx1 | tr -d ' \n') == 762f3101 ]] || fail "sheet.exr is not an OpenEXR file"
+    no_temp_files "$dir"
+    ;;
+  state_text)
+    dscene=synth/dining/scene.json
+    run_capture "$scratch" "$ibr_info" -s "$dscene" -i edit/paste.json
+    expect_rc 0 "$scratch" "ibr-info -i edit/paste.json"
+    [[ ! -s $scratch/stderr ]] || { show "$scratch"; fail "printed on stderr"; }
+    mapfile -t lines <"$scratch/stdout"
+    [[ ${#lines[@]} -eq 10 ]] || { show "$scratch"; fail "-i: ${#lines[@]} lines, expected 3 of the scene and 7 of the state"; }
+    [[ ${lines[0]} == "scene \"dining\" ($dscene), units m, 2 components" ]] || { show "$scratch"; fail "-i: first line ${lines[0]}"; }
+    [[ ${lines[3]} == 'state: 2 layers, active 1; view "main" of 1' ]] || { show "$scratch"; fail "-i: no state: line"; }
+    [[ ${lines[4]} == "  0 layer0" && ${lines[6]} == "  1 plates" && ${lines[8]} == "  clipboard (from layer 0):" ]] ||
+      { show "$scratch"; fail "-i: not the layers layer0, plates and the clipboard"; }
+    for k in 5 7 9; do
+      [[ ${lines[k]} =~ ^\ \ \ \ sublayer\ 0:\ ref0\ [0-9]+\ ref1\ [0-9]+$ ]] || { show "$scratch"; fail "-i: not a sublayer line: ${lines[k]}"; }
+    done
+    cp -- "$scratch/stdout" "$scratch/file.txt"
+    "$ibr_info" -s "$dscene" -i - <edit/paste.json >"$scratch/stdin.txt" 2>"$scratch/stderr" ||
+      fail "ibr-info -i - <edit/paste.json failed: $(<"$scratch/stderr")"
+    [[ ! -s $scratch/stderr ]] || fail "ibr-info -i -: printed on stderr: $(<"$scratch/stderr")"
+    cmp -- "$scratch/stdin.txt" "$scratch/file.txt" >&2 || fail "-i - vs -i FILE"
+    ;;
+  state_json)
+    run_capture "$scratch" "$ibr_info" -s synth/dining/scene.json -i edit/paste.json --json
+    expect_rc 0 "$scratch" "ibr-info -i edit/paste.json --json"
+    [[ ! -s $scratch/stderr ]] || { show "$scratch"; fail "printed on stderr"; }
+    j=$scratch/stdout
+    [[ $(head -c 1 "$j") == "{" && $(grep -v '^[[:space:]]*$' "$j" | tail -n 1) == "}" ]] ||
+      { show "$scratch"; fail "not a JSON object"; }
+    for key in '^  "state": \{$' '^  "name": "dining",$' '^    "active_layer": 1,$' '^    "clipboard": \{$' \
+      '"name": "layer0"' '"name": "plates"'; do
+      [[ $(grep -Ec -- "$key" "$j") -eq 1 ]] || { show "$scratch"; fail "--json -i: not one $key"; }
+    done
+    [[ $(grep -c '"on_pixels": {' "$j") -eq 3 ]] || fail "--json -i: not 3 sublayers with on_pixels (2 layers, the clipboard)"
+    [[ $(tr -cd '{' <"$j" | wc -c) -eq $(tr -cd '}' <"$j" | wc -c) &&
+       $(tr -cd '[' <"$j" | wc -c) -eq $(tr -cd ']' <"$j" | wc -c) ]] || fail "unbalanced JSON"
+    ;;
+  state_sheet)
+    dir=out/info-state
+    rm -rf -- "$dir"
+    mkdir -p -- "$dir"
+    sed '/^  "clipboard": {$/,/^  },$/c\  "clipboard": null,' edit/cut.json >"$dir/no_clipboard.json"
+    grep -q '^  "clipboard": null,$' "$dir/no_clipboard.json" || fail "no_clipboard.json: the edit did not apply"
+    # STATE ROWS: 2 components a row, cells of 32 + 4-px gaps.
+    for spec in edit/paste.json:3 edit/cut.json:2 "$dir/no_clipboard.json:1"; do
+      state=${spec%:*} rows=${spec##*:}
+      rm -f -- "$dir/sheet.png"
+      run_capture "$scratch" "$ibr_info" -s synth/dining/scene.json -i "$state" --sheet "$dir/sheet.png" --thumb 32
+      expect_rc 0 "$scratch" "ibr-info -i $state --sheet"
+      [[ ! -s $scratch/stderr ]] || { show "$scratch"; fail "printed on stderr"; }
+      grep -q '^state: ' "$scratch/stdout" || { show "$scratch"; fail "-i $state --sheet: no state summary"; }
+      want="$((2 * 36 + 4)) $((rows * 36 + 4))"
+      [[ $(png_size "$dir/sheet.png") == "$want" ]] ||
+        fail "-i $state --sheet --thumb 32: $(png_size "$dir/sheet.png"), expected $want ($rows rows)"
+    done
     no_temp_files "$dir"
     ;;
   *) fail "unknown mode $mode" ;;

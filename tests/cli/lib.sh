@@ -123,3 +123,83 @@ wait_next_second() {
 json_int() {
   grep -oE "\"$2\": *-?[0-9]+" -- "$1" | head -n 1 | grep -oE -- '-?[0-9]+$'
 }
+
+# --- reading ibr states (DESIGN §5.2; sorted keys, 2-space indentation: top-level keys at 2
+# spaces, a layer or view object at 4) with sed only --------------------------------------
+# state_section FILE KEY: the lines of the top-level member KEY (a multi-line value with its
+# closing line).
+state_section() {
+  sed -n -e "/^  \"$2\": [^[{]/p" -e "/^  \"$2\": [[{]\$/,/^  []}]/p" -- "$1"
+}
+# state_compact FILE KEY: the member KEY without white space, on one line ("KEY":VALUE,).
+state_compact() {
+  state_section "$1" "$2" | tr -d ' \n'
+  echo
+}
+# state_top FILE KEY: the value of a top-level scalar member ("{" or "[" for others).
+state_top() {
+  sed -n -E "s/^  \"$2\": (.*[^,]),?\$/\\1/p" -- "$1"
+}
+# state_layers FILE: "NAME SUBLAYERS" for each layer, in order.
+state_layers() {
+  local l
+  while IFS= read -r l; do
+    [[ $l == '{"name":"'* ]] || continue
+    l=${l#'{"name":"'}
+    echo "${l%%\"*} $(grep -o '"world_from_object"' <<<"$l" | wc -l)"
+  done < <(state_compact "$1" layers | sed 's/{"name":"/\n&/g')
+}
+# state_wfo FILE [KEY]: the world_from_object matrices of KEY (default: layers; or clipboard),
+# one a line, compact ("[[r0],[r1],[r2],[r3]]", rows), in file order.
+state_wfo() {
+  local n='[-+0-9.eE]*'
+  state_compact "$1" "${2:-layers}" |
+    grep -o -E "\"world_from_object\":\[\[$n,$n,$n,$n\],\[$n,$n,$n,$n\],\[$n,$n,$n,$n\],\[$n,$n,$n,$n\]\]" |
+    sed 's/^"world_from_object"://'
+}
+# The identity matrix, as state_wfo prints it.
+# shellcheck disable=SC2034  # (used by the scripts that source this file)
+state_identity='[[1.0,0.0,0.0,0.0],[0.0,1.0,0.0,0.0],[0.0,0.0,1.0,0.0],[0.0,0.0,0.0,1.0]]'
+# state_camera FILE VIEW: the camera object of display view VIEW, compact, each "-0.0" read
+# as "0.0" (a motion by the identity may flip the sign of a zero).
+state_camera() {
+  state_compact "$1" views | grep -o '{"camera":{[^}]*},"name":"[^"]*"}' |
+    sed -n -E "s/^\\{\"camera\":(\\{[^}]*\\}),\"name\":\"$2\"\\}\$/\\1/p" |
+    sed -E 's/-0\.0([],])/0.0\1/g'
+}
+# camera_eyep CAMERA, camera_P CAMERA: the "eyep" and "P" arrays of a state_camera object.
+camera_eyep() { sed -E 's/.*"eyep":(\[[^]]*\]).*/\1/' <<<"$1"; }
+camera_P() { sed -E 's/.*"P":(\[\[[^"]*\]\]),.*/\1/' <<<"$1"; }
+# state_masks FILE N | state_masks FILE clipboard: "COMPONENT TEXT" for each mask of layer N
+# (all its sublayers) or of the clipboard, in file order.
+state_masks() {
+  local part
+  if [[ $2 == clipboard ]]; then
+    part=$(state_compact "$1" clipboard)
+  else
+    part=$(state_compact "$1" layers | sed 's/{"name":"/\n&/g' | sed -n "$(($2 + 2))p")
+  fi
+  grep -o -E '"[^"]+":"(all|none|rle:[^"]*)"' <<<"$part" | sed -E 's/^"([^"]+)":"(.*)"$/\1 \2/'
+}
+# mask_count TEXT NPIX: the number of on-pixels of a mask ("all", "none" or "rle:": base64 of
+# LEB128 varint run lengths, alternating off and on, starting with off; DESIGN §5.2).
+mask_count() {
+  local enc v=0 sh=0 x on=0 n=0
+  case $1 in
+    all) echo "$2"; return ;;
+    none) echo 0; return ;;
+    rle:*) enc=${1#rle:} ;;
+    *) fail "not a mask: $1" ;;
+  esac
+  while ((${#enc} % 4)); do enc+='='; done
+  for x in $(printf '%s' "$enc" | base64 -d | od -An -v -tu1); do
+    v=$((v | ((x & 127) << sh)))
+    if ((x < 128)); then
+      ((on)) && n=$((n + v))
+      on=$((1 - on)) v=0 sh=0
+    else
+      sh=$((sh + 7))
+    fi
+  done
+  echo "$n"
+}

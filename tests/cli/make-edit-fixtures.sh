@@ -16,6 +16,8 @@
 #   mask_base64.json         copy.json with layer0's ref1 mask "all" -> "rle:@@@"
 #   clipboard_base64.json    cut.json with the clipboard's ref0 mask -> "rle:@@@"
 #   small.png                an 80x60 render, a --mask of the wrong size
+#   initial.png              ibr-render of the initial state (its main view); cut + paste
+#                            without a move renders the same (cli.paste.render)
 # Needs bash, coreutils and sed only.
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
@@ -48,6 +50,7 @@ run "ibr-paste" "$ibr_paste" -s "$scene" -i "$dir/cut.json" --name plates -o "$d
 run "ibr-cut teapot" "$ibr_cut" -s synth/teapot/scene.json --box "$box" --copy -o "$dir/teapot.json"
 run "ibr-cut native" "$ibr_cut" -s native/scene.json --box "$box" --copy -o "$dir/native.json"
 run "ibr-render --width 80" "$ibr_render" -s "$scene" --width 80 -o "$dir/small.png"
+run "ibr-render" "$ibr_render" -s "$scene" -o "$dir/initial.png"
 
 cd -- "$dir" || fail "cannot enter $dir"
 sed 's/^  "active_layer": 0,$/  "active_layer": 3,/' cut.json >active_layer_3.json
@@ -79,5 +82,6 @@ count '"rle:@@@"' mask_base64.json 1
 count '"rle:@@@"' clipboard_base64.json 1
 [[ $(png_info small.png) == "80 60 "* ]] || fail "$dir/small.png is not 80x60"
 [[ $(png_info sel.png) == "160 120 "* ]] || fail "$dir/sel.png is not 160x120"
+[[ $(png_info initial.png) == "160 120 8 6" ]] || fail "$dir/initial.png is not a 160x120 RGBA PNG"
 no_temp_files .
 echo "make-edit-fixtures: wrote $dir"

@@ -88,6 +88,9 @@ TEST_F(EditTest, CuttingAPlateTakesThePlateAndNothingElse) {
           plate_hit += h;
         });
   }
+  std::printf("plate: %llu of %llu visible reference pixels hit; others: %llu of %llu\n",
+              (unsigned long long)plate_hit, (unsigned long long)plate_visible,
+              (unsigned long long)other_hit, (unsigned long long)other);
   EXPECT_GT(plate_visible, 500u);
   EXPECT_GE(double(plate_hit), 0.99 * double(plate_visible))
       << plate_hit << " of " << plate_visible;
@@ -412,7 +415,20 @@ TEST(Layers, CombineDeleteRenameAndAddressing) {
   EXPECT_FALSE(rename_layer(s, 0, "c"));
   ASSERT_TRUE(delete_layer(s, 0));
   EXPECT_EQ(s.active_layer, 0u);
-  EXPECT_FALSE(delete_layer(s, 0));  // the only layer
+  EXPECT_FALSE(delete_layer(s, 0));        // the only layer
+  EXPECT_FALSE(rename_layer(s, 0, "12"));  // all digits would read as an index
+
+  // The clipboard's source follows its layer through combine and delete.
+  State t;
+  t.layers = {{"a", {Sublayer{}}}, {"b", {Sublayer{}}}, {"c", {Sublayer{}}}, {"d", {Sublayer{}}}};
+  t.clipboard = Clipboard{2, {}};
+  ASSERT_TRUE(combine_layers(t, {0, 2}));  // c merged into a
+  EXPECT_EQ(t.clipboard->source_layer, 0u);
+  t.clipboard->source_layer = 2;    // d
+  ASSERT_TRUE(delete_layer(t, 1));  // b goes: d moves from 2 to 1
+  EXPECT_EQ(t.clipboard->source_layer, 1u);
+  ASSERT_TRUE(delete_layer(t, 1));  // d itself goes
+  EXPECT_EQ(t.clipboard->source_layer, 0u);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -47,6 +49,20 @@ inline int parse(CLI::App& app, int argc, char** argv) {
 
 inline void add_version(CLI::App& app) {
   app.set_version_flag("--version", kVersion);
+}
+
+// A finite number > 0 (CLI::PositiveNumber lets NaN and infinity through and prints its
+// range in 300 digits).
+inline CLI::Validator positive_finite() {
+  return CLI::Validator(
+      [](std::string& v) {
+        char* end = nullptr;
+        const double d = std::strtod(v.c_str(), &end);
+        return end != v.c_str() && *end == 0 && std::isfinite(d) && d > 0
+                   ? std::string()
+                   : std::string("must be a finite number > 0");
+      },
+      "POSITIVE");
 }
 
 }  // namespace ibr::tool

@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# check-view.sh IBR_VIEW IBR_RENDER CASE   (run in the fixture folder, after
+# make-synth-fixtures.sh and make-edit-fixtures.sh; the scene is synth/dining, its initial
+# display view "main" is ref0's camera, 160x120, eye (0, 1.75, 1.85), x axis the world's)
+#
+# ibr-view cases (ctest cli.view.CASE):
+#   manage   add side --from main copies main's camera (main stays active); list prints both
+#            views, main marked active; add --camera of an 80x60 camera file adds its size;
+#            activate side changes only "active_view"; removing the active view makes the
+#            first one active; removing the added views gives the initial views back
+#   moves    pan, dolly, spin, twist, orbit (default pivot and --pivot), look-at of --view
+#            side change side's camera, never main's: pan and dolly move the eye, not P
+#            (pan 0.1,0.2 moves it by 0.1 along x), spin, twist and look-at change P, orbit
+#            both; the two orbits differ; reset brings side back to main's camera
+#   reset    pan (of the active view, main) then reset: the views of the initial state
+#            (edit/copy.json's, which a cut does not change)
+#   render   ibr-render --view side of a copy of main renders like main; after orbiting
+#            side, --view side differs and main (the active view) still renders as before;
+#            with side active, ibr-render without --view renders side
+set -uo pipefail
+source "$(dirname -- "$0")/lib.sh"
+
+[[ $# -eq 3 ]] || { echo "usage: check-view.sh IBR_VIEW IBR_RENDER CASE" >&2; exit 2; }
+ibr_view=$1
+ibr_render=$2
+case=$3
+scene=synth/dining/scene.json
+initial=edit/initial.png  # the render of the initial state's main view
+dir=out/view-$case
+rm -rf -- "$dir"
+mkdir -p -- "$dir"
+new_scratch
+
+# tool NAME ARGS...: runs NAME (view | render) -s SCENE ARGS...; exit 0, nothing on stderr
+# and, but for the list subcommand, nothing on stdout (kept in $scratch/stdout).
+tool() {
+  local name=$1 bin=$ibr_view
+  shift
+  [[ $name == render ]] && bin=$ibr_render
+  run_capture "$scratch" "$bin" -s "$scene" "$@"
+  expect_rc 0 "$scratch" "ibr-$name $*"
+  [[ " $* " == *" list "* || ! -s $scratch/stdout ]] || { show "$scratch" >&2; fail "ibr-$name $*: printed on stdout"; }
+  [[ ! -s $scratch/stderr ]] || { show "$scratch" >&2; fail "ibr-$name $*: printed on stderr"; }
+}
+view() { tool view "$@"; }
+render() { tool render "$@"; }
+same() {  # FILE FILE WHAT: byte-identical
+  cmp -- "$1" "$2" >&2 || fail "$3: $1 and $2 differ"
+}
+differ() {  # FILE FILE WHAT
+  if cmp -s -- "$1" "$2"; then fail "$3: $1 and $2 are the same"; fi
+}
+# views_are FILE NAME...: the state's display views are NAME..., in order.
+views_are() {
+  local f=$1 got
+  shift
+  got=$(state_compact "$f" views | grep -o '},"name":"[^"]*"}' | sed 's/^},"name":"//; s/"}$//' | tr '\n' ' ')
+  [[ $got == "$* " ]] || fail "$f: views $got, expected $*"
+}
+camera() {  # FILE VIEW: the view's camera (state_camera), which must exist
+  local c
+  c=$(state_camera "$1" "$2")
+  [[ -n $c ]] || fail "$1: no display view $2"
+  echo "$c"
+}
+
+case $case in
+  manage)
+    view -o "$dir/a.json" add side --from main
+    views_are "$dir/a.json" main side
+    [[ $(state_top "$dir/a.json" active_view) == '"main"' ]] || fail "add: active_view $(state_top "$dir/a.json" active_view)"
+    [[ $(state_camera "$dir/a.json" side) == "$(state_camera "$dir/a.json" main)" && -n $(state_camera "$dir/a.json" side) ]] ||
+      fail "add side --from main: side's camera is not main's"
+    view -i "$dir/a.json" list
+    [[ $(<"$scratch/stdout") == $'main  160x120  eye (0, 1.75, 1.85)  (active)\nside  160x120  eye (0, 1.75, 1.85)' ]] ||
+      { show "$scratch" >&2; fail "list after add side"; }
+    sed 's/"width": 160/"width": 80/; s/"height": 120/"height": 60/' synth/cam/ok.json >"$dir/small_cam.json"
+    view -i "$dir/a.json" -o "$dir/b.json" add small --camera "$dir/small_cam.json"
+    views_are "$dir/b.json" main side small
+    [[ $(camera "$dir/b.json" small) == *'"eyep":[0.3,1.7,1.9],"height":60,"width":80}' ]] ||
+      fail "add --camera: $(camera "$dir/b.json" small)"
+    view -i "$dir/b.json" -o "$dir/c.json" activate side
+    [[ $(<"$dir/c.json") == "$(sed 's/^  "active_view": "main",$/  "active_view": "side",/' "$dir/b.json")" ]] ||
+      fail "activate side: not \"active_view\": \"side\" (and nothing else changed)"
+    view -i "$dir/c.json" -o "$dir/d.json" remove side
+    views_are "$dir/d.json" main small
+    [[ $(state_top "$dir/d.json" active_view) == '"main"' ]] ||
+      fail "remove the active view: active_view $(state_top "$dir/d.json" active_view), expected the first, main"
+    view -i "$dir/d.json" -o "$dir/e.json" remove small
+    [[ $(state_section "$dir/e.json" views) == "$(state_section edit/copy.json views)" ]] ||
+      fail "add and remove views: not the initial views"
+    no_temp_files "$dir"
+    ;;
+  moves)
+    view -o "$dir/a.json" add side --from main
+    main=$(camera "$dir/a.json" main)
+    # move NAME ARGS...: ibr-view --view side ARGS into NAME.json; main unchanged, side moved;
+    # $cam = side's camera.
+    move() {
+      local name=$1
+      shift
+      view -i "$dir/a.json" --view side -o "$dir/$name.json" "$@"
+      [[ $(camera "$dir/$name.json" main) == "$main" ]] || fail "$*: main's camera changed"
+      cam=$(camera "$dir/$name.json" side)
+      [[ -n $cam ]] || fail "$*: no view side in $dir/$name.json"
+      [[ $cam != "$main" ]] || fail "$*: side's camera did not change"
+    }
+    eye_moved() { [[ $(camera_eyep "$cam") != "$(camera_eyep "$main")" ]] || fail "$1: the eye did not move"; }
+    p_kept() { [[ $(camera_P "$cam") == "$(camera_P "$main")" ]] || fail "$1: P changed"; }
+    p_changed() { [[ $(camera_P "$cam") != "$(camera_P "$main")" ]] || fail "$1: P did not change"; }
+    move pan pan 0.1,0.2
+    eye_moved pan
+    p_kept pan
+    [[ $(camera_eyep "$cam") == '[0.1,'* ]] || fail "pan 0.1,0.2: eye $(camera_eyep "$cam"), expected x = 0.1"
+    move dolly dolly 0.3
+    eye_moved dolly
+    p_kept dolly
+    move spin spin 10
+    p_changed spin
+    move twist twist 5
+    p_changed twist
+    move lookat look-at 0,0.7,0
+    p_changed look-at
+    move orbit orbit 30,5
+    eye_moved orbit
+    p_changed orbit
+    orbit=$cam
+    move orbit_pivot orbit 30,5 --pivot 0,0.7,0
+    eye_moved "orbit --pivot"
+    p_changed "orbit --pivot"
+    [[ $cam != "$orbit" ]] || fail "orbit 30,5 about 0,0.7,0 and about the view's center give the same camera"
+    view -i "$dir/orbit.json" --view side -o "$dir/reset.json" reset
+    [[ $(camera "$dir/reset.json" side) == "$main" ]] || fail "orbit, reset: side's camera is not main's (ref0's)"
+    ;;
+  reset)
+    view -i edit/copy.json -o "$dir/pan.json" pan 0.1,0.2
+    [[ $(state_section "$dir/pan.json" views) != "$(state_section edit/copy.json views)" ]] || fail "pan: the active view did not move"
+    view -i "$dir/pan.json" -o "$dir/reset.json" reset
+    [[ $(state_section "$dir/reset.json" views) == "$(state_section edit/copy.json views)" ]] ||
+      fail "pan, reset: not the initial views"
+    same "$dir/reset.json" edit/copy.json "pan, reset"
+    ;;
+  render)
+    view -o "$dir/a.json" add side --from main
+    render -i "$dir/a.json" --view side -o "$dir/copy.png"
+    same "$dir/copy.png" "$initial" "--view side (a copy of main) vs main"
+    view -i "$dir/a.json" --view side -o "$dir/o.json" orbit 30,5
+    render -i "$dir/o.json" --view side -o "$dir/side.png"
+    differ "$dir/side.png" "$initial" "--view side after orbit 30,5"
+    [[ $(png_info "$dir/side.png") == "160 120 8 6" ]] || fail "side.png: $(png_info "$dir/side.png")"
+    render -i "$dir/o.json" -o "$dir/main.png"
+    same "$dir/main.png" "$initial" "main after orbiting side"
+    view -i "$dir/o.json" -o "$dir/active.json" activate side
+    render -i "$dir/active.json" -o "$dir/active.png"
+    same "$dir/active.png" "$dir/side.png" "side active, no --view vs --view side"
+    ;;
+  *) fail "unknown case $case" ;;
+esac
+echo "ok: $case"
