@@ -1,17 +1,17 @@
 // bench-skins: how well the skin test (thesis §4.7) separates skins from surfaces, per
-// threshold, on an ibr-synth scene (definitions: tests/support/skin_score.hpp). Prints CSV: threshold, skin quads, % of them removed (recall), surface quads,
-// % of them removed, precision (% of removed quads that are skins).
-// usage: bench-skins SCENE.json [THRESHOLD...]
+// threshold, on an ibr-synth scene (definitions: tests/support/skin_score.hpp). Prints CSV:
+// threshold, skin quads, % of them removed (recall), surface quads, % of them removed, precision (%
+// of removed quads that are skins). usage: bench-skins SCENE.json [THRESHOLD...]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <vector>
 
 #include "render/render.hpp"
 #include "render/scene_render.hpp"
+#include "support/skin_score.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"
-#include "support/skin_score.hpp"
 
 int main(int argc, char** argv) {
   using namespace ibr;
@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   std::vector<double> thresholds;
   for (int k = 2; k < argc; ++k) thresholds.push_back(std::atof(argv[k]));
   if (thresholds.empty()) thresholds = {0.9, 0.95, 0.97, 0.98, 0.99, 0.995, 1.0};
-  std::printf("threshold,skin_quads,skins_removed_pct,surface_quads,surfaces_removed_pct,precision_pct\n");
+  std::printf(
+      "threshold,skin_quads,skins_removed_pct,surface_quads,surfaces_removed_pct,precision_pct\n");
   std::vector<Image> objects;
   for (const DrawItem& item : list->items) {
     objects.push_back(synth::rasterize(*synth_scene, item.info->camera, **context)->object);
