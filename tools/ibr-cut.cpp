@@ -125,15 +125,7 @@ int main(int argc, char** argv) {
   if (sel.count() == 0 && !allow_empty)
     return ibr::tool::report(tool, ibr::Error{"selection is empty"});
 
-  std::unique_ptr<ibr::gl::Context> context;
-  if (state.render.mode != "point") {
-    auto c = ibr::gl::create_context();
-    if (!c) return ibr::tool::report(tool, c.error());
-    context = std::move(*c);
-  }
-  auto list = ibr::load_draw_list(scene, state);
-  if (!list) return ibr::tool::report(tool, list.error());
-  auto hits = ibr::classify(state, *list, **v, sel, tolerance, context.get());
+  auto hits = ibr::classify_view(scene, state, **v, sel, tolerance);
   if (!hits) return ibr::tool::report(tool, hits.error());
   if (hits->count == 0 && !allow_empty) {
     return ibr::tool::report(tool, ibr::Error{"the selection hits no pixel of the active layer \"" +

@@ -54,15 +54,7 @@ int main(int argc, char** argv) {
           tool, ibr::Error{"--scalpel lies outside the display view \"" + (*v)->name + "\""});
     }
     ibr::add_polyline(sel, line);
-    std::unique_ptr<ibr::gl::Context> context;
-    if (state.render.mode != "point") {
-      auto c = ibr::gl::create_context();
-      if (!c) return ibr::tool::report(tool, c.error());
-      context = std::move(*c);
-    }
-    auto list = ibr::load_draw_list(scene, state);
-    if (!list) return ibr::tool::report(tool, list.error());
-    auto hits = ibr::classify(state, *list, **v, sel, tolerance, context.get());
+    auto hits = ibr::classify_view(scene, state, **v, sel, tolerance);
     if (!hits) return ibr::tool::report(tool, hits.error());
     ibr::CutOptions o;
     o.discard = true;

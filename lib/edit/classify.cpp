@@ -78,4 +78,15 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
   return hits;
 }
 
+Result<Hits> classify_view(const Scene& scene, const State& state, const DisplayView& view,
+                           const Selection& selection, double tolerance) {
+  std::unique_ptr<gl::Context> context;
+  if (state.render.mode != "point") {
+    IBR_TRY(c, gl::create_context());
+    context = std::move(c);
+  }
+  IBR_TRY(list, load_draw_list(scene, state));
+  return classify(state, list, view, selection, tolerance, context.get());
+}
+
 }  // namespace ibr

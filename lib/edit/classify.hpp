@@ -37,4 +37,9 @@ struct Hits {
 Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
                       const Selection& selection, double tolerance, gl::Context* context);
 
+// The same for a tool: loads the state's draw list and makes the GL context the state's mode
+// needs (none for point mode).
+Result<Hits> classify_view(const Scene& scene, const State& state, const DisplayView& view,
+                           const Selection& selection, double tolerance);
+
 }  // namespace ibr
