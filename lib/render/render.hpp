@@ -61,6 +61,7 @@ struct DrawItem {
   float dim = 1.f;                  // color factor (dimmed inactive layers: kDimFactor)
 };
 
+// One item's mesh for one view (build_mesh below).
 struct ItemMesh {
   std::vector<std::uint32_t> triangles;  // reference pixel indices, 3 per triangle
   std::vector<std::uint32_t> points;     // reference pixel indices

@@ -1,6 +1,6 @@
-// Rendering a scene's initial state (every valid pixel of every enabled component on, one
-// layer, identity transforms) from a display camera, loading only what is drawn (DESIGN §7),
-// and writing the result. The editing issues replace the initial state by a state file.
+// Rendering a scene and an edit state (state/state.hpp) from a display camera: the state's
+// draw list (layers, sublayers, masks, transforms), loading only what is drawn (DESIGN §7);
+// writing the result; the mask sheet of ibr-info.
 #pragma once
 
 #include <filesystem>
