@@ -101,20 +101,19 @@ int main(int argc, char** argv) {
   if (magnify.empty() && (app.count("--zoom") || app.count("--size"))) {
     return ibr::tool::usage_error(tool, "--zoom and --size go with --magnify");
   }
-  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
-
-  // Disabled components are never opened, but the first one's header is needed when it
-  // gives the default display camera.
-  std::set<std::string> skip(disabled.begin(), disabled.end());
   if (!camera_path.empty() && !view.empty()) {
     return ibr::tool::usage_error(tool, "give --view or --camera, not both");
   }
-  if (state_path.empty()) {  // the initial state's view is component 0's camera
-    auto peek = ibr::load_scene(scene_path, skip);
-    if (!peek) return ibr::tool::report(tool, peek.error());
-    skip.erase(peek->components[0].name);
-  }
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+
+  // Disabled components are never opened, except the first one's header when it gives the
+  // default display camera (no state, component 0 disabled): then the scene is read again.
+  std::set<std::string> skip(disabled.begin(), disabled.end());
   auto scene = ibr::load_scene(scene_path, skip);
+  if (scene && state_path.empty() && scene->components[0].skipped) {
+    skip.erase(scene->components[0].name);
+    scene = ibr::load_scene(scene_path, skip);
+  }
   if (!scene) return ibr::tool::report(tool, scene.error());
   ibr::State state;
   if (state_path.empty()) {
