@@ -14,14 +14,8 @@ target_link_libraries(ibr-render PRIVATE ibr_render ibr_tool)
 add_executable(ibr-synth ibr-synth.cpp)
 target_link_libraries(ibr-synth PRIVATE ibr_synth ibr_tool)
 
-foreach(t ibr-cut ibr-paste)
+# The editing tools.
+foreach(t ibr-cut ibr-paste ibr-layer ibr-skin ibr-view)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE ibr_edit ibr_tool)
 endforeach()
-
-add_executable(ibr-layer ibr-layer.cpp)
-target_link_libraries(ibr-layer PRIVATE ibr_edit ibr_tool)
-add_executable(ibr-skin ibr-skin.cpp)
-target_link_libraries(ibr-skin PRIVATE ibr_edit ibr_tool)
-add_executable(ibr-view ibr-view.cpp)
-target_link_libraries(ibr-view PRIVATE ibr_edit ibr_tool)

@@ -50,6 +50,11 @@ class EditTest : public ::testing::Test {
       s.selected[p] = gt.object.pixels[p] == plate_;
     return s;
   }
+  // What the plate's ground-truth mask in `view` hits in `state`'s active layer.
+  static Result<Hits> plate_hits(const State& state, const DisplayView& view) {
+    return classify(state, *load_draw_list(*scene_, state), view, plate_selection(view.camera),
+                    kDefaultTolerance, context_.get());
+  }
   static inline Scene* scene_ = nullptr;
   static inline synth::Scene* synth_ = nullptr;
   static inline std::unique_ptr<gl::Context> context_;
@@ -60,8 +65,7 @@ class EditTest : public ::testing::Test {
 TEST_F(EditTest, CuttingAPlateTakesThePlateAndNothingElse) {
   State state = initial_state(*scene_);
   const DisplayView& view = state.views[0];  // ref0's camera sees plate0 whole
-  auto hits = classify(state, *load_draw_list(*scene_, state), view, plate_selection(view.camera),
-                       kDefaultTolerance, context_.get());
+  auto hits = plate_hits(state, view);
   ASSERT_TRUE(hits) << hits.error().message;
   // Which reference pixels of the plate the view sees: warped, they land on a plate pixel of
   // the view's ground truth at its depth.
@@ -120,8 +124,7 @@ TEST_F(EditTest, CuttingAPlateTakesThePlateAndNothingElse) {
 TEST_F(EditTest, CutThenPasteRendersTheSameBytes) {
   State state = initial_state(*scene_);
   const DisplayView& view = state.views[0];
-  auto hits = classify(state, *load_draw_list(*scene_, state), view, plate_selection(view.camera),
-                       kDefaultTolerance, context_.get());
+  auto hits = plate_hits(state, view);
   ASSERT_TRUE(hits);
   State cut = state;
   apply_cut(cut, *hits, {});
@@ -149,8 +152,7 @@ TEST_F(EditTest, CutThenPasteRendersTheSameBytes) {
 TEST_F(EditTest, CopyKeepsThePixelsAndMoreAddsToTheClipboard) {
   State state = initial_state(*scene_);
   const DisplayView& view = state.views[0];
-  auto hits = classify(state, *load_draw_list(*scene_, state), view, plate_selection(view.camera),
-                       kDefaultTolerance, context_.get());
+  auto hits = plate_hits(state, view);
   ASSERT_TRUE(hits);
   State copied = state;
   apply_cut(copied, *hits, {true, false});
@@ -164,8 +166,7 @@ TEST_F(EditTest, CopyKeepsThePixelsAndMoreAddsToTheClipboard) {
 
 TEST_F(EditTest, PasteThenMoveLandsWherePredictedInTwoViews) {
   State state = initial_state(*scene_);
-  auto hits = classify(state, *load_draw_list(*scene_, state), state.views[0],
-                       plate_selection(state.views[0].camera), kDefaultTolerance, context_.get());
+  auto hits = plate_hits(state, state.views[0]);
   ASSERT_TRUE(hits);
   apply_cut(state, *hits, {});
   ASSERT_TRUE(apply_paste(state, "plate"));
