@@ -26,7 +26,7 @@ add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/describe.cpp)
 target_link_libraries(ibr_scene PUBLIC ibr_warp)
 
-add_library(ibr_state STATIC state/mask.cpp state/state.cpp)
+add_library(ibr_state STATIC state/mask.cpp state/state.cpp state/workspace.cpp)
 target_link_libraries(ibr_state PUBLIC ibr_scene)
 
 add_library(ibr_render STATIC render/render.cpp render/points.cpp render/post.cpp

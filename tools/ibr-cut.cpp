@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <iostream>
 
-#include "common/state_io.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/scissors.hpp"
 #include "edit/select.hpp"
+#include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-cut";
@@ -80,9 +80,9 @@ int main(int argc, char** argv) {
     if (auto w = ibr::check_writable_target(out); !w) return ibr::tool::report(tool, w.error());
   }
 
-  auto loaded = ibr::tool::load_scene_and_state(scene_path, state_path);
+  auto loaded = ibr::open_workspace(scene_path, state_path);
   if (!loaded) return ibr::tool::report(tool, loaded.error());
-  auto& [scene, state] = *loaded;
+  auto& [scenes, state] = *loaded;
   auto v = ibr::find_view(state, view);
   if (!v) return ibr::tool::report(tool, v.error());
   const ibr::Camera& cam = (*v)->camera;
@@ -118,14 +118,14 @@ int main(int argc, char** argv) {
     ibr::RenderSettings rs;
     rs.mode = state.render.mode == "point" ? ibr::RenderMode::kPoint : ibr::RenderMode::kTriangle;
     rs.skin_threshold = state.render.skin_threshold;
-    auto shown = ibr::render_scene(scene, state, cam, rs, {});
+    auto shown = ibr::render_scene(scenes, state, cam, rs, {});
     if (!shown) return ibr::tool::report(tool, shown.error());
     for (const auto& x : sc) ibr::add_scissors(sel, shown->result.color, x);
   }
   if (sel.count() == 0 && !allow_empty)
     return ibr::tool::report(tool, ibr::Error{"selection is empty"});
 
-  auto hits = ibr::classify_view(scene, state, **v, sel, tolerance);
+  auto hits = ibr::classify_view(scenes, state, **v, sel, tolerance);
   if (!hits) return ibr::tool::report(tool, hits.error());
   if (hits->count == 0 && !allow_empty) {
     return ibr::tool::report(tool, ibr::Error{"the selection hits no pixel of the active layer \"" +

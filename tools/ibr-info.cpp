@@ -8,6 +8,7 @@
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
 #include "state/state.hpp"
+#include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-info";
@@ -28,22 +29,23 @@ int main(int argc, char** argv) {
 
   auto scene = ibr::load_scene(scene_path);
   if (!scene) return ibr::tool::report(tool, scene.error());
-  std::optional<ibr::State> state;
+  std::optional<ibr::Workspace> work;  // the state with the scenes it imported
   if (!state_path.empty()) {
-    auto st = ibr::read_state(state_path, *scene);
-    if (!st) return ibr::tool::report(tool, st.error());
-    state = std::move(*st);
+    auto w = ibr::open_workspace(scene_path, state_path);
+    if (!w) return ibr::tool::report(tool, w.error());
+    work = std::move(*w);
   }
   if (!sheet.empty()) {
     // With a state: its masks over the references (thesis Fig. 5.6), a row per layer.
-    auto img = state ? ibr::mask_sheet(*scene, *state, thumb) : ibr::contact_sheet(*scene, thumb);
+    auto img = work ? ibr::mask_sheet(work->scenes, work->state, thumb)
+                    : ibr::contact_sheet(*scene, thumb);
     if (!img) return ibr::tool::report(tool, img.error());
     if (auto w = ibr::write_image(sheet, *img); !w) return ibr::tool::report(tool, w.error());
   }
   ibr::Json d = ibr::describe_scene(*scene);
   std::string state_text;
-  if (state) {
-    ibr::Json sd = ibr::describe_state(*state);
+  if (work) {
+    ibr::Json sd = ibr::describe_state(work->state);
     state_text = ibr::format_state(sd);
     d["state"] = sd;
   }

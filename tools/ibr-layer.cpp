@@ -3,11 +3,11 @@
 #include <iostream>
 #include <sstream>
 
-#include "common/state_io.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/layers.hpp"
 #include "edit/select.hpp"
+#include "state/workspace.hpp"
 
 namespace {
 
@@ -91,9 +91,9 @@ int main(int argc, char** argv) {
   if (!output.empty()) {
     if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   }
-  auto loaded = ibr::tool::load_scene_and_state(scene_path, state_path);
+  auto loaded = ibr::open_workspace(scene_path, state_path);
   if (!loaded) return ibr::tool::report(tool, loaded.error());
-  auto& [scene, state] = *loaded;
+  auto& [scenes, state] = *loaded;
   auto fail = [&](const ibr::Error& e) { return ibr::tool::report(tool, e); };
 
   if (listing) {
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
     const bool need_centroid =
         (move->parsed() && axis && pivot == "centroid") || (scale->parsed() && about == "centroid");
     if (need_centroid) {
-      auto c = ibr::layer_centroid(scene, state, state.active_layer);
+      auto c = ibr::layer_centroid(scenes, state, state.active_layer);
       if (!c) return fail(c.error());
       pivot_point = *c;
     }

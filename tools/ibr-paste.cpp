@@ -1,9 +1,9 @@
 // ibr-paste: a new layer from the clipboard, with the transforms it was cut with
 // (thesis §5.7, DESIGN §6.4).
-#include "common/state_io.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/cut.hpp"
+#include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-paste";
@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "name of the new layer (default layerN)");
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
-  auto loaded = ibr::tool::load_scene_and_state(scene_path, state_path);
+  auto loaded = ibr::open_workspace(scene_path, state_path);
   if (!loaded) return ibr::tool::report(tool, loaded.error());
   if (auto s = ibr::apply_paste(loaded->state, name); !s) return ibr::tool::report(tool, s.error());
   if (auto w = ibr::write_state(output, loaded->state); !w)

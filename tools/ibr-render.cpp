@@ -8,6 +8,7 @@
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "render/scene_render.hpp"
+#include "state/workspace.hpp"
 
 namespace {
 
@@ -106,23 +107,11 @@ int main(int argc, char** argv) {
   }
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
 
-  // Disabled components are never opened, except the first one's header when it gives the
-  // default display camera (no state, component 0 disabled): then the scene is read again.
-  std::set<std::string> skip(disabled.begin(), disabled.end());
-  auto scene = ibr::load_scene(scene_path, skip);
-  if (scene && state_path.empty() && scene->components[0].skipped) {
-    skip.erase(scene->components[0].name);
-    scene = ibr::load_scene(scene_path, skip);
-  }
-  if (!scene) return ibr::tool::report(tool, scene.error());
-  ibr::State state;
-  if (state_path.empty()) {
-    state = ibr::initial_state(*scene);
-  } else {
-    auto st = ibr::read_state(state_path, *scene);
-    if (!st) return ibr::tool::report(tool, st.error());
-    state = std::move(*st);
-  }
+  // Disabled components are never opened, nor those the state has off everywhere.
+  auto work = ibr::open_workspace(scene_path, state_path,
+                                  std::set<std::string>(disabled.begin(), disabled.end()));
+  if (!work) return ibr::tool::report(tool, work.error());
+  const ibr::State& state = work->state;
   // The state's render settings, unless given here.
   if (!app.count("--mode")) mode = state.render.mode;
   if (!app.count("--threshold")) threshold = state.render.skin_threshold;
@@ -158,7 +147,7 @@ int main(int argc, char** argv) {
     display = *m;
   }
 
-  auto r = ibr::render_scene(*scene, state, display, s, disabled);
+  auto r = ibr::render_scene(work->scenes, state, display, s, disabled);
   if (!r) return ibr::tool::report(tool, r.error());
   auto t0 = std::chrono::steady_clock::now();
   if (auto w = ibr::write_render(output, r->result, s.aovs); !w)

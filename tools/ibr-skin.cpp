@@ -2,12 +2,12 @@
 // one-pixel-wide polyline with the scalpel (the cut pixels are discarded, not kept).
 #include <iostream>
 
-#include "common/state_io.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/select.hpp"
+#include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-skin";
@@ -39,9 +39,9 @@ int main(int argc, char** argv) {
     line = *v;
   }
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
-  auto loaded = ibr::tool::load_scene_and_state(scene_path, state_path);
+  auto loaded = ibr::open_workspace(scene_path, state_path);
   if (!loaded) return ibr::tool::report(tool, loaded.error());
-  auto& [scene, state] = *loaded;
+  auto& [scenes, state] = *loaded;
   if (t->count()) state.render.skin_threshold = threshold;
   if (!line.empty()) {
     auto v = ibr::find_view(state, view);
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
           tool, ibr::Error{"--scalpel lies outside the display view \"" + (*v)->name + "\""});
     }
     ibr::add_polyline(sel, line);
-    auto hits = ibr::classify_view(scene, state, **v, sel, tolerance);
+    auto hits = ibr::classify_view(scenes, state, **v, sel, tolerance);
     if (!hits) return ibr::tool::report(tool, hits.error());
     ibr::CutOptions o;
     o.discard = true;

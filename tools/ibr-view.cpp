@@ -2,23 +2,23 @@
 #include <algorithm>
 #include <iostream>
 
-#include "common/state_io.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/select.hpp"
 #include "edit/views.hpp"
 #include "render/scene_render.hpp"
+#include "state/workspace.hpp"
 
 namespace {
 
 // The orbit's default pivot: the scene point at the view's center, at the depth a point-mode
 // render shows there (or the median depth of the view when the center is a hole).
-ibr::Result<glm::dvec3> center_point(const ibr::Scene& scene, const ibr::State& state,
+ibr::Result<glm::dvec3> center_point(std::span<const ibr::Scene> scenes, const ibr::State& state,
                                      const ibr::Camera& cam) {
   ibr::RenderSettings s;
   s.mode = ibr::RenderMode::kPoint;
   s.aovs.z = true;
-  IBR_TRY(r, ibr::render_scene(scene, state, cam, s, {}));
+  IBR_TRY(r, ibr::render_scene(scenes, state, cam, s, {}));
   const ibr::Image& z = r.result.z;
   double d = z.at(cam.width / 2, cam.height / 2);
   if (!(d > 0)) {
@@ -101,9 +101,9 @@ int main(int argc, char** argv) {
   if (!output.empty()) {
     if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   }
-  auto loaded = ibr::tool::load_scene_and_state(scene_path, state_path);
+  auto loaded = ibr::open_workspace(scene_path, state_path);
   if (!loaded) return ibr::tool::report(tool, loaded.error());
-  auto& [scene, state] = *loaded;
+  auto& [scenes, state] = *loaded;
   auto fail = [&](const ibr::Error& e) { return ibr::tool::report(tool, e); };
 
   if (list->parsed()) {
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
       if (!pv.empty()) {
         p = {pv[0], pv[1], pv[2]};
       } else {
-        auto cp = center_point(scene, state, c);
+        auto cp = center_point(scenes, state, c);
         if (!cp) return fail(cp.error());
         p = *cp;
       }
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
       dv.camera = *l;
     }
     if (reset->parsed()) {
-      auto r = ibr::resized(scene.components[0].camera, c.width, c.height);
+      auto r = ibr::resized(scenes[0].components[0].camera, c.width, c.height);
       if (!r) return fail(r.error());
       dv.camera = *r;
     }

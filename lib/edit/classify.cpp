@@ -46,12 +46,12 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
     const Sublayer& sub = layer.sublayers[q];
     hits.masks[q].resize(state.components.size());
     for (std::size_t c = 0; c < state.components.size(); ++c) {
-      if (sub.masks[c] == "none" || state.components[c].scene != 0) continue;
+      if (sub.masks[c] == "none") continue;
       // The component's pixels, from the draw list (not drawn: not visible, not hit).
       const ComponentInfo* info = nullptr;
       const ComponentData* data = nullptr;
       for (const DrawItem& it : list.items) {
-        if (it.info->name == state.components[c].name) info = it.info, data = it.data;
+        if (it.component == c) info = it.info, data = it.data;
       }
       if (!data) continue;
       IBR_TRY(mask, decode_mask(sub.masks[c], info->camera.width, info->camera.height));
@@ -78,14 +78,14 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
   return hits;
 }
 
-Result<Hits> classify_view(const Scene& scene, const State& state, const DisplayView& view,
-                           const Selection& selection, double tolerance) {
+Result<Hits> classify_view(std::span<const Scene> scenes, const State& state,
+                           const DisplayView& view, const Selection& selection, double tolerance) {
   std::unique_ptr<gl::Context> context;
   if (state.render.mode != "point") {
     IBR_TRY(c, gl::create_context());
     context = std::move(c);
   }
-  IBR_TRY(list, load_draw_list(scene, state));
+  IBR_TRY(list, load_draw_list(scenes, state));
   return classify(state, list, view, selection, tolerance, context.get());
 }
 

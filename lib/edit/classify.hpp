@@ -32,14 +32,19 @@ struct Hits {
   RenderStats render;               // of the z-buffer render
 };
 
-// `list` is load_draw_list(scene, state) (render/scene_render.hpp): what the view shows, and
+// `list` is load_draw_list(scenes, state) (render/scene_render.hpp): what the view shows, and
 // the loaded pixels. Components it does not draw (disabled) are not hit.
 Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
                       const Selection& selection, double tolerance, gl::Context* context);
 
 // The same for a tool: loads the state's draw list and makes the GL context the state's mode
 // needs (none for point mode).
-Result<Hits> classify_view(const Scene& scene, const State& state, const DisplayView& view,
-                           const Selection& selection, double tolerance);
+// `scenes` as for load_draw_list.
+Result<Hits> classify_view(std::span<const Scene> scenes, const State& state,
+                           const DisplayView& view, const Selection& selection, double tolerance);
+inline Result<Hits> classify_view(const Scene& scene, const State& state, const DisplayView& view,
+                                  const Selection& selection, double tolerance) {
+  return classify_view(std::span<const Scene>(&scene, 1), state, view, selection, tolerance);
+}
 
 }  // namespace ibr

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "state/workspace.hpp"
 #include "warp/warp.hpp"
 
 namespace ibr {
@@ -129,16 +130,15 @@ glm::dmat4 scaling_about(double f, const glm::dvec3& pivot) {
   return m;
 }
 
-Result<glm::dvec3> layer_centroid(const Scene& scene, const State& s, std::uint32_t layer) {
+Result<glm::dvec3> layer_centroid(std::span<const Scene> scenes, const State& s,
+                                  std::uint32_t layer) {
   glm::dvec3 sum(0.0);
   double n = 0;
   for (const Sublayer& sub : s.layers[layer].sublayers) {
     for (std::size_t c = 0; c < s.components.size(); ++c) {
-      if (sub.masks[c] == "none" || s.components[c].scene != 0) continue;
-      const ComponentInfo* info = nullptr;
-      for (const ComponentInfo& ci : scene.components)
-        info = ci.name == s.components[c].name ? &ci : info;
-      if (!info) continue;
+      if (sub.masks[c] == "none") continue;
+      const ComponentInfo* info = &component_info(scenes, s, c);
+      if (info->skipped) continue;
       IBR_TRY(d, load_component(*info));
       IBR_TRY(mask, decode_mask(sub.masks[c], info->camera.width, info->camera.height));
       for (int j = 0; j < d.disparity.height; ++j) {

@@ -38,6 +38,8 @@ glm::dmat4 rotation_in_camera(const Camera& camera, char axis, double degrees,
 glm::dmat4 scaling_about(double factor, const glm::dvec3& pivot);
 
 // The 3D centroid of a layer's on, valid reference pixels (world space, after transforms).
-Result<glm::dvec3> layer_centroid(const Scene& scene, const State& state, std::uint32_t layer);
+// `scenes` as for load_draw_list (render/scene_render.hpp).
+Result<glm::dvec3> layer_centroid(std::span<const Scene> scenes, const State& state,
+                                  std::uint32_t layer);
 
 }  // namespace ibr

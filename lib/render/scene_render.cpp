@@ -5,6 +5,7 @@
 #include <set>
 
 #include "render/points.hpp"
+#include "state/workspace.hpp"
 
 namespace ibr {
 namespace {
@@ -25,13 +26,17 @@ Result<Camera> resized(const Camera& c, int width, int height) {
   return camera_from_eyep_P(c.eyep, P, width, height);
 }
 
-Result<DrawList> load_draw_list(const Scene& scene, const State& state,
+Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled) {
   std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
   for (const std::string& name : disabled) {
     bool known = false;
-    for (const ComponentInfo& c : scene.components) known = known || c.name == name;
-    if (!known) return fail(scene.manifest_path.string() + ": no component named \"" + name + "\"");
+    for (const ComponentRef& c : state.components) known = known || c.name == name;
+    if (!known) {
+      std::string names;
+      for (const ComponentRef& c : state.components) names += (names.empty() ? "" : ", ") + c.name;
+      return fail("--disable: no component named \"" + name + "\" (components: " + names + ")");
+    }
     off.insert(name);
   }
   // Group (component, transform) -> sublayers, in first-seen order.
@@ -47,7 +52,7 @@ Result<DrawList> load_draw_list(const Scene& scene, const State& state,
     if (state.render.show_only_active && l != state.active_layer) continue;
     for (const Sublayer& sub : state.layers[l].sublayers) {
       for (std::size_t c = 0; c < state.components.size(); ++c) {
-        if (sub.masks[c] == "none" || state.components[c].scene != 0) continue;
+        if (sub.masks[c] == "none") continue;
         const bool dimmed = state.render.dim_inactive && l != state.active_layer;
         Group* g = nullptr;
         for (Group& e : groups) {
@@ -63,25 +68,22 @@ Result<DrawList> load_draw_list(const Scene& scene, const State& state,
     }
   }
   DrawList list;
-  std::vector<int> loaded(scene.components.size(), -1);
-  list.data.reserve(scene.components.size());  // items point into data and masks:
+  std::vector<int> loaded(state.components.size(), -1);
+  list.data.reserve(state.components.size());  // items point into data and masks:
   list.masks.reserve(groups.size());           // no reallocation
   for (const Group& g : groups) {
-    // State component c is the scene component of the same name (checked by read_state).
-    std::size_t k = 0;
-    while (scene.components[k].name != state.components[g.component].name) ++k;
-    const ComponentInfo& info = scene.components[k];
-    if (off.count(info.name) || info.skipped) continue;
-    if (loaded[k] < 0) {
+    const ComponentInfo& info = component_info(scenes, state, g.component);
+    if (off.count(state.components[g.component].name) || info.skipped) continue;
+    if (loaded[g.component] < 0) {
       auto d = load_component(info);
-      if (!d) return fail_with(info.name, d.error());
-      loaded[k] = int(list.data.size());
+      if (!d) return fail_with(state.components[g.component].name, d.error());
+      loaded[g.component] = int(list.data.size());
       list.data.push_back(std::move(*d));
     }
     DrawItem it;
-    it.component = std::uint32_t(k);
+    it.component = std::uint32_t(g.component);
     it.info = &info;
-    it.data = &list.data[loaded[k]];
+    it.data = &list.data[loaded[g.component]];
     it.world_from_object = g.transform;
     it.layer = g.layer;
     it.dim = g.dimmed ? kDimFactor : 1.f;
@@ -105,12 +107,12 @@ Result<DrawList> load_draw_list(const Scene& scene, const State& state,
   return list;
 }
 
-Result<SceneRender> render_scene(const Scene& scene, const State& state, const Camera& display,
-                                 const RenderSettings& settings,
+Result<SceneRender> render_scene(std::span<const Scene> scenes, const State& state,
+                                 const Camera& display, const RenderSettings& settings,
                                  const std::vector<std::string>& disabled) {
   SceneRender out;
   auto t0 = Clock::now();
-  IBR_TRY(list, load_draw_list(scene, state, disabled));
+  IBR_TRY(list, load_draw_list(scenes, state, disabled));
   out.stats.pixels_warped = list.pixels_warped;
   out.stats.components_loaded = list.data.size();
   out.stats.ms_load = ms_since(t0);
@@ -128,7 +130,7 @@ Result<SceneRender> render_scene(const Scene& scene, const State& state, const C
   return out;
 }
 
-Result<Image> mask_sheet(const Scene& scene, const State& state, int thumb) {
+Result<Image> mask_sheet(std::span<const Scene> scenes, const State& state, int thumb) {
   std::vector<const std::vector<Sublayer>*> rows;
   for (const Layer& l : state.layers) rows.push_back(&l.sublayers);
   if (state.clipboard && !state.clipboard->sublayers.empty())
@@ -137,10 +139,7 @@ Result<Image> mask_sheet(const Scene& scene, const State& state, int thumb) {
   Image sheet(cols * cell + gap, int(rows.size()) * cell + gap, 3, 0.05f);
   for (int c = 0; c < cols; ++c) {
     const ComponentRef& cr = state.components[c];
-    const ComponentInfo* info = nullptr;
-    for (const ComponentInfo& ci : scene.components) info = ci.name == cr.name ? &ci : info;
-    if (!info || cr.scene != 0) continue;
-    IBR_TRY(img, read_color_image(info->color_path));
+    IBR_TRY(img, read_color_image(component_info(scenes, state, c).color_path));
     const glm::vec3 hue = component_hue(std::uint32_t(c));
     const double s = std::max(1.0, std::max(img.width, img.height) / double(thumb));
     const int tw = std::max(1, int(img.width / s)), th = std::max(1, int(img.height / s));

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,14 +42,25 @@ struct DrawList {
   std::vector<DrawItem> items;
   std::uint64_t pixels_warped = 0;  // valid, on pixels of the items
 };
-Result<DrawList> load_draw_list(const Scene& scene, const State& state,
+// `scenes[k]` is the loaded scene of state.scenes[k] (state/workspace.hpp); the single-scene
+// forms are for states without imports. Items' `component` is the state component index.
+Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled = {});
+inline Result<DrawList> load_draw_list(const Scene& scene, const State& state,
+                                       const std::vector<std::string>& disabled = {}) {
+  return load_draw_list(std::span<const Scene>(&scene, 1), state, disabled);
+}
 
 // Renders the draw list of `state` (unknown names in `disabled` are an error). Pass the
-// disabled names to load_scene's `skip` too, so their files are never opened.
-Result<SceneRender> render_scene(const Scene& scene, const State& state, const Camera& display,
-                                 const RenderSettings& settings,
+// disabled names to open_workspace too, so their files are never opened.
+Result<SceneRender> render_scene(std::span<const Scene> scenes, const State& state,
+                                 const Camera& display, const RenderSettings& settings,
                                  const std::vector<std::string>& disabled);
+inline Result<SceneRender> render_scene(const Scene& scene, const State& state,
+                                        const Camera& display, const RenderSettings& settings,
+                                        const std::vector<std::string>& disabled) {
+  return render_scene(std::span<const Scene>(&scene, 1), state, display, settings, disabled);
+}
 
 // The display camera for `width` x `height` from `camera`: same eye, axis and horizontal
 // field of view, centered.
@@ -58,7 +70,7 @@ Result<Camera> resized(const Camera& camera, int width, int height);
 // (then one for the clipboard, when it holds anything), one column per component, each cell
 // box-filtered to fit thumb x thumb: off pixels black, on pixels the reference color tinted
 // with the component's hue. Reads the components' color images.
-Result<Image> mask_sheet(const Scene& scene, const State& state, int thumb);
+Result<Image> mask_sheet(std::span<const Scene> scenes, const State& state, int thumb);
 
 // Writes a render: .png is 8-bit sRGB RGBA (holes alpha 0); .exr linear float R, G, B, A plus
 // the requested AOVs: Z (display z, 0 in holes), component, source (reference pixel index

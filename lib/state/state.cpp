@@ -12,7 +12,7 @@ State initial_state(const Scene& scene) {
   s.scenes.push_back({scene.manifest_path.generic_string(), scene.fingerprint});
   Sublayer sub;
   for (const ComponentInfo& c : scene.components) {
-    s.components.push_back({0, c.name, c.camera.width, c.camera.height});
+    s.components.push_back({0, c.name, c.name, c.camera.width, c.camera.height});
     sub.masks.push_back("all");
   }
   s.layers.push_back({"layer0", {sub}});
@@ -56,13 +56,17 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
 
 }  // namespace
 
-Json state_to_json(const State& s) {
+Json state_to_json(const State& s, const std::filesystem::path& folder) {
   Json scenes = Json::array(), comps = Json::array(), layers = Json::array(), views = Json::array();
-  for (const SceneRef& r : s.scenes)
-    scenes.push_back({{"path", r.path}, {"fingerprint", r.fingerprint}});
+  for (std::size_t k = 0; k < s.scenes.size(); ++k) {  // [0]: as given to -s (informational)
+    const SceneRef& r = s.scenes[k];
+    scenes.push_back(
+        {{"path", k == 0 ? r.path : relative_to(r.path, folder)}, {"fingerprint", r.fingerprint}});
+  }
   for (const ComponentRef& c : s.components) {
-    comps.push_back(
-        {{"scene", c.scene}, {"name", c.name}, {"width", c.width}, {"height", c.height}});
+    Json e{{"scene", c.scene}, {"name", c.name}, {"width", c.width}, {"height", c.height}};
+    if (c.component != c.name) e["component"] = c.component;
+    comps.push_back(std::move(e));
   }
   for (const Layer& l : s.layers) {
     Json subs = Json::array();
@@ -97,7 +101,8 @@ Json state_to_json(const State& s) {
                 {"show_only_active", s.render.show_only_active}}}};
 }
 
-Result<State> state_from_json(const Json& j, const std::string& source, const Scene& base) {
+Result<State> parse_state(const Json& j, const std::string& source,
+                          const std::filesystem::path& folder) {
   try {
     JsonField root(j, source, "");
     root.require_object();
@@ -116,35 +121,29 @@ Result<State> state_from_json(const Json& j, const std::string& source, const Sc
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       JsonField f = scenes.at(k);
       f.allow_only({"path", "fingerprint"});
-      s.scenes.push_back({f.at("path").string(), f.at("fingerprint").nonempty_string()});
-    }
-    if (s.scenes[0].fingerprint != base.fingerprint) {
-      scenes.at(0).error("the state was made from scene " + s.scenes[0].path + " (fingerprint " +
-                         s.scenes[0].fingerprint + "), not from " + base.manifest_path.string() +
-                         " (fingerprint " + base.fingerprint + ")");
+      std::filesystem::path p(k == 0 ? f.at("path").string() : f.at("path").nonempty_string());
+      if (k > 0 && p.is_relative()) p = (folder / p).lexically_normal();
+      s.scenes.push_back({p.generic_string(), f.at("fingerprint").nonempty_string()});
     }
     JsonField comps = root.at("components");
     std::set<std::string> names;
     for (std::size_t k = 0; k < comps.size(); ++k) {
       JsonField f = comps.at(k);
-      f.allow_only({"scene", "name", "width", "height"});
+      f.allow_only({"scene", "name", "component", "width", "height"});
       ComponentRef c;
       long long sc = f.at("scene").integer();
       if (sc < 0 || sc >= (long long)s.scenes.size()) f.at("scene").error("no such scene index");
       c.scene = std::uint32_t(sc);
       c.name = f.at("name").nonempty_string();
+      c.component = f.has("component") ? f.at("component").nonempty_string() : c.name;
       long long w = f.at("width").integer(), h = f.at("height").integer();
       if (w <= 0 || h <= 0 || w * h > kMaxImagePixels) f.error("bad component size");
       c.width = int(w), c.height = int(h);
       if (!names.insert(c.name).second) f.at("name").error("duplicate component name");
-      if (c.scene == 0) {
-        const ComponentInfo* info = nullptr;
-        for (const ComponentInfo& ci : base.components) info = ci.name == c.name ? &ci : info;
-        if (!info)
-          f.at("name").error("no component \"" + c.name + "\" in " + base.manifest_path.string());
-        if (!info->skipped && (info->camera.width != c.width || info->camera.height != c.height)) {
-          f.error("size differs from the scene's component");
-        }
+      for (const ComponentRef& e : s.components) {
+        if (e.scene == c.scene && e.component == c.component)
+          f.error("component \"" + c.component + "\" of scene " + std::to_string(c.scene) +
+                  " listed twice");
       }
       s.components.push_back(c);
     }
@@ -227,9 +226,72 @@ Result<State> state_from_json(const Json& j, const std::string& source, const Sc
   }
 }
 
+Status check_state_scenes(State& s, std::span<const Scene> scenes, const std::string& source) {
+  if (scenes.size() != s.scenes.size()) {
+    return fail(source + ": the state draws from " + std::to_string(s.scenes.size()) + " scenes, " +
+                std::to_string(scenes.size()) + " given");
+  }
+  for (std::size_t k = 0; k < scenes.size(); ++k) {
+    const SceneRef& r = s.scenes[k];
+    const Scene& sc = scenes[k];
+    if (r.fingerprint == sc.fingerprint) continue;
+    if (k == 0) {
+      return fail(source + ": scenes[0]: the state was made from scene " + r.path +
+                  " (fingerprint " + r.fingerprint + "), not from " + sc.manifest_path.string() +
+                  " (fingerprint " + sc.fingerprint + ")");
+    }
+    return fail(source + ": scenes[" + std::to_string(k) + "]: imported scene " +
+                sc.manifest_path.string() + " has changed since the import (fingerprint " +
+                sc.fingerprint + ", the state recorded " + r.fingerprint + ")");
+  }
+  for (std::size_t k = 0; k < s.components.size(); ++k) {
+    const ComponentRef& c = s.components[k];
+    const Scene& sc = scenes[c.scene];
+    const ComponentInfo* info = nullptr;
+    for (const ComponentInfo& ci : sc.components) info = ci.name == c.component ? &ci : info;
+    const std::string where = source + ": components[" + std::to_string(k) + "]";
+    if (!info) {
+      return fail(where + ": no component \"" + c.component + "\" in " + sc.manifest_path.string());
+    }
+    if (!info->skipped && (info->camera.width != c.width || info->camera.height != c.height)) {
+      return fail(where + ": size " + std::to_string(c.width) + "x" + std::to_string(c.height) +
+                  " differs from the scene's component (" + std::to_string(info->camera.width) +
+                  "x" + std::to_string(info->camera.height) + ")");
+    }
+  }
+  s.scenes[0].path = scenes[0].manifest_path.generic_string();
+  return {};
+}
+
+Result<State> state_from_json(const Json& j, const std::string& source, const Scene& base) {
+  IBR_TRY(s, parse_state(j, source, {}));
+  IBR_CHECK(check_state_scenes(s, std::span<const Scene>(&base, 1), source));
+  return s;
+}
+
 Result<State> read_state(const std::filesystem::path& path, const Scene& base) {
   IBR_TRY(j, read_json_file(path));
   return state_from_json(j, path == "-" ? "standard input" : path.string(), base);
+}
+
+std::set<std::string> unused_components(const State& s, std::uint32_t scene,
+                                        const std::set<std::string>& disabled) {
+  std::set<std::string> out;
+  auto on = [&](std::size_t c, const std::vector<Sublayer>& subs) {
+    for (const Sublayer& sub : subs) {
+      if (sub.masks[c] != "none") return true;
+    }
+    return false;
+  };
+  for (std::size_t c = 0; c < s.components.size(); ++c) {
+    const ComponentRef& cr = s.components[c];
+    if (cr.scene != scene) continue;
+    bool used = false;
+    for (const Layer& l : s.layers) used = used || on(c, l.sublayers);
+    if (s.clipboard) used = used || on(c, s.clipboard->sublayers);
+    if (!used || disabled.count(cr.name)) out.insert(cr.component);
+  }
+  return out;
 }
 
 Status write_state(const std::filesystem::path& path, const State& state) {
@@ -254,7 +316,8 @@ Status write_state(const std::filesystem::path& path, const State& state) {
       return fail("view \"" + v.name + "\": the camera is not finite");
     }
   }
-  return write_file_atomic(path, dump_json(state_to_json(state)));
+  const std::filesystem::path folder = path == "-" ? std::filesystem::path() : path.parent_path();
+  return write_file_atomic(path, dump_json(state_to_json(state, folder)));
 }
 
 namespace {

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <glm/glm.hpp>
 #include <optional>
+#include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -23,14 +25,18 @@ namespace ibr {
 
 constexpr int kStateVersion = 1;
 
+// In memory a scene's path is usable from the working directory; in the file it is relative
+// to the state file's folder (to the working directory for standard input and output), so a
+// folder holding a state and its scenes can move as a whole.
 struct SceneRef {
-  std::string path;         // as given to the tool that made the state
+  std::string path;
   std::string fingerprint;  // Scene::fingerprint
 };
 
 struct ComponentRef {
   std::uint32_t scene = 0;  // index into State::scenes
-  std::string name;
+  std::string name;         // unique in the state: the masks' key
+  std::string component;    // its name in its scene's manifest (= name in the base scene)
   int width = 0, height = 0;
 };
 
@@ -77,16 +83,34 @@ struct State {
 // size, no clipboard, default render settings.
 State initial_state(const Scene& scene);
 
-Json state_to_json(const State& state);
+// `folder`: where the scene paths are written relative to (the output's folder; "" = the
+// working directory).
+Json state_to_json(const State& state, const std::filesystem::path& folder = {});
 
-// Parses and checks a state against the base scene: version, fingerprint (a state made from
-// another scene, or from this manifest since changed, is refused naming it), components (names
-// and sizes), masks (decoded to check their run lengths), indices, views and settings.
+// Parses a state without its scenes: version, fields and types, components (unique names,
+// sizes), masks (decoded to check their run lengths), indices, views and settings. Scene
+// paths are resolved against `folder` (the state file's folder; "" = the working directory).
+Result<State> parse_state(const Json& j, const std::string& source,
+                          const std::filesystem::path& folder);
+
+// Checks a parsed state against its scenes, loaded (`scenes[k]` for `state.scenes[k]`): the
+// fingerprints (a state made from another scene, or from a manifest since changed, is refused
+// naming both), that every component exists in its scene and has its size (unless skipped).
+// Sets scenes[k]'s path in the state to the loaded manifest's.
+Status check_state_scenes(State& state, std::span<const Scene> scenes, const std::string& source);
+
+// parse_state + check_state_scenes for a state of one scene (no imports).
 Result<State> state_from_json(const Json& j, const std::string& source, const Scene& base);
 
-// Reads ("-" = standard input) and checks a state; writes one atomically ("-" = stdout).
+// Reads ("-" = standard input) and checks a state of one scene; writes one atomically
+// ("-" = stdout; scene paths relative to the output's folder).
 Result<State> read_state(const std::filesystem::path& path, const Scene& base);
 Status write_state(const std::filesystem::path& path, const State& state);
+
+// The component names of scene `scene` that no layer or clipboard sublayer has on, or that are
+// disabled: what a tool never needs to open (DESIGN §7).
+std::set<std::string> unused_components(const State& state, std::uint32_t scene,
+                                        const std::set<std::string>& disabled);
 
 // A summary for ibr-info: layers with their sublayers' on-pixel counts per component, the
 // clipboard likewise, views, the active layer and view, render settings.
