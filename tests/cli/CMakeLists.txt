@@ -338,7 +338,7 @@ ibr_cli_render_error(error.output_folder_missing 1
 ibr_cli_render_error(error.output_is_folder 1 [[synth/folder\.png: cannot write: is a folder]] -
                      -o synth/folder.png)
 ibr_cli_render_error(error.disable_unknown 1
-                     [[--disable: no component named "ref9" \(components: ref0, ref1, ref2\)]] @OUT@/out.png
+                     [[--disable: no component named "ref9" \(components: ref0, ref1\)]] @OUT@/out.png
                      --disable ref0,ref9 -o @OUT@/out.png)
 ibr_cli_render_error(error.magnify_outside 1 [[--magnify -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
                      @OUT@/out.png --magnify 500,500 -o @OUT@/out.png)
