@@ -51,7 +51,7 @@ struct RenderSettings {
 // One thing to draw: a component's pixels, an optional on/off mask (1 byte per reference
 // pixel, nonzero = on; null = every valid pixel) and the sublayer transform.
 struct DrawItem {
-  std::uint32_t component = 0;  // index in the scene (AOV "component", hue)
+  std::uint32_t component = 0;  // index in the state's components (AOV "component", hue)
   const ComponentInfo* info = nullptr;
   const ComponentData* data = nullptr;
   const std::vector<std::uint8_t>* mask = nullptr;

@@ -356,9 +356,19 @@ Json describe_state(const State& s) {
     clip = {{"source_layer", s.clipboard->source_layer},
             {"sublayers", describe_sublayers(s.clipboard->sublayers, s)}};
   }
-  return Json{{"layers", layers},  {"active_layer", s.active_layer},
-              {"views", views},    {"active_view", s.active_view},
-              {"clipboard", clip}, {"render", state_to_json(s)["render"]}};
+  Json scenes = Json::array();
+  for (std::size_t k = 0; k < s.scenes.size(); ++k) {
+    std::uint64_t n = 0;
+    for (const ComponentRef& c : s.components) n += c.scene == k;
+    scenes.push_back({{"path", s.scenes[k].path}, {"components", n}});
+  }
+  return Json{{"scenes", scenes},
+              {"layers", layers},
+              {"active_layer", s.active_layer},
+              {"views", views},
+              {"active_view", s.active_view},
+              {"clipboard", clip},
+              {"render", state_to_json(s)["render"]}};
 }
 
 std::string format_state(const Json& d) {
@@ -377,6 +387,11 @@ std::string format_state(const Json& d) {
   out += "state: " + std::to_string(layers.size()) + " layer" + (layers.size() == 1 ? "" : "s") +
          ", active " + std::to_string(d["active_layer"].get<std::uint32_t>()) + "; view \"" +
          d["active_view"].get<std::string>() + "\" of " + std::to_string(d["views"].size()) + "\n";
+  const Json& scenes = d["scenes"];
+  for (std::size_t k = 1; k < scenes.size(); ++k) {
+    out += "  imported scene " + std::to_string(k) + ": " + scenes[k]["path"].get<std::string>() +
+           " (" + std::to_string(scenes[k]["components"].get<std::uint64_t>()) + " components)\n";
+  }
   for (std::size_t k = 0; k < layers.size(); ++k) {
     out += "  " + std::to_string(k) + " " + layers[k]["name"].get<std::string>() + "\n";
     subs(layers[k]["sublayers"]);

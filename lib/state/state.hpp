@@ -112,7 +112,7 @@ Status write_state(const std::filesystem::path& path, const State& state);
 std::set<std::string> unused_components(const State& state, std::uint32_t scene,
                                         const std::set<std::string>& disabled);
 
-// A summary for ibr-info: layers with their sublayers' on-pixel counts per component, the
+// A summary for ibr-info: the scenes (path, components from each), layers with their sublayers' on-pixel counts per component, the
 // clipboard likewise, views, the active layer and view, render settings.
 Json describe_state(const State& state);
 std::string format_state(const Json& description);

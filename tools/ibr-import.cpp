@@ -1,0 +1,65 @@
+// ibr-import: import another scene, or an edited scene, as a new layer (thesis §5.10-5.11,
+// DESIGN §6.7).
+#include <iostream>
+
+#include "common/tool.hpp"
+#include "core/file_io.hpp"
+#include "edit/import.hpp"
+#include "edit/select.hpp"
+#include "state/workspace.hpp"
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-import";
+  CLI::App app{"Import another scene, or an edited scene, as a new layer.", tool};
+  ibr::tool::add_version(app);
+  std::string scene_path, state_path, output, from, from_state, name, place = "view", transform,
+                                                                      view;
+  bool keep_layers = false;
+  app.add_option("-s,--scene", scene_path, "scene manifest (the base scene)")->required();
+  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
+  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
+  app.add_option("--from", from, "the scene manifest to import")->required();
+  app.add_option("--from-state", from_state,
+                 "an edited state of --from to import (its layers, with their edits)");
+  app.add_option("--name", name, "name of the new layer (default: the imported scene's name)");
+  auto* p = app.add_option("--place", place,
+                           "view: the display view sees the import as the imported scene's "
+                           "active view saw it (default); world: keep its world coordinates")
+                ->check(CLI::IsMember({"view", "world"}));
+  auto* t = app.add_option("--transform", transform,
+                           "explicit placement: 16 numbers, row-major world_from_object (base "
+                           "world from the imported world)");
+  app.add_option("--view", view, "display view for --place view (default: the active one)");
+  app.add_flag("--keep-layers", keep_layers,
+               "one new layer per imported layer (default: one layer for the whole import)");
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+  if (p->count() && t->count())
+    return ibr::tool::usage_error(tool, "give --place or --transform, not both");
+  ibr::ImportOptions opt;
+  opt.name = name;
+  opt.keep_layers = keep_layers;
+  opt.place = place == "world" ? ibr::Placement::kWorld : ibr::Placement::kView;
+  if (t->count()) {
+    auto v = ibr::parse_numbers("--transform", transform, 16);
+    if (!v) return ibr::tool::usage_error(tool, v.error().message);
+    opt.place = ibr::Placement::kTransform;
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) opt.transform[c][r] = (*v)[4 * r + c];
+    }
+    if (auto s = ibr::check_world_from_object(opt.transform); !s)
+      return ibr::tool::report(tool, ibr::Error{"--transform: " + s.error().message});
+  }
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+  if (state_path == "-" && from_state == "-")
+    return ibr::tool::usage_error(tool, "-i and --from-state cannot both read standard input");
+  auto base = ibr::open_workspace(scene_path, state_path);
+  if (!base) return ibr::tool::report(tool, base.error());
+  auto other = ibr::open_workspace(from, from_state);
+  if (!other) return ibr::tool::report(tool, other.error());
+  auto v = ibr::find_view(base->state, view);
+  if (!v) return ibr::tool::report(tool, v.error());
+  auto r = ibr::apply_import(*base, *other, **v, opt);
+  if (!r) return ibr::tool::report(tool, r.error());
+  if (auto w = ibr::write_state(output, base->state); !w) return ibr::tool::report(tool, w.error());
+  return ibr::tool::kOk;
+}
