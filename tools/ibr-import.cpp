@@ -27,8 +27,8 @@ int main(int argc, char** argv) {
                            "active view saw it (default); world: keep its world coordinates")
                 ->check(CLI::IsMember({"view", "world"}));
   auto* t = app.add_option("--transform", transform,
-                           "explicit placement: 16 numbers, row-major world_from_object (base "
-                           "world from the imported world)");
+                           "explicit placement: 16 numbers (spaces or commas between), row-major "
+                           "world_from_object (base world from the imported world)");
   app.add_option("--view", view, "display view for --place view (default: the active one)");
   app.add_flag("--keep-layers", keep_layers,
                "one new layer per imported layer (default: one layer for the whole import)");
@@ -40,7 +40,15 @@ int main(int argc, char** argv) {
   opt.keep_layers = keep_layers;
   opt.place = place == "world" ? ibr::Placement::kWorld : ibr::Placement::kView;
   if (t->count()) {
-    auto v = ibr::parse_numbers("--transform", transform, 16);
+    std::string csv;  // spaces, commas or semicolons between the numbers
+    for (std::size_t k = 0; k < transform.size();) {
+      const std::size_t b = transform.find_first_not_of(" \t\n,;", k);
+      if (b == std::string::npos) break;
+      const std::size_t e = std::min(transform.find_first_of(" \t\n,;", b), transform.size());
+      csv += (csv.empty() ? "" : ",") + transform.substr(b, e - b);
+      k = e;
+    }
+    auto v = ibr::parse_numbers("--transform", csv, 16);
     if (!v) return ibr::tool::usage_error(tool, v.error().message);
     opt.place = ibr::Placement::kTransform;
     for (int r = 0; r < 4; ++r) {

@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
   auto* activate = app.add_subcommand("activate", "make a display view the active one");
   activate->add_option("NAME", name, "view name")->required();
   auto* list = app.add_subcommand("list", "print the display views (to stdout)");
+  auto* save = app.add_subcommand(
+      "export", "write the view (--view, default the active one) to -o as a camera file");
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   if (!list->parsed() && output.empty())
@@ -106,6 +108,15 @@ int main(int argc, char** argv) {
   auto& [scenes, state] = *loaded;
   auto fail = [&](const ibr::Error& e) { return ibr::tool::report(tool, e); };
 
+  if (save->parsed()) {  // a camera file: ibr-render --camera, ibr-synth --render, view add
+    auto v = ibr::find_view(state, view);
+    if (!v) return fail(v.error());
+    ibr::Json cam = ibr::camera_to_json((*v)->camera);
+    cam["width"] = (*v)->camera.width;
+    cam["height"] = (*v)->camera.height;
+    if (auto w = ibr::write_file_atomic(output, ibr::dump_json(cam)); !w) return fail(w.error());
+    return ibr::tool::kOk;
+  }
   if (list->parsed()) {
     for (const ibr::DisplayView& v : state.views) {
       std::cout << v.name << "  " << v.camera.width << "x" << v.camera.height << "  eye ("
