@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
@@ -133,9 +134,10 @@ TEST_F(ImportTest, PlaceViewShowsTheImportAsItsInitialViewSawIt) {
   }
   const RenderResult got = draw(w, w.state.views[0].camera);
   const double db = psnr(got.color, want.color);
-  std::printf("place view: %zu of %zu pixels from the import; PSNR vs the depth composite "
-              "%.1f dB\n",
-              from_import, a.z.pixels.size(), db);
+  std::printf(
+      "place view: %zu of %zu pixels from the import; PSNR vs the depth composite "
+      "%.1f dB\n",
+      from_import, a.z.pixels.size(), db);
   EXPECT_GT(from_import, a.z.pixels.size() / 10);
   EXPECT_LT(from_import, a.z.pixels.size() * 9 / 10);
   EXPECT_GE(db, 40.0);
@@ -271,6 +273,52 @@ TEST_F(ImportTest, ComponentsOffInEveryVisibleLayerAreNotRead) {
   Workspace again = open(dining(), out.string());
   ASSERT_EQ(again.scenes.size(), 2u);
   for (const ComponentInfo& c : again.scenes[1].components) EXPECT_TRUE(c.skipped);
+}
+
+// Cut, copy, paste, move, combine, delete, skins, modes, AOVs and the mask sheet work on
+// imported components as on the base scene's.
+TEST_F(ImportTest, EveryEditWorksOnImportedComponents) {
+  Workspace w = open(dining());
+  ASSERT_TRUE(apply_import(w, open(teapot()), w.state.views[0], {}));
+  const DisplayView view = w.state.views[0];
+  auto ctx = gl::create_context();
+  Selection sel{320, 240, std::vector<std::uint8_t>(320 * 240, 0)};
+  add_box(sel, {0, 0, 320, 240});
+  auto hits = classify(w.state, *load_draw_list(w.scenes, w.state), view, sel, kDefaultTolerance,
+                       ctx->get());
+  ASSERT_TRUE(hits);
+  // The active layer is the import: only teapot components are hit.
+  std::uint64_t base_hits = 0, import_hits = 0;
+  for (std::size_t c = 0; c < hits->masks[0].size(); ++c) {
+    for (std::uint8_t v : hits->masks[0][c]) (c < 3 ? base_hits : import_hits) += v != 0;
+  }
+  EXPECT_EQ(base_hits, 0u);
+  EXPECT_GT(import_hits, 1000u);  // the teapot scene lies mostly behind the dining room
+  const RenderResult whole = draw(w, view.camera);
+  Workspace cut = w;
+  apply_cut(cut.state, *hits, {});
+  ASSERT_TRUE(apply_paste(cut.state, "pasted"));
+  EXPECT_EQ(draw(cut, view.camera).color.pixels, whole.color.pixels);  // pasted back: no seam
+  transform_layer(cut.state, 2, translation_in_camera(view.camera, {0.3, 0, 0}));
+  EXPECT_NE(draw(cut, view.camera).color.pixels, whole.color.pixels);
+  ASSERT_TRUE(combine_layers(cut.state, {1, 2}));
+  ASSERT_TRUE(delete_layer(cut.state, 1));
+  EXPECT_EQ(draw(cut, view.camera).color.pixels, draw(open(dining()), view.camera).color.pixels);
+  // Modes, skins and AOVs: the component AOV names the state's imported components.
+  for (RenderMode mode : {RenderMode::kPoint, RenderMode::kLine, RenderMode::kTriangle}) {
+    RenderSettings s;
+    s.mode = mode;
+    s.aovs.component = true;
+    auto r = render_scene(w.scenes, w.state, view.camera, s, {});
+    ASSERT_TRUE(r);
+    std::set<std::uint32_t> ids;
+    for (std::size_t p = 0; p < r->result.ids.size(); p += 4) ids.insert(r->result.ids[p]);
+    EXPECT_TRUE(ids.count(3) || ids.count(4)) << "mode " << int(mode);
+    if (mode == RenderMode::kTriangle) EXPECT_GT(r->stats.render.triangles_skin, 0u);
+  }
+  auto sheet = mask_sheet(w.scenes, w.state, 32);
+  ASSERT_TRUE(sheet);
+  EXPECT_EQ(sheet->width, 5 * 36 + 4);
 }
 
 // DESIGN §8: the same teapot 1e5 units away, or in mm, renders the same once placed.
