@@ -26,16 +26,17 @@ add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/describe.cpp)
 target_link_libraries(ibr_scene PUBLIC ibr_warp)
 
-add_library(ibr_state STATIC state/mask.cpp state/state.cpp state/workspace.cpp)
+add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp state/workspace.cpp)
 target_link_libraries(ibr_state PUBLIC ibr_scene)
 
 add_library(ibr_render STATIC render/render.cpp render/points.cpp render/post.cpp
-                              render/scene_render.cpp)
+                              render/scene_render.cpp render/normals.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 
 # Edit operations: selections, classification, cut / copy / paste.
 add_library(ibr_edit STATIC edit/select.cpp edit/classify.cpp edit/cut.cpp edit/layers.cpp
-                            edit/views.cpp edit/scissors.cpp edit/import.cpp)
+                            edit/views.cpp edit/scissors.cpp edit/import.cpp
+                            edit/paint.cpp)
 target_link_libraries(ibr_edit PUBLIC ibr_render)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).

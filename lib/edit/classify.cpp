@@ -8,20 +8,35 @@
 
 namespace ibr {
 
-Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
-                      const Selection& sel, double tolerance, gl::Context* context) {
-  const Camera& display = view.camera;
-  if (sel.width != display.width || sel.height != display.height) {
-    return fail("selection size differs from the display view");
-  }
+RenderSettings classify_settings(const State& state) {
   RenderSettings rs;
   // The state's mode; line mode is a wireframe, not surfaces: classify against triangles.
   rs.mode = state.render.mode == "point" ? RenderMode::kPoint : RenderMode::kTriangle;
   rs.skin_threshold = state.render.skin_threshold;
   rs.aovs.z = true;
-  IBR_TRY(r, render(list.items, display, rs, context));
-  const Image& zb = r.z;
+  return rs;
+}
+
+Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
+                      const Selection& sel, double tolerance, gl::Context* context) {
+  if (sel.width != view.camera.width || sel.height != view.camera.height) {
+    return fail("selection size differs from the display view");
+  }
+  IBR_TRY(r, render(list.items, view.camera, classify_settings(state), context));
+  IBR_TRY(hits, classify_against(state, list, view, sel, tolerance, r.z, false));
+  hits.render = r.stats;
+  return hits;
+}
+
+Result<Hits> classify_against(const State& state, const DrawList& list, const DisplayView& view,
+                              const Selection& sel, double tolerance, const Image& zb,
+                              bool landing) {
+  const Camera& display = view.camera;
+  if (sel.width != display.width || sel.height != display.height) {
+    return fail("selection size differs from the display view");
+  }
   const int W = display.width, H = display.height;
+  if (zb.width != W || zb.height != H) return fail("z-buffer size differs from the display view");
   // Allowed depth difference per display pixel.
   std::vector<float> allow(std::size_t(W) * H, -1.f);
   for (int j = 0; j < H; ++j) {
@@ -39,12 +54,13 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
     }
   }
   Hits hits;
-  hits.render = r.stats;
   const Layer& layer = state.layers[state.active_layer];
   hits.masks.resize(layer.sublayers.size());
+  if (landing) hits.landing.resize(layer.sublayers.size());
   for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
     const Sublayer& sub = layer.sublayers[q];
     hits.masks[q].resize(state.components.size());
+    if (landing) hits.landing[q].resize(state.components.size());
     for (std::size_t c = 0; c < state.components.size(); ++c) {
       if (sub.masks[c] == "none") continue;
       // The component's pixels, from the draw list (not drawn: not visible, not hit).
@@ -56,6 +72,7 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
       if (!data) continue;
       IBR_TRY(mask, decode_mask(sub.masks[c], info->camera.width, info->camera.height));
       Mask hit(mask.size(), 0);
+      std::vector<std::uint32_t> at(landing ? mask.size() : 0, ~0u);
       std::uint64_t n = 0;
       const glm::dmat4 A = warp_matrix(info->camera, sub.world_from_object, display);
       for_each_warped_pixel(A, data->disparity, 0, data->disparity.height,
@@ -67,10 +84,13 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
                               const std::size_t k = std::size_t(int(y)) * W + std::size_t(int(x));
                               const float a = allow[k];
                               if (a < 0) return;
-                              if (std::abs(1.0 / disp - zb.pixels[k]) <= a) hit[p] = 1, ++n;
+                              if (std::abs(1.0 / disp - zb.pixels[k]) > a) return;
+                              hit[p] = 1, ++n;
+                              if (landing) at[p] = std::uint32_t(k);
                             });
       if (n) {
         hits.masks[q][c] = std::move(hit);
+        if (landing) hits.landing[q][c] = std::move(at);
         hits.count += n;
       }
     }

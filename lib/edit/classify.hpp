@@ -27,6 +27,9 @@ struct Hits {
   // [sublayer of the active layer][component]: a mask of hit reference pixels, empty when
   // nothing of that component was hit.
   std::vector<std::vector<Mask>> masks;
+  // With `landing`: [sublayer][component] the display pixel index (y * width + x) each hit
+  // reference pixel landed on (~0 elsewhere); empty where masks is.
+  std::vector<std::vector<std::vector<std::uint32_t>>> landing;
   std::uint64_t count = 0;          // hit reference pixels
   std::uint64_t pixels_tested = 0;  // on-pixels of the active layer warped
   RenderStats render;               // of the z-buffer render
@@ -36,6 +39,16 @@ struct Hits {
 // the loaded pixels. Components it does not draw (disabled) are not hit.
 Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
                       const Selection& selection, double tolerance, gl::Context* context);
+
+// The render classify makes for its z-buffer: the state's mode (line mode as triangles), its
+// skin threshold, the Z AOV. Its colors are the display the user sees (paint tools reuse it).
+RenderSettings classify_settings(const State& state);
+
+// classify against a z-buffer already rendered with classify_settings (no render); with
+// `landing`, also where each hit landed. `render` stats are left empty.
+Result<Hits> classify_against(const State& state, const DrawList& list, const DisplayView& view,
+                              const Selection& selection, double tolerance, const Image& zbuffer,
+                              bool landing);
 
 // The same for a tool: loads the state's draw list and makes the GL context the state's mode
 // needs (none for point mode).

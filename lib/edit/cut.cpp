@@ -11,6 +11,28 @@ std::string or_masks(const std::string& encoded, const Mask& add, int w, int h) 
   return encode_mask(m);
 }
 
+// The paint of `text` where `keep` is on; empty when nothing painted remains.
+std::string paint_where(const std::string& text, const Mask& keep, bool on, int w, int h) {
+  Paint p = *decode_paint(text, w, h);  // valid: checked on read
+  bool any = false;
+  for (std::size_t k = 0; k < p.painted.size(); ++k) {
+    p.painted[k] = p.painted[k] && (keep[k] != 0) == on;
+    any = any || p.painted[k];
+  }
+  return any ? encode_paint(p) : std::string();
+}
+
+// `add` painted over `into` (either may be empty).
+std::string merged_paint(const std::string& into, const std::string& add, int w, int h) {
+  if (into.empty() || add.empty()) return into.empty() ? add : into;
+  Paint a = *decode_paint(into, w, h);
+  const Paint b = *decode_paint(add, w, h);
+  for (std::size_t k = 0; k < a.painted.size(); ++k) {
+    if (b.painted[k]) a.painted[k] = 1, a.color[k] = b.color[k];
+  }
+  return encode_paint(a);
+}
+
 }  // namespace
 
 void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
@@ -26,11 +48,24 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
       if (hit.empty()) continue;
       any = true;
       clip.masks[c] = encode_mask(hit);
+      const ComponentRef& cr = state.components[c];
+      auto painted = sub.paint.find(std::uint32_t(c));
+      if (painted != sub.paint.end()) {  // paint travels with its pixels
+        std::string p = paint_where(painted->second, hit, true, cr.width, cr.height);
+        if (!p.empty()) clip.paint[std::uint32_t(c)] = std::move(p);
+      }
       if (!o.copy) {
-        const ComponentRef& cr = state.components[c];
         Mask m = *decode_mask(sub.masks[c], cr.width, cr.height);
         for (std::size_t p = 0; p < m.size(); ++p) m[p] = m[p] && !hit[p];
         sub.masks[c] = encode_mask(m);
+        if (painted != sub.paint.end()) {
+          std::string rest = paint_where(painted->second, hit, false, cr.width, cr.height);
+          if (rest.empty()) {
+            sub.paint.erase(painted);
+          } else {
+            painted->second = std::move(rest);
+          }
+        }
       }
     }
     if (any) taken.push_back(std::move(clip));
@@ -53,6 +88,10 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
       const ComponentRef& cr = state.components[c];
       same->masks[c] = or_masks(same->masks[c], *decode_mask(t.masks[c], cr.width, cr.height),
                                 cr.width, cr.height);
+      auto tp = t.paint.find(std::uint32_t(c));
+      if (tp == t.paint.end()) continue;
+      std::string& into = same->paint[std::uint32_t(c)];
+      into = merged_paint(into, tp->second, cr.width, cr.height);
     }
   }
 }

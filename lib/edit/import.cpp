@@ -163,6 +163,9 @@ Result<ImportSummary> apply_import(Workspace& base, const Workspace& other,
     for (std::size_t c = 0; c < o.components.size(); ++c) {
       if (comp_map[c] >= 0) p.masks[comp_map[c]] = sub.masks[c];
     }
+    for (const auto& [c, text] : sub.paint) {  // paint comes with its pixels
+      if (comp_map[c] >= 0) p.paint[std::uint32_t(comp_map[c])] = text;
+    }
     return p;
   };
   const std::uint32_t first = std::uint32_t(s.layers.size());

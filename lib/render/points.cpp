@@ -85,7 +85,7 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
   if (need_z) out.z = Image(display.width, display.height, 1);
   if (s.aovs.ids()) out.ids.assign(4 * n, ~0u);
   std::vector<const float*> colors;
-  for (const DrawItem& it : items) colors.push_back(it.data->color.pixels.data());
+  for (const DrawItem& it : items) colors.push_back(it.colors().pixels.data());
   // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
   // gives the same bytes).
   auto resolve = [&](std::size_t p0, std::size_t p1) {
@@ -124,7 +124,7 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
     std::vector<float> xyz;
     for (std::size_t k = 0; k < items.size(); ++k) {
       warp_positions(jobs[k].A, *jobs[k].disparity, xyz);
-      const Image& color = items[k].data->color;
+      const Image& color = items[k].colors();
       const glm::dvec3 ref_eye =
           glm::dvec3(items[k].world_from_object * glm::dvec4(items[k].info->camera.eyep, 1.0)) -
           display.eyep;

@@ -94,7 +94,7 @@ ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& disp
   auto* v = static_cast<unsigned char*>(
       glMapBufferRange(GL_ARRAY_BUFFER, 0, GLsizeiptr(n * kStride),
                        GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
-  const float* color = item.data->color.pixels.data();
+  const float* color = item.colors().pixels.data();
   bands(int(n), hardware_threads(), [&](int, int k0, int k1) {
     for (int k = k0; k < k1; ++k) {
       unsigned char* o = v + std::size_t(k) * kStride;

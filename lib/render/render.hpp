@@ -59,6 +59,8 @@ struct DrawItem {
   std::uint32_t layer = 0;          // AOV "layer"
   int row_begin = 0, row_end = -1;  // line/triangle: draw only these pixel rows (-1: all)
   float dim = 1.f;                  // color factor (dimmed inactive layers: kDimFactor)
+  const Image* color = nullptr;     // the colors to draw (paint applied); null: data->color
+  const Image& colors() const { return color ? *color : data->color; }
 };
 
 // One item's mesh for one view (build_mesh below).

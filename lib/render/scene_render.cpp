@@ -46,6 +46,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
     std::uint32_t layer;
     bool dimmed;  // inactive while the state dims inactive layers: never merged with the active
     std::vector<const std::string*> masks;
+    std::vector<const Sublayer*> subs;  // the sublayers of `masks`, for their paint
   };
   std::vector<Group> groups;
   for (std::size_t l = 0; l < state.layers.size(); ++l) {
@@ -64,6 +65,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
           g = &groups.back();
         }
         g->masks.push_back(&sub.masks[c]);
+        g->subs.push_back(&sub);
       }
     }
   }
@@ -71,6 +73,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
   std::vector<int> loaded(state.components.size(), -1);
   list.data.reserve(state.components.size());  // items point into data and masks:
   list.masks.reserve(groups.size());           // no reallocation
+  list.colors.reserve(groups.size());
   for (const Group& g : groups) {
     const ComponentInfo& info = component_info(scenes, state, g.component);
     if (off.count(state.components[g.component].name) || info.skipped) continue;
@@ -98,6 +101,23 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       }
       list.masks.push_back(std::move(u));
       it.mask = &list.masks.back();
+    }
+    // Painted pixels draw with their paint color (thesis §6.2.3).
+    for (std::size_t q = 0; q < g.subs.size(); ++q) {
+      auto painted = g.subs[q]->paint.find(std::uint32_t(g.component));
+      if (painted == g.subs[q]->paint.end()) continue;
+      const int w = info.camera.width, h = info.camera.height;
+      if (!it.color) {
+        list.colors.push_back(it.data->color);
+        it.color = &list.colors.back();
+      }
+      IBR_TRY(paint, decode_paint(painted->second, w, h));
+      IBR_TRY(on, decode_mask(*g.masks[q], w, h));
+      Image& color = list.colors.back();
+      for (std::size_t p = 0; p < n; ++p) {
+        if (!paint.painted[p] || !on[p]) continue;
+        for (int c = 0; c < 3; ++c) color.pixels[p * color.channels + c] = paint.color[p][c];
+      }
     }
     for (std::size_t p = 0; p < n; ++p) {
       list.pixels_warped += it.data->disparity.pixels[p] > 0 && (!it.mask || (*it.mask)[p]);

@@ -39,6 +39,7 @@ struct SceneRender {
 struct DrawList {
   std::vector<ComponentData> data;  // loaded components
   std::vector<Mask> masks;          // decoded masks the items point to
+  std::vector<Image> colors;        // reference colors with paint applied, for painted items
   std::vector<DrawItem> items;
   std::uint64_t pixels_warped = 0;  // valid, on pixels of the items
 };

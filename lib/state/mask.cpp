@@ -7,7 +7,9 @@ namespace {
 
 constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
-std::string base64(const std::string& bytes) {
+}  // namespace
+
+std::string to_base64(const std::string& bytes) {
   std::string out;
   std::size_t k = 0;
   for (; k + 2 < bytes.size(); k += 3) {
@@ -26,17 +28,17 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
-Result<std::string> unbase64(const std::string& text) {
+Result<std::string> from_base64(const std::string& text, const std::string& what) {
   std::array<int, 256> value;
   value.fill(-1);
   for (int k = 0; k < 64; ++k) value[(unsigned char)kAlphabet[k]] = k;
-  if (text.size() % 4 == 1) return fail("mask: bad base64 length");
+  if (text.size() % 4 == 1) return fail(what + ": bad base64 length");
   std::string out;
   unsigned acc = 0;
   int bits = 0;
   for (char ch : text) {
     int v = value[(unsigned char)ch];
-    if (v < 0) return fail(std::string("mask: bad base64 character '") + ch + "'");
+    if (v < 0) return fail(what + ": bad base64 character '" + ch + "'");
     acc = (acc << 6) | unsigned(v);
     bits += 6;
     if (bits >= 8) {
@@ -44,11 +46,9 @@ Result<std::string> unbase64(const std::string& text) {
       out += char((acc >> bits) & 0xff);
     }
   }
-  if (acc & ((1u << bits) - 1)) return fail("mask: bad base64 padding bits");
+  if (acc & ((1u << bits) - 1)) return fail(what + ": bad base64 padding bits");
   return out;
 }
-
-}  // namespace
 
 std::string encode_mask(const Mask& mask) {
   bool all = true, none = true;
@@ -75,7 +75,7 @@ std::string encode_mask(const Mask& mask) {
     }
   }
   put(run);
-  return "rle:" + base64(varints);
+  return "rle:" + to_base64(varints);
 }
 
 Result<Mask> decode_mask(const std::string& text, int width, int height) {
@@ -83,7 +83,7 @@ Result<Mask> decode_mask(const std::string& text, int width, int height) {
   if (text == "all") return Mask(n, 1);
   if (text == "none") return Mask(n, 0);
   if (text.rfind("rle:", 0) != 0) return fail("mask: expected \"all\", \"none\" or \"rle:...\"");
-  IBR_TRY(bytes, unbase64(text.substr(4)));
+  IBR_TRY(bytes, from_base64(text.substr(4), "mask"));
   Mask mask;
   mask.reserve(n);
   bool state = false;

@@ -23,4 +23,8 @@ std::string encode_mask(const Mask& mask);
 // varints, zero-length runs after the first, and runs that do not sum to width * height.
 Result<Mask> decode_mask(const std::string& text, int width, int height);
 
+// RFC 4648 base64 without padding (masks and paint colors); decoding errors start with `what`.
+std::string to_base64(const std::string& bytes);
+Result<std::string> from_base64(const std::string& text, const std::string& what);
+
 }  // namespace ibr

@@ -25,12 +25,18 @@ namespace {
 Json sublayer_json(const Sublayer& sub, const State& s) {
   Json masks = Json::object();
   for (std::size_t k = 0; k < sub.masks.size(); ++k) masks[s.components[k].name] = sub.masks[k];
-  return Json{{"world_from_object", rows_of(sub.world_from_object)}, {"masks", masks}};
+  Json j{{"world_from_object", rows_of(sub.world_from_object)}, {"masks", masks}};
+  if (!sub.paint.empty()) {
+    Json paint = Json::object();
+    for (const auto& [c, text] : sub.paint) paint[s.components[c].name] = text;
+    j["paint"] = paint;
+  }
+  return j;
 }
 
 Sublayer parse_sublayer(const JsonField& f, const State& s) {
   f.require_object();
-  f.allow_only({"world_from_object", "masks"});
+  f.allow_only({"world_from_object", "masks", "paint"});
   Sublayer sub;
   sub.world_from_object = mat4_from_rows(f.at("world_from_object").matrix(4, 4));
   const glm::dmat4& m = sub.world_from_object;
@@ -50,6 +56,20 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
     auto decoded = decode_mask(text, c.width, c.height);
     if (!decoded) mf.error(decoded.error().message);
     sub.masks.push_back(std::move(text));
+  }
+  if (f.has("paint")) {
+    JsonField paint = f.at("paint");
+    paint.require_object();
+    for (auto it = paint.json().begin(); it != paint.json().end(); ++it) {
+      std::uint32_t c = 0;
+      while (c < s.components.size() && s.components[c].name != it.key()) ++c;
+      JsonField pf = paint.at(it.key());
+      if (c == s.components.size()) pf.error("no component \"" + it.key() + "\"");
+      std::string text = pf.string();
+      auto decoded = decode_paint(text, s.components[c].width, s.components[c].height);
+      if (!decoded) pf.error(decoded.error().message);
+      sub.paint[c] = std::move(text);
+    }
   }
   return sub;
 }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <glm/glm.hpp>
+#include <map>
 #include <optional>
 #include <set>
 #include <span>
@@ -20,6 +21,7 @@
 #include "core/result.hpp"
 #include "scene/scene.hpp"
 #include "state/mask.hpp"
+#include "state/paint.hpp"
 
 namespace ibr {
 
@@ -43,6 +45,8 @@ struct ComponentRef {
 struct Sublayer {
   glm::dmat4 world_from_object{1.0};
   std::vector<std::string> masks;  // encoded (state/mask.hpp), one per State::components
+  // Paint colors (state/paint.hpp, encoded) by component index, only for painted components.
+  std::map<std::uint32_t, std::string> paint;
 };
 
 struct Layer {
@@ -112,8 +116,9 @@ Status write_state(const std::filesystem::path& path, const State& state);
 std::set<std::string> unused_components(const State& state, std::uint32_t scene,
                                         const std::set<std::string>& disabled);
 
-// A summary for ibr-info: the scenes (path, components from each), layers with their sublayers' on-pixel counts per component, the
-// clipboard likewise, views, the active layer and view, render settings.
+// A summary for ibr-info: the scenes (path, how many components each gives), layers with their
+// sublayers' on-pixel counts per component, the clipboard likewise, views, the active layer and
+// view, render settings.
 Json describe_state(const State& state);
 std::string format_state(const Json& description);
 

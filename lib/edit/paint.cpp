@@ -1,0 +1,90 @@
+// Thesis §6.2.2 (commit: warp the reference pixels into the painted region, copy the display
+// color into the mask's color array), §6.2.4 (Erase Paint: reset those entries) and §6.3.2
+// (painting light: c ± w (n·d)^e l, or × c with a black light, committed like paint). Light is
+// applied to each reference pixel's own color rather than to the display's interpolated color,
+// so adding and then subtracting a light restores every pixel (thesis: "strokes compound").
+#include "edit/paint.hpp"
+
+#include <cmath>
+
+namespace ibr {
+namespace {
+
+// Calls f(paint, q, c, hit mask, landing) for every component hit in the active layer and
+// stores the paint back (dropping it when nothing stays painted).
+template <typename F>
+void for_each_hit_paint(State& state, const Hits& hits, F&& f) {
+  Layer& layer = state.layers[state.active_layer];
+  for (std::size_t q = 0; q < hits.masks.size(); ++q) {
+    Sublayer& sub = layer.sublayers[q];
+    for (std::size_t c = 0; c < hits.masks[q].size(); ++c) {
+      const Mask& hit = hits.masks[q][c];
+      if (hit.empty()) continue;
+      const ComponentRef& cr = state.components[c];
+      auto it = sub.paint.find(std::uint32_t(c));
+      Paint p = it == sub.paint.end() ? no_paint(cr.width, cr.height)
+                                      : *decode_paint(it->second, cr.width, cr.height);
+      static const std::vector<std::uint32_t> kNone;
+      const std::vector<std::uint32_t>& at = hits.landing.empty() ? kNone : hits.landing[q][c];
+      f(p, c, hit, at);
+      bool any = false;
+      for (std::uint8_t v : p.painted) any = any || v;
+      if (any) {
+        sub.paint[std::uint32_t(c)] = encode_paint(p);
+      } else if (it != sub.paint.end()) {
+        sub.paint.erase(it);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void commit_paint(State& state, const Hits& hits, const std::vector<glm::vec3>& display) {
+  for_each_hit_paint(
+      state, hits,
+      [&](Paint& p, std::size_t, const Mask& hit, const std::vector<std::uint32_t>& at) {
+        for (std::size_t k = 0; k < hit.size(); ++k) {
+          if (hit[k]) p.painted[k] = 1, p.color[k] = display[at[k]];
+        }
+      });
+}
+
+void erase_paint(State& state, const Hits& hits) {
+  for_each_hit_paint(
+      state, hits, [&](Paint& p, std::size_t, const Mask& hit, const std::vector<std::uint32_t>&) {
+        for (std::size_t k = 0; k < hit.size(); ++k) {
+          if (hit[k]) p.painted[k] = 0, p.color[k] = glm::vec3(0.f);
+        }
+      });
+}
+
+void apply_light(State& state, const Hits& hits, const DrawList& list,
+                 const std::vector<glm::vec3>& normals, const Light& light) {
+  const bool diffuse = light.color == glm::vec3(0.f);
+  const double sign = light.subtract ? -1.0 : 1.0;
+  for_each_hit_paint(
+      state, hits,
+      [&](Paint& p, std::size_t c, const Mask& hit, const std::vector<std::uint32_t>& at) {
+        const Image* reference = nullptr;
+        for (const DrawItem& it : list.items)
+          reference = it.component == c ? &it.data->color : reference;
+        for (std::size_t k = 0; k < hit.size(); ++k) {
+          if (!hit[k]) continue;
+          const glm::dvec3 n(normals[at[k]]);
+          const double nd = glm::dot(n, light.direction);
+          const double f = nd > 0 ? std::pow(nd, light.exponent) : 0.0;
+          glm::vec3 col = p.painted[k] ? p.color[k]
+                                       : glm::vec3(reference->pixels[k * reference->channels],
+                                                   reference->pixels[k * reference->channels + 1],
+                                                   reference->pixels[k * reference->channels + 2]);
+          const glm::vec3 l = diffuse ? col : light.color;
+          for (int ch = 0; ch < 3; ++ch)
+            col[ch] = float(double(col[ch]) + sign * light.brightness * f * double(l[ch]));
+          p.painted[k] = 1;
+          p.color[k] = col;
+        }
+      });
+}
+
+}  // namespace ibr
