@@ -36,7 +36,7 @@ target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 # Edit operations: selections, classification, cut / copy / paste.
 add_library(ibr_edit STATIC edit/select.cpp edit/classify.cpp edit/cut.cpp edit/layers.cpp
                             edit/views.cpp edit/scissors.cpp edit/import.cpp
-                            edit/paint.cpp)
+                            edit/paint.cpp edit/paint_canvas.cpp)
 target_link_libraries(ibr_edit PUBLIC ibr_render)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).

@@ -24,6 +24,10 @@ add_executable(test_render unit/test_render.cpp)
 target_link_libraries(test_render PRIVATE ibr_testdata ibr_render GTest::gtest_main)
 gtest_discover_tests(test_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
+add_executable(test_normals unit/test_normals.cpp)
+target_link_libraries(test_normals PRIVATE ibr_testdata ibr_render GTest::gtest_main)
+gtest_discover_tests(test_normals WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
 add_executable(test_state unit/test_state.cpp)
 target_link_libraries(test_state PRIVATE ibr_testdata ibr_render GTest::gtest_main)
 gtest_discover_tests(test_state WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
@@ -31,6 +35,10 @@ gtest_discover_tests(test_state WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DI
 add_executable(test_edit unit/test_edit.cpp)
 target_link_libraries(test_edit PRIVATE ibr_testdata ibr_edit ibr_evaluate GTest::gtest_main)
 gtest_discover_tests(test_edit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
+add_executable(test_paint_canvas unit/test_paint_canvas.cpp)
+target_link_libraries(test_paint_canvas PRIVATE ibr_testdata ibr_edit GTest::gtest_main)
+gtest_discover_tests(test_paint_canvas WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
 add_executable(test_import unit/test_import.cpp)
 target_link_libraries(test_import PRIVATE ibr_testdata ibr_edit ibr_synth GTest::gtest_main)

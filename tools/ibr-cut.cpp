@@ -57,14 +57,7 @@ int main(int argc, char** argv) {
   // One render of the view: its colors guide the scissors, its z-buffer classifies.
   auto list = ibr::load_draw_list(scenes, state);
   if (!list) return ibr::tool::report(tool, list.error());
-  const ibr::RenderSettings rs = ibr::classify_settings(state);
-  std::unique_ptr<ibr::gl::Context> context;
-  if (rs.mode != ibr::RenderMode::kPoint) {
-    auto c = ibr::gl::create_context();
-    if (!c) return ibr::tool::report(tool, c.error());
-    context = std::move(*c);
-  }
-  auto shown = ibr::render(list->items, (*v)->camera, rs, context.get());
+  auto shown = ibr::render_view(state, *list, (*v)->camera);
   if (!shown) return ibr::tool::report(tool, shown.error());
   auto sel = select.build(**v, shown->color);
   if (!sel) return ibr::tool::report(tool, sel.error());

@@ -17,6 +17,16 @@ RenderSettings classify_settings(const State& state) {
   return rs;
 }
 
+Result<RenderResult> render_view(const State& state, const DrawList& list, const Camera& display) {
+  const RenderSettings rs = classify_settings(state);
+  std::unique_ptr<gl::Context> context;
+  if (rs.mode != RenderMode::kPoint) {
+    IBR_TRY(c, gl::create_context());
+    context = std::move(c);
+  }
+  return render(list.items, display, rs, context.get());
+}
+
 Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
                       const Selection& sel, double tolerance, gl::Context* context) {
   if (sel.width != view.camera.width || sel.height != view.camera.height) {

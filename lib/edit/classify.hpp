@@ -44,6 +44,10 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
 // skin threshold, the Z AOV. Its colors are the display the user sees (paint tools reuse it).
 RenderSettings classify_settings(const State& state);
 
+// That render of `display` (colors the user sees, and the z-buffer), with the GL context its
+// mode needs made and released here.
+Result<RenderResult> render_view(const State& state, const DrawList& list, const Camera& display);
+
 // classify against a z-buffer already rendered with classify_settings (no render); with
 // `landing`, also where each hit landed. `render` stats are left empty.
 Result<Hits> classify_against(const State& state, const DrawList& list, const DisplayView& view,

@@ -7,10 +7,11 @@
 // (canonical P). eyep cancels in every neighbour vector, so it is never added: the vectors are
 // formed relative to the eye, and directly as differences, e.g.
 //   e = c[i+1, j] - c[i, j] = z_e (r + du) - z r = (z_e - z) (r + du) + z du,
-// and divided by z (unit normals do not change; the threshold becomes |v| / z <= t). So no
-// large coordinate is ever subtracted from another, float arithmetic loses nothing to the
-// distance of the scene from the origin or from the eye, and the result is the same for a
-// scene 1e5 units away. Only P enters, so two cameras that differ by a translation give
+// and divided by z |du| (unit normals do not change; the threshold test |v| <= t z becomes
+// |v| / (z |du|) <= t / |du|, and pixel-sized vectors are about 1 long whatever the units).
+// So no large coordinate is ever subtracted from another, float arithmetic loses nothing to
+// the distance of the scene from the origin or from the eye, and a scene 1e5 units away
+// gives the same normals. Only P enters: two cameras with the same P at different eyes give
 // bit-identical normals for the same z-buffer.
 //
 // Orientation. With e ~ +x, n ~ +y on the screen, the products n x w, e x n, s x e and w x s
@@ -56,9 +57,9 @@ namespace {
 // sanitized z-buffer (holes, NaN and infinities are 0; index -1 and n exist and are 0).
 // base, du, dv: r of pixel 0's center and the columns of P, all scaled by k = 1 / |du| so
 // that a pixel-sized vector is about 1 long; t2 = (threshold k)^2. Writes n unit normals (or
-// 0) to out, x y z interleaved. Branch-free so that it vectorizes; IEEE +, -, *, / give the same
-// bits in every clone (no FMA contraction: -std=c++23), so the result does not depend on the
-// instruction set chosen at run time.
+// 0) to out, x y z interleaved. Branch-free so that it vectorizes; IEEE +, -, *, / give the
+// same bits in every clone (no FMA contraction: -std=c++23), so the result does not depend
+// on the instruction set chosen at run time.
 __attribute__((target_clones("avx2", "default"))) void normals_row(
     const float* __restrict zu, const float* __restrict zc, const float* __restrict zd, int n,
     const float* __restrict base, const float* __restrict du, const float* __restrict dv,
@@ -74,7 +75,7 @@ __attribute__((target_clones("avx2", "default"))) void normals_row(
     const float z = zc[i], ze = zc[i + 1], zw = zc[i - 1], zn = zd[i], zs = zu[i];
     const bool zok = z > 0;
     const float q = 1.f / z;  // inf on holes: every result there is masked out
-    // Neighbour vectors divided by z (see the file comment).
+    // Neighbour vectors divided by z |du| (see the file comment).
     const float ae = (ze - z) * q, aw = (zw - z) * q, an = (zn - z) * q, as = (zs - z) * q;
     const float ex = ae * (rx + ux) + ux, ey = ae * (ry + uy) + uy, ez = ae * (rz + uz) + uz;
     const float wx = aw * (rx - ux) - ux, wy = aw * (ry - uy) - uy, wz = aw * (rz - uz) - uz;

@@ -314,7 +314,9 @@ TEST_F(ImportTest, EveryEditWorksOnImportedComponents) {
     std::set<std::uint32_t> ids;
     for (std::size_t p = 0; p < r->result.ids.size(); p += 4) ids.insert(r->result.ids[p]);
     EXPECT_TRUE(ids.count(3) || ids.count(4)) << "mode " << int(mode);
-    if (mode == RenderMode::kTriangle) EXPECT_GT(r->stats.render.triangles_skin, 0u);
+    if (mode == RenderMode::kTriangle) {
+      EXPECT_GT(r->stats.render.triangles_skin, 0u);
+    }
   }
   auto sheet = mask_sheet(w.scenes, w.state, 32);
   ASSERT_TRUE(sheet);
