@@ -44,6 +44,10 @@ add_executable(test_import unit/test_import.cpp)
 target_link_libraries(test_import PRIVATE ibr_testdata ibr_edit ibr_synth GTest::gtest_main)
 gtest_discover_tests(test_import WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 
+add_executable(test_paint unit/test_paint.cpp)
+target_link_libraries(test_paint PRIVATE ibr_testdata ibr_edit ibr_synth GTest::gtest_main)
+gtest_discover_tests(test_paint WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+
 add_executable(test_synth_render unit/test_synth_render.cpp)
 target_link_libraries(test_synth_render PRIVATE ibr_testdata ibr_render ibr_synth GTest::gtest_main)
 gtest_discover_tests(test_synth_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)

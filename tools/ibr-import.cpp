@@ -1,5 +1,6 @@
 // ibr-import: import another scene, or an edited scene, as a new layer (thesis §5.10-5.11,
 // DESIGN §6.7).
+#include <filesystem>
 #include <iostream>
 
 #include "common/tool.hpp"
@@ -49,7 +50,10 @@ int main(int argc, char** argv) {
       k = e;
     }
     auto v = ibr::parse_numbers("--transform", csv, 16);
-    if (!v) return ibr::tool::usage_error(tool, v.error().message);
+    if (!v) {
+      return ibr::tool::usage_error(
+          tool, "--transform: \"" + transform + "\" is not 16 numbers (spaces or commas between)");
+    }
     opt.place = ibr::Placement::kTransform;
     for (int r = 0; r < 4; ++r) {
       for (int c = 0; c < 4; ++c) opt.transform[c][r] = (*v)[4 * r + c];
@@ -57,9 +61,15 @@ int main(int argc, char** argv) {
     if (auto s = ibr::check_world_from_object(opt.transform); !s)
       return ibr::tool::report(tool, ibr::Error{"--transform: " + s.error().message});
   }
-  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   if (state_path == "-" && from_state == "-")
     return ibr::tool::usage_error(tool, "-i and --from-state cannot both read standard input");
+  std::error_code ec;
+  if (!from_state.empty() && from_state != "-" && output != "-" &&
+      std::filesystem::equivalent(output, from_state, ec)) {
+    return ibr::tool::report(
+        tool, ibr::Error{"-o " + output + " is the --from-state file (an input: never written)"});
+  }
+  if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   auto base = ibr::open_workspace(scene_path, state_path);
   if (!base) return ibr::tool::report(tool, base.error());
   auto other = ibr::open_workspace(from, from_state);

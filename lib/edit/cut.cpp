@@ -41,7 +41,8 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
   std::vector<Sublayer> taken;
   for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
     Sublayer& sub = layer.sublayers[q];
-    Sublayer clip{sub.world_from_object, std::vector<std::string>(state.components.size(), "none")};
+    Sublayer clip{
+        sub.world_from_object, std::vector<std::string>(state.components.size(), "none"), {}};
     bool any = false;
     for (std::size_t c = 0; c < state.components.size(); ++c) {
       const Mask& hit = hits.masks[q][c];

@@ -4,6 +4,7 @@
 // Here the placement is one world_from_object per sublayer, composed in double.
 #include "edit/import.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -30,21 +31,14 @@ glm::dmat4 view_placement(const Camera& current, const Camera& initial, double s
   const glm::dmat3 A = scale * camera_axes(current) * glm::transpose(camera_axes(initial));
   glm::dmat4 m(A);
   m[3] = glm::dvec4(current.eyep - A * initial.eyep, 1.0);
-  return m;
-}
-
-Status check_world_from_object(const glm::dmat4& m) {
+  // The same camera (a scene imported into itself) gives identity up to rounding: make it
+  // exact, so the import is "not moved" and draws as one mesh with the base.
+  double off = 0;
   for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) {
-      if (!std::isfinite(m[c][r])) return fail("the transform is not finite");
-    }
+    for (int r = 0; r < 4; ++r) off = std::max(off, std::abs(m[c][r] - (c == r ? 1.0 : 0.0)));
   }
-  if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1)
-    return fail("the transform is not affine (its last row must be 0 0 0 1)");
-  const glm::dmat3 a(m);
-  const double axes = glm::length(a[0]) * glm::length(a[1]) * glm::length(a[2]);
-  if (!(std::abs(glm::determinant(a)) > 1e-12 * axes)) return fail("the transform is singular");
-  return {};
+  const double size = 1.0 + glm::length(current.eyep) + glm::length(initial.eyep);
+  return off <= 1e-12 * size ? glm::dmat4(1.0) : m;
 }
 
 namespace {

@@ -41,10 +41,6 @@ double unit_scale(const Scene& base, const Scene& imported);
 // import its physical size (about the display eye, so the view still looks the same).
 glm::dmat4 view_placement(const Camera& current, const Camera& initial, double scale);
 
-// Refuses a transform that is not finite, not affine (last row 0 0 0 1) or whose linear part
-// is singular: |det A| <= 1e-12 · |a0| |a1| |a2| (the volume it keeps, relative to its axes).
-Status check_world_from_object(const glm::dmat4& m);
-
 struct ImportSummary {
   std::uint32_t scenes_added = 0, components_added = 0, layers_added = 0, sublayers = 0;
   glm::dmat4 placement{1.0};

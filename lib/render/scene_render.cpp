@@ -61,7 +61,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
             g = &e;
         }
         if (!g) {
-          groups.push_back({c, sub.world_from_object, std::uint32_t(l), dimmed, {}});
+          groups.push_back({c, sub.world_from_object, std::uint32_t(l), dimmed, {}, {}});
           g = &groups.back();
         }
         g->masks.push_back(&sub.masks[c]);

@@ -7,6 +7,20 @@
 
 namespace ibr {
 
+Status check_world_from_object(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 4; ++r) {
+      if (!std::isfinite(m[c][r])) return fail("the transform is not finite");
+    }
+  }
+  if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1)
+    return fail("the transform is not affine (its last row must be 0 0 0 1)");
+  const glm::dmat3 a(m);
+  const double axes = glm::length(a[0]) * glm::length(a[1]) * glm::length(a[2]);
+  if (!(std::abs(glm::determinant(a)) > 1e-12 * axes)) return fail("the transform is singular");
+  return {};
+}
+
 State initial_state(const Scene& scene) {
   State s;
   s.scenes.push_back({scene.manifest_path.generic_string(), scene.fingerprint});
@@ -39,12 +53,8 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
   f.allow_only({"world_from_object", "masks", "paint"});
   Sublayer sub;
   sub.world_from_object = mat4_from_rows(f.at("world_from_object").matrix(4, 4));
-  const glm::dmat4& m = sub.world_from_object;
-  if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1) {
-    f.at("world_from_object").error("last row must be [0, 0, 0, 1]");
-  }
-  if (std::abs(glm::determinant(glm::dmat3(m))) < 1e-12)
-    f.at("world_from_object").error("is singular");
+  if (auto ok = check_world_from_object(sub.world_from_object); !ok)
+    f.at("world_from_object").error(ok.error().message);
   JsonField masks = f.at("masks");
   masks.require_object();
   if (masks.json().size() != s.components.size()) {

@@ -82,6 +82,11 @@ struct State {
   StateRender render;
 };
 
+// A sublayer transform as states allow it: finite, affine (last row 0 0 0 1), and a linear
+// part that is not singular: |det A| > 1e-12 · |a0| |a1| |a2| (the volume it keeps, relative
+// to its axes, so scales of any size pass).
+Status check_world_from_object(const glm::dmat4& m);
+
 // The state a tool starts from without --state: one layer "layer0" with every valid pixel of
 // every component on, identity transform, one display view "main" = component 0's camera and
 // size, no clipboard, default render settings.

@@ -41,8 +41,8 @@ Result<Workspace> open_workspace(const std::filesystem::path& scene_path,
     }
     if (!scene) {
       if (k == 0) return std::unexpected(scene.error());
-      return fail(source + ": scenes[" + std::to_string(k) + "]: imported scene " +
-                  state.scenes[k].path + ": " + scene.error().message);
+      return fail(source + ": scenes[" + std::to_string(k) + "]: imported scene: " +
+                  scene.error().message);
     }
     w.scenes.push_back(std::move(*scene));
   }

@@ -51,7 +51,7 @@ endfunction()
 
 # --- help, version, man pages ---------------------------------------------------------------
 foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste ibr-layer ibr-skin
-             ibr-view)
+             ibr-view ibr-import)
   string(REPLACE "ibr-" "" short ${tool})
   ibr_cli_test(${short}.help check-help.sh $<TARGET_FILE:${tool}> ${tool})
   ibr_cli_test(${short}.man_options check-man-options.sh $<TARGET_FILE:${tool}>
@@ -539,3 +539,99 @@ ibr_cli_error(info.state_error.other_scene ibr-info 1
 ibr_cli_layer_error(usage.scale_nan 2 [[factor: must be a finite number > 0]] scale nan)
 ibr_cli_error(paste.error.digit_name ibr-paste 1 [[layer name "5" is all digits]] @OUT@/out.json
               -s synth/dining/scene.json -i edit/copy.json --name 5 -o @OUT@/out.json)
+
+# --- ibr-import: scenes and edited scenes as new layers (thesis §5.10-5.11, DESIGN §6.7) ---
+# The fixture writes an edited teapot state and states whose imported scene moved away or
+# changed into import/ (make-import-fixtures.sh).
+add_test(NAME cli.import.fixture.data
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/make-import-fixtures.sh $<TARGET_FILE:ibr-import>
+                 $<TARGET_FILE:ibr-cut> $<TARGET_FILE:ibr-paste> $<TARGET_FILE:ibr-layer> import
+         WORKING_DIRECTORY ${IBR_CLI_DATA})
+set_tests_properties(cli.import.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_import
+                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 60 LABELS cli)
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_edit ibr_cli_import)
+
+foreach(case basic roundtrip twice economy moved_together edited world_transform units view_exact
+             deterministic inputs_unchanged)
+  ibr_cli_test(import.${case} check-import.sh $<TARGET_FILE:ibr-import> $<TARGET_FILE:ibr-layer>
+               $<TARGET_FILE:ibr-render> $<TARGET_FILE:ibr-info> ${case})
+endforeach()
+
+# ibr_cli_import_error(NAME CODE REGEX ARGS...): ibr-import -s synth/dining/scene.json ARGS...
+# -o @OUT@/state.json fails with CODE and writes no state (see ibr_cli_error).
+function(ibr_cli_import_error name code regex)
+  ibr_cli_error(import.${name} ibr-import ${code} "${regex}" @OUT@/state.json
+                -s synth/dining/scene.json ${ARGN} -o @OUT@/state.json)
+endfunction()
+set(IBR_CLI_IDENTITY 1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1)
+# Usage errors (exit 2).
+ibr_cli_import_error(usage.no_from 2 [[--from is required]])
+ibr_cli_import_error(usage.transform_15_numbers 2
+                     [[--transform: "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0" is not 16 .*numbers]]
+                     --from synth/teapot/scene.json --transform 1,0,0,0,0,1,0,0,0,0,1,0,0,0,0)
+ibr_cli_import_error(usage.transform_15_numbers_spaces 2
+                     [[--transform: "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0" is not 16 numbers]]
+                     --from synth/teapot/scene.json --transform "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0")
+ibr_cli_import_error(usage.transform_17_numbers 2 [[--transform: ".*" is not 16 numbers]]
+                     --from synth/teapot/scene.json --transform ${IBR_CLI_IDENTITY},1)
+ibr_cli_import_error(usage.transform_and_place 2 [[give --place or --transform, not both]]
+                     --from synth/teapot/scene.json --transform ${IBR_CLI_IDENTITY} --place world)
+ibr_cli_import_error(usage.bad_place 2 [[--place: side not in \{view,world\}]]
+                     --from synth/teapot/scene.json --place side)
+ibr_cli_import_error(usage.two_stdin 2 [[-i and --from-state cannot both read standard input]]
+                     -i - --from synth/teapot/scene.json --from-state -)
+ibr_cli_error(import.usage.no_output ibr-import 2 [[--output is required]] -
+              -s synth/dining/scene.json --from synth/teapot/scene.json)
+# Failures (exit 1).
+ibr_cli_import_error(error.transform_singular 1 [[--transform: the transform is singular]]
+                     --from synth/teapot/scene.json --transform 1,0,0,0,0,1,0,0,0,0,0,0,0,0,0,1)
+ibr_cli_import_error(error.transform_not_affine 1 [[--transform: the transform is not affine]]
+                     --from synth/teapot/scene.json --transform 1,0,0,0,0,1,0,0,0,0,1,0,0,0,1,1)
+ibr_cli_import_error(error.no_such_from 1 [[synth/nope\.json: no such file]]
+                     --from synth/nope.json)
+ibr_cli_import_error(error.no_such_from_state 1 [[import/nope\.json: no such file]]
+                     --from synth/teapot/scene.json --from-state import/nope.json)
+ibr_cli_import_error(error.from_state_other_scene 1
+                     [[edit/paste\.json: scenes\[0\]: the state was made from scene synth/dining/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/teapot/scene\.json]]
+                     --from synth/teapot/scene.json --from-state edit/paste.json)
+ibr_cli_import_error(error.other_scene 1
+                     [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json]]
+                     -i edit/teapot.json --from synth/teapot/scene.json)
+ibr_cli_import_error(error.name_taken 1 [[a layer named "layer0" exists already]]
+                     --from synth/teapot/scene.json --name layer0)
+ibr_cli_import_error(error.digit_name 1 [[layer name "5" is all digits]]
+                     --from synth/teapot/scene.json --name 5)
+ibr_cli_import_error(error.unknown_view 1 [[no display view "side" \(views: main\)]]
+                     --from synth/teapot/scene.json --view side)
+ibr_cli_error(import.error.output_folder_missing ibr-import 1
+              [[@OUT@/missing/state\.json: cannot write: folder does not exist]]
+              @OUT@/missing/state.json
+              -s synth/dining/scene.json --from synth/teapot/scene.json -o @OUT@/missing/state.json)
+# (The tests run as root, where a folder's permissions do not stop a write: a "folder" that is
+# a file stands for an unwritable one.)
+ibr_cli_error(import.error.output_folder_is_file ibr-import 1
+              [[edit/paste\.json/state\.json: cannot write: folder does not exist]] -
+              -s synth/dining/scene.json --from synth/teapot/scene.json -o edit/paste.json/state.json)
+ibr_cli_error(import.error.output_is_folder ibr-import 1 [[synth/folder\.png: cannot write: is a folder]] -
+              -s synth/dining/scene.json --from synth/teapot/scene.json -o synth/folder.png)
+# A state whose imported scene moved away, or whose manifest changed since the import, is
+# refused by every tool that reads it, naming the scene.
+ibr_cli_import_error(error.imported_scene_missing 1
+                     [[import/moved/state\.json: scenes\[1\]: imported scene: import/moved/teapot/scene\.json: .*no such file]]
+                     -i import/moved/state.json --from synth/teapot/scene.json)
+ibr_cli_error(import.error.render_imported_scene_missing ibr-render 1
+              [[import/moved/state\.json: scenes\[1\]: imported scene: import/moved/teapot/scene\.json: .*no such file]]
+              @OUT@/out.png -s synth/dining/scene.json -i import/moved/state.json -o @OUT@/out.png)
+ibr_cli_error(import.error.info_imported_scene_missing ibr-info 1
+              [[import/moved/state\.json: scenes\[1\]: imported scene: import/moved/teapot/scene\.json: .*no such file]]
+              - -s synth/dining/scene.json -i import/moved/state.json)
+ibr_cli_import_error(error.imported_scene_changed 1
+                     [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import \(fingerprint fnv1a64:[0-9a-f]+, the state recorded fnv1a64:[0-9a-f]+\)]]
+                     -i import/changed/state.json --from synth/teapot/scene.json)
+ibr_cli_error(import.error.render_imported_scene_changed ibr-render 1
+              [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import]]
+              @OUT@/out.png -s synth/dining/scene.json -i import/changed/state.json -o @OUT@/out.png)
+ibr_cli_error(import.error.layer_imported_scene_changed ibr-layer 1
+              [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import]]
+              @OUT@/state.json -s synth/dining/scene.json -i import/changed/state.json
+              -o @OUT@/state.json activate 0)

@@ -368,6 +368,16 @@ TEST_F(ImportTest, RefusesWhatCannotBePlaced) {
   glm::dmat4 tiny(1e-5);  // micrometres into metres: small, not singular
   tiny[3][3] = 1;
   EXPECT_TRUE(check_world_from_object(tiny));
+  {  // and a state holding it reads back (the state's check is the same, relative one)
+    Workspace small = open(dining());
+    ImportOptions o;
+    o.place = Placement::kTransform;
+    o.transform = tiny;
+    ASSERT_TRUE(apply_import(small, open(teapot()), small.state.views[0], o));
+    const fs::path out = *dir_ / "tiny.json";
+    ASSERT_TRUE(write_state(out, small.state));
+    EXPECT_TRUE(open_workspace(dining(), out.string()));
+  }
   glm::dmat4 nan(1.0);
   nan[3][0] = std::nan("");
   EXPECT_FALSE(check_world_from_object(nan));
