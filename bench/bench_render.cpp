@@ -3,8 +3,11 @@
 // mode REPEATS times and prints one JSON line per mode with the median total and per-stage
 // milliseconds and the counters.
 // usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]
-//   modes: point line triangle, triangle-nocull (triangle without ViewCull's culling), and cut
-//   (classify the view's central quarter against a triangle z-buffer and cut it)
+//   modes: point line triangle, triangle-nocull (triangle without ViewCull's culling), cut
+//   (classify the view's central quarter against a triangle z-buffer and cut it), paint (the
+//   ibr-paint work: render the view with its z-buffer, paint a 40 px stroke across it on the
+//   canvas, classify and commit) and relight (render, normals, the same stroke's footprint,
+//   classify, light)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +18,9 @@
 
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
+#include "edit/paint.hpp"
+#include "edit/paint_canvas.hpp"
+#include "render/normals.hpp"
 #include "render/render.hpp"
 #include "render/scene_render.hpp"
 
@@ -72,6 +78,45 @@ int main(int argc, char** argv) {
       }
       std::printf("{\"mode\": \"cut\", \"repeats\": %d, \"total_ms\": %.1f, \"hits\": %llu}\n",
                   repeats, median(ms), (unsigned long long)hits);
+      continue;
+    }
+    if (m == "paint" || m == "relight") {
+      const std::vector<double> stroke{cam->width * 0.2, cam->height * 0.5, cam->width * 0.8,
+                                       cam->height * 0.45};
+      std::vector<double> ms;
+      std::uint64_t hits = 0;
+      for (int r = 0; r < repeats; ++r) {
+        State st = state;
+        auto t0 = std::chrono::steady_clock::now();
+        auto shown = render(items, *cam, classify_settings(st), context->get());
+        if (!shown) return 1;
+        Selection sel{cam->width, cam->height, {}};
+        Canvas canvas;
+        NormalMap normals;
+        if (m == "paint") {
+          canvas = make_canvas(shown->color);
+          paint_stroke(canvas, stroke, 40, {1, 0, 0});
+          sel.selected = canvas.painted;
+        } else {
+          normals = normals_from_z(shown->z, *cam);
+          sel.selected = stroke_footprint(cam->width, cam->height, stroke, 40);
+        }
+        auto h = classify_against(st, *state_list, view, sel, kDefaultTolerance, shown->z, true);
+        if (!h) return 1;
+        if (m == "paint") {
+          commit_paint(st, *h, canvas.color);
+        } else {
+          Light light;
+          light.direction = {0, 1, 0};
+          apply_light(st, *h, *state_list, normals.n, light);
+        }
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+        hits = h->count;
+      }
+      std::printf("{\"mode\": \"%s\", \"repeats\": %d, \"total_ms\": %.1f, \"hits\": %llu}\n",
+                  m.c_str(), repeats, median(ms), (unsigned long long)hits);
       continue;
     }
     RenderSettings s;

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Paint on surfaces in a display view; the paint holds from every view.", tool};
   ibr::tool::add_version(app);
   std::string scene_path, state_path, output, view, color_text = "#ff0000", ops_path, canvas_path;
-  std::string eyedrop_at, bucket_at;
+  std::string eyedrop_at, bucket_at, stencil;
   std::vector<std::string> strokes, lines, shapes;
   double brush = 5, bucket_tolerance = 0.05, tolerance = ibr::kDefaultTolerance;
   bool outline = false, erase = false, stats = false;
@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--polygon", select.polygons, "polygon \"x,y;x,y;...\", filled (repeatable)");
   app.add_option("--shape", shapes, "freehand closed shape \"x,y;x,y;...\", filled (repeatable)");
   app.add_flag("--outline", outline, "draw the box, ellipse, polygon and shape outlines only");
+  app.add_option("--stencil", stencil,
+                 "paint the nonzero pixels of an image of the view's size (applied first)");
   app.add_option("--bucket", bucket_at, "flood fill from x,y on the display image");
   app.add_option("--bucket-tolerance", bucket_tolerance,
                  "bucket: largest sRGB channel difference to the seed color (default 0.05)");
@@ -64,8 +66,8 @@ int main(int argc, char** argv) {
   auto usage = [&](const std::string& m) { return ibr::tool::usage_error(tool, m); };
   auto error = [&](const std::string& m) { return ibr::tool::report(tool, ibr::Error{m}); };
 
-  // The drawing, in the documented order: eyedrop, strokes, lines, boxes, ellipses, polygons,
-  // shapes, bucket; then the --ops file.
+  // The drawing, in the documented order: stencil, eyedrop, strokes, lines, boxes, ellipses,
+  // polygons, shapes, bucket; then the --ops file.
   std::vector<ibr::PaintOp> ops;
   auto add = [&](ibr::PaintOpKind kind, const std::string& opt, const std::string& text,
                  std::size_t count, std::size_t min_points) -> std::string {
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
   std::string bad;
   if (erase) {
     if (!strokes.empty() || !lines.empty() || !shapes.empty() || !bucket_at.empty() ||
-        !eyedrop_at.empty() || !ops_path.empty())
+        !eyedrop_at.empty() || !ops_path.empty() || !stencil.empty())
       return usage("--erase-paint takes a selection, not drawing operations");
     if (!select.given())
       return usage(
@@ -107,9 +109,9 @@ int main(int argc, char** argv) {
       if (bad.empty()) ops.back().tolerance = bucket_tolerance;
     }
     if (!bad.empty()) return usage(bad);
-    if (ops.empty() && ops_path.empty())
+    if (ops.empty() && ops_path.empty() && stencil.empty())
       return usage(
-          "give drawing operations (--stroke, --line, --box, ..., --ops) or "
+          "give drawing operations (--stroke, --line, --box, ..., --stencil, --ops) or "
           "--erase-paint with a selection");
   }
   // Bad values are data errors (exit 1), as they are in an ops file.
@@ -152,6 +154,13 @@ int main(int argc, char** argv) {
     sel = std::move(*s);
   } else {
     canvas = ibr::make_canvas(shown->color);
+    if (!stencil.empty()) {
+      ibr::Selection st{canvas.width, canvas.height, ibr::Mask(canvas.color.size(), 0)};
+      if (auto s = ibr::add_mask_file(st, stencil); !s) return ibr::tool::report(tool, s.error());
+      for (std::size_t p = 0; p < st.selected.size(); ++p) {
+        if (st.selected[p]) canvas.color[p] = *color, canvas.painted[p] = 1;
+      }
+    }
     if (auto s = ibr::apply_paint_ops(canvas, ops, *color, brush); !s)
       return ibr::tool::report(tool, s.error());
     sel = {canvas.width, canvas.height, canvas.painted};
