@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "common/selection_args.hpp"
+#include "common/shown_view.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
@@ -49,24 +50,18 @@ int main(int argc, char** argv) {
     if (auto w = ibr::check_writable_target(out); !w) return ibr::tool::report(tool, w.error());
   }
 
-  auto loaded = ibr::open_workspace(scene_path, state_path);
-  if (!loaded) return ibr::tool::report(tool, loaded.error());
-  auto& [scenes, state] = *loaded;
-  auto v = ibr::find_view(state, view);
-  if (!v) return ibr::tool::report(tool, v.error());
-  // One render of the view: its colors guide the scissors, its z-buffer classifies.
-  auto list = ibr::load_draw_list(scenes, state);
-  if (!list) return ibr::tool::report(tool, list.error());
-  auto shown = ibr::render_view(state, *list, (*v)->camera);
-  if (!shown) return ibr::tool::report(tool, shown.error());
-  auto sel = select.build(**v, shown->color);
+  auto opened = ibr::tool::open_and_render(scene_path, state_path, view);
+  if (!opened) return ibr::tool::report(tool, opened.error());
+  ibr::tool::ShownView& o = **opened;
+  ibr::State& state = o.work.state;
+  auto sel = select.build(*o.view, o.shown.color);
   if (!sel) return ibr::tool::report(tool, sel.error());
   if (sel->count() == 0 && !allow_empty)
     return ibr::tool::report(tool, ibr::Error{"selection is empty"});
 
-  auto hits = ibr::classify_against(state, *list, **v, *sel, tolerance, shown->z, false);
+  auto hits = ibr::classify_against(state, o.list, *o.view, *sel, tolerance, o.shown.z, false);
   if (!hits) return ibr::tool::report(tool, hits.error());
-  hits->render = shown->stats;
+  hits->render = o.shown.stats;
   if (hits->count == 0 && !allow_empty) {
     return ibr::tool::report(tool, ibr::Error{"the selection hits no pixel of the active layer \"" +
                                               state.layers[state.active_layer].name + "\""});

@@ -4,20 +4,13 @@
 #include <iostream>
 
 #include "common/selection_args.hpp"
+#include "common/shown_view.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/paint.hpp"
 #include "edit/paint_canvas.hpp"
 #include "state/workspace.hpp"
-
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-paint";
@@ -74,6 +67,8 @@ int main(int argc, char** argv) {
     auto v =
         count ? ibr::parse_numbers(opt, text, count) : ibr::parse_points(opt, text, min_points);
     if (!v) return v.error().message;
+    if (kind == ibr::PaintOpKind::kEllipse && !((*v)[2] > 0 && (*v)[3] > 0))
+      return "--ellipse: radii must be positive";
     ibr::PaintOp op;
     op.kind = kind;
     op.xy = *v;
@@ -114,6 +109,10 @@ int main(int argc, char** argv) {
           "give drawing operations (--stroke, --line, --box, ..., --stencil, --ops) or "
           "--erase-paint with a selection");
   }
+  if (erase && !canvas_path.empty())
+    return usage("--save-canvas goes with drawing, not --erase-paint");
+  if (state_path == "-" && ops_path == "-")
+    return usage("-i and --ops cannot both read standard input");
   // Bad values are data errors (exit 1), as they are in an ops file.
   auto color = ibr::parse_color(color_text);
   if (!color) return error("--color: " + color.error().message);
@@ -132,28 +131,31 @@ int main(int argc, char** argv) {
     if (auto w = ibr::check_writable_target(out); !w) return ibr::tool::report(tool, w.error());
   }
 
-  const auto t0 = std::chrono::steady_clock::now();
-  auto loaded = ibr::open_workspace(scene_path, state_path);
-  if (!loaded) return ibr::tool::report(tool, loaded.error());
-  auto& [scenes, state] = *loaded;
-  auto v = ibr::find_view(state, view);
-  if (!v) return ibr::tool::report(tool, v.error());
-  auto list = ibr::load_draw_list(scenes, state);
-  if (!list) return ibr::tool::report(tool, list.error());
-  const double ms_load = ms_since(t0);
+  auto opened = ibr::tool::open_and_render(scene_path, state_path, view);
+  if (!opened) return ibr::tool::report(tool, opened.error());
+  ibr::tool::ShownView& o = **opened;
+  ibr::State& state = o.work.state;
   auto t1 = std::chrono::steady_clock::now();
-  auto shown = ibr::render_view(state, *list, (*v)->camera);  // the display painted on
-  if (!shown) return ibr::tool::report(tool, shown.error());
-  const double ms_render = ms_since(t1);
-  t1 = std::chrono::steady_clock::now();
   ibr::Selection sel;
   ibr::Canvas canvas;
   if (erase) {
-    auto s = select.build(**v, shown->color);
+    auto s = select.build(*o.view, o.shown.color);
     if (!s) return ibr::tool::report(tool, s.error());
     sel = std::move(*s);
   } else {
-    canvas = ibr::make_canvas(shown->color);
+    // A command-line shape wholly outside the view is a mistake, as it is for selections.
+    ibr::Selection bounds{o.view->camera.width, o.view->camera.height, {}};
+    for (const ibr::PaintOp& op : ops) {
+      if (op.where.rfind("--", 0) != 0) continue;  // from the ops file
+      std::vector<double> box = op.xy;
+      if (op.kind == ibr::PaintOpKind::kEllipse)
+        box = {op.xy[0] - op.xy[2], op.xy[1] - op.xy[3], op.xy[0] + op.xy[2], op.xy[1] + op.xy[3]};
+      if (ibr::outside(bounds, box)) {
+        return error(op.where + " lies outside the " + std::to_string(bounds.width) + "x" +
+                     std::to_string(bounds.height) + " display view \"" + o.view->name + "\"");
+      }
+    }
+    canvas = ibr::make_canvas(o.shown.color);
     if (!stencil.empty()) {
       ibr::Selection st{canvas.width, canvas.height, ibr::Mask(canvas.color.size(), 0)};
       if (auto s = ibr::add_mask_file(st, stencil); !s) return ibr::tool::report(tool, s.error());
@@ -165,16 +167,16 @@ int main(int argc, char** argv) {
       return ibr::tool::report(tool, s.error());
     sel = {canvas.width, canvas.height, canvas.painted};
   }
-  const double ms_draw = ms_since(t1);
+  const double ms_draw = ibr::tool::ms_since(t1);
   t1 = std::chrono::steady_clock::now();
-  auto hits = ibr::classify_against(state, *list, **v, sel, tolerance, shown->z, !erase);
+  auto hits = ibr::classify_against(state, o.list, *o.view, sel, tolerance, o.shown.z, !erase);
   if (!hits) return ibr::tool::report(tool, hits.error());
   if (erase) {
     ibr::erase_paint(state, *hits);
   } else {
     ibr::commit_paint(state, *hits, canvas.color);
   }
-  const double ms_commit = ms_since(t1);
+  const double ms_commit = ibr::tool::ms_since(t1);
   if (!canvas_path.empty()) {
     ibr::Image img(canvas.width, canvas.height, 3);
     for (std::size_t p = 0; p < canvas.color.size(); ++p) {
@@ -188,13 +190,13 @@ int main(int argc, char** argv) {
     std::cerr << ibr::Json{{"selected_pixels", sel.count()},
                            {"pixels_tested", hits->pixels_tested},
                            {"hits", hits->count},
-                           {"triangles_drawn", shown->stats.triangles_drawn},
+                           {"triangles_drawn", o.shown.stats.triangles_drawn},
                            {"ms",
-                            {{"load", ms_load},
-                             {"render", ms_render},
+                            {{"load", o.ms_load},
+                             {"render", o.ms_render},
                              {"draw", ms_draw},
                              {"commit", ms_commit},
-                             {"write", ms_since(t1)}}}}
+                             {"write", ibr::tool::ms_since(t1)}}}}
                      .dump()
               << "\n";
   }

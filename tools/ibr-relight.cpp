@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "common/selection_args.hpp"
+#include "common/shown_view.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
@@ -13,14 +14,6 @@
 #include "edit/paint_canvas.hpp"
 #include "render/normals.hpp"
 #include "state/workspace.hpp"
-
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-relight";
@@ -106,23 +99,14 @@ int main(int argc, char** argv) {
     if (auto w = ibr::check_writable_target(out); !w) return ibr::tool::report(tool, w.error());
   }
 
-  const auto t0 = std::chrono::steady_clock::now();
-  auto loaded = ibr::open_workspace(scene_path, state_path);
-  if (!loaded) return ibr::tool::report(tool, loaded.error());
-  auto& [scenes, state] = *loaded;
-  auto v = ibr::find_view(state, view);
-  if (!v) return ibr::tool::report(tool, v.error());
-  const ibr::Camera& cam = (*v)->camera;
-  auto list = ibr::load_draw_list(scenes, state);
-  if (!list) return ibr::tool::report(tool, list.error());
-  const double ms_load = ms_since(t0);
+  auto opened = ibr::tool::open_and_render(scene_path, state_path, view);
+  if (!opened) return ibr::tool::report(tool, opened.error());
+  ibr::tool::ShownView& o = **opened;
+  ibr::State& state = o.work.state;
+  const ibr::Camera& cam = o.view->camera;
   auto t1 = std::chrono::steady_clock::now();
-  auto shown = ibr::render_view(state, *list, cam);
-  if (!shown) return ibr::tool::report(tool, shown.error());
-  const double ms_render = ms_since(t1);
-  t1 = std::chrono::steady_clock::now();
-  const ibr::NormalMap normals = ibr::normals_from_z(shown->z, cam, threshold);
-  const double ms_normals = ms_since(t1);
+  const ibr::NormalMap normals = ibr::normals_from_z(o.shown.z, cam, threshold);
+  const double ms_normals = ibr::tool::ms_since(t1);
   if (!from.empty()) {
     if (!(from[0] >= 0 && from[0] < cam.width && from[1] >= 0 && from[1] < cam.height))
       return error("--direction-from " + from_text + " is outside the display view");
@@ -142,35 +126,39 @@ int main(int argc, char** argv) {
   t1 = std::chrono::steady_clock::now();
   std::vector<ibr::Selection> regions;
   if (select.given()) {
-    auto s = select.build(**v, shown->color);
+    auto s = select.build(*o.view, o.shown.color);
     if (!s) return ibr::tool::report(tool, s.error());
     regions.push_back(std::move(*s));
   }
   for (const auto& xy : lines) {
     if (auto s = ibr::check_stroke(xy, brush); !s) return error("--stroke: " + s.error().message);
+    if (ibr::outside({cam.width, cam.height, {}}, xy)) {
+      return error("--stroke lies outside the " + std::to_string(cam.width) + "x" +
+                   std::to_string(cam.height) + " display view \"" + o.view->name + "\"");
+    }
     regions.push_back(
         {cam.width, cam.height, ibr::stroke_footprint(cam.width, cam.height, xy, brush)});
   }
   std::uint64_t touched = 0, hit = 0;
   for (const ibr::Selection& r : regions) {
-    auto hits = ibr::classify_against(state, *list, **v, r, tolerance, shown->z, true);
+    auto hits = ibr::classify_against(state, o.list, *o.view, r, tolerance, o.shown.z, true);
     if (!hits) return ibr::tool::report(tool, hits.error());
-    ibr::apply_light(state, *hits, *list, normals.n, light);
+    ibr::apply_light(state, *hits, o.list, normals.n, light);
     touched += r.count(), hit += hits->count;
   }
-  const double ms_light = ms_since(t1);
+  const double ms_light = ibr::tool::ms_since(t1);
   t1 = std::chrono::steady_clock::now();
   if (auto w = ibr::write_state(output, state); !w) return ibr::tool::report(tool, w.error());
   if (stats) {
     std::cerr << ibr::Json{{"touched_pixels", touched},
                            {"hits", hit},
-                           {"triangles_drawn", shown->stats.triangles_drawn},
+                           {"triangles_drawn", o.shown.stats.triangles_drawn},
                            {"ms",
-                            {{"load", ms_load},
-                             {"render", ms_render},
+                            {{"load", o.ms_load},
+                             {"render", o.ms_render},
                              {"normals", ms_normals},
                              {"light", ms_light},
-                             {"write", ms_since(t1)}}}}
+                             {"write", ibr::tool::ms_since(t1)}}}}
                      .dump()
               << "\n";
   }

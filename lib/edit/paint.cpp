@@ -2,7 +2,8 @@
 // color into the mask's color array), §6.2.4 (Erase Paint: reset those entries) and §6.3.2
 // (painting light: c ± w (n·d)^e l, or × c with a black light, committed like paint). Light is
 // applied to each reference pixel's own color rather than to the display's interpolated color,
-// so adding and then subtracting a light restores every pixel (thesis: "strokes compound").
+// so adding and then subtracting a colored light restores every pixel (a black light scales c:
+// add then subtract leaves c (1 - (w f)^2)). Strokes compound, as in the thesis.
 #include "edit/paint.hpp"
 
 #include <cmath>

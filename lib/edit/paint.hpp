@@ -31,8 +31,8 @@ struct Light {
 // Re-lights every hit pixel once: its color c (its paint color, else its reference color from
 // `list`) becomes c ± w · f · l (or · c for a black l), f = (n·d)^e where n·d > 0 and 0
 // elsewhere, n the display normal where it landed (`normals`: width * height world unit
-// normals, 0 where none). The result is stored as paint (unclamped: add then subtract
-// restores c to float rounding).
+// normals, 0 where none). The result is stored as paint, unclamped: adding then subtracting
+// a colored light restores c to float rounding.
 void apply_light(State& state, const Hits& hits, const DrawList& list,
                  const std::vector<glm::vec3>& normals, const Light& light);
 

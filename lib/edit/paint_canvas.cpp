@@ -538,6 +538,15 @@ Result<std::vector<PaintOp>> read_paint_ops(const std::filesystem::path& path) {
   return parse_paint_ops(j, path == "-" ? "standard input" : path.string());
 }
 
+namespace {
+
+// Where an op's "at" is: "ops.json: [3].at", or the command-line option itself ("--bucket").
+std::string at_field(const std::string& where) {
+  return where.rfind("--", 0) == 0 ? where : where + ".at";
+}
+
+}  // namespace
+
 Status apply_paint_ops(Canvas& canvas, const std::vector<PaintOp>& ops, glm::vec3 color,
                        double brush) {
   for (std::size_t k = 0; k < ops.size(); ++k) {
@@ -585,11 +594,11 @@ Status apply_paint_ops(Canvas& canvas, const std::vector<PaintOp>& ops, glm::vec
         if (!(op.tolerance >= 0))
           return fail(where + ".tolerance: must be >= 0, got " + num(op.tolerance));
         if (auto s = paint_bucket(canvas, op.xy[0], op.xy[1], op.tolerance, color); !s)
-          return fail_with(where + ".at", s.error());
+          return fail_with(at_field(where), s.error());
         break;
       case PaintOpKind::kEyedrop: {
         auto c = eyedrop(canvas, op.xy[0], op.xy[1]);
-        if (!c) return fail_with(where + ".at", c.error());
+        if (!c) return fail_with(at_field(where), c.error());
         color = *c;
         break;
       }

@@ -363,8 +363,17 @@ Json describe_sublayers(const std::vector<Sublayer>& subs, const State& s) {
       for (std::uint8_t v : mask) n += v != 0;
       on[cr.name] = n;
     }
+    Json painted = Json::object();
+    for (const auto& [c, text] : sub.paint) {
+      const ComponentRef& cr = s.components[c];
+      std::uint64_t n = 0;
+      const Paint paint = *decode_paint(text, cr.width, cr.height);  // valid: checked on read
+      for (std::uint8_t v : paint.painted) n += v != 0;
+      painted[cr.name] = n;
+    }
     const glm::dmat4& m = sub.world_from_object;
     out.push_back({{"on_pixels", on},
+                   {"painted_pixels", painted},
                    {"moved", m != glm::dmat4(1.0)},
                    {"translation", {m[3].x, m[3].y, m[3].z}}});
   }
@@ -409,6 +418,11 @@ std::string format_state(const Json& d) {
              (list[q]["moved"].get<bool>() ? " (moved)" : "") + ":";
       for (auto it = list[q]["on_pixels"].begin(); it != list[q]["on_pixels"].end(); ++it) {
         out += " " + it.key() + " " + std::to_string(it.value().get<std::uint64_t>());
+      }
+      const Json& painted = list[q]["painted_pixels"];
+      for (auto it = painted.begin(); it != painted.end(); ++it) {
+        out += (it == painted.begin() ? "; painted: " : ", ") + it.key() + " " +
+               std::to_string(it.value().get<std::uint64_t>());
       }
       out += "\n";
     }

@@ -122,8 +122,8 @@ std::set<std::string> unused_components(const State& state, std::uint32_t scene,
                                         const std::set<std::string>& disabled);
 
 // A summary for ibr-info: the scenes (path, how many components each gives), layers with their
-// sublayers' on-pixel counts per component, the clipboard likewise, views, the active layer and
-// view, render settings.
+// sublayers' on-pixel (and painted-pixel) counts per component, the clipboard likewise, views, the
+// active layer and view, render settings.
 Json describe_state(const State& state);
 std::string format_state(const Json& description);
 

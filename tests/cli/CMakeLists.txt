@@ -5,7 +5,10 @@
 # (cli/make-fixtures.sh). The ibr-render and ibr-synth tests also need the fixture
 # cli.synth.fixture.data, which writes two ibr-synth scenes and display camera files into
 # synth/ there (cli/make-synth-fixtures.sh); the ibr-cut and ibr-paste tests also the fixture
-# cli.cut.fixture.data, which writes edit states into edit/ (cli/make-edit-fixtures.sh).
+# cli.cut.fixture.data, which writes edit states into edit/ (cli/make-edit-fixtures.sh); the
+# ibr-paint and ibr-relight tests the fixture cli.paint.fixture.data, which writes a teapot
+# state with three display views, its renders and broken --ops files into paint/
+# (cli/make-paint-fixtures.sh).
 # The scripts need bash, coreutils and sed only.
 #   ctest -R cli --output-on-failure
 find_program(IBR_BASH bash)
@@ -51,7 +54,7 @@ endfunction()
 
 # --- help, version, man pages ---------------------------------------------------------------
 foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste ibr-layer ibr-skin
-             ibr-view ibr-import)
+             ibr-view ibr-import ibr-paint ibr-relight)
   string(REPLACE "ibr-" "" short ${tool})
   ibr_cli_test(${short}.help check-help.sh $<TARGET_FILE:${tool}> ${tool})
   ibr_cli_test(${short}.man_options check-man-options.sh $<TARGET_FILE:${tool}>
@@ -635,3 +638,181 @@ ibr_cli_error(import.error.layer_imported_scene_changed ibr-layer 1
               [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import]]
               @OUT@/state.json -s synth/dining/scene.json -i import/changed/state.json
               -o @OUT@/state.json activate 0)
+
+# --- ibr-paint, ibr-relight: paint and light committed to reference pixels (thesis §6.2-6.3,
+# DESIGN §6.8-6.9) on synth/teapot. The fixture writes a state with the display views main,
+# side and small, their unpainted renders, a selection PNG and broken --ops files into paint/.
+add_test(NAME cli.paint.fixture.data
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/make-paint-fixtures.sh $<TARGET_FILE:ibr-view>
+                 $<TARGET_FILE:ibr-render> $<TARGET_FILE:ibr-cut> paint
+         WORKING_DIRECTORY ${IBR_CLI_DATA})
+set_tests_properties(cli.paint.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_paint
+                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 60 LABELS cli)
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_paint)
+
+foreach(case holds erase_restores eraser_ops ops_and_cmdline bucket deterministic inputs_unchanged
+             stats)
+  ibr_cli_test(paint.${case} check-paint.sh $<TARGET_FILE:ibr-paint> $<TARGET_FILE:ibr-relight>
+               $<TARGET_FILE:ibr-render> $<TARGET_FILE:ibr-info> ${case})
+endforeach()
+foreach(case add_subtract formula save_normals)
+  ibr_cli_test(relight.${case} check-paint.sh $<TARGET_FILE:ibr-paint> $<TARGET_FILE:ibr-relight>
+               $<TARGET_FILE:ibr-render> $<TARGET_FILE:ibr-info> relight_${case})
+endforeach()
+
+# ibr_cli_paint_error(NAME CODE REGEX ARGS...): ibr-paint -s synth/teapot/scene.json
+# -i paint/views.json ARGS... -o @OUT@/state.json fails with CODE and writes no state (see
+# ibr_cli_error); likewise ibr_cli_relight_error for ibr-relight. (A "#" starts a CMake comment:
+# colors are quoted.)
+function(ibr_cli_paint_error name code regex)
+  ibr_cli_error(paint.${name} ibr-paint ${code} "${regex}" @OUT@/state.json
+                -s synth/teapot/scene.json -i paint/views.json ${ARGN} -o @OUT@/state.json)
+endfunction()
+function(ibr_cli_relight_error name code regex)
+  ibr_cli_error(relight.${name} ibr-relight ${code} "${regex}" @OUT@/state.json
+                -s synth/teapot/scene.json -i paint/views.json ${ARGN} -o @OUT@/state.json)
+endfunction()
+set(IBR_CLI_BOX 60,55,100,80)
+# Usage errors (exit 2), found before any file is read.
+ibr_cli_paint_error(usage.no_drawing 2
+                    [[give drawing operations \(--stroke, --line, --box, .*--ops\) or --erase-paint with a selection]])
+ibr_cli_paint_error(usage.erase_with_stroke 2 [[--erase-paint takes a selection, not drawing operations]]
+                    --erase-paint --stroke 70,60)
+ibr_cli_paint_error(usage.erase_with_ops 2 [[--erase-paint takes a selection, not drawing operations]]
+                    --erase-paint --box ${IBR_CLI_BOX} --ops paint/ops/bad_brush.json)
+ibr_cli_paint_error(usage.erase_without_selection 2
+                    [[--erase-paint needs a selection: --box, --ellipse, --polygon, --mask or --scissors]]
+                    --erase-paint)
+ibr_cli_paint_error(usage.mask_without_erase 2 [[--mask and --scissors select for --erase-paint]]
+                    --mask paint/box.png --box ${IBR_CLI_BOX})
+ibr_cli_paint_error(usage.scissors_without_erase 2 [[--mask and --scissors select for --erase-paint]]
+                    --scissors 40,40$<SEMICOLON>100,90)
+ibr_cli_paint_error(usage.stroke_bad_point 2 [[--stroke: "1,2.3": expected "x,y.x,y.\.\.\."]]
+                    --stroke 1,2$<SEMICOLON>3)
+ibr_cli_paint_error(usage.box_three_numbers 2 [[--box: "1,2,3" is not 4 comma-separated numbers]]
+                    --box 1,2,3)
+ibr_cli_paint_error(usage.erase_zero_radius 2 [[--ellipse: radii must be positive]]
+                    --erase-paint --ellipse 80,65,0,10)
+ibr_cli_paint_error(usage.zero_radius 2 [[--ellipse: radii must be positive]]
+                    --ellipse 80,60,0,5)
+ibr_cli_paint_error(usage.save_canvas_with_erase 2 [[--save-canvas goes with drawing]]
+                    --erase-paint --box ${IBR_CLI_BOX} --save-canvas @OUT@/canvas.png)
+ibr_cli_error(paint.usage.two_stdin ibr-paint 2 [[-i and --ops cannot both read standard input]]
+              @OUT@/state.json -s synth/teapot/scene.json -i - --ops - -o @OUT@/state.json)
+ibr_cli_paint_error(error.box_outside 1 [[--box lies outside the 160x120 display view "main"]]
+                    --box 1000,1000,2000,2000)
+ibr_cli_paint_error(usage.save_canvas_format 2 [[--save-canvas must end in \.png]]
+                    --box ${IBR_CLI_BOX} --save-canvas @OUT@/canvas.jpg)
+ibr_cli_paint_error(usage.tolerance_zero 2 [[--tolerance: must be a finite number > 0]]
+                    --box ${IBR_CLI_BOX} --tolerance 0)
+ibr_cli_paint_error(usage.unknown_flag 2 [[not expected: --bogus]] --box ${IBR_CLI_BOX} --bogus)
+ibr_cli_error(paint.usage.no_output ibr-paint 2 [[--output is required]] -
+              -s synth/teapot/scene.json --box ${IBR_CLI_BOX})
+# Bad values (exit 1), as in an ops file.
+ibr_cli_paint_error(error.color_name 1
+                    [[--color: "blue" is not a color: expected "#rrggbb" \(sRGB.*\) or "r,g,b" \(linear]]
+                    --box ${IBR_CLI_BOX} --color blue)
+ibr_cli_paint_error(error.color_short_hex 1 [[--color: "#12345" is not a color]]
+                    --box ${IBR_CLI_BOX} --color "#12345")
+ibr_cli_paint_error(error.color_negative 1 [[--color: "1,-1,0" is not a color]]
+                    --box ${IBR_CLI_BOX} --color 1,-1,0)
+# (No "]" in a regex here: an unbalanced bracket stops CMake from splitting the list of args.)
+ibr_cli_paint_error(error.brush_zero 1 [[--brush must be in \(0, 4096. pixels]]
+                    --stroke 70,60 --brush 0)
+ibr_cli_paint_error(error.brush_negative 1 [[--brush must be in \(0, 4096. pixels]]
+                    --stroke 70,60 --brush -3)
+ibr_cli_paint_error(error.brush_too_large 1 [[--brush must be in \(0, 4096. pixels]]
+                    --stroke 70,60 --brush 5000)
+ibr_cli_paint_error(error.bucket_tolerance 1 [[--bucket-tolerance must be in .0, 1.]]
+                    --bucket 80,65 --bucket-tolerance 2)
+ibr_cli_paint_error(error.bucket_outside 1 [[--bucket lies outside the 160x120 display view "main"]]
+                    --bucket 500,500)
+ibr_cli_paint_error(error.eyedrop_outside 1 [[--eyedrop lies outside the 160x120 display view "main"]]
+                    --eyedrop 500,500 --stroke 70,60)
+ibr_cli_paint_error(error.ops_syntax 1 [[paint/ops/syntax\.json:2:[0-9]+: syntax error]]
+                    --ops paint/ops/syntax.json)
+ibr_cli_paint_error(error.ops_bad_brush 1 [[paint/ops/bad_brush\.json: \[1\]\.brush: must be > 0, got -1]]
+                    --ops paint/ops/bad_brush.json)
+ibr_cli_paint_error(error.ops_unknown_op 1
+                    [[paint/ops/unknown_op\.json: \[1\]\.op: unknown op "spray" \(expected stroke, line, .*\)]]
+                    --ops paint/ops/unknown_op.json)
+ibr_cli_paint_error(error.ops_unknown_field 1 [[paint/ops/unknown_field\.json: \[0\]: unknown field "colour"]]
+                    --ops paint/ops/unknown_field.json)
+ibr_cli_paint_error(error.ops_line_one_point 1
+                    [[paint/ops/line_one_point\.json: \[0\]\.points: a line needs exactly 2 points, got 1]]
+                    --ops paint/ops/line_one_point.json)
+ibr_cli_paint_error(error.ops_bad_color 1 [[paint/ops/bad_color\.json: \[0\]\.color: "red" is not a color]]
+                    --ops paint/ops/bad_color.json)
+ibr_cli_paint_error(error.ops_zero_radius 1
+                    [[paint/ops/zero_radius\.json: \[0\]\.ellipse: the radii rx, ry must be > 0]]
+                    --ops paint/ops/zero_radius.json)
+ibr_cli_paint_error(error.no_such_ops 1 [[paint/ops/nope\.json: no such file]] --ops paint/ops/nope.json)
+ibr_cli_paint_error(error.erase_box_outside 1 [[--box lies outside the 160x120 display view "main"]]
+                    --erase-paint --box 1000,1000,2000,2000)
+ibr_cli_paint_error(error.unknown_view 1 [[no display view "top" \(views: main, side, small\)]]
+                    --view top --box ${IBR_CLI_BOX})
+ibr_cli_paint_error(error.stencil_wrong_size 1
+                    [[paint/box\.png: mask is 160x120, the display view is 80x60]]
+                    --view small --stencil paint/box.png)
+ibr_cli_paint_error(error.no_such_stencil 1 [[paint/nope\.png: no such file]] --stencil paint/nope.png)
+ibr_cli_paint_error(error.canvas_folder_missing 1
+                    [[@OUT@/missing/canvas\.png: cannot write: folder does not exist]]
+                    --box ${IBR_CLI_BOX} --save-canvas @OUT@/missing/canvas.png)
+ibr_cli_error(paint.error.other_scene ibr-paint 1
+              [[paint/views\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+              @OUT@/state.json -s synth/dining/scene.json -i paint/views.json --box ${IBR_CLI_BOX}
+              -o @OUT@/state.json)
+ibr_cli_error(paint.error.output_folder_missing ibr-paint 1
+              [[@OUT@/missing/state\.json: cannot write: folder does not exist]]
+              @OUT@/missing/state.json
+              -s synth/teapot/scene.json --box ${IBR_CLI_BOX} -o @OUT@/missing/state.json)
+
+ibr_cli_relight_error(usage.add_and_subtract 2 [[give --add or --subtract]]
+                      --add --subtract --direction 0,1,0 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(usage.neither_add_nor_subtract 2 [[give --add or --subtract]]
+                      --direction 0,1,0 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(usage.no_direction 2 [[give --direction-from x,y or --direction dx,dy,dz]]
+                      --add --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(usage.both_directions 2 [[give --direction-from x,y or --direction dx,dy,dz]]
+                      --add --direction 0,1,0 --direction-from 80,60 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(usage.no_region 2
+                      [[give --stroke or a selection \(--box, --ellipse, --polygon, --mask, --scissors\)]]
+                      --add --direction 0,1,0)
+ibr_cli_relight_error(usage.stroke_and_selection 2 [[give --stroke or a selection]]
+                      --add --direction 0,1,0 --stroke 80,60 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(usage.direction_two_numbers 2 [[--direction: "0,1" is not 3 comma-separated numbers]]
+                      --add --direction 0,1 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(usage.save_normals_format 2 [[--save-normals must end in \.exr]]
+                      --add --direction 0,1,0 --box ${IBR_CLI_BOX} --save-normals @OUT@/normals.png)
+ibr_cli_error(relight.usage.no_output ibr-relight 2 [[--output is required]] -
+              -s synth/teapot/scene.json --add --direction 0,1,0 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(error.direction_from_hole 1 [[--direction-from 159,5 is a hole: no surface there]]
+                      --view side --add --direction-from 159,5 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(error.direction_from_outside 1 [[--direction-from 500,5 is outside the display view]]
+                      --add --direction-from 500,5 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(error.direction_zero 1 [[--direction must be a nonzero, finite vector]]
+                      --add --direction 0,0,0 --box ${IBR_CLI_BOX})
+ibr_cli_relight_error(error.brightness_negative 1 [[--brightness must be >= 0]]
+                      --add --direction 0,1,0 --box ${IBR_CLI_BOX} --brightness -0.5)
+ibr_cli_relight_error(error.specular_negative 1 [[--specular must be >= 0]]
+                      --add --direction 0,1,0 --box ${IBR_CLI_BOX} --specular -1)
+ibr_cli_relight_error(error.light_color 1 [[--light-color: "#12345" is not a color]]
+                      --add --direction 0,1,0 --box ${IBR_CLI_BOX} --light-color "#12345")
+ibr_cli_relight_error(error.brush_zero 1 [[--brush must be in \(0, 4096. pixels]]
+                      --add --direction 0,1,0 --stroke 80,60 --brush 0)
+ibr_cli_relight_error(error.brush_negative 1 [[--brush must be in \(0, 4096. pixels]]
+                      --add --direction 0,1,0 --stroke 80,60 --brush -3)
+ibr_cli_relight_error(error.normal_threshold_zero 1 [[--normal-threshold must be > 0]]
+                      --add --direction 0,1,0 --box ${IBR_CLI_BOX} --normal-threshold 0)
+ibr_cli_relight_error(error.stroke_outside 1 [[--stroke lies outside the 160x120 display view "main"]]
+                      --add --direction 0,1,0 --stroke 1000,1000)
+ibr_cli_relight_error(error.box_outside 1 [[--box lies outside the 160x120 display view "main"]]
+                      --add --direction 0,1,0 --box 1000,1000,2000,2000)
+ibr_cli_relight_error(error.normals_folder_missing 1
+                      [[@OUT@/missing/normals\.exr: cannot write: folder does not exist]]
+                      --add --direction 0,1,0 --box ${IBR_CLI_BOX} --save-normals @OUT@/missing/normals.exr)
+ibr_cli_error(relight.error.output_folder_missing ibr-relight 1
+              [[@OUT@/missing/state\.json: cannot write: folder does not exist]]
+              @OUT@/missing/state.json
+              -s synth/teapot/scene.json --add --direction 0,1,0 --box ${IBR_CLI_BOX}
+              -o @OUT@/missing/state.json)

@@ -1,0 +1,47 @@
+// What the display-space editing tools (ibr-cut, ibr-paint, ibr-relight) start from: the
+// workspace (-s, -i), the display view (--view), its draw list and one render of it with the
+// z-buffer (edit/classify.hpp: render_view), timed for --stats.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "edit/classify.hpp"
+#include "state/workspace.hpp"
+
+namespace ibr::tool {
+
+inline double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct ShownView {
+  Workspace work;
+  const DisplayView* view = nullptr;  // in work.state
+  DrawList list;                      // points into work
+  RenderResult shown;                 // colors the user sees, and the z-buffer
+  double ms_load = 0, ms_render = 0;
+};
+
+// Heap-allocated: the draw list points into the workspace, which must not move.
+inline Result<std::unique_ptr<ShownView>> open_and_render(const std::string& scene_path,
+                                                          const std::string& state_path,
+                                                          const std::string& view) {
+  auto t0 = std::chrono::steady_clock::now();
+  auto s = std::make_unique<ShownView>();
+  IBR_TRY(work, open_workspace(scene_path, state_path));
+  s->work = std::move(work);
+  IBR_TRY(v, find_view(s->work.state, view));
+  s->view = v;
+  IBR_TRY(list, load_draw_list(s->work.scenes, s->work.state));
+  s->list = std::move(list);
+  s->ms_load = ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  IBR_TRY(shown, render_view(s->work.state, s->list, v->camera));
+  s->shown = std::move(shown);
+  s->ms_render = ms_since(t0);
+  return s;
+}
+
+}  // namespace ibr::tool
