@@ -1,10 +1,12 @@
 #include "core/image.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -55,6 +57,8 @@ std::string lower_ext(const std::filesystem::path& p) {
   return e;
 }
 
+std::atomic<std::int64_t> g_max_image_mb{kDefaultMaxImageMB};
+
 Result<std::unique_ptr<OIIO::ImageInput>> open_input(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fail(path.string() + ": no such file");
@@ -69,6 +73,14 @@ Result<std::unique_ptr<OIIO::ImageInput>> open_input(const std::filesystem::path
     return fail(path.string() + ": image of " + std::to_string(spec.width) + "x" +
                 std::to_string(spec.height) + " pixels exceeds the limit of " +
                 std::to_string(kMaxImagePixels) + " pixels");
+  }
+  const std::int64_t bytes = std::int64_t(spec.width) * spec.height * spec.nchannels * 4;
+  const std::int64_t mb = (bytes + (1 << 20) - 1) >> 20;  // rounded up
+  if (bytes > (g_max_image_mb.load() << 20)) {
+    return fail(path.string() + ": a " + std::to_string(spec.width) + "x" +
+                std::to_string(spec.height) + "x" + std::to_string(spec.nchannels) +
+                " image needs " + std::to_string(mb) + " MB decoded, over the limit of " +
+                std::to_string(g_max_image_mb.load()) + " MB (raise it with --max-image-mb)");
   }
   return in;
 }
@@ -175,7 +187,13 @@ Status write_image(const std::filesystem::path& path, const Image& image,
   if (image.width <= 0 || image.height <= 0 || image.channels <= 0) {
     return fail(path.string() + ": cannot write an empty image");
   }
-  return write_atomically(path, [&](const std::filesystem::path& tmp) -> Status {
+  IBR_CHECK(check_writable_target(path));
+  // Encoded in memory, then written by write_file_atomic, which checks every write:
+  // OpenImageIO's PNG writer ignores a failed write (file-size limit, full disk), and the
+  // truncated file would replace the previous one.
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput proxy(encoded);
+  Status encoding = [&]() -> Status {
     auto out = OIIO::ImageOutput::create(path.string());
     if (!out) return fail(path.string() + ": cannot write: " + one_line(OIIO::geterror()));
     OIIO::ImageSpec spec(image.width, image.height, image.channels,
@@ -198,7 +216,9 @@ Status write_image(const std::filesystem::path& path, const Image& image,
         }
       }
     }
-    if (!out->open(tmp.string(), spec)) {
+    OIIO::Filesystem::IOProxy* io = &proxy;
+    spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &io);
+    if (!out->open(path.string(), spec)) {
       return fail(path.string() + ": cannot write: " + one_line(out->geterror()));
     }
     bool ok;
@@ -219,7 +239,17 @@ Status write_image(const std::filesystem::path& path, const Image& image,
     ok = out->close() && ok;
     if (!ok) return fail(path.string() + ": cannot write: " + one_line(out->geterror()));
     return {};
-  });
+  }();
+  IBR_CHECK(encoding);
+  return write_file_atomic(
+      path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
+
+void set_max_image_mb(std::int64_t mb) {
+  g_max_image_mb = mb;
+  OIIO::attribute("limits:imagesize_MB", int(std::min<std::int64_t>(mb, 1 << 30)));
+}
+
+std::int64_t max_image_mb() { return g_max_image_mb.load(); }
 
 }  // namespace ibr

@@ -41,6 +41,14 @@ struct ImageInfo {
 // Largest image accepted (width * height); bounds what a corrupt header may make us allocate.
 constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
 
+// What an image file's header may ask for, decoded (width × height × channels × 4 bytes): by
+// default 4096 MB. Checked on the header, before any pixel is allocated, so a hostile or
+// corrupt header is a refusal, not an allocation; OpenImageIO's own "limits:imagesize_MB"
+// is set to the same value. Tools raise it with --max-image-mb. Process-wide.
+constexpr std::int64_t kDefaultMaxImageMB = 4096;
+void set_max_image_mb(std::int64_t mb);
+std::int64_t max_image_mb();
+
 Result<ImageInfo> read_image_info(const std::filesystem::path& path);
 
 // Reads channel `channel` (or all channels when channel < 0) as stored: float data as is,

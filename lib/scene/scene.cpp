@@ -138,6 +138,8 @@ Result<Scene> scene_from_json(const Json& j, const fs::path& manifest,
     scene.name = root.find("name") ? root.at("name").string() : manifest.stem().string();
     scene.units = root.find("units") ? root.at("units").nonempty_string() : "m";
     JsonField comps = root.at("components");
+    if (comps.size() > kMaxComponents)
+      comps.error("more than " + std::to_string(kMaxComponents) + " components");
     if (comps.size() == 0) comps.error("a scene needs at least one component");
     fs::path base = manifest.parent_path();
     std::set<std::string> names;

@@ -19,6 +19,7 @@
 namespace ibr {
 
 constexpr int kSceneVersion = 1;
+constexpr std::size_t kMaxComponents = 4096;  // per manifest, and per state
 
 // One reference image as the manifest describes it; no pixels.
 struct ComponentInfo {

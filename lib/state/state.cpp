@@ -156,6 +156,8 @@ Result<State> parse_state(const Json& j, const std::string& source,
       s.scenes.push_back({p.generic_string(), f.at("fingerprint").nonempty_string()});
     }
     JsonField comps = root.at("components");
+    if (comps.size() > kMaxComponents)
+      comps.error("more than " + std::to_string(kMaxComponents) + " components");
     std::set<std::string> names;
     for (std::size_t k = 0; k < comps.size(); ++k) {
       JsonField f = comps.at(k);
@@ -178,6 +180,8 @@ Result<State> parse_state(const Json& j, const std::string& source,
       s.components.push_back(c);
     }
     JsonField layers = root.at("layers");
+    if (layers.size() > kMaxLayers)
+      layers.error("more than " + std::to_string(kMaxLayers) + " layers");
     if (layers.size() == 0) layers.error("a state needs at least one layer");
     for (std::size_t k = 0; k < layers.size(); ++k) {
       JsonField f = layers.at(k);
@@ -185,6 +189,8 @@ Result<State> parse_state(const Json& j, const std::string& source,
       Layer l;
       l.name = f.at("name").nonempty_string();
       JsonField subs = f.at("sublayers");
+      if (subs.size() > kMaxLayers)
+        subs.error("more than " + std::to_string(kMaxLayers) + " sublayers");
       for (std::size_t q = 0; q < subs.size(); ++q)
         l.sublayers.push_back(parse_sublayer(subs.at(q), s));
       s.layers.push_back(std::move(l));
@@ -197,6 +203,8 @@ Result<State> parse_state(const Json& j, const std::string& source,
     }
     s.active_layer = std::uint32_t(active);
     JsonField views = root.at("views");
+    if (views.size() > kMaxLayers)
+      views.error("more than " + std::to_string(kMaxLayers) + " views");
     if (views.size() == 0) views.error("a state needs at least one display view");
     std::set<std::string> view_names;
     for (std::size_t k = 0; k < views.size(); ++k) {

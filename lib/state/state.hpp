@@ -26,6 +26,9 @@
 namespace ibr {
 
 constexpr int kStateVersion = 1;
+// What a state may hold (and kMaxComponents, scene/scene.hpp): beyond these counts a file is
+// refused, so a hostile one cannot make a tool allocate per component x sublayer without bound.
+constexpr std::size_t kMaxLayers = 65536;
 
 // In memory a scene's path is usable from the working directory; in the file it is relative
 // to the state file's folder (to the working directory for standard input and output), so a

@@ -340,6 +340,8 @@ ibr_cli_render_error(error.output_folder_missing 1
                      @OUT@/missing/out.png -o @OUT@/missing/out.png)
 ibr_cli_render_error(error.output_is_folder 1 [[synth/folder\.png: cannot write: is a folder]] -
                      -o synth/folder.png)
+ibr_cli_render_error(usage.max_image_mb_zero 2 [[--max-image-mb: Value 0 not in range]] @OUT@/out.png
+                     --max-image-mb 0 -o @OUT@/out.png)
 ibr_cli_render_error(error.disable_unknown 1
                      [[--disable: no component named "ref9" \(components: ref0, ref1\)]] @OUT@/out.png
                      --disable ref0,ref9 -o @OUT@/out.png)

@@ -73,6 +73,23 @@ TEST(Image, FailedWriteLeavesTargetAndNoTemporary) {
   }
 }
 
+// A header that asks for more than --max-image-mb is refused before its pixels are read.
+TEST(Image, HeadersOverTheSizeLimitAreRefused) {
+  Image img(1024, 512, 4, 0.5f);  // 8 MB decoded
+  ASSERT_TRUE(write_image(scratch("big.exr"), img));
+  set_max_image_mb(7);
+  auto r = read_image_raw(scratch("big.exr"));
+  set_max_image_mb(kDefaultMaxImageMB);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("big.exr: a 1024x512x4 image needs 8 MB decoded, over the "
+                                   "limit of 7 MB (raise it with --max-image-mb)"),
+            std::string::npos)
+      << r.error().message;
+  set_max_image_mb(8);
+  EXPECT_TRUE(read_image_raw(scratch("big.exr")));
+  set_max_image_mb(kDefaultMaxImageMB);
+}
+
 TEST(Image, UnreadableAndMissingFilesAreNamed) {
   auto missing = read_image_info("scratch/nope.png");
   ASSERT_FALSE(missing);

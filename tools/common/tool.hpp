@@ -4,10 +4,13 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <string>
 
+#include "core/image.hpp"
+#include "core/file_io.hpp"
 #include "core/result.hpp"
 
 namespace ibr::tool {
@@ -30,8 +33,24 @@ inline int usage_error(const std::string& tool, const std::string& msg) {
   return kUsage;
 }
 
-// Parses argv; returns -1 to continue, else the exit code (0 after --help/--version).
+// The limit of lib/core/image.hpp (what an image header may ask for), set by every tool.
+inline std::int64_t& max_image_mb_option() {
+  static std::int64_t mb = kDefaultMaxImageMB;
+  return mb;
+}
+
+// What every tool does first: a write beyond the file-size limit (ulimit -f) fails with
+// EFBIG, reported as an error, instead of killing the tool with SIGXFSZ; SIGINT, SIGTERM and
+// SIGHUP remove the temporary file of a write in progress before the tool dies.
+inline void setup_process() {
+  std::signal(SIGXFSZ, SIG_IGN);
+  ibr::remove_temp_files_on_signals();
+}
+
+// Parses argv (after setup_process()); returns -1 to continue, else the exit code (0 after
+// --help/--version).
 inline int parse(CLI::App& app, int argc, char** argv) {
+  setup_process();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -44,11 +63,16 @@ inline int parse(CLI::App& app, int argc, char** argv) {
     std::string what = e.what();
     return usage_error(app.get_name(), what);
   }
+  set_max_image_mb(max_image_mb_option());
   return -1;
 }
 
+// --version, and --max-image-mb (DESIGN §10: bound what untrusted headers may ask for).
 inline void add_version(CLI::App& app) {
   app.set_version_flag("--version", kVersion);
+  app.add_option("--max-image-mb", max_image_mb_option(),
+                 "refuse images that decode to more than this many MB (default 4096)")
+      ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 30));
 }
 
 // A finite number > 0 (CLI::PositiveNumber lets NaN and infinity through and prints its
