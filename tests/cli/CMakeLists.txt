@@ -68,6 +68,9 @@ foreach(tool ibr-layer ibr-view)
 endforeach()
 ibr_cli_test(man.groff check-man-groff.sh ${PROJECT_SOURCE_DIR}/man)
 set_tests_properties(cli.man.groff PROPERTIES SKIP_RETURN_CODE 77)
+# docs/errors.md (scripts/errors-doc) lists every error test below.
+ibr_cli_test(errors_doc check-errors-doc.sh ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR}
+             ${PROJECT_SOURCE_DIR}/docs/errors.md)
 
 # --- ibr-scene: conversions and --check ------------------------------------------------------
 foreach(format transforms colmap list)

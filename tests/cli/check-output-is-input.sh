@@ -24,5 +24,8 @@ for input in "$dir/list/list.txt" "$dir/transforms/transforms.json"; do
     { show "$scratch"; fail "expected one 'ibr-scene: error: ' line"; }
   [[ $(md5sum <"$input") == "$sum" ]] || fail "$input was overwritten"
   no_temp_files "${input%/*}"
+  if [[ -n ${IBR_ERRORS_LOG:-} && $mode == --from-list ]]; then  # scripts/errors-doc
+    printf '%s\t1\t%s\n' scene.error.output_is_input "$(head -n 1 "$scratch/stderr")" >>"$IBR_ERRORS_LOG"
+  fi
 done
 echo "ok: no conversion writes over its input"

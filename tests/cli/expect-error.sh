@@ -9,7 +9,8 @@
 #   - OUTPUT (the path the command was asked to write; "-" for none) does not exist
 #     afterwards, and its folder holds no temporary file ".*.tmp*".
 # --fresh DIR empties (or creates) DIR before running, so each test starts from a clean
-# output folder.
+# output folder. With IBR_ERRORS_LOG set, a passing case appends "NAME<TAB>CODE<TAB>LINE" to
+# that file (NAME = DIR's last component; scripts/errors-doc).
 set -uo pipefail
 
 code=1
@@ -79,3 +80,7 @@ if [[ ${#problems[@]} -gt 0 ]]; then
   exit 1
 fi
 echo "ok: ${lines[0]}"
+# scripts/errors-doc collects every case for docs/errors.md: test name, exit status, message.
+if [[ -n ${IBR_ERRORS_LOG:-} && -n $fresh ]]; then
+  printf '%s\t%s\t%s\n' "${fresh##*/}" "$code" "${lines[0]}" >>"$IBR_ERRORS_LOG"
+fi
