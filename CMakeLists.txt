@@ -18,6 +18,14 @@ option(IBR_WERROR "Treat warnings as errors" OFF)
 if(IBR_WERROR)
   add_compile_options(-Werror)
 endif()
+# Address + undefined-behaviour sanitizers (g++), for scripts/test-sanitize (build-asan/): every
+# library, tool and test is instrumented; an undefined-behaviour report aborts the program.
+option(IBR_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(IBR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(PkgConfig REQUIRED)
 # find_package(OpenImageIO CONFIG) breaks the generate step on Debian 12 (see DESIGN §10).
@@ -29,6 +37,15 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
+# libFuzzer targets with AddressSanitizer and UndefinedBehaviorSanitizer (clang), for
+# scripts/fuzz (build-fuzz/): the libraries they need and the targets only (fuzz/CMakeLists.txt).
+option(IBR_FUZZ "Build the libFuzzer targets in fuzz/ (clang only) instead of the tree" OFF)
+if(IBR_FUZZ)
+  enable_testing()  # fuzz.*.short (ctest -L fuzz)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(tools)
 
@@ -37,4 +54,5 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
   add_subdirectory(bench)  # uses the test scenes
+  add_subdirectory(fuzz)   # replays of the fuzz corpora (fuzz.*.replay)
 endif()

@@ -13,7 +13,8 @@ target_link_libraries(make-analytic-scene PRIVATE ibr_testdata)
 
 # Unit tests: one GoogleTest binary per library module, named after it.
 include(GoogleTest)
-foreach(t test_json_io test_image test_camera test_warp test_scene test_importers test_synth)
+foreach(t test_json_io test_file_io test_image test_camera test_warp test_scene test_importers
+          test_synth)
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE ibr_testdata GTest::gtest_main)
   gtest_discover_tests(${t} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
@@ -54,3 +55,16 @@ gtest_discover_tests(test_synth_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_
 
 # End-to-end tests of the real executables.
 include(cli/CMakeLists.txt)
+
+# Sanitized builds (IBR_SANITIZE, scripts/test-sanitize) run 2-4x slower: every test gets 4x
+# its time limit (the GoogleTest cases keep ctest's default, 1500 s).
+if(IBR_SANITIZE)
+  get_property(ibr_all_tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS ibr_all_tests)
+    get_test_property(${t} TIMEOUT timeout)
+    if(timeout)
+      math(EXPR timeout "${timeout} * 4")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${timeout})
+    endif()
+  endforeach()
+endif()

@@ -22,12 +22,14 @@ $(TEAPOT):
 
 # Object masks from the ground truth of each scene's main view (its first reference camera,
 # exported as a camera file): everything but the ground (and the teapot scene's wall).
-$(OUT)/teapot-mask.png: $(TEAPOT)
-	$(BIN)/ibr-view -s $(TEAPOT) -o $(OUT)/teapot-main.json export
-	$(BIN)/ibr-synth teapot --render $(OUT)/teapot-main.json --without ground,wall -o $@
-$(OUT)/statue-mask.png: $(STATUE)
-	$(BIN)/ibr-view -s $(STATUE) -o $(OUT)/statue-main.json export
-	$(BIN)/ibr-synth statue --render $(OUT)/statue-main.json --without ground -o $@
+$(OUT)/teapot-main.json: $(TEAPOT)
+	$(BIN)/ibr-view -s $(TEAPOT) -o $@ export
+$(OUT)/statue-main.json: $(STATUE)
+	$(BIN)/ibr-view -s $(STATUE) -o $@ export
+$(OUT)/teapot-mask.png: $(OUT)/teapot-main.json
+	$(BIN)/ibr-synth teapot --render $< --without ground,wall -o $@
+$(OUT)/statue-mask.png: $(OUT)/statue-main.json
+	$(BIN)/ibr-synth statue --render $< --without ground -o $@
 
 # The teapot alone: cut it, paste it as its own layer, delete the rest of its scene.
 $(OUT)/teapot-only.json: $(OUT)/teapot-mask.png

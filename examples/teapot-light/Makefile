@@ -16,13 +16,14 @@ $(TEAPOT):
 $(DINING):
 	$(BIN)/ibr-synth dining -o $(OUT)/dining --views 3 -q
 
-# Ground-truth masks of the main view (the first reference camera, exported as a camera file).
-$(OUT)/spout-mask.png: $(TEAPOT)
-	$(BIN)/ibr-view -s $(TEAPOT) -o $(OUT)/teapot-main.json export
-	$(BIN)/ibr-synth teapot --render $(OUT)/teapot-main.json --without ground,wall,body,lid,handle -o $@
-$(OUT)/teapot-mask.png: $(TEAPOT)
-	$(BIN)/ibr-view -s $(TEAPOT) -o $(OUT)/teapot-main.json export
-	$(BIN)/ibr-synth teapot --render $(OUT)/teapot-main.json --without ground,wall -o $@
+# Ground-truth masks of the main view (the first reference camera, exported as a camera file
+# by one rule of its own: with make -j, two rules writing it would race).
+$(OUT)/teapot-main.json: $(TEAPOT)
+	$(BIN)/ibr-view -s $(TEAPOT) -o $@ export
+$(OUT)/spout-mask.png: $(OUT)/teapot-main.json
+	$(BIN)/ibr-synth teapot --render $< --without ground,wall,body,lid,handle -o $@
+$(OUT)/teapot-mask.png: $(OUT)/teapot-main.json
+	$(BIN)/ibr-synth teapot --render $< --without ground,wall -o $@
 
 # Fig. 6.3: the spout painted red in the main view, and a second display view to see it from.
 $(OUT)/painted.json: $(OUT)/spout-mask.png

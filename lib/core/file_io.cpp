@@ -1,9 +1,12 @@
 #include "core/file_io.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -28,7 +31,105 @@ fs::path temp_path_for(const fs::path& path) {
   return dir.empty() ? fs::path(name) : dir / name;
 }
 
+// The temporary files of writes in progress, for the signal handler: fixed slots, so the
+// handler reads them without locks or allocation. A write that finds no free slot (more than
+// kTempSlots at once, or a path longer than the slot) is simply not cleaned up on a signal.
+constexpr int kTempSlots = 8;
+struct TempSlot {
+  std::atomic<bool> claimed{false};
+  std::atomic<bool> ready{false};
+  char path[4096];
+};
+TempSlot g_temp_slots[kTempSlots];
+
+int register_temp(const fs::path& tmp) {
+  const std::string& p = tmp.native();
+  if (p.size() >= sizeof g_temp_slots[0].path) return -1;
+  for (int k = 0; k < kTempSlots; ++k) {
+    bool expected = false;
+    if (g_temp_slots[k].claimed.compare_exchange_strong(expected, true)) {
+      std::memcpy(g_temp_slots[k].path, p.c_str(), p.size() + 1);
+      g_temp_slots[k].ready.store(true);
+      return k;
+    }
+  }
+  return -1;
+}
+
+void unregister_temp(int slot) {
+  if (slot < 0) return;
+  g_temp_slots[slot].ready.store(false);
+  g_temp_slots[slot].claimed.store(false);
+}
+
+// SIGINT, SIGTERM, SIGHUP: remove the temporary files of the writes in progress, then die of
+// the signal as if no handler were installed (async-signal-safe: unlink, signal, raise).
+extern "C" void remove_temps_and_reraise(int sig) {
+  for (TempSlot& s : g_temp_slots) {
+    if (s.ready.load()) ::unlink(s.path);
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+// A leftover of an earlier write of the same target, ".<stem>.tmp<PID><ext>", whose writer
+// process no longer exists (it was killed by SIGKILL, crashed, or the machine went down), is
+// removed before a new write; the PID in the name tells it from a write in progress.
+void remove_stale_temps(const fs::path& path) {
+  fs::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  std::string prefix(".");  // (not "." + ...: g++ 12 warns wrongly, -Wrestrict)
+  prefix.append(path.stem().string());
+  prefix.append(".tmp");
+  const std::string ext = path.extension().string();
+  std::error_code ec;
+  fs::directory_iterator it(dir, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() + ext.size() || !name.starts_with(prefix) ||
+        !name.ends_with(ext)) {
+      continue;
+    }
+    const std::string digits =
+        name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const long pid = std::stol(digits);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
+}
+
+// Flushes a written file to the disk, so the rename never publishes a file whose data a
+// crash could still lose.
+Status sync_file(const fs::path& tmp, const fs::path& path) {
+  int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return fail(path.string() + ": cannot write: " + errno_text());
+  if (::fsync(fd) != 0) {
+    std::string why = errno_text();
+    ::close(fd);
+    return fail(path.string() + ": cannot write: " + why);
+  }
+  ::close(fd);
+  return {};
+}
+
 }  // namespace
+
+void remove_temp_files_on_signals() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    // A signal the caller's parent ignores (nohup, a background job's SIGINT) stays ignored.
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    struct sigaction sa {};
+    sa.sa_handler = remove_temps_and_reraise;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
 
 Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes) {
   if (path == "-") {
@@ -71,18 +172,24 @@ Status check_writable_target(const fs::path& path) {
 Status write_atomically(const fs::path& path,
                         const std::function<Status(const fs::path&)>& write_to) {
   IBR_CHECK(check_writable_target(path));
+  remove_stale_temps(path);
   fs::path tmp = temp_path_for(path);
+  const int slot = register_temp(tmp);
   Status s = write_to(tmp);
+  if (s) s = sync_file(tmp, path);
   std::error_code ec;
   if (!s) {
     fs::remove(tmp, ec);
+    unregister_temp(slot);
     return s;
   }
   fs::rename(tmp, path, ec);
   if (ec) {
     fs::remove(tmp, ec);
+    unregister_temp(slot);
     return fail(path.string() + ": cannot write: " + ec.message());
   }
+  unregister_temp(slot);
   return {};
 }
 

@@ -2,6 +2,11 @@
 // Atomic write = write a temporary file in the target's folder, flush it, rename it over the
 // target. A failure at any point leaves the previous target untouched and removes the
 // temporary file; no other path is ever written.
+// The temporary file is ".<stem>.tmp<PID><ext>" (target "a/out.json": "a/.out.tmp123.json").
+// Only a process that dies without running any code (SIGKILL, a crash, a power loss) can
+// leave one behind (SIGINT, SIGTERM and SIGHUP remove it, once remove_temp_files_on_signals()
+// was called); the next write of the same target removes such a leftover when no process of
+// that PID exists.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +32,11 @@ Status write_file_atomic(const fs::path& path, std::string_view bytes);
 // extension (OpenImageIO) still pick the right one.
 Status write_atomically(const fs::path& path,
                         const std::function<Status(const fs::path&)>& write_to);
+
+// Installs handlers of SIGINT, SIGTERM and SIGHUP that remove the temporary files of the
+// atomic writes in progress and then end the process by the signal, as without a handler
+// (signals the process inherited as ignored stay ignored). For programs (the tools call it).
+void remove_temp_files_on_signals();
 
 // Fails with "<path>: cannot write: folder does not exist" (or is not writable) before any
 // work starts, so a long command fails fast and writes nothing.

@@ -102,6 +102,38 @@ std::string dump_json(const Json& j) {
   return j.dump(2) + "\n";
 }
 
+bool is_utf8(std::string_view s) {
+  for (std::size_t k = 0; k < s.size();) {
+    const unsigned char c = s[k];
+    // Length and the range of the second byte (RFC 3629, table 3-7 of Unicode).
+    std::size_t n;
+    unsigned char lo = 0x80, hi = 0xbf;
+    if (c < 0x80) {
+      ++k;
+      continue;
+    } else if (c >= 0xc2 && c <= 0xdf) {
+      n = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      n = 3;
+      if (c == 0xe0) lo = 0xa0;  // overlong
+      if (c == 0xed) hi = 0x9f;  // surrogates
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      n = 4;
+      if (c == 0xf0) lo = 0x90;  // overlong
+      if (c == 0xf4) hi = 0x8f;  // past U+10FFFF
+    } else {
+      return false;
+    }
+    if (s.size() - k < n) return false;
+    for (std::size_t q = 1; q < n; ++q) {
+      const unsigned char b = s[k + q];
+      if (b < (q == 1 ? lo : 0x80) || b > (q == 1 ? hi : 0xbf)) return false;
+    }
+    k += n;
+  }
+  return true;
+}
+
 std::string JsonField::where() const {
   return path_.empty() ? source_ : source_ + ": " + path_;
 }

@@ -30,8 +30,14 @@ Result<Json> parse_json(std::string_view text, const std::string& source, JsonLi
 // Reads and parses a file ("-" reads standard input).
 Result<Json> read_json_file(const std::filesystem::path& path, JsonLimits limits = {});
 
-// Deterministic text form of a document, with a final newline.
+// Deterministic text form of a document, with a final newline. Every string in `j` must be
+// valid UTF-8 (nlohmann throws otherwise): what parse_json gives always is; text from other
+// files (importers) is checked with is_utf8 first.
 std::string dump_json(const Json& j);
+
+// True when `s` is valid UTF-8 (no overlong forms, surrogates or code points past U+10FFFF), so
+// it can be a JSON string.
+bool is_utf8(std::string_view s);
 
 // Typed, checked access into a parsed document. Every failure throws ErrorException with
 // "<source>: <path>: <what>" (for use inside parsers that convert to Result at their API

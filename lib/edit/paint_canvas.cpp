@@ -9,6 +9,7 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -278,7 +279,9 @@ Result<glm::vec3> parse_color(const std::string& text) {
     while (e > b && text[e - 1] == ' ') --e;
     double v = 0;
     const auto [ptr, ec] = std::from_chars(text.data() + b, text.data() + e, v);
-    if (b == e || ec != std::errc() || ptr != text.data() + e || !std::isfinite(v) || !(v >= 0))
+    // Colors are float: a value past the largest float would become infinite.
+    if (b == e || ec != std::errc() || ptr != text.data() + e || !std::isfinite(v) || !(v >= 0) ||
+        v > std::numeric_limits<float>::max())
       return bad();
     c[k] = float(v);
     start = comma + 1;

@@ -29,7 +29,7 @@ constexpr double kMaxBrush = 4096;                   // pixels of diameter
 constexpr std::size_t kMaxStrokePoints = 1'000'000;  // points of one stroke, shape or polygon
 
 // "#rrggbb" (sRGB bytes, either case, decoded with srgb_to_linear) or "r,g,b" (three finite
-// linear values >= 0). Anything else is an error naming the text and both accepted forms (the
+// linear values >= 0, at most the largest float). Anything else is an error naming the text and both accepted forms (the
 // caller prefixes the option or field: "--color: ...").
 Result<glm::vec3> parse_color(const std::string& text);
 

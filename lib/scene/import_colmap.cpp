@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -13,11 +14,6 @@ namespace ibr {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ColmapCamera {
-  int width = 0, height = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-};
 
 // Lines of a COLMAP text file with their 1-based numbers, comments ('#') removed; blank
 // lines are kept because images.txt's second line of a record may be empty.
@@ -54,7 +50,8 @@ double finite_number(std::istringstream& in, const std::string& where, const cha
   return v;
 }
 
-std::map<long long, ColmapCamera> parse_cameras(const fs::path& path, const std::string& text) {
+std::map<long long, ColmapCamera> parse_cameras(const std::string& source,
+                                                const std::string& text) {
   std::map<long long, ColmapCamera> cams;
   for (const auto& [n, line] : text_lines(text)) {
     if (blank(line)) continue;
@@ -63,9 +60,9 @@ std::map<long long, ColmapCamera> parse_cameras(const fs::path& path, const std:
     std::string model;
     ColmapCamera c;
     if (!(in >> id >> model >> c.width >> c.height)) {
-      throw_error(at_line(path, n) + ": expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS...");
+      throw_error(at_line(source, n) + ": expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS...");
     }
-    std::string where = at_line(path, n);
+    std::string where = at_line(source, n);
     if (model == "PINHOLE") {
       c.fx = finite_number(in, where, "fx");
       c.fy = finite_number(in, where, "fy");
@@ -80,8 +77,52 @@ std::map<long long, ColmapCamera> parse_cameras(const fs::path& path, const std:
     if (!cams.emplace(id, c).second)
       throw_error(where + ": duplicate CAMERA_ID " + std::to_string(id));
   }
-  if (cams.empty()) throw_error(path.string() + ": no cameras");
+  if (cams.empty()) throw_error(source + ": no cameras");
   return cams;
+}
+
+std::vector<ColmapImage> parse_images(const std::string& source, const std::string& text) {
+  std::vector<ColmapImage> images;
+  auto lines = text_lines(text);
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const auto& [n, line] = lines[k];
+    if (blank(line)) continue;
+    ++k;  // the POINTS2D line that follows each image line
+    std::istringstream s(line);
+    std::string where = at_line(source, n);
+    long long image_id;
+    double q[4], t[3];
+    ColmapImage im;
+    im.line = n;
+    if (!(s >> image_id))
+      throw_error(where + ": expected IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME");
+    for (double& v : q) v = finite_number(s, where, "the quaternion");
+    for (double& v : t) v = finite_number(s, where, "the translation");
+    if (!(s >> im.camera_id >> im.name))
+      throw_error(where + ": expected CAMERA_ID NAME after the pose");
+    // The name becomes a JSON string and a file name (which a NUL byte would cut short).
+    if (!is_utf8(im.name) || im.name.find('\0') != std::string::npos)
+      throw_error(where + ": NAME must be UTF-8 text without NUL bytes");
+    // Normalized after scaling by the largest component: squares of 1e200 would overflow to
+    // an infinite norm and the rotation become the identity.
+    const double big = std::max({std::abs(q[0]), std::abs(q[1]), std::abs(q[2]), std::abs(q[3])});
+    for (double& v : q) v = big > 0 ? v / big : 0.0;
+    const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!(big * qn > 1e-12)) throw_error(where + ": zero quaternion");
+    double w = q[0] / qn, x = q[1] / qn, y = q[2] / qn, z = q[3] / qn;
+    // camera_from_world rotation of the Hamilton quaternion (w, x, y, z), rows.
+    glm::dmat3 R =
+        mat3_from_rows({{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                        {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                        {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}});
+    glm::dmat3 Rt = glm::transpose(R);
+    glm::dvec3 eye = -(Rt * glm::dvec3(t[0], t[1], t[2]));
+    im.world_from_camera = glm::dmat4(Rt);
+    im.world_from_camera[3] = glm::dvec4(eye, 1.0);
+    images.push_back(std::move(im));
+  }
+  if (images.empty()) throw_error(source + ": no images");
+  return images;
 }
 
 fs::path find_depth(const fs::path& dir, const std::string& name) {
@@ -96,6 +137,24 @@ fs::path find_depth(const fs::path& dir, const std::string& name) {
 }
 
 }  // namespace
+
+Result<std::map<long long, ColmapCamera>> parse_colmap_cameras(const std::string& text,
+                                                               const std::string& source) {
+  try {
+    return parse_cameras(source, text);
+  } catch (const ErrorException& e) {
+    return std::unexpected(e.error);
+  }
+}
+
+Result<std::vector<ColmapImage>> parse_colmap_images(const std::string& text,
+                                                     const std::string& source) {
+  try {
+    return parse_images(source, text);
+  } catch (const ErrorException& e) {
+    return std::unexpected(e.error);
+  }
+}
 
 Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_manifest) {
   fs::path cam_path = in.sparse_dir / "cameras.txt", img_path = in.sparse_dir / "images.txt";
@@ -113,37 +172,16 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
   Json components = Json::array();
   fs::path out_dir = out_manifest.parent_path();
   try {
-    auto cams = parse_cameras(cam_path, cam_text);
-    auto lines = text_lines(img_text);
+    auto cams = parse_cameras(cam_path.string(), cam_text);
+    auto images = parse_images(img_path.string(), img_text);
     std::set<std::string> names;
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      const auto& [n, line] = lines[k];
-      if (blank(line)) continue;
-      ++k;  // the POINTS2D line that follows each image line
-      std::istringstream s(line);
-      std::string where = at_line(img_path, n);
-      long long image_id, cam_id;
-      double q[4], t[3];
-      std::string name;
-      if (!(s >> image_id))
-        throw_error(where + ": expected IMAGE_ID QW QX QY QZ TX TY TZ CAMERA_ID NAME");
-      for (double& v : q) v = finite_number(s, where, "the quaternion");
-      for (double& v : t) v = finite_number(s, where, "the translation");
-      if (!(s >> cam_id >> name)) throw_error(where + ": expected CAMERA_ID NAME after the pose");
+    for (const ColmapImage& im : images) {
+      const std::string where = at_line(img_path, im.line);
+      const std::string& name = im.name;
+      const long long cam_id = im.camera_id;
       auto cam = cams.find(cam_id);
       if (cam == cams.end()) throw_error(where + ": unknown CAMERA_ID " + std::to_string(cam_id));
-      double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-      if (!(qn > 1e-12)) throw_error(where + ": zero quaternion");
-      double w = q[0] / qn, x = q[1] / qn, y = q[2] / qn, z = q[3] / qn;
-      // camera_from_world rotation of the Hamilton quaternion (w, x, y, z), rows.
-      glm::dmat3 R =
-          mat3_from_rows({{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-                          {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-                          {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}});
-      glm::dmat3 Rt = glm::transpose(R);
-      glm::dvec3 eye = -(Rt * glm::dvec3(t[0], t[1], t[2]));
-      glm::dmat4 world_from_camera(Rt);
-      world_from_camera[3] = glm::dvec4(eye, 1.0);
+      const glm::dmat4& world_from_camera = im.world_from_camera;
 
       const ColmapCamera& c = cam->second;
       fs::path color = image_dir / name;
@@ -180,7 +218,6 @@ Result<Json> manifest_from_colmap(const ColmapImport& in, const fs::path& out_ma
       if (in.depth_scale != 1.0) comp["depth_scale"] = in.depth_scale;
       components.push_back(std::move(comp));
     }
-    if (components.empty()) throw_error(img_path.string() + ": no images");
   } catch (const ErrorException& e) {
     return std::unexpected(e.error);
   }

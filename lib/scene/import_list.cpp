@@ -11,22 +11,43 @@ namespace ibr {
 
 namespace fs = std::filesystem;
 
-Result<Json> manifest_from_list(const fs::path& list, const fs::path& out_manifest) {
-  IBR_TRY(text, read_text_file(list, 64u << 20));
-  fs::path base = list.parent_path(), out_dir = out_manifest.parent_path();
-  Json components = Json::array();
-  std::set<std::string> names;
+Result<std::vector<ListEntry>> parse_list(const std::string& text, const std::string& source) {
+  std::vector<ListEntry> entries;
   std::istringstream in(text);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
-    std::string where = list.string() + ":" + std::to_string(n);
     if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
     std::istringstream s(line);
-    std::string image, depthcam, extra;
-    if (!(s >> image)) continue;  // blank or comment line
-    if (!(s >> depthcam) || (s >> extra)) {
-      return fail(where + ": expected two paths: IMAGE DEPTH_CAMERA_EXR");
+    ListEntry e;
+    e.line = n;
+    std::string extra;
+    if (!(s >> e.image)) continue;  // blank or comment line
+    if (!(s >> e.depth_camera) || (s >> extra)) {
+      return fail(source + ":" + std::to_string(n) +
+                  ": expected two paths: IMAGE DEPTH_CAMERA_EXR");
     }
+    // The paths become JSON strings and file names (which a NUL byte would cut short).
+    for (const std::string& p : {e.image, e.depth_camera}) {
+      if (!is_utf8(p) || p.find('\0') != std::string::npos) {
+        return fail(source + ":" + std::to_string(n) +
+                    ": paths must be UTF-8 text without NUL bytes");
+      }
+    }
+    entries.push_back(std::move(e));
+  }
+  if (entries.empty()) return fail(source + ": lists no image");
+  return entries;
+}
+
+Result<Json> manifest_from_list(const fs::path& list, const fs::path& out_manifest) {
+  IBR_TRY(text, read_text_file(list, 64u << 20));
+  IBR_TRY(entries, parse_list(text, list.string()));
+  fs::path base = list.parent_path(), out_dir = out_manifest.parent_path();
+  Json components = Json::array();
+  std::set<std::string> names;
+  for (const ListEntry& entry : entries) {
+    std::string where = list.string() + ":" + std::to_string(entry.line);
+    const std::string &image = entry.image, &depthcam = entry.depth_camera;
     fs::path color = base / image, depth = base / depthcam;
     IBR_TRY(cinfo, read_image_info(color));
     auto info = read_image_info(depth);
@@ -56,7 +77,6 @@ Result<Json> manifest_from_list(const fs::path& list, const fs::path& out_manife
                               {"depth_kind", "range"},
                               {"camera", {{"eyep", {e.x, e.y, e.z}}, {"P", rows_of(Pm)}}}});
   }
-  if (components.empty()) return fail(list.string() + ": lists no image");
   Json out{{"ibr_scene", kSceneVersion},
            {"name", list.stem().string()},
            {"units", "m"},

@@ -43,7 +43,7 @@ Result<ColmapHeader> read_colmap_header(const std::string& bytes, std::size_t fi
     *f = std::stoll(bytes.substr(pos, amp - pos));
     pos = amp + 1;
   }
-  if (h.width <= 0 || h.height <= 0 || h.channels != 1 || h.width * h.height > kMaxImagePixels) {
+  if (h.width <= 0 || h.height <= 0 || h.channels != 1 || h.width > kMaxImagePixels / h.height) {
     return fail(path.string() + ": COLMAP depth map has unsupported size " +
                 std::to_string(h.width) + "x" + std::to_string(h.height) + "x" +
                 std::to_string(h.channels));

@@ -100,6 +100,7 @@ Result<Mask> decode_mask(const std::string& text, int width, int height) {
       continue;
     }
     if (run == 0 && runs > 0) return fail("mask: empty run after the first");
+    if (byte == 0 && shift > 7) return fail("mask: run length not in its shortest form");
     if (run > n - mask.size()) {
       return fail("mask: runs exceed the image's " + std::to_string(n) + " pixels");
     }
@@ -113,6 +114,10 @@ Result<Mask> decode_mask(const std::string& text, int width, int height) {
     return fail("mask: runs cover " + std::to_string(mask.size()) + " of the image's " +
                 std::to_string(n) + " pixels");
   }
+  // One text per mask (encode_mask's): every pixel off or on is "none" or "all".
+  if (runs == 1 || (runs == 2 && mask[0] != 0))
+    return fail("mask: every pixel is " + std::string(mask[0] ? "on" : "off") + ": write \"" +
+                (mask[0] ? "all" : "none") + "\"");
   return mask;
 }
 

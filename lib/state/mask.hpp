@@ -20,7 +20,9 @@ using Mask = std::vector<std::uint8_t>;  // width * height bytes, nonzero = on
 std::string encode_mask(const Mask& mask);
 
 // Decodes `text` for a width x height image; refuses unknown forms, bad base64, truncated
-// varints, zero-length runs after the first, and runs that do not sum to width * height.
+// varints, zero-length runs after the first, runs that do not sum to width * height, and every
+// other text that encode_mask does not write (varints longer than needed, "rle:" for a mask all
+// on or all off), so a mask that decodes re-encodes to the same text.
 Result<Mask> decode_mask(const std::string& text, int width, int height);
 
 // RFC 4648 base64 without padding (masks and paint colors); decoding errors start with `what`.

@@ -169,7 +169,7 @@ Result<State> parse_state(const Json& j, const std::string& source,
       c.name = f.at("name").nonempty_string();
       c.component = f.has("component") ? f.at("component").nonempty_string() : c.name;
       long long w = f.at("width").integer(), h = f.at("height").integer();
-      if (w <= 0 || h <= 0 || w * h > kMaxImagePixels) f.error("bad component size");
+      if (w <= 0 || h <= 0 || w > kMaxImagePixels / h) f.error("bad component size");
       c.width = int(w), c.height = int(h);
       if (!names.insert(c.name).second) f.at("name").error("duplicate component name");
       for (const ComponentRef& e : s.components) {

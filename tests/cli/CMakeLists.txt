@@ -821,3 +821,44 @@ ibr_cli_error(relight.error.output_folder_missing ibr-relight 1
               @OUT@/missing/state.json
               -s synth/teapot/scene.json --add --direction 0,1,0 --box ${IBR_CLI_BOX}
               -o @OUT@/missing/state.json)
+
+# --- faults: an interrupted or failing write never damages the previous output and leaves no
+# temporary file (SIGKILL at increasing delays and in the write, SIGTERM/SIGHUP, ulimit -f, an
+# output under /proc or under a file), for states, PNG and EXR renders and manifests. The
+# fixture writes a 512x512 dining room, a ~10 MB painted state and the previous outputs into
+# faults/ (check-faults.sh fixture).
+set(IBR_CLI_FAULT_TOOLS $<TARGET_FILE:ibr-synth> $<TARGET_FILE:ibr-paint> $<TARGET_FILE:ibr-cut>
+    $<TARGET_FILE:ibr-layer> $<TARGET_FILE:ibr-import> $<TARGET_FILE:ibr-render>
+    $<TARGET_FILE:ibr-scene>)
+add_test(NAME cli.faults.fixture.data
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/check-faults.sh ${IBR_CLI_FAULT_TOOLS} fixture
+         WORKING_DIRECTORY ${IBR_CLI_DATA})
+set_tests_properties(cli.faults.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_faults
+                     FIXTURES_REQUIRED ibr_cli_data TIMEOUT 120 LABELS cli)
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_faults)
+foreach(fault kill fsize unwritable)
+  foreach(what cut layer import render_png render_exr scene)
+    ibr_cli_test(faults.${fault}.${what} check-faults.sh ${IBR_CLI_FAULT_TOOLS} ${fault}_${what})
+    if(fault STREQUAL kill)
+      set_tests_properties(cli.faults.${fault}.${what} PROPERTIES TIMEOUT 180)
+    endif()
+  endforeach()
+endforeach()
+
+# --- examples: every examples/*/Makefile, run four times into one OUT (once, after make clean,
+# with -j4, with LP_NUM_THREADS=1): identical bytes, up to date, inputs unchanged, nothing
+# written elsewhere (check-examples.sh). About a minute each on 2 cores (label "examples").
+find_program(IBR_MAKE make)
+if(IBR_MAKE)
+  file(GLOB ibr_example_makefiles CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*/Makefile)
+  set(IBR_CLI_FIXTURES ibr_cli_data)
+  foreach(makefile IN LISTS ibr_example_makefiles)
+    get_filename_component(example_dir ${makefile} DIRECTORY)
+    get_filename_component(example ${example_dir} NAME)
+    ibr_cli_test(examples.${example} check-examples.sh ${IBR_MAKE} $<TARGET_FILE_DIR:ibr-render>
+                 $<TARGET_FILE_DIR:make-analytic-scene> ${PROJECT_SOURCE_DIR}/examples ${example})
+    set_tests_properties(cli.examples.${example} PROPERTIES TIMEOUT 300 LABELS "cli;examples")
+  endforeach()
+else()
+  message(WARNING "make not found: the example tests (cli.examples.*) are not added")
+endif()

@@ -104,5 +104,49 @@ TEST(Importers, RefusalsNameFileAndPlace) {
       << nodepth.error().message;
 }
 
+// The text parsers alone (fuzz/colmap.cpp and fuzz/list.cpp feed them).
+TEST(Importers, ColmapTextParsers) {
+  auto cams = parse_colmap_cameras("# c\n3 SIMPLE_PINHOLE 4 3 5 2 1.5\r\n", "cameras.txt");
+  ASSERT_TRUE(cams) << cams.error().message;
+  ASSERT_EQ(cams->count(3), 1u);
+  EXPECT_EQ(cams->at(3).fx, 5.0);
+  EXPECT_EQ(cams->at(3).fy, 5.0);
+  auto ims = parse_colmap_images("1 0 1 0 0 1 2 3 3 c.png\n\n", "images.txt");
+  ASSERT_TRUE(ims) << ims.error().message;
+  ASSERT_EQ(ims->size(), 1u);
+  EXPECT_EQ((*ims)[0].camera_id, 3);
+  EXPECT_EQ((*ims)[0].name, "c.png");
+  // A half turn about x: world_from_camera = R^T, eye = -R^T t.
+  EXPECT_EQ((*ims)[0].world_from_camera[1][1], -1.0);
+  EXPECT_EQ((*ims)[0].world_from_camera[3], glm::dvec4(-1, 2, 3, 1));
+  // The same half turn from a quaternion whose squares overflow (found reviewing fuzz/colmap).
+  auto huge = parse_colmap_images("1 0 1e200 0 0 1 2 3 3 c.png\n\n", "images.txt");
+  ASSERT_TRUE(huge) << huge.error().message;
+  EXPECT_EQ((*huge)[0].world_from_camera, (*ims)[0].world_from_camera);
+  EXPECT_FALSE(parse_colmap_images("1 0 1e-13 0 0 1 2 3 3 c.png\n\n", "images.txt"));
+  EXPECT_EQ(parse_colmap_images("", "images.txt").error().message, "images.txt: no images");
+  // A name with a NUL byte would open "c.png"; one not UTF-8 made dump_json throw
+  // (fuzz/regressions/colmap).
+  for (const std::string& name : {std::string("c.png\0x", 7), std::string("c\xff.png")}) {
+    auto bad = parse_colmap_images("1 1 0 0 0 0 0 0 1 " + name + "\n\n", "images.txt");
+    ASSERT_FALSE(bad);
+    EXPECT_EQ(bad.error().message, "images.txt:1: NAME must be UTF-8 text without NUL bytes");
+  }
+}
+
+TEST(Importers, ListTextParser) {
+  auto e = parse_list("# thesis\na.png a.exr # first\n\n\tb.png\tb.exr\n", "list.txt");
+  ASSERT_TRUE(e) << e.error().message;
+  ASSERT_EQ(e->size(), 2u);
+  EXPECT_EQ((*e)[1].line, 4);
+  EXPECT_EQ((*e)[1].image, "b.png");
+  EXPECT_EQ((*e)[1].depth_camera, "b.exr");
+  EXPECT_EQ(parse_list("a.png\n", "list.txt").error().message,
+            "list.txt:1: expected two paths: IMAGE DEPTH_CAMERA_EXR");
+  EXPECT_EQ(parse_list("# none\n", "list.txt").error().message, "list.txt: lists no image");
+  EXPECT_EQ(parse_list(std::string("a.png b\0.exr\n", 14), "list.txt").error().message,
+            "list.txt:1: paths must be UTF-8 text without NUL bytes");
+}
+
 }  // namespace
 }  // namespace ibr

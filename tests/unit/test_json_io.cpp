@@ -58,5 +58,15 @@ TEST(JsonField, NamesTheFieldAtFault) {
   }
 }
 
+// What the importers check text from non-JSON files with (dump_json throws on bad UTF-8).
+TEST(JsonIo, IsUtf8) {
+  EXPECT_TRUE(is_utf8(""));
+  EXPECT_TRUE(is_utf8("a\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80"));  // a é € 😀
+  for (const char* bad : {"\xff", "\xc0\x80", "\xe0\x80\x80", "\xed\xa0\x80", "\xf4\x90\x80\x80",
+                          "\xc3", "\xe2\x82"}) {
+    EXPECT_FALSE(is_utf8(bad)) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace ibr

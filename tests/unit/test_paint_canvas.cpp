@@ -128,7 +128,8 @@ TEST(ParseColor, LinearTripletIsExact) {
 
 TEST(ParseColor, RefusesOtherText) {
   for (const char* bad : {"", "red", "#12345", "#1234567", "#gg0000", "ff0000", "1,2", "1,2,3,4",
-                          "1,-2,3", "nan,0,0", "inf,0,0", "1,,2", "1,2,3,", "0x1,0,0", "1;2;3"}) {
+                          "1,-2,3", "nan,0,0", "inf,0,0", "1,,2", "1,2,3,", "0x1,0,0", "1;2;3",
+                          "0,1e39,0"}) {  // past the largest float (fuzz/regressions/syntax)
     auto c = parse_color(bad);
     ASSERT_FALSE(c) << bad;
     const std::string quoted = std::string(1, '"').append(bad).append(1, '"');

@@ -59,6 +59,13 @@ TEST(Mask, RefusesCorruptData) {
   EXPECT_NE(decode_mask(ok, 1, 2).error().message.find("exceed"), std::string::npos);
   EXPECT_FALSE(decode_mask("rle:gA", 2, 2));    // 0x80: a varint that never ends
   EXPECT_FALSE(decode_mask("rle:AQAB", 2, 2));  // runs 1, 0, 1: an empty run after the first
+  // Only encode_mask's text (fuzz/regressions/mask): runs 0, 4 is "all", 4 is "none", and
+  // 0x81 0x00 is a run of 1 written in two bytes.
+  EXPECT_NE(decode_mask("rle:AAQ", 2, 2).error().message.find("write \"all\""), std::string::npos);
+  EXPECT_NE(decode_mask("rle:BA", 2, 2).error().message.find("write \"none\""), std::string::npos);
+  EXPECT_NE(decode_mask("rle:gQACAQ", 2, 2).error().message.find("shortest form"),
+            std::string::npos);
+  EXPECT_TRUE(decode_mask("rle:AQIB", 2, 2));  // runs 1, 2, 1
 }
 
 class StateTest : public ::testing::Test {
