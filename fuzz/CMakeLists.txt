@@ -31,7 +31,7 @@ endif()
 
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "IBR_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
-                      "configure with -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz does)")
+                      "configure with -DCMAKE_CXX_COMPILER=clang++-19 (scripts/fuzz does)")
 endif()
 # An undefined-behaviour report aborts (a crash to libFuzzer); line tables for the reports.
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all

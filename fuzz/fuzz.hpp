@@ -39,7 +39,7 @@ inline void write_file(const std::filesystem::path& path, std::string_view bytes
 }
 
 // The process's own scratch folder ($TMPDIR/ibr-fuzz-XXXXXX), made on first use and removed at
-// exit, holding (all 4x3 pixels):
+// exit (a crashed run leaves it behind), holding (all 4x3 pixels):
 //   c.png     8-bit RGB color image
 //   d.exr     float z-depth, 2 everywhere
 //   d.bin     a COLMAP dense depth map ("4&3&1&" and 12 float32), 2 everywhere
