@@ -21,7 +21,8 @@ std::string joined(const std::vector<double>& v, std::size_t from, std::size_t n
   char buf[64];
   for (std::size_t k = from; k < from + n; ++k) {
     std::snprintf(buf, sizeof buf, "%.17g", v[k]);
-    out += (k > from ? "," : "") + std::string(buf);
+    if (k > from) out += ',';
+    out += buf;
   }
   return out;
 }
@@ -43,7 +44,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(xy->size() % 2 == 0 && xy->size() / 2 >= count);
     for (double d : *xy) FUZZ_CHECK(std::isfinite(d));
     std::string points;
-    for (std::size_t k = 0; k < xy->size(); k += 2) points += (k ? ";" : "") + joined(*xy, k, 2);
+    for (std::size_t k = 0; k < xy->size(); k += 2) {
+      if (k > 0) points += ';';
+      points += joined(*xy, k, 2);
+    }
     auto again = ibr::parse_points("--polygon", points, count);
     FUZZ_CHECK(again && *again == *xy);
   }

@@ -56,6 +56,39 @@ gtest_discover_tests(test_synth_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_
 # End-to-end tests of the real executables.
 include(cli/CMakeLists.txt)
 
+# Sanitized builds only: the sanitizers are live and a report fails a test (sanitize.canary.*:
+# one deliberate fault per sanitizer), and every tool carries the AddressSanitizer runtime.
+if(IBR_SANITIZE AND IBR_BASH)
+  add_executable(canary sanitize/canary.cpp)
+  # UBSan's object-size check would report the heap overflow before AddressSanitizer does.
+  target_compile_options(canary PRIVATE -fno-sanitize=object-size)
+  set(ibr_canary_cases
+      "heap-overflow|AddressSanitizer: heap-buffer-overflow"
+      "use-after-free|AddressSanitizer: heap-use-after-free"
+      "signed-overflow|runtime error: signed integer overflow"
+      "leak|LeakSanitizer: detected memory leaks"
+      "clean|none")
+  foreach(c IN LISTS ibr_canary_cases)
+    string(REPLACE "|" ";" c "${c}")
+    list(GET c 0 mode)
+    list(GET c 1 report)
+    string(REPLACE "-" "_" name ${mode})
+    add_test(NAME sanitize.canary.${name}
+             COMMAND ${IBR_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/check-sanitizers.sh
+                     $<TARGET_FILE:canary> ${mode} "${report}")
+    set_tests_properties(sanitize.canary.${name} PROPERTIES TIMEOUT 60 LABELS sanitize)
+  endforeach()
+  set(ibr_tool_files)
+  foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste ibr-layer ibr-skin
+               ibr-view ibr-import ibr-paint ibr-relight)
+    list(APPEND ibr_tool_files $<TARGET_FILE:${tool}>)
+  endforeach()
+  add_test(NAME sanitize.tools
+           COMMAND ${IBR_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/check-sanitizers.sh --tools
+                   ${ibr_tool_files})
+  set_tests_properties(sanitize.tools PROPERTIES TIMEOUT 60 LABELS sanitize)
+endif()
+
 # Sanitized builds (IBR_SANITIZE, scripts/test-sanitize) run 2-4x slower: every test gets 4x
 # its time limit (the GoogleTest cases keep ctest's default, 1500 s).
 if(IBR_SANITIZE)

@@ -217,6 +217,12 @@ std::string JsonField::nonempty_string() const {
   return s;
 }
 
+std::string JsonField::path_string() const {
+  std::string s = nonempty_string();
+  if (s.find('\0') != std::string::npos) error("a file name may not contain a NUL byte");
+  return s;
+}
+
 std::vector<double> JsonField::numbers(std::size_t n) const {
   require_array();
   if (node_->size() != n) {

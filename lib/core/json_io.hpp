@@ -68,6 +68,8 @@ class JsonField {
   long long integer() const;
   std::string string() const;
   std::string nonempty_string() const;
+  // A file name: non-empty and without NUL bytes ("\u0000" would cut the name the system opens).
+  std::string path_string() const;
   std::vector<double> numbers(std::size_t n) const;  // array of exactly n finite numbers
   std::vector<std::vector<double>> matrix(std::size_t rows, std::size_t cols) const;
 

@@ -17,6 +17,8 @@ Result<std::vector<double>> parse_numbers(const std::string& option, const std::
   const std::string want =
       count == 1 ? "a number" : std::to_string(count) + " comma-separated numbers";
   std::vector<double> v;
+  // getline drops one trailing separator: "1,2," would read as "1,2".
+  if (!text.empty() && text.back() == ',') return fail(option + ": \"" + text + "\" is not " + want);
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
@@ -34,6 +36,9 @@ Result<std::vector<double>> parse_numbers(const std::string& option, const std::
 Result<std::vector<double>> parse_points(const std::string& option, const std::string& text,
                                          std::size_t min_points) {
   std::vector<double> xy;
+  if (!text.empty() && text.back() == ';') {  // getline would drop it, as in parse_numbers
+    return fail(option + ": \"" + text + "\": expected \"x,y;x,y;...\"");
+  }
   std::stringstream in(text);
   std::string point;
   while (std::getline(in, point, ';')) {

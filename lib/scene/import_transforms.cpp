@@ -48,7 +48,7 @@ Result<Json> manifest_from_transforms(const fs::path& transforms, const fs::path
           v->error("lens distortion is not supported (undistort the images first)");
         }
       }
-      fs::path color = base / fr.at("file_path").nonempty_string();
+      fs::path color = base / fr.at("file_path").path_string();
       std::error_code ec;
       if (!fs::exists(color, ec) && fs::exists(fs::path(color.string() + ".png"), ec)) {
         color += ".png";  // NeRF-synthetic style paths without extension
@@ -56,7 +56,7 @@ Result<Json> manifest_from_transforms(const fs::path& transforms, const fs::path
       if (!fr.has("depth_file_path")) {
         fr.error("no depth_file_path (ibr needs depth for every reference image)");
       }
-      fs::path depth = base / fr.at("depth_file_path").nonempty_string();
+      fs::path depth = base / fr.at("depth_file_path").path_string();
       if (auto d = read_image_info(depth); !d) fr.at("depth_file_path").error(d.error().message);
 
       auto info = read_image_info(color);

@@ -85,8 +85,8 @@ ComponentInfo parse_component(const JsonField& f, const fs::path& base,
                 "camera"});
   ComponentInfo c;
   c.name = f.at("name").nonempty_string();
-  c.color_path = base / f.at("color").nonempty_string();
-  c.depth_path = base / f.at("depth").nonempty_string();
+  c.color_path = base / f.at("color").path_string();
+  c.depth_path = base / f.at("depth").path_string();
   std::string kind = f.at("depth_kind").string();
   if (kind == "range") {
     c.depth_kind = DepthKind::kRange;

@@ -151,7 +151,7 @@ Result<State> parse_state(const Json& j, const std::string& source,
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       JsonField f = scenes.at(k);
       f.allow_only({"path", "fingerprint"});
-      std::filesystem::path p(k == 0 ? f.at("path").string() : f.at("path").nonempty_string());
+      std::filesystem::path p(k == 0 ? f.at("path").string() : f.at("path").path_string());
       if (k > 0 && p.is_relative()) p = (folder / p).lexically_normal();
       s.scenes.push_back({p.generic_string(), f.at("fingerprint").nonempty_string()});
     }

@@ -130,11 +130,13 @@ settled() {
   cmp -s -- "$out" "$scratch/expected.$ext" || fail "$1: $out differs from an undisturbed run's"
   [[ $(listing "$dir") == "$(<"$scratch/before")" ]] || fail "$1: new files in $dir"
 }
-# wait_for_temp PID: returns 0 once PID's temporary file exists, 1 if PID ends first.
+# wait_for_temp PID: returns 0 once PID's temporary file exists, 1 if PID ends first. (Polls
+# every 2 ms with read -t on a pipe that stays empty: no sleep process per poll.)
+exec {idle_fd}<> <(:)
 wait_for_temp() {
   while kill -0 "$1" 2>/dev/null; do
     [[ -e $dir/.out.tmp$1.$ext ]] && return 0
-    sleep 0.002
+    read -rt 0.002 -u "$idle_fd"
   done
   return 1
 }
@@ -163,10 +165,15 @@ case $fault in
         fail "the command never completed within $delay s"
     done
     ((kills >= 3)) || fail "only $kills runs were killed (a run takes $run_s s)"
-    # Kills while the temporary file is being written.
+    # Kills while the temporary file is being written: at least four tries (0, 10, 30, 60 ms
+    # after it appears), and more, up to 24, until one lands in the write (under load the
+    # poller can be descheduled for the whole write of a slow_write target).
     cp -- "$prev" "$out"
-    mid=0
-    for extra in 0 0.01 0.03 0.06; do
+    mid=0 tries=0
+    extras=(0 0.01 0.03 0.06)
+    while ((tries < 4 || (slow_write && mid == 0 && tries < 24))); do
+      extra=${extras[tries % 4]}
+      ((tries++))
       "${cmd[@]}" >/dev/null 2>"$scratch/stderr" </dev/null &
       pid=$!
       if wait_for_temp "$pid"; then
@@ -188,7 +195,7 @@ case $fault in
       [[ -e $dir/.out.tmp$pid.$ext ]] && ((mid++, leftovers++))
     done
     if ((slow_write)); then
-      ((mid >= 1)) || fail "no kill landed while the temporary file was written"
+      ((mid >= 1)) || fail "no kill of $tries landed while the temporary file was written"
     fi
     # SIGTERM and SIGHUP while the temporary file exists remove it (and the run removes the
     # leftovers of the killed runs before it starts writing).
@@ -214,7 +221,7 @@ case $fault in
     run_capture "$scratch" "${cmd[@]}"
     expect_rc 0 "$scratch" "$tool after the faults"
     settled "the run after the faults"
-    echo "ok: $case: $kills timed kills (step $step s; a run takes $run_s s), $mid in the write, $renamed after the rename; $leftovers temporary files left by SIGKILL, removed by the next run"
+    echo "ok: $case: $kills timed kills (step $step s; a run takes $run_s s), $mid of $tries in the write, $renamed after the rename; $leftovers temporary files left by SIGKILL, removed by the next run"
     ;;
   fsize)
     size=$(stat -c %s -- "$scratch/expected.$ext")

@@ -432,5 +432,23 @@ TEST(Layers, CombineDeleteRenameAndAddressing) {
   EXPECT_EQ(t.clipboard->source_layer, 0u);
 }
 
+// The number and point syntax of --box, --ellipse, --polygon...: a trailing separator is
+// refused (std::getline would drop it silently; fuzz target syntax).
+TEST(SelectionSyntax, RefusesTrailingSeparators) {
+  EXPECT_TRUE(parse_numbers("--box", "1,2,3,4", 4));
+  for (const char* bad : {"1,2,3,4,", "1,2,3,", ",1,2,3", "1,,2,3", ""}) {
+    auto r = parse_numbers("--box", bad, 4);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_EQ(r.error().message, std::string("--box: \"") + bad + "\" is not 4 comma-separated numbers");
+  }
+  EXPECT_TRUE(parse_points("--polygon", "0,0;4,0;4,3", 3));
+  for (const char* bad : {"0,0;4,0;4,3;", "0,0;4,0;;4,3", ";0,0;4,0;4,3", "0,0;4,0;4,3,"}) {
+    auto r = parse_points("--polygon", bad, 3);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_EQ(r.error().message,
+              std::string("--polygon: \"") + bad + "\": expected \"x,y;x,y;...\"");
+  }
+}
+
 }  // namespace
 }  // namespace ibr

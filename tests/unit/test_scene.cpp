@@ -153,6 +153,12 @@ TEST_F(SceneTest, RefusalsNameTheFieldAndFile) {
   m["components"] = Json::array();
   EXPECT_NE(load(m).error().message.find("at least one component"), std::string::npos);
 
+  // "\u0000" in a file name: the system would open the name cut at the NUL (fuzz finding).
+  m = manifest();
+  m["components"][0]["color"] = std::string("ref0.png\0.exr", 13);
+  EXPECT_NE(load(m).error().message.find("components[0].color: a file name may not contain a NUL"),
+            std::string::npos);
+
   m = manifest();
   m["components"][1]["depth"] = "ref0.png";  // same size: fine; 3-channel PNG as depth
   EXPECT_TRUE(load(m));
