@@ -224,6 +224,34 @@ ibr_cli_error(scene.error.colmap_missing_color ibr-scene 1
 # -o naming the conversion's own input is refused.
 ibr_cli_test(scene.error.output_is_input check-output-is-input.sh $<TARGET_FILE:ibr-scene>)
 
+# --- truncated and corrupted files of each format a scene is read from (bad/, make-fixtures.sh)
+ibr_cli_check_error(truncated_exr bad/truncated_exr.json
+                    [[truncated_exr\.json: ref0: bad/truncated\.exr: unreadable image: .*Unexpected end of file]])
+ibr_cli_check_error(exr_bad_magic bad/exr_bad_magic.json
+                    [[components\[0\]\.depth: bad/bad_magic\.exr: unreadable image: .*is not an OpenEXR file]])
+ibr_cli_check_error(exr_corrupt bad/exr_corrupt.json
+                    [[exr_corrupt\.json: ref0: bad/corrupt\.exr: unreadable image: .*decompression]])
+ibr_cli_check_error(truncated_colmap_depth bad/truncated_colmap_depth.json
+                    [[components\[0\]\.depth: bad/truncated\.bin: COLMAP depth map is truncated]])
+ibr_cli_check_error(truncated_manifest bad/truncated_manifest.json
+                    [[bad/truncated_manifest\.json:[0-9]+:[0-9]+: syntax error]])
+ibr_cli_error(scene.error.transforms_truncated ibr-scene 1
+              [[bad/tf_truncated\.json:[0-9]+:[0-9]+: syntax error .*unexpected end of input]]
+              @OUT@/scene.json --from-transforms bad/tf_truncated.json -o @OUT@/scene.json)
+ibr_cli_error(scene.error.colmap_cameras_truncated ibr-scene 1
+              [[colmap_cameras_truncated/sparse/cameras\.txt:2: expected a number for cx]]
+              @OUT@/scene.json --from-colmap bad/colmap_cameras_truncated/sparse
+              --image-dir colmap/images --depth-dir colmap/depth -o @OUT@/scene.json)
+ibr_cli_error(scene.error.colmap_images_truncated ibr-scene 1
+              [[colmap_images_truncated/sparse/images\.txt:[0-9]+: expected CAMERA_ID NAME after the pose]]
+              @OUT@/scene.json --from-colmap bad/colmap_images_truncated/sparse
+              --image-dir colmap/images --depth-dir colmap/depth -o @OUT@/scene.json)
+# A folder where a file is expected.
+ibr_cli_error(scene.error.input_is_folder ibr-scene 1 [[list: is a folder, not a file]]
+              @OUT@/scene.json --from-list list -o @OUT@/scene.json)
+ibr_cli_error(info.error.scene_is_folder ibr-info 1 [[native: is a folder, not a file]] -
+              -s native)
+
 # --- ibr-synth: scenes with ground truth (the fixture writes synth/ for the render tests) ----
 add_test(NAME cli.synth.fixture.data
          COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/make-synth-fixtures.sh $<TARGET_FILE:ibr-synth>
@@ -334,6 +362,11 @@ ibr_cli_render_error(error.camera_malformed 1 [[synth/cam/malformed\.json:4:[0-9
                      @OUT@/out.png --camera synth/cam/malformed.json -o @OUT@/out.png)
 ibr_cli_render_error(error.camera_no_form 1 [[synth/cam/no_form\.json: no camera form]]
                      @OUT@/out.png --camera synth/cam/no_form.json -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_truncated 1
+                     [[synth/cam/truncated\.json:[0-9]+:[0-9]+: syntax error .*unexpected end of input]]
+                     @OUT@/out.png --camera synth/cam/truncated.json -o @OUT@/out.png)
+ibr_cli_render_error(error.camera_is_folder 1 [[synth/cam: is a folder, not a file]]
+                     @OUT@/out.png --camera synth/cam -o @OUT@/out.png)
 ibr_cli_render_error(error.no_such_camera 1 [[synth/cam/nope\.json: no such file]]
                      @OUT@/out.png --camera synth/cam/nope.json -o @OUT@/out.png)
 ibr_cli_error(render.error.no_such_scene ibr-render 1 [[synth/nope\.json: no such file]]
@@ -420,6 +453,13 @@ ibr_cli_cut_error(error.no_hit 1 [[the selection hits no pixel of the active lay
                   -i edit/paste.json --box 120,95,150,115)
 ibr_cli_cut_error(error.no_such_state 1 [[edit/nope\.json: no such file]]
                   -i edit/nope.json --box 40,40,100,90)
+ibr_cli_cut_error(error.truncated_state 1 [[edit/truncated\.json:[0-9]+:[0-9]+: syntax error]]
+                  -i edit/truncated.json --box 40,40,100,90)
+ibr_cli_cut_error(error.state_version 1
+                  [[edit/version_2\.json: ibr_state: unsupported state version 2 \(this ibr reads 1\)]]
+                  -i edit/version_2.json --box 40,40,100,90)
+ibr_cli_cut_error(error.state_is_folder 1 [[edit: is a folder, not a file]]
+                  -i edit --box 40,40,100,90)
 ibr_cli_cut_error(error.unknown_view 1 [[no display view "side" \(views: main\)]]
                   --view side --box 40,40,100,90)
 ibr_cli_cut_error(error.mask_wrong_size 1
@@ -736,6 +776,8 @@ ibr_cli_paint_error(error.eyedrop_outside 1 [[--eyedrop lies outside the 160x120
                     --eyedrop 500,500 --stroke 70,60)
 ibr_cli_paint_error(error.ops_syntax 1 [[paint/ops/syntax\.json:2:[0-9]+: syntax error]]
                     --ops paint/ops/syntax.json)
+ibr_cli_paint_error(error.ops_truncated 1 [[paint/ops/truncated\.json:2:[0-9]+: syntax error]]
+                    --ops paint/ops/truncated.json)
 ibr_cli_paint_error(error.ops_bad_brush 1 [[paint/ops/bad_brush\.json: \[1\]\.brush: must be > 0, got -1]]
                     --ops paint/ops/bad_brush.json)
 ibr_cli_paint_error(error.ops_unknown_op 1

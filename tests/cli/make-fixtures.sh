@@ -129,6 +129,34 @@ printf '# one path only on line 3\n../list/ref0.png ../list/ref0_range.exr\n../l
 # native/ref0.exr is a depth EXR without the ibr:eyep / ibr:P header attributes.
 printf '../native/ref0.png ../native/ref0.exr\n' >list_no_eyep.txt
 
+# --- truncated and corrupted files of each format a scene is read from ----------------------
+# half_of FILE: the first half of FILE's bytes (a write or a download cut short).
+half_of() { head -c $(($(stat -c %s -- "$1") / 2)) -- "$1"; }
+# EXR depth: cut in half; its magic number overwritten; 64 bytes of 0xff in the middle of its
+# (zip-compressed) pixel data.
+half_of ../native/ref0.exr >truncated.exr
+manifest truncated_exr.json "$look_at" ../native/ref0.png truncated.exr
+{ printf 'XXXX'; tail -c +5 ../native/ref0.exr; } >bad_magic.exr
+manifest exr_bad_magic.json "$look_at" ../native/ref0.png bad_magic.exr
+cp ../native/ref0.exr corrupt.exr
+printf '\xff%.0s' {1..64} |
+  dd of=corrupt.exr bs=1 seek=$(($(stat -c %s corrupt.exr) / 2)) conv=notrunc status=none
+manifest exr_corrupt.json "$look_at" ../native/ref0.png corrupt.exr
+# COLMAP depth map cut in half.
+half_of ../colmap/depth/ref0.png.geometric.bin >truncated.bin
+manifest truncated_colmap_depth.json "$look_at" ../native/ref0.png truncated.bin
+# A manifest and a transforms.json cut in half.
+half_of ok.json >truncated_manifest.json
+half_of tf_ok.json >tf_truncated.json
+# COLMAP text models: cameras.txt cut inside its first camera line (after 60 bytes: the
+# comment and "1 PINHOLE 160 120 fx fy"), images.txt cut 30 bytes before its end.
+mkdir -p colmap_cameras_truncated/sparse colmap_images_truncated/sparse
+head -c 60 ../colmap/sparse/cameras.txt >colmap_cameras_truncated/sparse/cameras.txt
+cp ../colmap/sparse/images.txt colmap_cameras_truncated/sparse/images.txt
+cp ../colmap/sparse/cameras.txt colmap_images_truncated/sparse/cameras.txt
+head -c $(($(stat -c %s ../colmap/sparse/images.txt) - 30)) ../colmap/sparse/images.txt \
+  >colmap_images_truncated/sparse/images.txt
+
 # Sanity: the edits above must have changed what they meant to.
 has() { grep -q -- "$1" "$2" || { echo "make-fixtures: $2 lacks '$1'" >&2; exit 1; }; }
 lacks() { if grep -q -- "$1" "$2"; then echo "make-fixtures: $2 still has '$1'" >&2; exit 1; fi; }
@@ -149,4 +177,7 @@ lacks '"bad",$' malformed.json
 count '"name"' duplicate_key.json 3
 count '"name": "ref0"' duplicate_name.json 2
 [[ $(stat -c %s zeros.bin) -eq $((10 + 160 * 120 * 4)) ]]
+[[ $(head -c 4 bad_magic.exr) == XXXX && $(stat -c %s bad_magic.exr) -eq $(stat -c %s ../native/ref0.exr) ]]
+cmp -s corrupt.exr ../native/ref0.exr && { echo "make-fixtures: corrupt.exr is intact" >&2; exit 1; }
+[[ $(stat -c %s corrupt.exr) -eq $(stat -c %s ../native/ref0.exr) ]]
 echo "make-fixtures: wrote $data"

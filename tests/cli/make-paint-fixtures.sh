@@ -16,7 +16,8 @@
 #   ops/             broken --ops files: syntax.json (a missing comma on line 2),
 #                    bad_brush.json (its op [1] has "brush": -1), unknown_op.json ([1] is
 #                    "spray"), unknown_field.json ([0] has "colour"), line_one_point.json,
-#                    bad_color.json ([0].color "red"), zero_radius.json (an ellipse of rx 0)
+#                    bad_color.json ([0].color "red"), zero_radius.json (an ellipse of rx 0),
+#                    truncated.json (cut inside [1])
 # Needs bash, coreutils and sed only.
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
@@ -68,6 +69,8 @@ printf '[{"op": "box", "box": [60, 55, 100, 80], "colour": "#00ff00"}]\n' >"$dir
 printf '[{"op": "line", "points": [[70, 60]]}]\n' >"$dir/ops/line_one_point.json"
 printf '[{"op": "box", "box": [60, 55, 100, 80], "color": "red"}]\n' >"$dir/ops/bad_color.json"
 printf '[{"op": "ellipse", "ellipse": [80, 65, 0, 10]}]\n' >"$dir/ops/zero_radius.json"
+# A file cut short inside its second operation.
+printf '[{"op": "box", "box": [60, 55, 100, 80]},\n {"op": "stroke", "poi' >"$dir/ops/truncated.json"
 
 # Sanity: the state and images are what the tests expect.
 [[ $(grep -c '"name": "\(main\|side\|small\)"' "$dir/views.json") -eq 3 ]] ||

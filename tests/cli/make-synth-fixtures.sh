@@ -75,5 +75,6 @@ camera width_fraction.json 160.5 120
 camera width_string.json '"160"' 120
 sed '3s/,$//' "$dir/cam/ok.json" >"$dir/cam/malformed.json"  # missing comma: error on line 4
 printf '{"width": 160, "height": 120}\n' >"$dir/cam/no_form.json"
+head -c $(($(stat -c %s "$dir/cam/ok.json") / 2)) "$dir/cam/ok.json" >"$dir/cam/truncated.json"
 grep -q '"width": 160$' "$dir/cam/malformed.json" || fail "malformed.json: the edit did not apply"
 echo "make-synth-fixtures: wrote $dir"
