@@ -21,9 +21,14 @@ std::optional<double> metres_per_unit(const std::string& units) {
   return it->second;
 }
 
-double unit_scale(const Scene& base, const Scene& imported) {
+Result<double> unit_scale(const Scene& base, const Scene& imported) {
+  if (base.units == imported.units) return 1.0;
   auto b = metres_per_unit(base.units), i = metres_per_unit(imported.units);
-  return b && i ? *i / *b : 1.0;
+  if (b && i) return *i / *b;
+  const Scene& unknown = b ? imported : base;
+  return fail(unknown.manifest_path.string() + ": units \"" + unknown.units +
+              "\" cannot be converted to \"" + (b ? base.units : imported.units) +
+              "\" (known: m, cm, mm, km, in, ft); place the import with --transform");
 }
 
 glm::dmat4 view_placement(const Camera& current, const Camera& initial, double scale) {
@@ -78,12 +83,13 @@ Result<ImportSummary> apply_import(Workspace& base, const Workspace& other,
   switch (opt.place) {
     case Placement::kView: {
       IBR_TRY(init, find_view(o, ""));
-      out.placement =
-          view_placement(current.camera, init->camera, unit_scale(base.scenes[0], other.scenes[0]));
+      IBR_TRY(scale, unit_scale(base.scenes[0], other.scenes[0]));
+      out.placement = view_placement(current.camera, init->camera, scale);
       break;
     }
     case Placement::kWorld: {
-      out.placement = glm::dmat4(unit_scale(base.scenes[0], other.scenes[0]));
+      IBR_TRY(scale, unit_scale(base.scenes[0], other.scenes[0]));
+      out.placement = glm::dmat4(scale);
       out.placement[3][3] = 1.0;
       break;
     }

@@ -30,9 +30,10 @@ struct ImportOptions {
 // any other (or empty) name.
 std::optional<double> metres_per_unit(const std::string& units);
 
-// The scale from the imported scene's units to the base scene's: 1 unless both are known
-// (metres_per_unit) and differ.
-double unit_scale(const Scene& base, const Scene& imported);
+// The scale from the imported scene's units to the base scene's: 1 for the same name, the
+// ratio of metres_per_unit when both are known; an error naming the unknown one when the names
+// differ and one is not known (a silent 1 would put a "yd" scene into an "m" one unscaled).
+Result<double> unit_scale(const Scene& base, const Scene& imported);
 
 // kView's transform, base world from imported world (thesis C_new = C_current · C_init⁻¹ ·
 // C_old, applied to poses so the import keeps its shape): the point the imported view `initial`

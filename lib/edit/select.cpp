@@ -18,7 +18,9 @@ Result<std::vector<double>> parse_numbers(const std::string& option, const std::
       count == 1 ? "a number" : std::to_string(count) + " comma-separated numbers";
   std::vector<double> v;
   // getline drops one trailing separator: "1,2," would read as "1,2".
-  if (!text.empty() && text.back() == ',') return fail(option + ": \"" + text + "\" is not " + want);
+  if (!text.empty() && text.back() == ',') {
+    return fail(option + ": \"" + text + "\" is not " + want);
+  }
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {

@@ -651,6 +651,11 @@ ibr_cli_import_error(error.digit_name 1 [[layer name "5" is all digits]]
                      --from synth/teapot/scene.json --name 5)
 ibr_cli_import_error(error.unknown_view 1 [[no display view "side" \(views: main\)]]
                      --from synth/teapot/scene.json --view side)
+ibr_cli_import_error(error.unknown_units 1
+                     [[import/yards/scene\.json: units "yd" cannot be converted to "m" .*--transform]]
+                     --from import/yards/scene.json)
+ibr_cli_import_error(error.unknown_units_world 1 [[units "yd" cannot be converted to "m"]]
+                     --from import/yards/scene.json --place world)
 ibr_cli_error(import.error.output_folder_missing ibr-import 1
               [[@OUT@/missing/state\.json: cannot write: folder does not exist]]
               @OUT@/missing/state.json

@@ -32,7 +32,7 @@
 #                   verbatim, composed with the imported sublayers' transforms
 #   units           a teapot in cm: --place world scales by 0.01, --transform does not, --place
 #                   view scales by 0.01 about the display eye (the imported view's eye lands on
-#                   it); an unknown unit name scales by 1
+#                   it); an unknown unit name is placed by --transform (--place refuses it)
 #   view_exact      a copy of the base scene (same intrinsics) placed by the view renders, alone,
 #                   exactly as the base; the base scene imported into itself adds no scene and
 #                   no component
@@ -407,9 +407,11 @@ case $case in
     imp --from "$dir/cm/scene.json" --transform "$identity_arg" -o "$dir/identity.json"
     [[ $(sub_wfo "$dir/identity.json" 1) == "$state_identity" ]] ||
       fail "cm into m, --transform identity: $(sub_wfo "$dir/identity.json" 1) (a --transform is not scaled)"
-    imp --from "$dir/parsec/scene.json" --place world -o "$dir/parsec.json"
+    # An unknown unit cannot be scaled by --place (refused: cli.import.error.unknown_units*);
+    # a --transform places it as given.
+    imp --from "$dir/parsec/scene.json" --transform "$identity_arg" -o "$dir/parsec.json"
     [[ $(sub_wfo "$dir/parsec.json" 1) == "$state_identity" ]] ||
-      fail "an unknown unit, --place world: $(sub_wfo "$dir/parsec.json" 1), expected the identity"
+      fail "an unknown unit, --transform identity: $(sub_wfo "$dir/parsec.json" 1), expected the identity"
     imp --from "$teapot" -o "$dir/view_m.json"
     imp --from "$dir/cm/scene.json" -o "$dir/view_cm.json"
     m=$(sub_wfo "$dir/view_m.json" 1)

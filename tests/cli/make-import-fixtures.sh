@@ -11,6 +11,7 @@
 #                        was then renamed moved/away: the imported scene is missing
 #   changed/state.json   ibr-import of a copy of synth/teapot in changed/teapot, whose
 #                        manifest then had a space appended: its fingerprint changed
+#   yards/scene.json     a copy of synth/teapot with "units": "yd" (no known conversion to m)
 # Needs bash, coreutils and sed only.
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
@@ -28,7 +29,7 @@ base=synth/dining/scene.json
 teapot=synth/teapot/scene.json
 
 rm -rf -- "$dir"
-mkdir -p -- "$dir/moved" "$dir/changed" || fail "cannot create $dir"
+mkdir -p -- "$dir/moved" "$dir/changed" "$dir/yards" || fail "cannot create $dir"
 new_scratch
 # run WHAT COMMAND...: exit 0 and nothing printed.
 run() {
@@ -58,6 +59,10 @@ done
 mv -- "$dir/moved/teapot" "$dir/moved/away" || fail "cannot rename $dir/moved/teapot"
 printf ' ' >>"$dir/changed/teapot/scene.json" || fail "cannot change $dir/changed/teapot/scene.json"
 
+# --- a scene in units ibr cannot convert -----------------------------------------------------
+cp -- synth/teapot/* "$dir/yards/" || fail "cannot copy synth/teapot"
+sed 's/"units": "m"/"units": "yd"/' "$teapot" >"$dir/yards/scene.json"
+
 # Sanity: the states are what the tests expect.
 count() {
   local n
@@ -72,5 +77,6 @@ count '"path": "teapot/scene.json"' "$dir/moved/state.json" 1
 count '"path": "teapot/scene.json"' "$dir/changed/state.json" 1
 [[ ! -e $dir/moved/teapot && -s $dir/moved/away/scene.json ]] || fail "$dir/moved: the scene did not move"
 cmp -s -- "$dir/changed/teapot/scene.json" "$teapot" && fail "$dir/changed: the manifest did not change"
+count '"units": "yd"' "$dir/yards/scene.json" 1
 no_temp_files "$dir"
 echo "make-import-fixtures: wrote $dir"

@@ -6,9 +6,9 @@
 # the suite (scripts/test-sanitize's ASAN_OPTIONS, UBSAN_OPTIONS, LSAN_OPTIONS, suppressions
 # included) and passes only if it exits non-zero with REPORT (a fixed string, e.g.
 # "AddressSanitizer: heap-buffer-overflow") on stderr; MODE "clean" (REPORT "none") must exit 0
-# with nothing on stderr. The second form checks that every TOOL has the AddressSanitizer runtime linked in:
-# with ASAN_OPTIONS=help=1 it lists the runtime's flags ("Available flags for
-# AddressSanitizer") before doing its work (--version).
+# with nothing on stderr. The second form checks that every TOOL has the AddressSanitizer
+# runtime linked in: with ASAN_OPTIONS=help=1 it lists the runtime's flags ("Available flags
+# for AddressSanitizer") before doing its work (--version).
 set -uo pipefail
 source "$(dirname -- "$0")/../cli/lib.sh"
 new_scratch

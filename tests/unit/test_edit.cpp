@@ -439,7 +439,8 @@ TEST(SelectionSyntax, RefusesTrailingSeparators) {
   for (const char* bad : {"1,2,3,4,", "1,2,3,", ",1,2,3", "1,,2,3", ""}) {
     auto r = parse_numbers("--box", bad, 4);
     ASSERT_FALSE(r) << bad;
-    EXPECT_EQ(r.error().message, std::string("--box: \"") + bad + "\" is not 4 comma-separated numbers");
+    EXPECT_EQ(r.error().message,
+              std::string("--box: \"") + bad + "\" is not 4 comma-separated numbers");
   }
   EXPECT_TRUE(parse_points("--polygon", "0,0;4,0;4,3", 3));
   for (const char* bad : {"0,0;4,0;4,3;", "0,0;4,0;;4,3", ";0,0;4,0;4,3", "0,0;4,0;4,3,"}) {

@@ -386,5 +386,38 @@ TEST_F(ImportTest, RefusesWhatCannotBePlaced) {
   EXPECT_FALSE(apply_import(w, open(teapot()), w.state.views[0], opt));
 }
 
+// Units: known names scale, equal names (known or not) do not, and differing names that cannot
+// be converted are refused by --place view and world (never a silent scale of 1).
+TEST_F(ImportTest, UnitsScaleOrAreRefused) {
+  const Workspace pot = open(teapot());
+  Scene m = pot.scenes[0], mm = m, yd = m, yd2 = m;
+  mm.units = "mm";
+  yd.units = yd2.units = "yd";
+  yd.manifest_path = "yd/scene.json";
+  EXPECT_DOUBLE_EQ(*unit_scale(m, mm), 0.001);
+  EXPECT_DOUBLE_EQ(*unit_scale(mm, m), 1000.0);
+  EXPECT_EQ(*unit_scale(yd, yd2), 1.0);
+  for (auto r : {unit_scale(m, yd), unit_scale(yd, m)}) {
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("yd/scene.json: units \"yd\" cannot be converted to \"m\""),
+              std::string::npos)
+        << r.error().message;
+  }
+  const fs::path yards = transformed_copy(pot.scenes[0], "yards.json", 1.0, {}, "yd");
+  for (Placement place : {Placement::kView, Placement::kWorld}) {
+    Workspace w = open(dining());
+    ImportOptions opt;
+    opt.place = place;
+    auto r = apply_import(w, open(yards), w.state.views[0], opt);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("--transform"), std::string::npos) << r.error().message;
+    EXPECT_EQ(w.state.layers.size(), 1u);
+  }
+  Workspace w = open(dining());
+  ImportOptions opt;
+  opt.place = Placement::kTransform;  // the user's own scale: accepted
+  EXPECT_TRUE(apply_import(w, open(yards), w.state.views[0], opt));
+}
+
 }  // namespace
 }  // namespace ibr
