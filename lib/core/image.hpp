@@ -44,7 +44,8 @@ constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
 // What an image file's header may ask for, decoded (width × height × channels × 4 bytes): by
 // default 4096 MB. Checked on the header, before any pixel is allocated, so a hostile or
 // corrupt header is a refusal, not an allocation; OpenImageIO's own "limits:imagesize_MB"
-// is set to the same value. Tools raise it with --max-image-mb. Process-wide.
+// is set to the same value. The render targets of a render are bounded alike (gl/framebuffer).
+// Tools raise it with --max-image-mb. Process-wide.
 constexpr std::int64_t kDefaultMaxImageMB = 4096;
 void set_max_image_mb(std::int64_t mb);
 std::int64_t max_image_mb();

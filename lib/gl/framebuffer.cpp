@@ -20,9 +20,20 @@ GLuint texture(GLenum internal, int w, int h) {
 Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
   GLint max_size = 0;
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
   if (width <= 0 || height <= 0 || width > max_size || height > max_size) {
-    return fail("render size " + std::to_string(width) + "x" + std::to_string(height) +
-                " is outside 1.." + std::to_string(max_size));
+    return fail("render size " + size + " is outside 1.." + std::to_string(max_size));
+  }
+  // The same bound as for images read (core/image.hpp, --max-image-mb), checked before
+  // anything is allocated: RGBA32F color and D32F depth, and RGBA32UI ids when asked.
+  const std::int64_t bytes = std::int64_t(width) * height * (16 + 4 + (with_ids ? 16 : 0));
+  const std::int64_t mb = (bytes + (1 << 20) - 1) >> 20;
+  if (bytes > (max_image_mb() << 20)) {
+    return fail("a " + size + " render needs " + std::to_string(mb) +
+                " MB of render targets, over the limit of " + std::to_string(max_image_mb()) +
+                " MB (raise it with --max-image-mb)");
+  }
+  while (glGetError() != GL_NO_ERROR) {
   }
   Framebuffer f;
   f.width_ = width;
@@ -40,9 +51,15 @@ Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
   }
   const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   glDrawBuffers(with_ids ? 2 : 1, bufs);
+  if (glGetError() == GL_OUT_OF_MEMORY) {
+    return fail("a " + size + " render needs " + std::to_string(mb) +
+                " MB of render targets: OpenGL could not allocate them (out of memory)");
+  }
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
-    return fail("framebuffer incomplete (status " + std::to_string(status) + ")");
+    return fail("a " + size + " render (" + std::to_string(mb) +
+                " MB of render targets): framebuffer incomplete (status " +
+                std::to_string(status) + ")");
   }
   return f;
 }

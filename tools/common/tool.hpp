@@ -71,7 +71,7 @@ inline int parse(CLI::App& app, int argc, char** argv) {
 inline void add_version(CLI::App& app) {
   app.set_version_flag("--version", kVersion);
   app.add_option("--max-image-mb", max_image_mb_option(),
-                 "refuse images that decode to more than this many MB (default 4096)")
+                 "refuse images (read or rendered) of more than this many MB (default 4096)")
       ->check(CLI::Range(std::int64_t(1), std::int64_t(1) << 30));
 }
 
