@@ -33,8 +33,8 @@ Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
                 " MB of render targets, over the limit of " + std::to_string(max_image_mb()) +
                 " MB (raise it with --max-image-mb)");
   }
-  while (glGetError() != GL_NO_ERROR) {
-  }
+  for (int k = 0; k < 16 && glGetError() != GL_NO_ERROR; ++k) {
+  }  // older errors, so the check below sees the allocations' own
   Framebuffer f;
   f.width_ = width;
   f.height_ = height;
@@ -58,8 +58,8 @@ Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
   GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
     return fail("a " + size + " render (" + std::to_string(mb) +
-                " MB of render targets): framebuffer incomplete (status " +
-                std::to_string(status) + ")");
+                " MB of render targets): framebuffer incomplete (status " + std::to_string(status) +
+                ")");
   }
   return f;
 }
