@@ -115,9 +115,10 @@ Result<Mask> decode_mask(const std::string& text, int width, int height) {
                 std::to_string(n) + " pixels");
   }
   // One text per mask (encode_mask's): every pixel off or on is "none" or "all".
-  if (runs == 1 || (runs == 2 && mask[0] != 0))
+  if (runs == 1 || (runs == 2 && mask[0] != 0)) {
     return fail("mask: every pixel is " + std::string(mask[0] ? "on" : "off") + ": write \"" +
                 (mask[0] ? "all" : "none") + "\"");
+  }
   return mask;
 }
 

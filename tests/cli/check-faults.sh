@@ -140,6 +140,28 @@ wait_for_temp() {
   done
   return 1
 }
+# signal_in_write SIG EXTRA: runs the command and, once its temporary file exists and EXTRA
+# more seconds passed, sends it SIG; sets pid, rc (its exit status) and caught (1 if the
+# signal was sent, 0 if the run ended before its temporary file was seen).
+signal_in_write() {
+  "${cmd[@]}" >/dev/null 2>"$scratch/stderr" </dev/null &
+  pid=$!
+  caught=0
+  if wait_for_temp "$pid"; then
+    [[ $2 == 0 ]] || sleep "$2"
+    kill -"$1" "$pid" 2>/dev/null
+    caught=1
+  fi
+  wait "$pid"
+  rc=$?
+}
+# ended_first WHAT: when the last run exited 0 (it finished before the signal landed), checks
+# it as settled, puts the previous output back and returns 0; otherwise returns 1.
+ended_first() {
+  ((rc == 0)) || return 1
+  settled "$1"
+  cp -- "$prev" "$out"
+}
 
 case $fault in
   kill)
@@ -174,22 +196,8 @@ case $fault in
     while ((tries < 4 || (slow_write && mid == 0 && tries < 24))); do
       extra=${extras[tries % 4]}
       ((tries++))
-      "${cmd[@]}" >/dev/null 2>"$scratch/stderr" </dev/null &
-      pid=$!
-      if wait_for_temp "$pid"; then
-        sleep "$extra"
-        kill -KILL "$pid" 2>/dev/null
-        wait "$pid"
-        rc=$?
-      else
-        wait "$pid"
-        rc=$?
-      fi
-      if ((rc == 0)); then
-        settled "a run that finished before the kill"
-        cp -- "$prev" "$out"
-        continue
-      fi
+      signal_in_write KILL "$extra"
+      ended_first "a run that finished before the kill" && continue
       ((rc == 137)) || { cat "$scratch/stderr" >&2; fail "killed in the write: exit status $rc"; }
       after_fault "$pid" "killed in the write (+$extra s)"
       [[ -e $dir/.out.tmp$pid.$ext ]] && ((mid++, leftovers++))
@@ -200,17 +208,8 @@ case $fault in
     # SIGTERM and SIGHUP while the temporary file exists remove it (and the run removes the
     # leftovers of the killed runs before it starts writing).
     for sig in TERM HUP; do
-      "${cmd[@]}" >/dev/null 2>"$scratch/stderr" </dev/null &
-      pid=$!
-      caught=0
-      wait_for_temp "$pid" && { kill -"$sig" "$pid" 2>/dev/null; caught=1; }
-      wait "$pid"
-      rc=$?
-      if ((rc == 0)); then
-        settled "a run that finished before SIG$sig"
-        cp -- "$prev" "$out"
-        continue
-      fi
+      signal_in_write "$sig" 0
+      ended_first "a run that finished before SIG$sig" && continue
       ((caught)) || { cat "$scratch/stderr" >&2; fail "exit status $rc without a signal"; }
       ((rc == 128 + $(kill -l "$sig"))) || fail "SIG$sig: exit status $rc"
       after_fault 0 "SIG$sig in the write"
