@@ -29,8 +29,31 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 # find_package(OpenImageIO CONFIG) breaks the generate step on Debian 12 (see DESIGN §10).
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # the ibr_oiio plugin only
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# OpenGL: headers only. lib/gl loads libOSMesa or libEGL with dlopen when the first context
+# is made (gl/context.hpp), so no binary links a GL library; a backend whose headers are
+# missing is not built.
+include(CheckIncludeFileCXX)
+check_include_file_cxx(GL/glcorearb.h IBR_HAVE_GLCOREARB_H)
+check_include_file_cxx(GL/glext.h IBR_HAVE_GLEXT_H)
+check_include_file_cxx(GL/osmesa.h IBR_HAVE_OSMESA_H)
+check_include_file_cxx(EGL/egl.h IBR_HAVE_EGL_H)
+if(NOT IBR_HAVE_GLCOREARB_H AND NOT IBR_HAVE_GLEXT_H)
+  message(FATAL_ERROR "OpenGL headers not found (GL/glcorearb.h or GL/glext.h: libgl-dev)")
+endif()
+set(ibr_gl_backends)
+if(IBR_HAVE_OSMESA_H)
+  list(APPEND ibr_gl_backends osmesa)
+endif()
+if(IBR_HAVE_EGL_H)
+  list(APPEND ibr_gl_backends egl)
+endif()
+if(NOT ibr_gl_backends)
+  message(FATAL_ERROR "no OpenGL backend: neither GL/osmesa.h (libosmesa6-dev) nor EGL/egl.h "
+                      "(libegl-dev) found")
+endif()
+message(STATUS "OpenGL backends built: ${ibr_gl_backends}")
 find_package(OpenEXR REQUIRED)
 find_package(glm REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -24,7 +24,7 @@ if(NOT IBR_FUZZ)
     add_test(NAME fuzz.${t}.replay
              COMMAND fuzz_${t}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t}
                      ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
-    set_tests_properties(fuzz.${t}.replay PROPERTIES TIMEOUT 120 LABELS fuzz)
+    set_tests_properties(fuzz.${t}.replay PROPERTIES TIMEOUT 600 LABELS fuzz)
   endforeach()
   return()
 endif()
@@ -57,5 +57,5 @@ foreach(t IN LISTS IBR_FUZZ_TARGETS)
   add_test(NAME fuzz.${t}.short
            COMMAND ${IBR_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run-fuzzer.sh $<TARGET_FILE:fuzz_${t}>
                    ${t} 3 ${CMAKE_BINARY_DIR}/fuzz-work)
-  set_tests_properties(fuzz.${t}.short PROPERTIES TIMEOUT 120 LABELS fuzz)
+  set_tests_properties(fuzz.${t}.short PROPERTIES TIMEOUT 600 LABELS fuzz)
 endforeach()

@@ -1,16 +1,33 @@
 # Layers (each depends only on those above it):
-#   core   — errors, JSON, images, files           (OpenImageIO, nlohmann_json)
+#   core   — errors, JSON, images, files    (libpng, OpenEXR, nlohmann_json; OpenImageIO in a plugin)
 #   camera — camera forms, (eyep, P), matrices       (glm)
 #   warp   — McMillan-Bishop warping, point z-buffer
-#   gl     — offscreen OpenGL 4.5 core context, framebuffers, programs  (OSMesa)
+#   gl     — offscreen OpenGL 4.5 core context, framebuffers, programs  (OSMesa or EGL, dlopen)
 #   scene  — manifests, component loading, importers
 #   state  — the edit state: layers, sublayers, masks, views, clipboard (docs/state.md)
 #   render — reference-image renderer (points, lines, triangles, skins, blending)
 #   edit   — selections, classification, cut / copy / more / paste
 #   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
-add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp)
+add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp core/png_io.cpp
+                           core/exr_io.cpp)
 target_include_directories(ibr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ibr_core PUBLIC nlohmann_json::nlohmann_json PkgConfig::OIIO)
+# PNG and EXR are read and written directly (libpng, OpenEXR: PUBLIC, so the tests can write
+# fixtures of every kind); OpenImageIO only in the ibr_oiio plugin below, loaded with dlopen
+# the first time a file of another format is read (core/image_plugin.hpp).
+target_link_libraries(ibr_core PUBLIC nlohmann_json::nlohmann_json PkgConfig::PNG
+                                      OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
+
+# The plugin: OpenImageIO behind a small C ABI (core/oiio_plugin_abi.h). ibr_core finds it in
+# the build tree by this compiled-in path (or $IBR_OIIO_PLUGIN, or <prefix>/lib/ibr/ installed),
+# and every target that reads images (all link ibr_core) has it built first.
+add_library(ibr_oiio MODULE core/oiio_plugin.cpp)
+target_include_directories(ibr_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ibr_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(ibr_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+                                          VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(ibr_core PRIVATE IBR_OIIO_PLUGIN_BUILD_PATH="$<TARGET_FILE:ibr_oiio>")
+add_dependencies(ibr_core ibr_oiio)
+install(TARGETS ibr_oiio LIBRARY DESTINATION lib/ibr)
 
 add_library(ibr_camera STATIC camera/camera.cpp)
 target_link_libraries(ibr_camera PUBLIC ibr_core glm::glm)
@@ -18,8 +35,17 @@ target_link_libraries(ibr_camera PUBLIC ibr_core glm::glm)
 add_library(ibr_warp STATIC warp/warp.cpp)
 target_link_libraries(ibr_warp PUBLIC ibr_camera Threads::Threads)
 
-add_library(ibr_gl STATIC gl/context_osmesa.cpp gl/framebuffer.cpp gl/program.cpp)
-target_link_libraries(ibr_gl PUBLIC ibr_core PkgConfig::OSMESA)
+add_library(ibr_gl STATIC gl/context.cpp gl/context_osmesa.cpp gl/context_egl.cpp
+                          gl/framebuffer.cpp gl/program.cpp)
+target_link_libraries(ibr_gl PUBLIC ibr_core PRIVATE ${CMAKE_DL_LIBS})
+# A backend whose header was not found compiles to "not built" (CMakeLists.txt's checks; the
+# sources check with __has_include too). -DIBR_HAVE_EGL_H=OFF leaves EGL out on purpose.
+if(NOT IBR_HAVE_OSMESA_H)
+  target_compile_definitions(ibr_gl PRIVATE IBR_GL_NO_OSMESA)
+endif()
+if(NOT IBR_HAVE_EGL_H)
+  target_compile_definitions(ibr_gl PRIVATE IBR_GL_NO_EGL)
+endif()
 
 add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/import_colmap.cpp scene/import_list.cpp

@@ -11,47 +11,34 @@ target_link_libraries(ibr_evaluate PUBLIC ibr_render ibr_synth)
 add_executable(make-analytic-scene support/make_analytic_scene.cpp)
 target_link_libraries(make-analytic-scene PRIVATE ibr_testdata)
 
-# Unit tests: one GoogleTest binary per library module, named after it.
-include(GoogleTest)
-foreach(t test_json_io test_file_io test_image test_camera test_warp test_scene test_importers
-          test_synth)
-  add_executable(${t} unit/${t}.cpp)
-  target_link_libraries(${t} PRIVATE ibr_testdata GTest::gtest_main)
-  gtest_discover_tests(${t} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+# Unit tests: one GoogleTest binary per library module, named after it, run as one ctest
+# test (unit.<module>: one process, so a binary's set-up, such as a GL context or a scene on
+# disk, is made once for all its cases; --gtest_filter selects cases when run by hand).
+# ibr_unit_test(NAME LIBS...)
+function(ibr_unit_test name)
+  add_executable(${name} unit/${name}.cpp)
+  target_link_libraries(${name} PRIVATE ibr_testdata ${ARGN} GTest::gtest_main)
+  string(REPLACE "test_" "" module ${name})
+  add_test(NAME unit.${module} COMMAND ${name} --gtest_brief=1
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # Generous: a limit catches a hang, never a slow (loaded, sanitized) machine.
+  set_tests_properties(unit.${module} PROPERTIES TIMEOUT 900 LABELS unit)
+endfunction()
+foreach(t test_json_io test_file_io test_image test_camera test_warp test_scene test_importers)
+  ibr_unit_test(${t})
 endforeach()
-target_link_libraries(test_synth PRIVATE ibr_synth)
-
-add_executable(test_render unit/test_render.cpp)
-target_link_libraries(test_render PRIVATE ibr_testdata ibr_render GTest::gtest_main)
-gtest_discover_tests(test_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
-
-add_executable(test_normals unit/test_normals.cpp)
-target_link_libraries(test_normals PRIVATE ibr_testdata ibr_render GTest::gtest_main)
-gtest_discover_tests(test_normals WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
-
-add_executable(test_state unit/test_state.cpp)
-target_link_libraries(test_state PRIVATE ibr_testdata ibr_render GTest::gtest_main)
-gtest_discover_tests(test_state WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
-
-add_executable(test_edit unit/test_edit.cpp)
-target_link_libraries(test_edit PRIVATE ibr_testdata ibr_edit ibr_evaluate GTest::gtest_main)
-gtest_discover_tests(test_edit WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
-
-add_executable(test_paint_canvas unit/test_paint_canvas.cpp)
-target_link_libraries(test_paint_canvas PRIVATE ibr_testdata ibr_edit GTest::gtest_main)
-gtest_discover_tests(test_paint_canvas WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
-
-add_executable(test_import unit/test_import.cpp)
-target_link_libraries(test_import PRIVATE ibr_testdata ibr_edit ibr_synth GTest::gtest_main)
-gtest_discover_tests(test_import WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
-
-add_executable(test_paint unit/test_paint.cpp)
-target_link_libraries(test_paint PRIVATE ibr_testdata ibr_edit ibr_synth GTest::gtest_main)
-gtest_discover_tests(test_paint WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
-
-add_executable(test_synth_render unit/test_synth_render.cpp)
-target_link_libraries(test_synth_render PRIVATE ibr_testdata ibr_render ibr_synth GTest::gtest_main)
-gtest_discover_tests(test_synth_render WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+ibr_unit_test(test_synth ibr_synth)
+foreach(t test_render test_normals test_state)
+  ibr_unit_test(${t} ibr_render)
+endforeach()
+ibr_unit_test(test_edit ibr_edit ibr_evaluate)
+ibr_unit_test(test_paint_canvas ibr_edit)
+foreach(t test_import test_paint)
+  ibr_unit_test(${t} ibr_edit ibr_synth)
+endforeach()
+ibr_unit_test(test_synth_render ibr_render ibr_synth)
+# The OpenGL backends (OSMesa, EGL): contexts, readback, nesting, the same render bytes.
+ibr_unit_test(test_gl ibr_render)
 
 # End-to-end tests of the real executables.
 include(cli/CMakeLists.txt)

@@ -1,9 +1,11 @@
-// ibr-info: describe a scene (text or JSON) and write a contact sheet of its references.
+// ibr-info: describe a scene (text or JSON) and write a contact sheet of its references; or
+// (--gl) print the OpenGL backend, renderer and version the rendering tools would get.
 #include <iostream>
 #include <optional>
 
 #include "common/tool.hpp"
 #include "core/image.hpp"
+#include "gl/context.hpp"
 #include "render/scene_render.hpp"
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
@@ -17,7 +19,8 @@ int main(int argc, char** argv) {
   std::string scene_path, state_path, sheet;
   bool as_json = false;
   int thumb = 256;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
+  std::string gl_backend;
+  app.add_option("-s,--scene", scene_path, "scene manifest (required, but for --gl)");
   app.add_option("-i,--state", state_path, "also describe this edit state ('-' = stdin)");
   app.add_flag("--json", as_json, "print a machine-readable JSON summary instead of text");
   app.add_option("--sheet", sheet,
@@ -25,7 +28,30 @@ int main(int argc, char** argv) {
                  "state's masks over them, a row per layer");
   app.add_option("--thumb", thumb, "contact sheet cell size in pixels (default 256)")
       ->check(CLI::Range(16, 4096));
+  auto* gl = app.add_option("--gl", gl_backend,
+                            "print the OpenGL backend, renderer and version (of BACKEND: "
+                            "auto, osmesa or egl; default $IBR_GL, else auto) and exit")
+                 ->expected(0, 1)
+                 ->type_name("[BACKEND]")
+                 ->check(ibr::tool::gl_backend_check(true));
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+
+  if (gl->count() > 0) {  // a context as the rendering tools make it, described
+    if (!gl_backend.empty()) ibr::gl::set_backend(*ibr::gl::parse_backend(gl_backend));
+    auto c = ibr::gl::create_context();
+    if (!c) return ibr::tool::report(tool, c.error());
+    const std::string backend = (*c)->backend_name(), renderer = (*c)->renderer(),
+                      version = (*c)->version();
+    if (as_json) {
+      std::cout << ibr::dump_json(
+          ibr::Json{{"backend", backend}, {"renderer", renderer}, {"version", version}});
+    } else {
+      std::cout << "backend: " << backend << "\nrenderer: " << renderer << "\nversion: " << version
+                << "\n";
+    }
+    return ibr::tool::kOk;
+  }
+  if (scene_path.empty()) return ibr::tool::usage_error(tool, "--scene is required");
 
   auto scene = ibr::load_scene(scene_path);
   if (!scene) return ibr::tool::report(tool, scene.error());

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   const std::string tool = "ibr-paint";
   CLI::App app{"Paint on surfaces in a display view; the paint holds from every view.", tool};
   ibr::tool::add_version(app);
+  ibr::tool::add_gl_option(app);
   std::string scene_path, state_path, output, view, color_text = "#ff0000", ops_path, canvas_path;
   std::string eyedrop_at, bucket_at, stencil;
   std::vector<std::string> strokes, lines, shapes;

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   const std::string tool = "ibr-render";
   CLI::App app{"Render an ibr scene from a display camera to PNG or EXR.", tool};
   ibr::tool::add_version(app);
+  ibr::tool::add_gl_option(app);
   std::string scene_path, state_path, view, camera_path, output,
       mode = "triangle", blend = "zbuffer", aov_list, magnify, size;
   int width = 0, height = 0, point_size = 1, supersample = 1;

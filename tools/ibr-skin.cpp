@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   const std::string tool = "ibr-skin";
   CLI::App app{"Set the skin threshold, or cut skins with the scalpel.", tool};
   ibr::tool::add_version(app);
+  ibr::tool::add_gl_option(app);
   std::string scene_path, state_path, output, view, scalpel;
   double threshold = 0, tolerance = ibr::kDefaultTolerance;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();

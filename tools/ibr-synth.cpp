@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   const std::string tool = "ibr-synth";
   CLI::App app{"Write a procedural scene as an ibr scene, or render its ground truth.", tool};
   ibr::tool::add_version(app);
+  ibr::tool::add_gl_option(app);
   std::string name, output, size = "640x480", camera_path, aov_list;
   int views = 3;
   bool list = false, quiet = false;

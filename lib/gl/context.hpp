@@ -1,25 +1,49 @@
 // An offscreen OpenGL 4.5 core-profile context. Rendering goes into framebuffer objects
-// (gl/framebuffer.hpp), never into the context's own buffer, so the backend only has to
-// provide a current context: today OSMesa (Mesa's llvmpipe); an EGL surfaceless backend can
-// implement the same interface (OSMesa is gone from Mesa 25.1).
+// (gl/framebuffer.hpp), never into the context's own buffer, so a backend only has to
+// provide a current context. Two backends, both loaded with dlopen when the first context is
+// created (no ibr binary links a GL library, so a tool that never renders starts without one):
+//   osmesa  libOSMesa.so.8 (Mesa's llvmpipe), the reference (gone from Mesa 25.1)
+//   egl     libEGL.so.1: a GPU through EGL_EXT_platform_device when there is one, otherwise
+//           EGL_MESA_platform_surfaceless (llvmpipe), made current without a surface
+// The backend is a process-wide setting: set_backend() (a tool's --gl), else the environment
+// variable IBR_GL (auto|osmesa|egl), else auto, which prefers OSMesa and takes EGL where
+// OSMesa is missing or fails to load. The GL entry points (gl/gl.hpp) are process-wide, so
+// a process uses one backend: the first one loaded; asking for the other one afterwards is
+// an error.
 // A context is current on the thread that created it; contexts nest: when one is destroyed,
-// the context that was current before it was created is current again.
+// the context that was current on that thread before it was created is current again.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "core/result.hpp"
 
 namespace ibr::gl {
 
+enum class Backend { kAuto, kOsMesa, kEgl };
+
+// "auto", "osmesa", "egl".
+Result<Backend> parse_backend(std::string_view name);
+const char* backend_name(Backend b);
+
+// Overrides IBR_GL for the rest of the process (a tool's --gl).
+void set_backend(Backend b);
+// What create_context() will ask for: set_backend()'s, else IBR_GL's, else kAuto; an error
+// names IBR_GL when it holds something else.
+Result<Backend> requested_backend();
+
 class Context {
  public:
   virtual ~Context() = default;
-  virtual std::string renderer() const = 0;  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  virtual Backend backend() const = 0;  // kOsMesa or kEgl
+  std::string backend_name() const;     // "osmesa" or "egl"
+  std::string renderer() const;         // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+  std::string version() const;          // e.g. "4.5 (Core Profile) Mesa 22.3.6"
 };
 
-// Creates a context and makes it current on the calling thread.
+// Creates a context of the requested backend and makes it current on the calling thread.
 Result<std::unique_ptr<Context>> create_context();
 
 }  // namespace ibr::gl

@@ -69,20 +69,30 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       }
     }
   }
+  // The components drawn, in first-seen order, decoded all at once (in parallel).
   DrawList list;
   std::vector<int> loaded(state.components.size(), -1);
-  list.data.reserve(state.components.size());  // items point into data and masks:
-  list.masks.reserve(groups.size());           // no reallocation
+  std::vector<const ComponentInfo*> to_load;
+  std::vector<std::size_t> load_index;
+  for (const Group& g : groups) {
+    const ComponentInfo& info = component_info(scenes, state, g.component);
+    if (off.count(state.components[g.component].name) || info.skipped) continue;
+    if (loaded[g.component] >= 0) continue;
+    loaded[g.component] = int(to_load.size());
+    to_load.push_back(&info);
+    load_index.push_back(g.component);
+  }
+  std::vector<Result<ComponentData>> data = load_components(to_load);
+  list.data.reserve(data.size());  // items point into data, masks and colors: no reallocation
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    if (!data[k]) return fail_with(state.components[load_index[k]].name, data[k].error());
+    list.data.push_back(std::move(*data[k]));
+  }
+  list.masks.reserve(groups.size());
   list.colors.reserve(groups.size());
   for (const Group& g : groups) {
     const ComponentInfo& info = component_info(scenes, state, g.component);
     if (off.count(state.components[g.component].name) || info.skipped) continue;
-    if (loaded[g.component] < 0) {
-      auto d = load_component(info);
-      if (!d) return fail_with(state.components[g.component].name, d.error());
-      loaded[g.component] = int(list.data.size());
-      list.data.push_back(std::move(*d));
-    }
     DrawItem it;
     it.component = std::uint32_t(g.component);
     it.info = &info;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/file_io.hpp"
+#include "core/parallel.hpp"
 
 namespace ibr {
 
@@ -14,8 +15,19 @@ const char* depth_kind_name(DepthKind k) {
 
 Result<std::vector<ComponentCheck>> check_scene(const Scene& scene) {
   std::vector<ComponentCheck> out;
-  for (const ComponentInfo& info : scene.components) {
-    auto data = load_component(info);
+  // A few components at a time, decoded in parallel: a capture of hundreds never sits in
+  // memory whole.
+  const std::size_t chunk = 2 * std::size_t(hardware_threads());
+  std::vector<Result<ComponentData>> loaded;
+  for (std::size_t k = 0; k < scene.components.size(); ++k) {
+    const ComponentInfo& info = scene.components[k];
+    if (k % chunk == 0) {
+      std::vector<const ComponentInfo*> next;
+      for (std::size_t q = k; q < std::min(k + chunk, scene.components.size()); ++q)
+        next.push_back(&scene.components[q]);
+      loaded = load_components(next);
+    }
+    auto& data = loaded[k % chunk];
     if (!data) return fail_with(scene.manifest_path.string() + ": " + info.name, data.error());
     ComponentCheck c;
     c.name = info.name;

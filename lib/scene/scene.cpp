@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/file_io.hpp"
+#include "core/parallel.hpp"
 
 namespace ibr {
 namespace {
@@ -192,11 +193,11 @@ Result<Image> read_depth_file(const fs::path& path, const std::string& channel) 
   return read_image_raw(path, index);
 }
 
-Result<ComponentData> load_component(const ComponentInfo& info) {
-  if (info.skipped) return fail(info.name + ": component was skipped when the scene was loaded");
+namespace {
+
+// A component from its decoded files: sizes checked, depth scaled, disparity computed.
+Result<ComponentData> finish_component(const ComponentInfo& info, Image color, Image depth) {
   ComponentData d;
-  IBR_TRY(color, read_color_image(info.color_path));
-  IBR_TRY(depth, read_depth_file(info.depth_path, info.depth_channel));
   if (color.width != info.camera.width || color.height != info.camera.height ||
       depth.width != color.width || depth.height != color.height) {
     return fail(info.name + ": color and depth sizes differ (" + std::to_string(color.width) + "x" +
@@ -223,6 +224,42 @@ Result<ComponentData> load_component(const ComponentInfo& info) {
   d.color = std::move(color);
   d.depth = std::move(depth);
   return d;
+}
+
+}  // namespace
+
+Result<ComponentData> load_component(const ComponentInfo& info) {
+  if (info.skipped) return fail(info.name + ": component was skipped when the scene was loaded");
+  IBR_TRY(color, read_color_image(info.color_path));
+  IBR_TRY(depth, read_depth_file(info.depth_path, info.depth_channel));
+  return finish_component(info, std::move(color), std::move(depth));
+}
+
+std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo* const> infos,
+                                                   int threads) {
+  // Task 2k decodes component k's color, 2k + 1 its depth; then each component is finished.
+  const std::size_t n = infos.size();
+  std::vector<Result<Image>> files(2 * n, fail(""));
+  for_each_task(2 * n, threads, [&](std::size_t t) {
+    const ComponentInfo& info = *infos[t / 2];
+    if (info.skipped) return;
+    files[t] = t % 2 == 0 ? read_color_image(info.color_path)
+                          : read_depth_file(info.depth_path, info.depth_channel);
+  });
+  std::vector<Result<ComponentData>> out(n, fail(""));
+  for_each_task(n, threads, [&](std::size_t k) {
+    const ComponentInfo& info = *infos[k];
+    if (info.skipped) {
+      out[k] = fail(info.name + ": component was skipped when the scene was loaded");
+    } else if (!files[2 * k]) {
+      out[k] = std::unexpected(files[2 * k].error());
+    } else if (!files[2 * k + 1]) {
+      out[k] = std::unexpected(files[2 * k + 1].error());
+    } else {
+      out[k] = finish_component(info, std::move(*files[2 * k]), std::move(*files[2 * k + 1]));
+    }
+  });
+  return out;
 }
 
 Status write_manifest(const fs::path& path, const Json& manifest) {

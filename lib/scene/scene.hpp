@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -67,6 +68,12 @@ struct ComponentData {
 // Reads color and depth, checks sizes against the header, computes disparity; refuses a depth
 // image with no valid pixel.
 Result<ComponentData> load_component(const ComponentInfo& info);
+
+// load_component for several components at once: their color and depth files are decoded in
+// parallel on up to `threads` threads (0: the hardware's), since decoding dominates a load.
+// Entry k is what load_component(*infos[k]) returns; the same data whatever the thread count.
+std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo* const> infos,
+                                                   int threads = 0);
 
 // Reads a depth file: any image OpenImageIO reads (channel by name or the first), or a COLMAP
 // dense depth map (*.bin: "W&H&C&" header then float32 rows). Raw stored values.

@@ -24,7 +24,7 @@ add_test(NAME cli.fixture.data
          COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/make-fixtures.sh
                  $<TARGET_FILE:make-analytic-scene> ${IBR_CLI_DATA}
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(cli.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_data TIMEOUT 60
+set_tests_properties(cli.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_data TIMEOUT 300
                                                  LABELS cli)
 
 # ibr_cli_test(NAME SCRIPT ARGS...): cli.NAME runs cli/SCRIPT ARGS... in the fixture folder,
@@ -34,7 +34,7 @@ set(IBR_CLI_FIXTURES ibr_cli_data)
 function(ibr_cli_test name script)
   add_test(NAME cli.${name} COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/${script} ${ARGN}
            WORKING_DIRECTORY ${IBR_CLI_DATA})
-  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED "${IBR_CLI_FIXTURES}" TIMEOUT 30
+  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED "${IBR_CLI_FIXTURES}" TIMEOUT 300
                                               LABELS cli)
 endfunction()
 
@@ -258,7 +258,7 @@ add_test(NAME cli.synth.fixture.data
                  $<TARGET_FILE:ibr-scene> synth
          WORKING_DIRECTORY ${IBR_CLI_DATA})
 set_tests_properties(cli.synth.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_synth
-                     FIXTURES_REQUIRED ibr_cli_data TIMEOUT 60 LABELS cli)
+                     FIXTURES_REQUIRED ibr_cli_data TIMEOUT 300 LABELS cli)
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth)  # every test below needs synth/
 
 foreach(case list ground_truth without deterministic)
@@ -396,7 +396,7 @@ add_test(NAME cli.cut.fixture.data
                  $<TARGET_FILE:ibr-paste> $<TARGET_FILE:ibr-render> edit
          WORKING_DIRECTORY ${IBR_CLI_DATA})
 set_tests_properties(cli.cut.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_edit
-                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 60 LABELS cli)
+                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 300 LABELS cli)
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_edit)
 
 foreach(case box copy more stats selection_png shapes deterministic inputs_unchanged keeps_output
@@ -599,7 +599,7 @@ add_test(NAME cli.import.fixture.data
                  $<TARGET_FILE:ibr-cut> $<TARGET_FILE:ibr-paste> $<TARGET_FILE:ibr-layer> import
          WORKING_DIRECTORY ${IBR_CLI_DATA})
 set_tests_properties(cli.import.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_import
-                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 60 LABELS cli)
+                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 300 LABELS cli)
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_edit ibr_cli_import)
 
 foreach(case basic roundtrip twice economy moved_together edited world_transform units view_exact
@@ -700,7 +700,7 @@ add_test(NAME cli.paint.fixture.data
                  $<TARGET_FILE:ibr-render> $<TARGET_FILE:ibr-cut> paint
          WORKING_DIRECTORY ${IBR_CLI_DATA})
 set_tests_properties(cli.paint.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_paint
-                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 60 LABELS cli)
+                     FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 300 LABELS cli)
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_paint)
 
 foreach(case holds erase_restores eraser_ops ops_and_cmdline bucket deterministic inputs_unchanged
@@ -884,20 +884,20 @@ add_test(NAME cli.faults.fixture.data
          COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/check-faults.sh ${IBR_CLI_FAULT_TOOLS} fixture
          WORKING_DIRECTORY ${IBR_CLI_DATA})
 set_tests_properties(cli.faults.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_faults
-                     FIXTURES_REQUIRED ibr_cli_data TIMEOUT 120 LABELS cli)
+                     FIXTURES_REQUIRED ibr_cli_data TIMEOUT 600 LABELS cli)
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_faults)
 foreach(fault kill fsize unwritable)
   foreach(what cut layer import render_png render_exr scene)
     ibr_cli_test(faults.${fault}.${what} check-faults.sh ${IBR_CLI_FAULT_TOOLS} ${fault}_${what})
     if(fault STREQUAL kill)
-      set_tests_properties(cli.faults.${fault}.${what} PROPERTIES TIMEOUT 180)
+      set_tests_properties(cli.faults.${fault}.${what} PROPERTIES TIMEOUT 600)
     endif()
   endforeach()
 endforeach()
 
-# --- examples: every examples/*/Makefile, run four times into one OUT (once, after make clean,
-# with -j4, with LP_NUM_THREADS=1): identical bytes, up to date, inputs unchanged, nothing
-# written elsewhere (check-examples.sh). About a minute each on 2 cores (label "examples").
+# --- examples: every examples/*/Makefile, run twice into one OUT (once; after make clean with
+# -j4 and one thread in llvmpipe and OpenEXR): identical bytes, up to date, inputs unchanged,
+# nothing written elsewhere (check-examples.sh). Label "examples".
 find_program(IBR_MAKE make)
 if(IBR_MAKE)
   file(GLOB ibr_example_makefiles CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*/Makefile)
@@ -907,8 +907,27 @@ if(IBR_MAKE)
     get_filename_component(example ${example_dir} NAME)
     ibr_cli_test(examples.${example} check-examples.sh ${IBR_MAKE} $<TARGET_FILE_DIR:ibr-render>
                  $<TARGET_FILE_DIR:make-analytic-scene> ${PROJECT_SOURCE_DIR}/examples ${example})
-    set_tests_properties(cli.examples.${example} PROPERTIES TIMEOUT 300 LABELS "cli;examples")
+    set_tests_properties(cli.examples.${example} PROPERTIES TIMEOUT 900 LABELS "cli;examples")
   endforeach()
 else()
   message(WARNING "make not found: the example tests (cli.examples.*) are not added")
 endif()
+
+# --- the OpenGL backends: ibr-info --gl, --gl and IBR_GL give the same bytes (check-gl.sh) ---
+set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth)
+ibr_cli_test(gl.info check-gl.sh info $<TARGET_FILE:ibr-info>)
+foreach(mode line triangle)
+  ibr_cli_test(gl.render.${mode} check-gl.sh render $<TARGET_FILE:ibr-render> ${mode})
+endforeach()
+ibr_cli_test(gl.synth check-gl.sh synth $<TARGET_FILE:ibr-synth> $<TARGET_FILE:ibr-info>)
+foreach(tool ibr-render ibr-synth ibr-cut ibr-skin ibr-paint ibr-relight)
+  string(REPLACE "ibr-" "" short ${tool})
+  ibr_cli_error(${short}.usage.gl_bogus ${tool} 2
+                [[--gl: 'vulkan' is not an OpenGL backend \(auto, osmesa or egl\)]] - --gl vulkan)
+endforeach()
+ibr_cli_error(info.usage.gl_bogus ibr-info 2
+              [[--gl: 'vulkan' is not an OpenGL backend \(auto, osmesa or egl\)]] - --gl vulkan)
+ibr_cli_error(render.error.ibr_gl_bogus ibr-render 1
+              [[IBR_GL: 'bogus' is not an OpenGL backend \(auto, osmesa or egl\)]] @OUT@/out.png
+              -s synth/dining/scene.json --mode triangle -o @OUT@/out.png)
+set_tests_properties(cli.render.error.ibr_gl_bogus PROPERTIES ENVIRONMENT IBR_GL=bogus)

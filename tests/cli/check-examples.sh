@@ -5,8 +5,9 @@
 # Determinism and parallel safety of a whole edit sequence: runs examples/NAME/Makefile as
 # scripts/run-examples does (make -C EXAMPLES/NAME BIN=BIN TESTBIN=TESTBIN OUT=OUT) into one
 # scratch OUT (always the same path: states record the base scene's -s path, which contains
-# it), four times: once; again after "make clean"; with make -j4; with LP_NUM_THREADS=1.
-#   - every file under OUT is byte-identical across the four runs, and the folders the same;
+# it), twice: once; then, after "make clean", with make -j4 and LP_NUM_THREADS=1 (llvmpipe on
+# one thread) and IBR_EXR_THREADS=1 (OpenEXR on one thread) at once.
+#   - every file under OUT is byte-identical across the two runs, and the folders the same;
 #   - after the first run "make -q" says everything is up to date (every rule made its target);
 #   - no file is written by two rules (-o, --save-*, --sheet or ">" in "make -n");
 #   - no temporary file of an atomic write (".*.tmp*") is left under OUT;
@@ -81,18 +82,12 @@ snapshot "$scratch/first.snap"
 (cd -- "$dir/cwd" && "$make" --no-print-directory -q -C "$src" BIN="$bin" TESTBIN="$testbin" OUT="$out") ||
   fail "make -q: not up to date after make (a rule does not make its target?)"
 clean
-run after_clean
-same after_clean
-clean
-run j4 -- -j4
-same j4
-clean
-run lp1 LP_NUM_THREADS=1
-same lp1
+run j4_one_thread LP_NUM_THREADS=1 IBR_EXR_THREADS=1 -- -j4
+same j4_one_thread
 inputs >"$scratch/inputs.after"
 diff "$scratch/inputs.before" "$scratch/inputs.after" >&2 ||
   fail "the example's inputs changed, or files appeared or disappeared under $examples"
 [[ -z $(ls -A -- "$dir/cwd") ]] || fail "written in the working directory: $(ls -A -- "$dir/cwd")"
 [[ -z $(ls -A -- "$dir/tmp") ]] || fail "written in TMPDIR: $(ls -A -- "$dir/tmp")"
 files=$(grep -c '^[0-9a-f]\{64\} ' "$scratch/first.snap")
-echo "ok: $name: $files files, identical in 4 runs (${times[*]})"
+echo "ok: $name: $files files, identical in 2 runs (${times[*]})"

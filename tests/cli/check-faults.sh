@@ -11,7 +11,7 @@
 #   render_exr         a 1024x1024 EXR render with the AOVs Z, component, source, layer
 #   scene              a manifest (ibr-scene --from-transforms)
 # and FAULT one of
-#   kill        SIGKILL after increasing delays (steps of max(0.02 s, a tenth of a run), until
+#   kill        SIGKILL after increasing delays (steps of max(0.002 s, a tenth of a run), until
 #               a run completes before the kill), and a few times right after the write's
 #               temporary file appears: each time the previous output is byte-identical and
 #               the folder holds nothing new but, at most, the killed process's temporary file
@@ -165,7 +165,7 @@ ended_first() {
 
 case $fault in
   kill)
-    step=$(awk -v t="$run_s" 'BEGIN { s = t / 10; printf "%.3f", s < 0.02 ? 0.02 : s }')
+    step=$(awk -v t="$run_s" 'BEGIN { s = t / 10; printf "%.3f", s < 0.002 ? 0.002 : s }')
     kills=0 leftovers=0 delay=0
     while :; do
       "${cmd[@]}" >/dev/null 2>"$scratch/stderr" </dev/null &

@@ -1,6 +1,5 @@
 // Scene manifests: forms, depth kinds, depth_scale, depth_channel, PNG16 depth, no-data
 // depth, and the refusals that need no executable.
-#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -73,14 +72,12 @@ TEST_F(SceneTest, Png16DepthWithScaleAndNamedChannel) {
   ASSERT_TRUE(ref);
   // Millimetres in a 16-bit PNG: depth_scale 0.001 gives metres again (to 0.5 mm).
   {
-    std::vector<std::uint16_t> mm(ref->depth.pixels.size());
-    for (std::size_t k = 0; k < mm.size(); ++k)
-      mm[k] = std::uint16_t(std::lround(ref->depth.pixels[k] * 1000));
-    auto out = OIIO::ImageOutput::create("d16.png");
-    OIIO::ImageSpec spec(64, 48, 1, OIIO::TypeDesc::UINT16);
-    ASSERT_TRUE(out->open((kDir / "native" / "d16.png").string(), spec));
-    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, mm.data()));
-    out->close();
+    Image mm(64, 48, 1);  // 16-bit PNG data: v * 65535 stored linearly
+    for (std::size_t k = 0; k < mm.pixels.size(); ++k)
+      mm.pixels[k] = float(std::lround(ref->depth.pixels[k] * 1000)) / 65535.f;
+    WriteOptions opt;
+    opt.png_bits = 16;
+    ASSERT_TRUE(write_image(kDir / "native" / "d16.png", mm, opt));
   }
   // A two-channel EXR whose depth sits in channel "depth.Z" (OpenImageIO sorts channels).
   {

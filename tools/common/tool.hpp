@@ -9,9 +9,10 @@
 #include <iostream>
 #include <string>
 
-#include "core/image.hpp"
 #include "core/file_io.hpp"
+#include "core/image.hpp"
 #include "core/result.hpp"
+#include "gl/context.hpp"
 
 namespace ibr::tool {
 
@@ -87,6 +88,29 @@ inline CLI::Validator positive_finite() {
                    : std::string("must be a finite number > 0");
       },
       "POSITIVE");
+}
+
+// auto|osmesa|egl (gl/context.hpp's parse_backend); or nothing, where allow_empty.
+inline CLI::Validator gl_backend_check(bool allow_empty = false) {
+  return CLI::Validator(
+      [allow_empty](std::string& v) {
+        if (allow_empty && v.empty()) return std::string();
+        auto b = gl::parse_backend(v);
+        return b ? std::string() : b.error().message;
+      },
+      "auto|osmesa|egl");
+}
+
+// --gl BACKEND, on every tool that renders with OpenGL: the backend of gl/context.hpp for the
+// whole process, over the environment variable IBR_GL. A bad value is a usage error.
+inline CLI::Option* add_gl_option(CLI::App& app) {
+  return app
+      .add_option_function<std::string>(
+          "--gl", [](const std::string& v) { gl::set_backend(*gl::parse_backend(v)); },
+          "OpenGL backend: auto (OSMesa, else EGL), osmesa or egl (default: $IBR_GL, else "
+          "auto)")
+      ->type_name("BACKEND")
+      ->check(gl_backend_check());
 }
 
 }  // namespace ibr::tool
