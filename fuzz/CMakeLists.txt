@@ -13,8 +13,9 @@ set(IBR_FUZZ_TARGETS
 set(IBR_FUZZ_EDIT_TARGETS paint_ops syntax)  # the others need ibr_state only
 
 if(NOT IBR_FUZZ)
+  add_library(ibr_fuzz_replay_main OBJECT replay_main.cpp)  # compiled once for all targets
   foreach(t IN LISTS IBR_FUZZ_TARGETS)
-    add_executable(fuzz_${t}_replay ${t}.cpp replay_main.cpp)
+    add_executable(fuzz_${t}_replay ${t}.cpp $<TARGET_OBJECTS:ibr_fuzz_replay_main>)
     target_include_directories(fuzz_${t}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     if(t IN_LIST IBR_FUZZ_EDIT_TARGETS)
       target_link_libraries(fuzz_${t}_replay PRIVATE ibr_edit)

@@ -29,6 +29,13 @@ target_compile_definitions(ibr_core PRIVATE IBR_OIIO_PLUGIN_BUILD_PATH="$<TARGET
 add_dependencies(ibr_core ibr_oiio)
 install(TARGETS ibr_oiio LIBRARY DESTINATION lib/ibr)
 
+# The program's operator new and delete (core/big_alloc.cpp: big blocks on transparent huge
+# pages), linked into every executable that links ibr_core; sanitizers bring their own.
+if(NOT IBR_SANITIZE AND NOT IBR_FUZZ)
+  add_library(ibr_alloc OBJECT core/big_alloc.cpp)
+  target_link_libraries(ibr_core INTERFACE $<TARGET_OBJECTS:ibr_alloc>)
+endif()
+
 add_library(ibr_camera STATIC camera/camera.cpp)
 target_link_libraries(ibr_camera PUBLIC ibr_core glm::glm)
 

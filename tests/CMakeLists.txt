@@ -18,6 +18,8 @@ target_link_libraries(make-analytic-scene PRIVATE ibr_testdata)
 function(ibr_unit_test name)
   add_executable(${name} unit/${name}.cpp)
   target_link_libraries(${name} PRIVATE ibr_testdata ${ARGN} GTest::gtest_main)
+  # The code under test is in lib/ (-O3); the test's own code is assertions: -O1 builds faster.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   string(REPLACE "test_" "" module ${name})
   add_test(NAME unit.${module} COMMAND ${name} --gtest_brief=1
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
