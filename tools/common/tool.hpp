@@ -9,6 +9,8 @@
 #include <iostream>
 #include <string>
 
+#include <unistd.h>
+
 #include "core/file_io.hpp"
 #include "core/image.hpp"
 #include "core/result.hpp"
@@ -48,9 +50,31 @@ inline void setup_process() {
   ibr::remove_temp_files_on_signals();
 }
 
+// glibc's malloc puts its large blocks on transparent huge pages only when told so at process
+// start (GLIBC_TUNABLES=glibc.malloc.hugetlb=1); ibr's own big blocks have them anyway
+// (lib/core/big_alloc.cpp), but the GL driver's buffers come from malloc, and their page
+// faults were a fifth of a triangle render's whole process (README "Performance: whole
+// processes"). So a tool runs itself again, once, with the tunable added, unless
+// GLIBC_TUNABLES already names glibc.malloc.hugetlb (=0 turns it off). The PID stays; an exec
+// that fails leaves the process as it is.
+inline void use_huge_pages(char** argv) {
+  const char* old = std::getenv("GLIBC_TUNABLES");
+  const std::string tunables = old ? old : "";
+  if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  const std::string next = tunables + (tunables.empty() ? "" : ":") + "glibc.malloc.hugetlb=1";
+  if (::setenv("GLIBC_TUNABLES", next.c_str(), 1) != 0) return;
+  ::execv("/proc/self/exe", argv);
+  if (old) {
+    ::setenv("GLIBC_TUNABLES", old, 1);
+  } else {
+    ::unsetenv("GLIBC_TUNABLES");
+  }
+}
+
 // Parses argv (after setup_process()); returns -1 to continue, else the exit code (0 after
 // --help/--version).
 inline int parse(CLI::App& app, int argc, char** argv) {
+  use_huge_pages(argv);
   setup_process();
   try {
     app.parse(argc, argv);
