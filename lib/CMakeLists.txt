@@ -53,6 +53,15 @@ endif()
 if(NOT IBR_HAVE_EGL_H)
   target_compile_definitions(ibr_gl PRIVATE IBR_GL_NO_EGL)
 endif()
+# Sanitized builds link libOSMesa at start-up instead (the dlopen then finds it loaded): once
+# dlopened, LLVM's thread-local storage is dynamic, and gcc 12's LeakSanitizer crashes walking
+# it at exit ("Tracer caught signal 11"; ibr-synth teapot, 2 views).
+if(IBR_SANITIZE AND IBR_HAVE_OSMESA_H)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+  if(OSMESA_FOUND)
+    target_link_libraries(ibr_gl PUBLIC -Wl,--no-as-needed PkgConfig::OSMESA -Wl,--as-needed)
+  endif()
+endif()
 
 add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/import_colmap.cpp scene/import_list.cpp
