@@ -18,7 +18,7 @@
 
 namespace {
 
-constexpr std::size_t kBig = std::size_t(1) << 20;  // blocks from their own mapping
+constexpr std::size_t kBig = std::size_t(1) << 20;   // blocks from their own mapping
 constexpr std::size_t kHuge = std::size_t(2) << 20;  // x86-64's transparent huge page
 constexpr std::size_t kHead = 64;                    // a big block's offset in its mapping
 constexpr std::uint64_t kSmallTag = 0x69627273'6d616c6cULL, kBigTag = 0x69627262'69676267ULL;
@@ -33,8 +33,8 @@ void* allocate(std::size_t n) noexcept {
   if (n >= kBig && n < SIZE_MAX / 2) {
     // A huge-page-aligned mapping (an over-long one, trimmed), the tag in its first 64 bytes.
     const std::size_t length = (n + kHead + kHuge - 1) / kHuge * kHuge;
-    void* raw = ::mmap(nullptr, length + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS,
-                       -1, 0);
+    void* raw =
+        ::mmap(nullptr, length + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (raw == MAP_FAILED) return nullptr;
     const auto start = reinterpret_cast<std::uintptr_t>(raw);
     const std::uintptr_t base = (start + kHuge - 1) / kHuge * kHuge;
@@ -72,11 +72,27 @@ void* operator new[](std::size_t n) {
   if (void* p = allocate(n)) return p;
   throw std::bad_alloc();
 }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return allocate(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return allocate(n); }
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return allocate(n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return allocate(n);
+}
+void operator delete(void* p) noexcept {
+  release(p);
+}
+void operator delete[](void* p) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  release(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}

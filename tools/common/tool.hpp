@@ -2,14 +2,14 @@
 //   exit 0 ok, 1 failure (bad data, I/O), 2 usage (DESIGN §9).
 #pragma once
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <string>
-
-#include <unistd.h>
 
 #include "core/file_io.hpp"
 #include "core/image.hpp"
