@@ -27,6 +27,8 @@ bool finite(const ibr::Camera& c) {
 
 }  // namespace
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& scratch = ibr::fuzz::Scratch::get();
   const std::string text = ibr::fuzz::text_of(data, size);

@@ -35,6 +35,8 @@ struct Layout {
 
 }  // namespace
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const Layout layout;
   const std::string input = ibr::fuzz::text_of(data, size);

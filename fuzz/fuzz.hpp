@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "core/image.hpp"
+#include "core/image_plugin.hpp"
 
 namespace ibr::fuzz {
 
@@ -80,5 +81,16 @@ class Scratch {
   }
   std::filesystem::path dir_;
 };
+
+// The one-time work of the targets that look files up, for their LLVMFuzzerInitialize: makes
+// the scratch folder and loads the OpenImageIO plugin (dlopen of some 250 libraries, a second
+// or more under the sanitizers). Done inside the first input that names a file neither PNG
+// nor EXR, it counted against libFuzzer's per-input -timeout and, on a loaded machine, went
+// past it. A plugin that cannot be loaded is not an error here: the inputs then fail cleanly.
+inline int start() {
+  Scratch::get();
+  (void)ibr::detail::load_oiio_plugin();
+  return 0;
+}
 
 }  // namespace ibr::fuzz

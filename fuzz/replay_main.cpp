@@ -4,7 +4,9 @@
 // exist is skipped (a target with no regressions has no fuzz/regressions/<target>/). Exit
 // status 0 when all ran (a failed property or a crash ends the process), 1 when a file cannot
 // be read or no input was found. ctest runs one per target over fuzz/corpus/<target> and
-// fuzz/regressions/<target> (fuzz.<target>.replay).
+// fuzz/regressions/<target> (fuzz.<target>.replay). A target's LLVMFuzzerInitialize is not
+// called: it only moves one-time work out of libFuzzer's per-input timeout, and here nothing is
+// timed.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>

@@ -12,6 +12,8 @@
 #include "scene/importers.hpp"
 #include "scene/scene.hpp"
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& scratch = ibr::fuzz::Scratch::get();
   const std::filesystem::path in = scratch / "transforms.json", out = scratch / "scene.json";
