@@ -27,7 +27,9 @@ bool finite(const ibr::Camera& c) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  return ibr::fuzz::start();
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& scratch = ibr::fuzz::Scratch::get();

@@ -11,7 +11,9 @@
 #include "fuzz.hpp"
 #include "scene/scene.hpp"
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  return ibr::fuzz::start();
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& scratch = ibr::fuzz::Scratch::get();

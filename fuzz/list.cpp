@@ -21,7 +21,9 @@ bool clean(const std::string& path) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  return ibr::fuzz::start();
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& scratch = ibr::fuzz::Scratch::get();

@@ -13,7 +13,9 @@
 #include "core/json_io.hpp"
 #include "fuzz.hpp"
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  return ibr::fuzz::start();
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& scratch = ibr::fuzz::Scratch::get();

@@ -12,7 +12,9 @@
 #include "scene/importers.hpp"
 #include "scene/scene.hpp"
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) { return ibr::fuzz::start(); }
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  return ibr::fuzz::start();
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto& scratch = ibr::fuzz::Scratch::get();
