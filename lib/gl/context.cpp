@@ -109,9 +109,13 @@ std::string Context::version() const {
   return gl_string(GL_VERSION);
 }
 
-Result<std::unique_ptr<Context>> create_context() {
+Result<Backend> load_backend() {
   IBR_TRY(want, requested_backend());
-  IBR_TRY(b, ensure_loaded(want));
+  return ensure_loaded(want);
+}
+
+Result<std::unique_ptr<Context>> create_context() {
+  IBR_TRY(b, load_backend());
   return b == Backend::kOsMesa ? detail::create_osmesa() : detail::create_egl();
 }
 

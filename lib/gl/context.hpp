@@ -43,6 +43,11 @@ class Context {
   std::string version() const;          // e.g. "4.5 (Core Profile) Mesa 22.3.6"
 };
 
+// Loads the requested backend's library and GL entry points now, if not yet loaded (what the
+// first create_context() does otherwise); thread-safe, so a caller may overlap the load (tens
+// of ms: libOSMesa brings LLVM) with other work. Returns the backend loaded, or why none was.
+Result<Backend> load_backend();
+
 // Creates a context of the requested backend and makes it current on the calling thread.
 Result<std::unique_ptr<Context>> create_context();
 

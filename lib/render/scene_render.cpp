@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <set>
+#include <thread>
 
 #include "render/points.hpp"
 #include "state/workspace.hpp"
@@ -142,7 +143,14 @@ Result<SceneRender> render_scene(std::span<const Scene> scenes, const State& sta
                                  const std::vector<std::string>& disabled) {
   SceneRender out;
   auto t0 = Clock::now();
-  IBR_TRY(list, load_draw_list(scenes, state, disabled));
+  // Line and triangle modes: the GL library loads on a thread of its own while the images
+  // decode (its errors come again, with the same words, from create_context below).
+  std::thread gl_loader;
+  if (settings.mode != RenderMode::kPoint)
+    gl_loader = std::thread([] { (void)gl::load_backend(); });
+  auto listed = load_draw_list(scenes, state, disabled);
+  if (gl_loader.joinable()) gl_loader.join();
+  IBR_TRY(list, std::move(listed));
   out.stats.pixels_warped = list.pixels_warped;
   out.stats.components_loaded = list.data.size();
   out.stats.ms_load = ms_since(t0);
