@@ -19,7 +19,7 @@
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/paint.hpp"
-#include "edit/paint_canvas.hpp"
+#include "raster/canvas.hpp"
 #include "render/normals.hpp"
 #include "render/render.hpp"
 #include "render/scene_render.hpp"

@@ -10,15 +10,15 @@
 #    runs each for 3 s from its corpus and regressions (label fuzz: ctest -L fuzz).
 set(IBR_FUZZ_TARGETS
     scene_manifest camera state mask paint paint_ops syntax transforms colmap list colmap_depth)
-set(IBR_FUZZ_EDIT_TARGETS paint_ops syntax)  # the others need ibr_state only
+set(IBR_FUZZ_RASTER_TARGETS paint_ops syntax)  # the others need ibr_state only
 
 if(NOT IBR_FUZZ)
   add_library(ibr_fuzz_replay_main OBJECT replay_main.cpp)  # compiled once for all targets
   foreach(t IN LISTS IBR_FUZZ_TARGETS)
     add_executable(fuzz_${t}_replay ${t}.cpp $<TARGET_OBJECTS:ibr_fuzz_replay_main>)
     target_include_directories(fuzz_${t}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    if(t IN_LIST IBR_FUZZ_EDIT_TARGETS)
-      target_link_libraries(fuzz_${t}_replay PRIVATE ibr_edit)
+    if(t IN_LIST IBR_FUZZ_RASTER_TARGETS)
+      target_link_libraries(fuzz_${t}_replay PRIVATE ibr_raster)
     else()
       target_link_libraries(fuzz_${t}_replay PRIVATE ibr_state)
     endif()
@@ -38,20 +38,16 @@ endif()
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                     -fno-omit-frame-pointer -gline-tables-only)
 add_link_options(-fsanitize=address,undefined)
-# Only the libraries the targets link are built (EXCLUDE_FROM_ALL); paint_ops and syntax need
-# two files of ibr_edit, compiled here on their own so the renderer and OpenGL are not.
+# Only the libraries the targets link are built (EXCLUDE_FROM_ALL).
 add_subdirectory(${PROJECT_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/lib EXCLUDE_FROM_ALL)
-add_library(ibr_fuzz_edit STATIC ${PROJECT_SOURCE_DIR}/lib/edit/select.cpp
-                                 ${PROJECT_SOURCE_DIR}/lib/edit/paint_canvas.cpp)
-target_link_libraries(ibr_fuzz_edit PUBLIC ibr_core)
 
 find_program(IBR_BASH bash REQUIRED)
 foreach(t IN LISTS IBR_FUZZ_TARGETS)
   add_executable(fuzz_${t} ${t}.cpp)
   target_include_directories(fuzz_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
-  if(t IN_LIST IBR_FUZZ_EDIT_TARGETS)
-    target_link_libraries(fuzz_${t} PRIVATE ibr_fuzz_edit)
+  if(t IN_LIST IBR_FUZZ_RASTER_TARGETS)
+    target_link_libraries(fuzz_${t} PRIVATE ibr_raster)
   else()
     target_link_libraries(fuzz_${t} PRIVATE ibr_state)
   endif()

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/json_io.hpp"
-#include "edit/paint_canvas.hpp"
+#include "raster/paint_ops.hpp"
 #include "fuzz.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "edit/paint_canvas.hpp"
-#include "edit/select.hpp"
+#include "raster/canvas.hpp"
+#include "raster/selection.hpp"
 #include "fuzz.hpp"
 
 namespace {

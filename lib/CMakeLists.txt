@@ -1,12 +1,15 @@
 # Layers (each depends only on those above it):
 #   core   — errors, JSON, images, files    (libpng, OpenEXR, nlohmann_json; OpenImageIO in a plugin)
-#   camera — camera forms, (eyep, P), matrices       (glm)
+#   raster — 2D pixel rasters in display space: the polygon fill, selections, intelligent
+#            scissors, brush strokes, the paint canvas and its ops file (core and glm only)
+#   camera — camera forms, (eyep, P), matrices, motions, framing (resize, magnify)  (glm)
 #   warp   — McMillan-Bishop warping, point z-buffer
 #   gl     — offscreen OpenGL 4.5 core context, framebuffers, programs  (OSMesa or EGL, dlopen)
 #   scene  — manifests, component loading, importers
-#   state  — the edit state: layers, sublayers, masks, views, clipboard (docs/state.md)
+#   state  — the edit state: layers, sublayers, masks, views, clipboard (docs/state.md), its
+#            validator, binding to scenes, the ibr-info summary
 #   render — reference-image renderer (points, lines, triangles, skins, blending)
-#   edit   — selections, classification, cut / copy / more / paste
+#   edit   — classification, cut / copy / more / paste, layers, import, painting (render, raster)
 #   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp core/png_io.cpp
                            core/exr_io.cpp)
@@ -36,7 +39,11 @@ if(NOT IBR_SANITIZE AND NOT IBR_FUZZ)
   target_link_libraries(ibr_core INTERFACE $<TARGET_OBJECTS:ibr_alloc>)
 endif()
 
-add_library(ibr_camera STATIC camera/camera.cpp)
+add_library(ibr_raster STATIC raster/polygon_fill.cpp raster/selection.cpp raster/scissors.cpp
+                             raster/stroke.cpp raster/canvas.cpp raster/paint_ops.cpp)
+target_link_libraries(ibr_raster PUBLIC ibr_core glm::glm)
+
+add_library(ibr_camera STATIC camera/camera.cpp camera/framing.cpp camera/motion.cpp)
 target_link_libraries(ibr_camera PUBLIC ibr_core glm::glm)
 
 add_library(ibr_warp STATIC warp/warp.cpp)
@@ -68,18 +75,18 @@ add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/describe.cpp)
 target_link_libraries(ibr_scene PUBLIC ibr_warp)
 
-add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp state/workspace.cpp)
+add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp state/check.cpp
+                            state/bind.cpp state/describe.cpp state/workspace.cpp)
 target_link_libraries(ibr_state PUBLIC ibr_scene)
 
-add_library(ibr_render STATIC render/render.cpp render/points.cpp render/post.cpp
+add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/points.cpp render/post.cpp
                               render/scene_render.cpp render/normals.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 
-# Edit operations: selections, classification, cut / copy / paste.
-add_library(ibr_edit STATIC edit/select.cpp edit/classify.cpp edit/cut.cpp edit/layers.cpp
-                            edit/views.cpp edit/scissors.cpp edit/import.cpp
-                            edit/paint.cpp edit/paint_canvas.cpp)
-target_link_libraries(ibr_edit PUBLIC ibr_render)
+# Edit operations: classification, cut / copy / paste, layers, views, painting.
+add_library(ibr_edit STATIC edit/classify.cpp edit/cut.cpp edit/layers.cpp
+                            edit/import.cpp edit/paint.cpp)
+target_link_libraries(ibr_edit PUBLIC ibr_render ibr_raster)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp

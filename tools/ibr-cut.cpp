@@ -10,8 +10,8 @@
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
-#include "edit/scissors.hpp"
-#include "edit/select.hpp"
+#include "raster/scissors.hpp"
+#include "raster/selection.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {

@@ -6,7 +6,8 @@
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/import.hpp"
-#include "edit/select.hpp"
+#include "raster/selection.hpp"
+#include "state/check.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {

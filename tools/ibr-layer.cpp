@@ -6,7 +6,7 @@
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/layers.hpp"
-#include "edit/select.hpp"
+#include "raster/selection.hpp"
 #include "state/workspace.hpp"
 
 namespace {

@@ -9,7 +9,7 @@
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/paint.hpp"
-#include "edit/paint_canvas.hpp"
+#include "raster/paint_ops.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {

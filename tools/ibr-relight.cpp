@@ -11,7 +11,7 @@
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/paint.hpp"
-#include "edit/paint_canvas.hpp"
+#include "raster/canvas.hpp"
 #include "render/normals.hpp"
 #include "state/workspace.hpp"
 

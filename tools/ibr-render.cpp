@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "camera/framing.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "render/scene_render.hpp"
@@ -68,9 +69,7 @@ int main(int argc, char** argv) {
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   ibr::RenderSettings s;
-  s.mode = mode == "point"  ? ibr::RenderMode::kPoint
-           : mode == "line" ? ibr::RenderMode::kLine
-                            : ibr::RenderMode::kTriangle;
+  s.mode = ibr::parse_render_mode(mode).value_or(ibr::RenderMode::kTriangle);  // IsMember'd
   s.blend = blend == "weighted" ? ibr::BlendMode::kWeighted : ibr::BlendMode::kZBuffer;
   s.skin_threshold = threshold;
   s.point_size = point_size;
@@ -114,11 +113,8 @@ int main(int argc, char** argv) {
   if (!work) return ibr::tool::report(tool, work.error());
   const ibr::State& state = work->state;
   // The state's render settings, unless given here.
-  if (!app.count("--mode")) mode = state.render.mode;
+  if (!app.count("--mode")) s.mode = state.render.mode;
   if (!app.count("--threshold")) threshold = state.render.skin_threshold;
-  s.mode = mode == "point"  ? ibr::RenderMode::kPoint
-           : mode == "line" ? ibr::RenderMode::kLine
-                            : ibr::RenderMode::kTriangle;
   s.skin_threshold = threshold;
   auto v = ibr::find_view(state, view);
   if (!v) return ibr::tool::report(tool, v.error());
@@ -144,7 +140,7 @@ int main(int argc, char** argv) {
       return ibr::tool::usage_error(tool, "--size expects WxH, integers in 1..16384");
     }
     auto m = ibr::magnified(display, x, y, zoom, int(mw), int(mh));
-    if (!m) return ibr::tool::report(tool, m.error());
+    if (!m) return ibr::tool::report(tool, ibr::fail_with("--magnify", m.error()).error());
     display = *m;
   }
 

@@ -6,7 +6,7 @@
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
-#include "edit/select.hpp"
+#include "raster/selection.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {

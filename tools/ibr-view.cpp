@@ -2,10 +2,11 @@
 #include <algorithm>
 #include <iostream>
 
+#include "camera/framing.hpp"
+#include "camera/motion.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
-#include "edit/select.hpp"
-#include "edit/views.hpp"
+#include "raster/selection.hpp"
 #include "render/scene_render.hpp"
 #include "state/workspace.hpp"
 

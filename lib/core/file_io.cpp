@@ -15,6 +15,8 @@
 #include <sstream>
 
 namespace ibr {
+
+namespace fs = std::filesystem;
 namespace {
 
 std::string errno_text() {
@@ -90,8 +92,7 @@ void remove_stale_temps(const fs::path& path) {
         !name.ends_with(ext)) {
       continue;
     }
-    const std::string digits =
-        name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
     if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) {
       continue;
     }

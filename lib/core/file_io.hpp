@@ -19,19 +19,17 @@
 
 namespace ibr {
 
-namespace fs = std::filesystem;
-
 // Reads a whole file ("-" = standard input), refusing more than max_bytes.
-Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes);
+Result<std::string> read_text_file(const std::filesystem::path& path, std::size_t max_bytes);
 
 // Writes bytes to `path` atomically ("-" = standard output, not atomic by nature).
-Status write_file_atomic(const fs::path& path, std::string_view bytes);
+Status write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
 
 // Runs `write_to(temp_path)` and renames the temporary file over `path` if it succeeded.
 // The temporary path keeps the target's extension, so writers that pick a format by
 // extension (OpenImageIO) still pick the right one.
-Status write_atomically(const fs::path& path,
-                        const std::function<Status(const fs::path&)>& write_to);
+Status write_atomically(const std::filesystem::path& path,
+                        const std::function<Status(const std::filesystem::path&)>& write_to);
 
 // Installs handlers of SIGINT, SIGTERM and SIGHUP that remove the temporary files of the
 // atomic writes in progress and then end the process by the signal, as without a handler
@@ -40,10 +38,10 @@ void remove_temp_files_on_signals();
 
 // Fails with "<path>: cannot write: folder does not exist" (or is not writable) before any
 // work starts, so a long command fails fast and writes nothing.
-Status check_writable_target(const fs::path& path);
+Status check_writable_target(const std::filesystem::path& path);
 
 // `target` expressed relative to the folder `base_dir` (both made absolute first), with '/'
 // separators, for writing paths into a manifest.
-std::string relative_to(const fs::path& target, const fs::path& base_dir);
+std::string relative_to(const std::filesystem::path& target, const std::filesystem::path& base_dir);
 
 }  // namespace ibr

@@ -11,7 +11,7 @@ namespace ibr {
 RenderSettings classify_settings(const State& state) {
   RenderSettings rs;
   // The state's mode; line mode is a wireframe, not surfaces: classify against triangles.
-  rs.mode = state.render.mode == "point" ? RenderMode::kPoint : RenderMode::kTriangle;
+  rs.mode = state.render.mode == RenderMode::kPoint ? RenderMode::kPoint : RenderMode::kTriangle;
   rs.skin_threshold = state.render.skin_threshold;
   rs.aovs.z = true;
   return rs;
@@ -111,7 +111,7 @@ Result<Hits> classify_against(const State& state, const DrawList& list, const Di
 Result<Hits> classify_view(std::span<const Scene> scenes, const State& state,
                            const DisplayView& view, const Selection& selection, double tolerance) {
   std::unique_ptr<gl::Context> context;
-  if (state.render.mode != "point") {
+  if (state.render.mode != RenderMode::kPoint) {
     IBR_TRY(c, gl::create_context());
     context = std::move(c);
   }

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "edit/select.hpp"
+#include "raster/selection.hpp"
 #include "gl/context.hpp"
 #include "render/render.hpp"
 #include "render/scene_render.hpp"

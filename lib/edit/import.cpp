@@ -10,6 +10,7 @@
 #include <map>
 
 #include "edit/layers.hpp"
+#include "state/check.hpp"
 
 namespace ibr {
 

@@ -89,45 +89,9 @@ Status rename_layer(State& s, std::uint32_t layer, const std::string& name) {
   return {};
 }
 
-glm::dmat3 camera_axes(const Camera& c) {
-  const glm::dvec3 x = glm::normalize(c.P[0]);
-  const glm::dvec3 z = c.axis();
-  const glm::dvec3 y = glm::normalize(glm::cross(z, x));  // down, orthogonal even with skew
-  return glm::dmat3(x, y, z);
-}
-
 void transform_layer(State& s, std::uint32_t layer, const glm::dmat4& motion) {
   for (Sublayer& sub : s.layers[layer].sublayers)
     sub.world_from_object = motion * sub.world_from_object;
-}
-
-glm::dmat4 translation_in_camera(const Camera& c, const glm::dvec3& t) {
-  glm::dmat4 m(1.0);
-  m[3] = glm::dvec4(camera_axes(c) * t, 1.0);
-  return m;
-}
-
-glm::dmat4 rotation_in_camera(const Camera& c, char axis, double degrees, const glm::dvec3& pivot) {
-  const glm::dmat3 ax = camera_axes(c);
-  const glm::dvec3 u = ax[axis == 'x' ? 0 : axis == 'y' ? 1 : 2];
-  const double a = degrees * 3.14159265358979323846 / 180.0, cs = std::cos(a), sn = std::sin(a);
-  // Rodrigues: R = cos I + sin [u]x + (1 - cos) u u^T (right-handed about u).
-  glm::dmat3 R(0.0);
-  for (int col = 0; col < 3; ++col) {
-    for (int row = 0; row < 3; ++row)
-      R[col][row] = (1 - cs) * u[row] * u[col] + (row == col ? cs : 0.0);
-  }
-  R[1][0] -= sn * u.z, R[2][0] += sn * u.y, R[0][1] += sn * u.z;
-  R[2][1] -= sn * u.x, R[0][2] -= sn * u.y, R[1][2] += sn * u.x;
-  glm::dmat4 m(R);
-  m[3] = glm::dvec4(pivot - R * pivot, 1.0);
-  return m;
-}
-
-glm::dmat4 scaling_about(double f, const glm::dvec3& pivot) {
-  glm::dmat4 m(f);
-  m[3] = glm::dvec4(pivot * (1.0 - f), 1.0);
-  return m;
 }
 
 Result<glm::dvec3> layer_centroid(std::span<const Scene> scenes, const State& s,

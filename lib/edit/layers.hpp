@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "camera/motion.hpp"  // the motions transform_layer applies
 #include "render/scene_render.hpp"
 #include "state/state.hpp"
 
@@ -23,19 +24,8 @@ Status rename_layer(State& state, std::uint32_t layer, const std::string& name);
 // Names are nonempty, unique (`except` = the layer being renamed, or -1) and not all digits.
 Status check_layer_name(const State& state, const std::string& name, std::int64_t except);
 
-// The camera's axes in world space, orthonormal: +x right (du), +y down (dv), +z forward (axis).
-glm::dmat3 camera_axes(const Camera& camera);
-
 // Left-multiplies every sublayer transform of `layer` by `world_motion` (an affine 4x4).
 void transform_layer(State& state, std::uint32_t layer, const glm::dmat4& world_motion);
-
-// The hand tool's motions, in world space. translate: t in the camera's axes, scene units.
-// rotate: about the camera's x, y or z axis through `pivot`, degrees. scale: uniformly about
-// `pivot` (thesis §3.12 scales about the display eye, so that view looks unchanged).
-glm::dmat4 translation_in_camera(const Camera& camera, const glm::dvec3& t);
-glm::dmat4 rotation_in_camera(const Camera& camera, char axis, double degrees,
-                              const glm::dvec3& pivot);
-glm::dmat4 scaling_about(double factor, const glm::dvec3& pivot);
 
 // The 3D centroid of a layer's on, valid reference pixels (world space, after transforms).
 // `scenes` as for load_draw_list (render/scene_render.hpp).

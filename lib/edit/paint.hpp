@@ -1,6 +1,6 @@
 // Committing paint and light to the state (thesis §6.2.2 commit, §6.2.4 erase paint, §6.3.2
 // painting light; DESIGN §6.8-6.9). The drawing itself happens on a display-space canvas
-// (edit/paint_canvas.hpp); classification (edit/classify.hpp, with `landing`) says which
+// (raster/canvas.hpp); classification (edit/classify.hpp, with `landing`) says which
 // reference pixels of the active layer are seen at each painted display pixel, and these
 // functions change those pixels' paint colors (state/paint.hpp). In place.
 #pragma once

@@ -32,13 +32,13 @@ class Framebuffer {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  bool has_ids() const { return with_ids_; }
   GLuint depth_texture() const { return depth_; }  // sample it and take kNearZ / value
   // Binds, sets the viewport and depth state, clears every attachment.
   void bind_and_clear();
   Image read_color() const;  // 4 channels, top-down
   Image read_depth() const;  // 1 channel: display z (kNearZ / depth), 0 = hole
-  // 4 values per pixel (component, source, layer, object), top-down; requires has_ids().
+  // 4 values per pixel (component, source, layer, object), top-down; the framebuffer must be
+  // created with_ids.
   std::vector<std::uint32_t> read_ids() const;
 
  private:

@@ -29,6 +29,7 @@
 #include <thread>
 
 #include "core/conventions.hpp"
+#include "core/parallel.hpp"
 
 namespace ibr {
 namespace {
@@ -110,15 +111,6 @@ __attribute__((target_clones("avx2", "default"))) void normals_row(
   }
 }
 
-// Runs body(t) for t in [0, threads) on `threads` threads (t = 0 on the caller's).
-template <class F>
-void parallel(int threads, F&& body) {
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(body, t);
-  body(0);
-  for (auto& th : pool) th.join();
-}
-
 }  // namespace
 
 NormalMap normals_from_z(const Image& z, const Camera& display, double threshold, int threads) {
@@ -128,7 +120,7 @@ NormalMap normals_from_z(const Image& z, const Camera& display, double threshold
   const int w = z.width, h = z.height;
   if (w <= 0 || h <= 0 || z.channels <= 0) return out;
   out.n.resize(std::size_t(w) * h);  // every element is written below
-  threads = std::max(1, std::min(threads > 0 ? threads : 2, h / 16));
+  threads = band_threads(threads, h);
 
   // The z-buffer with a border of holes, holes and non-finite values as 0.
   const std::size_t pw = std::size_t(w) + 2;
@@ -142,7 +134,7 @@ NormalMap normals_from_z(const Image& z, const Camera& display, double threshold
   // |v| / z <= threshold, squared and in the scaled units; a negative (or NaN) threshold
   // accepts no edge.
   const float t2 = threshold >= 0 ? static_cast<float>(threshold * k * threshold * k) : -1.f;
-  parallel(threads, [&](int t) {
+  run_threads(threads, [&](int t) {
     for (int j = h * t / threads; j < h * (t + 1) / threads; ++j) {
       float* row = padded.data() + (j + 1) * pw + 1;
       const float* in = z.pixels.data() + z.index(0, j);
@@ -156,7 +148,7 @@ NormalMap normals_from_z(const Image& z, const Camera& display, double threshold
       }
     }
   });
-  parallel(threads, [&](int t) {
+  run_threads(threads, [&](int t) {
     for (int j = h * t / threads; j < h * (t + 1) / threads; ++j) {
       const glm::dvec3 r0 = vp + pixel_center(0) * du + pixel_center(j) * dv;
       const float base[3] = {float(r0.x), float(r0.y), float(r0.z)};

@@ -38,7 +38,8 @@ struct NormalMap {
 // pixels without a valid pair get (0, 0, 0).
 // The points are computed relative to the eye (never adding eyep), so the result does not
 // depend on where the camera is: a scene far from the origin gives the same normals.
-// Row bands on `threads` threads (0 = 2); the result does not depend on the thread count.
+// Row bands on `threads` threads (0 = the hardware's count); the result does not depend on the
+// thread count.
 NormalMap normals_from_z(const Image& z, const Camera& display,
                          double threshold = kDefaultNormalThreshold, int threads = 0);
 

@@ -3,19 +3,14 @@
 #include "render/points.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <thread>
 
+#include "core/timer.hpp"
 #include "warp/warp.hpp"
 
 namespace ibr {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // The disparity actually drawn: off-mask pixels zeroed (a copy only when there is a mask).
 const Image& drawn_disparity(const DrawItem& item, Image& scratch) {

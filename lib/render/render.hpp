@@ -12,13 +12,13 @@
 
 #include "camera/camera.hpp"
 #include "core/image.hpp"
+#include "core/render_mode.hpp"
 #include "core/result.hpp"
 #include "gl/context.hpp"
 #include "scene/scene.hpp"
 
 namespace ibr {
 
-enum class RenderMode { kPoint, kLine, kTriangle };
 enum class BlendMode { kZBuffer, kWeighted };
 
 // Skin test (thesis §4.7): a quad is dropped when an edge from its anchor pixel's 3D point
@@ -110,10 +110,5 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
 // current GL context; point mode runs on the CPU and takes none (context may be null).
 Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& display,
                             const RenderSettings& settings, gl::Context* context);
-
-// The camera of thesis §3.10's magnifier: the region of `display` centered on display pixel
-// (x, y), zoomed `zoom` times, at `width` x `height`.
-Result<Camera> magnified(const Camera& display, double x, double y, double zoom, int width,
-                         int height);
 
 }  // namespace ibr

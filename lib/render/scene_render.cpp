@@ -1,31 +1,14 @@
 #include "render/scene_render.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <set>
 #include <thread>
 
+#include "core/timer.hpp"
 #include "render/points.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-}  // namespace
-
-Result<Camera> resized(const Camera& c, int width, int height) {
-  if (width <= 0 || height <= 0) return fail("display size must be positive");
-  const double s = double(c.width) / width;  // old pixels per new pixel (horizontal fov kept)
-  glm::dvec3 center = c.ray(c.width / 2.0, c.height / 2.0);
-  glm::dmat3 P(c.P[0] * s, c.P[1] * s,
-               center - (width / 2.0) * s * c.P[0] - (height / 2.0) * s * c.P[1]);
-  return camera_from_eyep_P(c.eyep, P, width, height);
-}
 
 Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled) {

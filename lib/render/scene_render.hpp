@@ -63,10 +63,6 @@ inline Result<SceneRender> render_scene(const Scene& scene, const State& state,
   return render_scene(std::span<const Scene>(&scene, 1), state, display, settings, disabled);
 }
 
-// The display camera for `width` x `height` from `camera`: same eye, axis and horizontal
-// field of view, centered.
-Result<Camera> resized(const Camera& camera, int width, int height);
-
 // Thesis Fig. 5.6: the masks of every layer over the reference images, one row per layer
 // (then one for the clipboard, when it holds anything), one column per component, each cell
 // box-filtered to fit thumb x thumb: off pixels black, on pixels the reference color tinted

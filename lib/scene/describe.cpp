@@ -9,6 +9,8 @@
 
 namespace ibr {
 
+namespace fs = std::filesystem;
+
 const char* depth_kind_name(DepthKind k) {
   return k == DepthKind::kRange ? "range" : "z";
 }

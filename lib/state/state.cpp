@@ -4,22 +4,9 @@
 #include <set>
 
 #include "core/file_io.hpp"
+#include "state/check.hpp"
 
 namespace ibr {
-
-Status check_world_from_object(const glm::dmat4& m) {
-  for (int c = 0; c < 4; ++c) {
-    for (int r = 0; r < 4; ++r) {
-      if (!std::isfinite(m[c][r])) return fail("the transform is not finite");
-    }
-  }
-  if (m[0][3] != 0 || m[1][3] != 0 || m[2][3] != 0 || m[3][3] != 1)
-    return fail("the transform is not affine (its last row must be 0 0 0 1)");
-  const glm::dmat3 a(m);
-  const double axes = glm::length(a[0]) * glm::length(a[1]) * glm::length(a[2]);
-  if (!(std::abs(glm::determinant(a)) > 1e-12 * axes)) return fail("the transform is singular");
-  return {};
-}
 
 State initial_state(const Scene& scene) {
   State s;
@@ -53,8 +40,6 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
   f.allow_only({"world_from_object", "masks", "paint"});
   Sublayer sub;
   sub.world_from_object = mat4_from_rows(f.at("world_from_object").matrix(4, 4));
-  if (auto ok = check_world_from_object(sub.world_from_object); !ok)
-    f.at("world_from_object").error(ok.error().message);
   JsonField masks = f.at("masks");
   masks.require_object();
   if (masks.json().size() != s.components.size()) {
@@ -62,10 +47,7 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
   }
   for (const ComponentRef& c : s.components) {
     JsonField mf = masks.at(c.name);
-    std::string text = mf.string();
-    auto decoded = decode_mask(text, c.width, c.height);
-    if (!decoded) mf.error(decoded.error().message);
-    sub.masks.push_back(std::move(text));
+    sub.masks.push_back(mf.string());
   }
   if (f.has("paint")) {
     JsonField paint = f.at("paint");
@@ -75,10 +57,7 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
       while (c < s.components.size() && s.components[c].name != it.key()) ++c;
       JsonField pf = paint.at(it.key());
       if (c == s.components.size()) pf.error("no component \"" + it.key() + "\"");
-      std::string text = pf.string();
-      auto decoded = decode_paint(text, s.components[c].width, s.components[c].height);
-      if (!decoded) pf.error(decoded.error().message);
-      sub.paint[c] = std::move(text);
+      sub.paint[c] = pf.string();
     }
   }
   return sub;
@@ -124,7 +103,7 @@ Json state_to_json(const State& s, const std::filesystem::path& folder) {
               {"active_view", s.active_view},
               {"clipboard", clip},
               {"render",
-               {{"mode", s.render.mode},
+               {{"mode", std::string(render_mode_name(s.render.mode))},
                 {"skin_threshold", s.render.skin_threshold},
                 {"disabled", s.render.disabled},
                 {"dim_inactive", s.render.dim_inactive},
@@ -147,7 +126,6 @@ Result<State> parse_state(const Json& j, const std::string& source,
                      "active_view", "clipboard", "render"});
     State s;
     JsonField scenes = root.at("scenes");
-    if (scenes.size() == 0) scenes.error("no scene");
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       JsonField f = scenes.at(k);
       f.allow_only({"path", "fingerprint"});
@@ -158,7 +136,6 @@ Result<State> parse_state(const Json& j, const std::string& source,
     JsonField comps = root.at("components");
     if (comps.size() > kMaxComponents)
       comps.error("more than " + std::to_string(kMaxComponents) + " components");
-    std::set<std::string> names;
     for (std::size_t k = 0; k < comps.size(); ++k) {
       JsonField f = comps.at(k);
       f.allow_only({"scene", "name", "component", "width", "height"});
@@ -171,18 +148,11 @@ Result<State> parse_state(const Json& j, const std::string& source,
       long long w = f.at("width").integer(), h = f.at("height").integer();
       if (w <= 0 || h <= 0 || w > kMaxImagePixels / h) f.error("bad component size");
       c.width = int(w), c.height = int(h);
-      if (!names.insert(c.name).second) f.at("name").error("duplicate component name");
-      for (const ComponentRef& e : s.components) {
-        if (e.scene == c.scene && e.component == c.component)
-          f.error("component \"" + c.component + "\" of scene " + std::to_string(c.scene) +
-                  " listed twice");
-      }
       s.components.push_back(c);
     }
     JsonField layers = root.at("layers");
     if (layers.size() > kMaxLayers)
       layers.error("more than " + std::to_string(kMaxLayers) + " layers");
-    if (layers.size() == 0) layers.error("a state needs at least one layer");
     for (std::size_t k = 0; k < layers.size(); ++k) {
       JsonField f = layers.at(k);
       f.allow_only({"name", "sublayers"});
@@ -195,8 +165,8 @@ Result<State> parse_state(const Json& j, const std::string& source,
         l.sublayers.push_back(parse_sublayer(subs.at(q), s));
       s.layers.push_back(std::move(l));
     }
-    long long active = root.at("active_layer").integer();
-    if (active < 0 || active >= (long long)s.layers.size()) {
+    long long active = root.at("active_layer").integer();  // no layers: check_state says so
+    if (!s.layers.empty() && (active < 0 || active >= (long long)s.layers.size())) {
       root.at("active_layer")
           .error("layer " + std::to_string(active) + " out of range (0.." +
                  std::to_string(s.layers.size() - 1) + ")");
@@ -205,8 +175,6 @@ Result<State> parse_state(const Json& j, const std::string& source,
     JsonField views = root.at("views");
     if (views.size() > kMaxLayers)
       views.error("more than " + std::to_string(kMaxLayers) + " views");
-    if (views.size() == 0) views.error("a state needs at least one display view");
-    std::set<std::string> view_names;
     for (std::size_t k = 0; k < views.size(); ++k) {
       JsonField f = views.at(k);
       f.allow_only({"name", "camera"});
@@ -217,12 +185,9 @@ Result<State> parse_state(const Json& j, const std::string& source,
       if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
         cam.error("width and height must be in 1..65536");
       v.camera = parse_camera(cam, int(w), int(h));
-      if (!view_names.insert(v.name).second) f.at("name").error("duplicate view name");
       s.views.push_back(std::move(v));
     }
     s.active_view = root.at("active_view").nonempty_string();
-    if (!view_names.count(s.active_view))
-      root.at("active_view").error("no view \"" + s.active_view + "\"");
     JsonField clip = root.at("clipboard");
     if (!clip.json().is_null()) {
       clip.allow_only({"source_layer", "sublayers"});
@@ -238,19 +203,13 @@ Result<State> parse_state(const Json& j, const std::string& source,
     }
     JsonField r = root.at("render");
     r.allow_only({"mode", "skin_threshold", "disabled", "dim_inactive", "show_only_active"});
-    s.render.mode = r.at("mode").string();
-    if (s.render.mode != "point" && s.render.mode != "line" && s.render.mode != "triangle") {
-      r.at("mode").error("must be point, line or triangle");
-    }
+    const auto mode = parse_render_mode(r.at("mode").string());
+    if (!mode) r.at("mode").error("must be point, line or triangle");
+    s.render.mode = *mode;
     s.render.skin_threshold = r.at("skin_threshold").number();
-    if (!(s.render.skin_threshold > 0 && s.render.skin_threshold <= 1)) {
-      r.at("skin_threshold").error("must be in (0, 1]");
-    }
     JsonField dis = r.at("disabled");
     for (std::size_t k = 0; k < dis.size(); ++k) {
-      std::string n = dis.at(k).string();
-      if (!names.count(n)) dis.at(k).error("no component \"" + n + "\"");
-      s.render.disabled.push_back(n);
+      s.render.disabled.push_back(dis.at(k).string());
     }
     if (!r.at("dim_inactive").json().is_boolean())
       r.at("dim_inactive").error("expected true or false");
@@ -258,204 +217,20 @@ Result<State> parse_state(const Json& j, const std::string& source,
       r.at("show_only_active").error("expected true or false");
     s.render.dim_inactive = r.at("dim_inactive").json().get<bool>();
     s.render.show_only_active = r.at("show_only_active").json().get<bool>();
+    // The fields were of the right types; now what they say (shared with write_state).
+    if (auto ok = check_state(s); !ok) return fail_with(source, ok.error());
     return s;
   } catch (const ErrorException& e) {
     return std::unexpected(e.error);
   }
 }
 
-Status check_state_scenes(State& s, std::span<const Scene> scenes, const std::string& source) {
-  if (scenes.size() != s.scenes.size()) {
-    return fail(source + ": the state draws from " + std::to_string(s.scenes.size()) + " scenes, " +
-                std::to_string(scenes.size()) + " given");
-  }
-  for (std::size_t k = 0; k < scenes.size(); ++k) {
-    const SceneRef& r = s.scenes[k];
-    const Scene& sc = scenes[k];
-    if (r.fingerprint == sc.fingerprint) continue;
-    if (k == 0) {
-      return fail(source + ": scenes[0]: the state was made from scene " + r.path +
-                  " (fingerprint " + r.fingerprint + "), not from " + sc.manifest_path.string() +
-                  " (fingerprint " + sc.fingerprint + ")");
-    }
-    return fail(source + ": scenes[" + std::to_string(k) + "]: imported scene " +
-                sc.manifest_path.string() + " has changed since the import (fingerprint " +
-                sc.fingerprint + ", the state recorded " + r.fingerprint + ")");
-  }
-  for (std::size_t k = 0; k < s.components.size(); ++k) {
-    const ComponentRef& c = s.components[k];
-    const Scene& sc = scenes[c.scene];
-    const ComponentInfo* info = nullptr;
-    for (const ComponentInfo& ci : sc.components) info = ci.name == c.component ? &ci : info;
-    const std::string where = source + ": components[" + std::to_string(k) + "]";
-    if (!info) {
-      return fail(where + ": no component \"" + c.component + "\" in " + sc.manifest_path.string());
-    }
-    if (!info->skipped && (info->camera.width != c.width || info->camera.height != c.height)) {
-      return fail(where + ": size " + std::to_string(c.width) + "x" + std::to_string(c.height) +
-                  " differs from the scene's component (" + std::to_string(info->camera.width) +
-                  "x" + std::to_string(info->camera.height) + ")");
-    }
-  }
-  s.scenes[0].path = scenes[0].manifest_path.generic_string();
-  return {};
-}
-
-Result<State> state_from_json(const Json& j, const std::string& source, const Scene& base) {
-  IBR_TRY(s, parse_state(j, source, {}));
-  IBR_CHECK(check_state_scenes(s, std::span<const Scene>(&base, 1), source));
-  return s;
-}
-
-Result<State> read_state(const std::filesystem::path& path, const Scene& base) {
-  IBR_TRY(j, read_json_file(path));
-  return state_from_json(j, path == "-" ? "standard input" : path.string(), base);
-}
-
-std::set<std::string> unused_components(const State& s, std::uint32_t scene,
-                                        const std::set<std::string>& disabled) {
-  std::set<std::string> out;
-  auto on = [&](std::size_t c, const std::vector<Sublayer>& subs) {
-    for (const Sublayer& sub : subs) {
-      if (sub.masks[c] != "none") return true;
-    }
-    return false;
-  };
-  for (std::size_t c = 0; c < s.components.size(); ++c) {
-    const ComponentRef& cr = s.components[c];
-    if (cr.scene != scene) continue;
-    bool used = false;
-    for (const Layer& l : s.layers) used = used || on(c, l.sublayers);
-    if (s.clipboard) used = used || on(c, s.clipboard->sublayers);
-    if (!used || disabled.count(cr.name)) out.insert(cr.component);
-  }
-  return out;
-}
-
 Status write_state(const std::filesystem::path& path, const State& state) {
   // A motion that overflowed (or a NaN factor) must not produce a file no tool can read.
-  auto finite = [](const double* v, int n) {
-    for (int k = 0; k < n; ++k) {
-      if (!std::isfinite(v[k])) return false;
-    }
-    return true;
-  };
-  auto check = [&](const std::vector<Sublayer>& subs, const std::string& where) -> Status {
-    for (const Sublayer& sub : subs) {
-      if (!finite(&sub.world_from_object[0][0], 16))
-        return fail(where + ": a transform is not finite");
-    }
-    return {};
-  };
-  for (const Layer& l : state.layers) IBR_CHECK(check(l.sublayers, "layer \"" + l.name + "\""));
-  if (state.clipboard) IBR_CHECK(check(state.clipboard->sublayers, "clipboard"));
-  for (const DisplayView& v : state.views) {
-    if (!finite(&v.camera.eyep[0], 3) || !finite(&v.camera.P[0][0], 9)) {
-      return fail("view \"" + v.name + "\": the camera is not finite");
-    }
-  }
+  if (auto ok = check_state(state); !ok)
+    return fail("not writing an invalid state: " + ok.error().message);
   const std::filesystem::path folder = path == "-" ? std::filesystem::path() : path.parent_path();
   return write_file_atomic(path, dump_json(state_to_json(state, folder)));
-}
-
-namespace {
-
-Json describe_sublayers(const std::vector<Sublayer>& subs, const State& s) {
-  Json out = Json::array();
-  for (const Sublayer& sub : subs) {
-    Json on = Json::object();
-    for (std::size_t c = 0; c < s.components.size(); ++c) {
-      const ComponentRef& cr = s.components[c];
-      std::uint64_t n = 0;
-      const Mask mask = *decode_mask(sub.masks[c], cr.width, cr.height);  // valid: checked on read
-      for (std::uint8_t v : mask) n += v != 0;
-      on[cr.name] = n;
-    }
-    Json painted = Json::object();
-    for (const auto& [c, text] : sub.paint) {
-      const ComponentRef& cr = s.components[c];
-      std::uint64_t n = 0;
-      const Paint paint = *decode_paint(text, cr.width, cr.height);  // valid: checked on read
-      for (std::uint8_t v : paint.painted) n += v != 0;
-      painted[cr.name] = n;
-    }
-    const glm::dmat4& m = sub.world_from_object;
-    out.push_back({{"on_pixels", on},
-                   {"painted_pixels", painted},
-                   {"moved", m != glm::dmat4(1.0)},
-                   {"translation", {m[3].x, m[3].y, m[3].z}}});
-  }
-  return out;
-}
-
-}  // namespace
-
-Json describe_state(const State& s) {
-  Json layers = Json::array();
-  for (const Layer& l : s.layers)
-    layers.push_back({{"name", l.name}, {"sublayers", describe_sublayers(l.sublayers, s)}});
-  Json views = Json::array();
-  for (const DisplayView& v : s.views) {
-    views.push_back({{"name", v.name}, {"width", v.camera.width}, {"height", v.camera.height}});
-  }
-  Json clip = nullptr;
-  if (s.clipboard) {
-    clip = {{"source_layer", s.clipboard->source_layer},
-            {"sublayers", describe_sublayers(s.clipboard->sublayers, s)}};
-  }
-  Json scenes = Json::array();
-  for (std::size_t k = 0; k < s.scenes.size(); ++k) {
-    std::uint64_t n = 0;
-    for (const ComponentRef& c : s.components) n += c.scene == k;
-    scenes.push_back({{"path", s.scenes[k].path}, {"components", n}});
-  }
-  return Json{{"scenes", scenes},
-              {"layers", layers},
-              {"active_layer", s.active_layer},
-              {"views", views},
-              {"active_view", s.active_view},
-              {"clipboard", clip},
-              {"render", state_to_json(s)["render"]}};
-}
-
-std::string format_state(const Json& d) {
-  std::string out;
-  auto subs = [&](const Json& list) {
-    for (std::size_t q = 0; q < list.size(); ++q) {
-      out += "    sublayer " + std::to_string(q) +
-             (list[q]["moved"].get<bool>() ? " (moved)" : "") + ":";
-      for (auto it = list[q]["on_pixels"].begin(); it != list[q]["on_pixels"].end(); ++it) {
-        out += " " + it.key() + " " + std::to_string(it.value().get<std::uint64_t>());
-      }
-      const Json& painted = list[q]["painted_pixels"];
-      for (auto it = painted.begin(); it != painted.end(); ++it) {
-        out += (it == painted.begin() ? "; painted: " : ", ") + it.key() + " " +
-               std::to_string(it.value().get<std::uint64_t>());
-      }
-      out += "\n";
-    }
-  };
-  const Json& layers = d["layers"];
-  out += "state: " + std::to_string(layers.size()) + " layer" + (layers.size() == 1 ? "" : "s") +
-         ", active " + std::to_string(d["active_layer"].get<std::uint32_t>()) + "; view \"" +
-         d["active_view"].get<std::string>() + "\" of " + std::to_string(d["views"].size()) + "\n";
-  const Json& scenes = d["scenes"];
-  for (std::size_t k = 1; k < scenes.size(); ++k) {
-    out += "  imported scene " + std::to_string(k) + ": " + scenes[k]["path"].get<std::string>() +
-           " (" + std::to_string(scenes[k]["components"].get<std::uint64_t>()) + " components)\n";
-  }
-  for (std::size_t k = 0; k < layers.size(); ++k) {
-    out += "  " + std::to_string(k) + " " + layers[k]["name"].get<std::string>() + "\n";
-    subs(layers[k]["sublayers"]);
-  }
-  if (d["clipboard"].is_null()) {
-    out += "  clipboard: empty\n";
-  } else {
-    out += "  clipboard (from layer " +
-           std::to_string(d["clipboard"]["source_layer"].get<std::uint32_t>()) + "):\n";
-    subs(d["clipboard"]["sublayers"]);
-  }
-  return out;
 }
 
 Result<const DisplayView*> find_view(const State& state, const std::string& name) {

@@ -18,6 +18,7 @@
 
 #include "camera/camera.hpp"
 #include "core/json_io.hpp"
+#include "core/render_mode.hpp"
 #include "core/result.hpp"
 #include "scene/scene.hpp"
 #include "state/mask.hpp"
@@ -68,7 +69,7 @@ struct Clipboard {
 };
 
 struct StateRender {
-  std::string mode = "triangle";  // point | line | triangle
+  RenderMode mode = RenderMode::kTriangle;  // JSON: "point" | "line" | "triangle"
   double skin_threshold = 0.98;
   std::vector<std::string> disabled;  // component names
   bool dim_inactive = false, show_only_active = false;
@@ -85,11 +86,6 @@ struct State {
   StateRender render;
 };
 
-// A sublayer transform as states allow it: finite, affine (last row 0 0 0 1), and a linear
-// part that is not singular: |det A| > 1e-12 · |a0| |a1| |a2| (the volume it keeps, relative
-// to its axes, so scales of any size pass).
-Status check_world_from_object(const glm::dmat4& m);
-
 // The state a tool starts from without --state: one layer "layer0" with every valid pixel of
 // every component on, identity transform, one display view "main" = component 0's camera and
 // size, no clipboard, default render settings.
@@ -99,8 +95,9 @@ State initial_state(const Scene& scene);
 // working directory).
 Json state_to_json(const State& state, const std::filesystem::path& folder = {});
 
-// Parses a state without its scenes: version, fields and types, components (unique names,
-// sizes), masks (decoded to check their run lengths), indices, views and settings. Scene
+// Parses a state without its scenes: version, fields and types, then check_state
+// (state/check.hpp: names, sizes, masks decoded to check their run lengths, indices, views
+// and settings). Scene
 // paths are resolved against `folder` (the state file's folder; "" = the working directory).
 Result<State> parse_state(const Json& j, const std::string& source,
                           const std::filesystem::path& folder);
@@ -115,7 +112,9 @@ Status check_state_scenes(State& state, std::span<const Scene> scenes, const std
 Result<State> state_from_json(const Json& j, const std::string& source, const Scene& base);
 
 // Reads ("-" = standard input) and checks a state of one scene; writes one atomically
-// ("-" = stdout; scene paths relative to the output's folder).
+// ("-" = stdout; scene paths relative to the output's folder) after check_state: an invalid
+// state is an error ("not writing an invalid state: <check_state's error>") and nothing is
+// written.
 Result<State> read_state(const std::filesystem::path& path, const Scene& base);
 Status write_state(const std::filesystem::path& path, const State& state);
 

@@ -4,6 +4,8 @@
 #include <cstring>
 #include <thread>
 
+#include "core/parallel.hpp"
+
 namespace ibr {
 
 double disparity_of(const Camera& cam, double x, double y, double depth, DepthKind kind) {
@@ -110,21 +112,6 @@ __attribute__((target_clones("avx2", "default"))) void warp_row_xy(
   }
 }
 
-// Runs body(t) for t in [0, threads) on `threads` threads (t = 0 on the caller's).
-template <class F>
-void parallel(int threads, F&& body) {
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(body, t);
-  body(0);
-  for (auto& th : pool) th.join();
-}
-
-int thread_count(int requested, int rows) {
-  int t = requested > 0 ? requested
-                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return std::max(1, std::min(t, rows / 16));
-}
-
 }  // namespace
 
 void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
@@ -134,8 +121,8 @@ void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<flo
   const int r0 = std::clamp(row_begin, 0, h), r1 = row_end < 0 ? h : std::clamp(row_end, r0, h);
   const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
   const int rows = r1 - r0;
-  threads = thread_count(threads, rows);
-  parallel(threads, [&](int t) {
+  threads = band_threads(threads, rows);
+  run_threads(threads, [&](int t) {
     std::vector<double> x(w), y(w);
     std::vector<float> disp(w);
     for (int j = r0 + rows * t / threads; j < r0 + rows * (t + 1) / threads; ++j) {
@@ -226,10 +213,10 @@ SplatStats splat_ids(const std::vector<SplatJob>& jobs, const std::vector<std::u
                      int point_size, IdBuffer& buffer, int threads) {
   int max_rows = 0;
   for (const SplatJob& job : jobs) max_rows = std::max(max_rows, job.disparity->height);
-  threads = thread_count(threads, max_rows);
+  threads = band_threads(threads, max_rows);
   std::vector<IdBuffer> extra(threads - 1, IdBuffer(0, 0));
   std::vector<std::uint64_t> landed(threads, 0);
-  parallel(threads, [&](int t) {
+  run_threads(threads, [&](int t) {
     IdBuffer& buf = t == 0 ? buffer : extra[t - 1];
     if (t > 0) buf = IdBuffer(buffer.width, buffer.height);
     for (std::size_t k = 0; k < jobs.size(); ++k) {
@@ -238,7 +225,7 @@ SplatStats splat_ids(const std::vector<SplatJob>& jobs, const std::vector<std::u
                                  h * (t + 1) / threads, buf);
     }
   });
-  parallel(threads, [&](int t) {  // merge by max: order-independent
+  run_threads(threads, [&](int t) {  // merge by max: order-independent
     const std::size_t n = buffer.packed.size();
     for (const IdBuffer& b : extra) {
       for (std::size_t k = n * t / threads, e = n * (t + 1) / threads; k < e; ++k) {
@@ -296,10 +283,10 @@ SplatStats splat_depth(const glm::dmat4& A, const Image& disparity, DepthBuffer&
 SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, int threads) {
   int max_rows = 0;
   for (const SplatJob& job : jobs) max_rows = std::max(max_rows, job.disparity->height);
-  threads = thread_count(threads, max_rows);
+  threads = band_threads(threads, max_rows);
   std::vector<DepthBuffer> extra(threads - 1, DepthBuffer(0, 0));
   std::vector<std::uint64_t> landed(threads, 0);
-  parallel(threads, [&](int t) {
+  run_threads(threads, [&](int t) {
     DepthBuffer& buf = t == 0 ? buffer : extra[t - 1];
     if (t > 0) buf = DepthBuffer(buffer.width, buffer.height);
     for (const SplatJob& job : jobs) {
@@ -307,7 +294,7 @@ SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, i
       landed[t] += splat_rows(job.A, *job.disparity, h * t / threads, h * (t + 1) / threads, buf);
     }
   });
-  parallel(threads, [&](int t) {  // merge by max: order-independent
+  run_threads(threads, [&](int t) {  // merge by max: order-independent
     const std::size_t n = buffer.disparity.size();
     float* out = buffer.disparity.data();
     for (const DepthBuffer& b : extra) {

@@ -384,9 +384,9 @@ ibr_cli_render_error(usage.max_image_mb_zero 2 [[--max-image-mb: Value 0 not in 
 ibr_cli_render_error(error.disable_unknown 1
                      [[--disable: no component named "ref9" \(components: ref0, ref1\)]] @OUT@/out.png
                      --disable ref0,ref9 -o @OUT@/out.png)
-ibr_cli_render_error(error.magnify_outside 1 [[--magnify -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
+ibr_cli_render_error(error.magnify_outside 1 [[--magnify: -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
                      @OUT@/out.png --magnify 500,500 -o @OUT@/out.png)
-ibr_cli_render_error(error.magnify_negative 1 [[--magnify -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
+ibr_cli_render_error(error.magnify_negative 1 [[--magnify: -?[0-9]+,-?[0-9]+ is outside the [0-9]+x[0-9]+ display]]
                      @OUT@/out.png --magnify -1,60 -o @OUT@/out.png)
 
 # --- ibr-cut, ibr-paste: selections, classification, the clipboard, layers (DESIGN §6.2-6.4) --

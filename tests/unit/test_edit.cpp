@@ -6,11 +6,12 @@
 #include <filesystem>
 #include <random>
 
+#include "camera/framing.hpp"
+#include "camera/motion.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/layers.hpp"
-#include "edit/scissors.hpp"
-#include "edit/views.hpp"
+#include "raster/scissors.hpp"
 #include "render/scene_render.hpp"
 #include "support/scratch.hpp"
 #include "support/skin_score.hpp"

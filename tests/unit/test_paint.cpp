@@ -10,7 +10,7 @@
 #include "edit/cut.hpp"
 #include "edit/import.hpp"
 #include "edit/paint.hpp"
-#include "edit/paint_canvas.hpp"
+#include "raster/paint_ops.hpp"
 #include "render/normals.hpp"
 #include "render/scene_render.hpp"
 #include "support/analytic.hpp"
@@ -157,7 +157,7 @@ TEST(Relight, PlanesChangeByExactlyTheFormula) {
   const fs::path dir = testdata::scratch("relight");
   ASSERT_TRUE(testdata::write_native_scene(dir, 1, 160, 120));
   Workspace w = *open_workspace(dir / "scene.json", "");
-  w.state.render.mode = "point";
+  w.state.render.mode = RenderMode::kPoint;
   const DisplayView view = w.state.views[0];
   const Camera& cam = view.camera;
   DrawList list = *load_draw_list(w.scenes, w.state);

@@ -1,4 +1,4 @@
-// Display-space painting (edit/paint_canvas.hpp, thesis §6.2.1) on tiny in-code canvases:
+// Display-space painting (raster/canvas.hpp, thesis §6.2.1) on tiny in-code canvases:
 // color syntax, brush footprints (areas, no gaps at any angle, the thesis' construction),
 // shapes filled and outlined, eraser, paint bucket, eyedropper and the --ops list.
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <random>
 #include <set>
 
-#include "edit/paint_canvas.hpp"
-#include "edit/select.hpp"
+#include "raster/paint_ops.hpp"
+#include "raster/selection.hpp"
 #include "support/scratch.hpp"
 
 namespace ibr {
@@ -305,7 +305,7 @@ TEST(Shapes, FilledCountsMatchTheirAreas) {
 }
 
 TEST(Shapes, FilledPolygonsPaintWhatTheSelectionSelects) {
-  // The same pixels as edit/select.hpp's add_polygon (even-odd on pixel centers), for a
+  // The same pixels as raster/selection.hpp's add_polygon (even-odd on pixel centers), for a
   // self-intersecting star, a random 40-gon partly off the canvas and a freehand "shape".
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-20, 100);

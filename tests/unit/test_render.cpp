@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "camera/framing.hpp"
 #include "render/post.hpp"
 #include "render/render.hpp"
 #include "support/analytic.hpp"

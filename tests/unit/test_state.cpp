@@ -2,10 +2,12 @@
 // state draws (sublayers with equal transforms render as one mesh; what is off is not read).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 
 #include "render/scene_render.hpp"
+#include "state/check.hpp"
 #include "state/mask.hpp"
 #include "state/state.hpp"
 #include "support/analytic.hpp"
@@ -91,6 +93,58 @@ TEST_F(StateTest, InitialStateRoundTripsByteForByte) {
   auto read = read_state(kDir / "s.json", *scene_);
   ASSERT_TRUE(read);
   EXPECT_EQ(dump_json(state_to_json(*read)), a);
+}
+
+// One validator (state/check.hpp) for reading and writing: each broken invariant is refused by
+// write_state, naming the field's JSON path, with no file written; read back, the same
+// invariant broken in the JSON is refused by parse_state with the same path.
+TEST_F(StateTest, WritingAnInvalidStateIsAnError) {
+  const State good = initial_state(*scene_);
+  ASSERT_TRUE(check_state(good));
+  struct Case {
+    const char* what;
+    void (*breaks)(State&);
+    const char* message;
+  };
+  const Case cases[] = {
+      {"singular transform",
+       [](State& s) { s.layers[0].sublayers[0].world_from_object = glm::dmat4(0.0); },
+       "layers[0].sublayers[0].world_from_object: the transform is not affine"},
+      {"NaN transform",
+       [](State& s) { s.layers[0].sublayers[0].world_from_object[3][0] = std::nan(""); },
+       "layers[0].sublayers[0].world_from_object: the transform is not finite"},
+      {"bad mask", [](State& s) { s.layers[0].sublayers[0].masks[0] = "rle:1"; },
+       "layers[0].sublayers[0].masks."},
+      {"no layer", [](State& s) { s.layers.clear(); }, "layers: a state needs at least one layer"},
+      {"active layer", [](State& s) { s.active_layer = 7; }, "active_layer: layer 7 out of range"},
+      {"duplicate view", [](State& s) { s.views.push_back(s.views[0]); },
+       "views[1].name: duplicate view name"},
+      {"camera", [](State& s) { s.views[0].camera.eyep.x = HUGE_VAL; },
+       "views[0].camera: the camera is not finite"},
+      {"active view", [](State& s) { s.active_view = "nope"; }, "active_view: no view \"nope\""},
+      {"threshold", [](State& s) { s.render.skin_threshold = 0; },
+       "render.skin_threshold: must be in (0, 1]"},
+      {"disabled", [](State& s) { s.render.disabled.push_back("nope"); },
+       "render.disabled[0]: no component \"nope\""},
+  };
+  const fs::path out = kDir / "invalid.json";
+  for (const Case& c : cases) {
+    State s = good;
+    c.breaks(s);
+    std::filesystem::remove(out);
+    auto w = write_state(out, s);
+    ASSERT_FALSE(w) << c.what;
+    EXPECT_EQ(w.error().message.rfind("not writing an invalid state: ", 0), 0u) << c.what;
+    EXPECT_NE(w.error().message.find(c.message), std::string::npos)
+        << c.what << ": " << w.error().message;
+    EXPECT_FALSE(fs::exists(out)) << c.what;
+    // The same state as JSON (the schema writes it as it is) is refused on reading.
+    if (std::string(c.what) == "NaN transform" || std::string(c.what) == "camera") continue;
+    auto r = parse_state(state_to_json(s), "s.json", {});
+    ASSERT_FALSE(r) << c.what;
+    EXPECT_NE(r.error().message.find(std::string("s.json: ") + c.message), std::string::npos)
+        << c.what << ": " << r.error().message;
+  }
 }
 
 TEST(State, UneditedFourMegapixelSceneIsSmall) {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "edit/scissors.hpp"
-#include "edit/select.hpp"
+#include "raster/scissors.hpp"
+#include "raster/selection.hpp"
 #include "state/state.hpp"
 
 namespace ibr::tool {

@@ -7,14 +7,13 @@
 #include <memory>
 #include <string>
 
+#include "core/timer.hpp"
 #include "edit/classify.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr::tool {
 
-inline double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+using ibr::ms_since;  // core/timer.hpp
 
 struct ShownView {
   Workspace work;

@@ -1,8 +1,10 @@
-#include "edit/select.hpp"
+#include "raster/selection.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "raster/polygon_fill.hpp"
 
 namespace ibr {
 
@@ -76,19 +78,7 @@ void add_ellipse(Selection& s, const std::vector<double>& e) {
 }
 
 void add_polygon(Selection& s, const std::vector<double>& xy) {
-  const std::size_t n = xy.size() / 2;
-  for (int j = 0; j < s.height; ++j) {
-    const double y = j + 0.5;
-    for (int i = 0; i < s.width; ++i) {
-      const double x = i + 0.5;
-      bool in = false;  // even-odd rule
-      for (std::size_t a = 0, b = n - 1; a < n; b = a++) {
-        const double xa = xy[2 * a], ya = xy[2 * a + 1], xb = xy[2 * b], yb = xy[2 * b + 1];
-        if ((ya > y) != (yb > y) && x < (xb - xa) * (y - ya) / (yb - ya) + xa) in = !in;
-      }
-      if (in) s.selected[std::size_t(j) * s.width + i] = 1;
-    }
-  }
+  fill_polygon(s.selected, s.width, s.height, xy);
 }
 
 void add_polyline(Selection& s, const std::vector<double>& xy) {

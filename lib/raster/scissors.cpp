@@ -1,4 +1,4 @@
-#include "edit/scissors.hpp"
+#include "raster/scissors.hpp"
 
 #include <algorithm>
 #include <cmath>

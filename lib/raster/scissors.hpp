@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/image.hpp"
-#include "edit/select.hpp"
+#include "raster/selection.hpp"
 
 namespace ibr {
 

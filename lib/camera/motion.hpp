@@ -1,5 +1,6 @@
-// The camera tool (thesis §3.7, DESIGN §6.5): moves one display view. Motions are in the
-// view's own camera axes (edit/layers.hpp camera_axes: +x right, +y down, +z forward).
+// Camera motions: the camera tool's moves of a display view (thesis §3.7, DESIGN §6.5) and the
+// hand tool's world motions built in a camera's axes (thesis §3.12). Motions are in the
+// camera's own axes (camera_axes: +x right, +y down, +z forward); world units and degrees.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -8,6 +9,17 @@
 #include "core/result.hpp"
 
 namespace ibr {
+
+// The camera's axes in world space, orthonormal: +x right (du), +y down (dv), +z forward (axis).
+glm::dmat3 camera_axes(const Camera& camera);
+
+// The hand tool's motions, in world space. translate: t in the camera's axes, scene units.
+// rotate: about the camera's x, y or z axis through `pivot`, degrees. scale: uniformly about
+// `pivot` (thesis §3.12 scales about the display eye, so that view looks unchanged).
+glm::dmat4 translation_in_camera(const Camera& camera, const glm::dvec3& t);
+glm::dmat4 rotation_in_camera(const Camera& camera, char axis, double degrees,
+                              const glm::dvec3& pivot);
+glm::dmat4 scaling_about(double factor, const glm::dvec3& pivot);
 
 // Applies a rigid world motion to a camera: eye' = M eye, P' = R P (R the rotation of M).
 Camera moved_camera(const Camera& camera, const glm::dmat4& world_motion);

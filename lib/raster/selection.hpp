@@ -31,7 +31,8 @@ Result<std::vector<double>> parse_points(const std::string& option, const std::s
 
 void add_box(Selection& s, const std::vector<double>& box);
 void add_ellipse(Selection& s, const std::vector<double>& ellipse);
-void add_polygon(Selection& s, const std::vector<double>& xy);  // x0, y0, x1, y1, ...
+// x0, y0, x1, y1, ...: raster/polygon_fill.hpp's fill (even-odd on pixel centers).
+void add_polygon(Selection& s, const std::vector<double>& xy);
 // A one-pixel-wide polyline (thesis §5.6's scalpel): every pixel a segment passes through,
 // sampled at quarter-pixel steps along it.
 void add_polyline(Selection& s, const std::vector<double>& xy);
