@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "render/scene_render.hpp"
 #include "warp/warp.hpp"
@@ -53,12 +54,19 @@ Result<Hits> classify_against(const State& state, const DrawList& list, const Di
     for (int i = 0; i < W; ++i) {
       const float z = zb.at(i, j);
       if (!(z > 0) || !sel.selected[std::size_t(j) * W + i]) continue;
+      // Per axis, the smaller of the two one-sided z steps: on a grazing surface both are
+      // the surface's step; at a silhouette one of them is the jump to the background, which
+      // would let the background behind the outline pass (a one-pixel ghost in other views).
       float slope = 0;
-      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4; ++k) {
-        const int x = i + di[k], y = j + dj[k];
-        if (x < 0 || x >= W || y < 0 || y >= H || !(zb.at(x, y) > 0)) continue;
-        slope = std::max(slope, std::abs(zb.at(x, y) - z));
+      const int di[2] = {1, 0}, dj[2] = {0, 1};
+      for (int k = 0; k < 2; ++k) {
+        float step = std::numeric_limits<float>::infinity();
+        for (int sign : {1, -1}) {
+          const int x = i + sign * di[k], y = j + sign * dj[k];
+          if (x < 0 || x >= W || y < 0 || y >= H || !(zb.at(x, y) > 0)) continue;
+          step = std::min(step, std::abs(zb.at(x, y) - z));
+        }
+        if (std::isfinite(step)) slope = std::max(slope, step);
       }
       allow[std::size_t(j) * W + i] = float(tolerance) * z + slope;
     }

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numbers>
@@ -244,13 +245,28 @@ std::string brush_problem(double brush) {
   return {};
 }
 
+// "r,g,b" with a component above 1: almost surely 8-bit values (255,0,0) taken as linear.
+// The error suggests the linear reading of those bytes and the #rrggbb form.
+std::unexpected<Error> color_out_of_range(const std::string& text, glm::vec3 c) {
+  std::string msg = "\"" + text + "\": components are linear 0..1";
+  if (std::max({c[0], c[1], c[2]}) <= 255.f) {
+    char fix[96];
+    std::snprintf(fix, sizeof fix,
+                  "; did you mean %.4g,%.4g,%.4g (linear) or #%02x%02x%02x (sRGB)?", c[0] / 255.0,
+                  c[1] / 255.0, c[2] / 255.0, unsigned(std::lround(c[0])),
+                  unsigned(std::lround(c[1])), unsigned(std::lround(c[2])));
+    msg += fix;
+  }
+  return fail(msg + " (#rrggbb gives sRGB 8-bit)");
+}
+
 }  // namespace
 
 Result<glm::vec3> parse_color(const std::string& text) {
   const auto bad = [&] {
     return fail("\"" + text +
                 "\" is not a color: expected \"#rrggbb\" (sRGB, e.g. \"#ff8000\") or \"r,g,b\" "
-                "(linear, finite, >= 0, e.g. \"1,0.5,0\")");
+                "(linear 0..1, e.g. \"1,0.5,0\")");
   };
   glm::vec3 c(0.f);
   if (!text.empty() && text[0] == '#') {
@@ -286,6 +302,7 @@ Result<glm::vec3> parse_color(const std::string& text) {
     c[k] = float(v);
     start = comma + 1;
   }
+  if (std::max({c[0], c[1], c[2]}) > 1.f) return color_out_of_range(text, c);
   return c;
 }
 

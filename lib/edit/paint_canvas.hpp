@@ -28,9 +28,11 @@ namespace ibr {
 constexpr double kMaxBrush = 4096;                   // pixels of diameter
 constexpr std::size_t kMaxStrokePoints = 1'000'000;  // points of one stroke, shape or polygon
 
-// "#rrggbb" (sRGB bytes, either case, decoded with srgb_to_linear) or "r,g,b" (three finite
-// linear values >= 0, at most the largest float). Anything else is an error naming the text and both accepted forms (the
-// caller prefixes the option or field: "--color: ...").
+// "#rrggbb" (sRGB bytes, either case, decoded with srgb_to_linear) or "r,g,b" (three linear
+// values in 0..1). Anything else is an error naming the text and both accepted forms; a
+// component above 1 (8-bit values such as "255,0,0" taken as linear) is an error suggesting
+// the fix ("did you mean 1,0,0 (linear) or #ff0000 (sRGB)?"). The caller prefixes the option
+// or field: "--color: ...".
 Result<glm::vec3> parse_color(const std::string& text);
 
 // The brush and point-count limits, as the tools check their command-line strokes: an error

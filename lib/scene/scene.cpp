@@ -55,7 +55,14 @@ Result<ColmapHeader> read_colmap_header(const std::string& bytes, std::size_t fi
   return h;
 }
 
-Result<std::pair<int, int>> depth_size(const fs::path& path, const std::string& channel) {
+// A depth file's size, and for an integer image (PNG, 8/16-bit TIFF...) its largest stored
+// value (0 for float data and COLMAP maps).
+struct DepthHeader {
+  int width = 0, height = 0;
+  double integer_max = 0;
+};
+
+Result<DepthHeader> depth_header(const fs::path& path, const std::string& channel) {
   if (is_colmap_bin(path)) {  // the header only: at most 3 fields of 10 digits
     std::error_code ec;
     if (!fs::exists(path, ec)) return fail(path.string() + ": no such file");
@@ -64,7 +71,7 @@ Result<std::pair<int, int>> depth_size(const fs::path& path, const std::string& 
     in.read(head.data(), head.size());
     head.resize(static_cast<std::size_t>(in.gcount()));
     IBR_TRY(h, read_colmap_header(head, fs::file_size(path, ec), path));
-    return std::pair<int, int>(int(h.width), int(h.height));
+    return DepthHeader{int(h.width), int(h.height), 0.0};
   }
   IBR_TRY(info, read_image_info(path));
   if (!channel.empty()) {
@@ -76,7 +83,7 @@ Result<std::pair<int, int>> depth_size(const fs::path& path, const std::string& 
       return fail(path.string() + ": no depth channel \"" + channel + "\" (has " + names + ")");
     }
   }
-  return std::pair<int, int>(info.width, info.height);
+  return DepthHeader{info.width, info.height, info.is_float ? 0.0 : info.integer_max};
 }
 
 ComponentInfo parse_component(const JsonField& f, const fs::path& base,
@@ -108,12 +115,20 @@ ComponentInfo parse_component(const JsonField& f, const fs::path& base,
 
   auto info = read_image_info(c.color_path);
   if (!info) f.at("color").error(info.error().message);
-  auto dsize = depth_size(c.depth_path, c.depth_channel);
+  auto dsize = depth_header(c.depth_path, c.depth_channel);
   if (!dsize) f.at("depth").error(dsize.error().message);
-  if (dsize->first != info->width || dsize->second != info->height) {
+  if (dsize->width != info->width || dsize->height != info->height) {
     f.error("color and depth sizes differ (" + std::to_string(info->width) + "x" +
-            std::to_string(info->height) + " vs " + std::to_string(dsize->first) + "x" +
-            std::to_string(dsize->second) + ")");
+            std::to_string(info->height) + " vs " + std::to_string(dsize->width) + "x" +
+            std::to_string(dsize->height) + ")");
+  }
+  // Integer depth is almost always millimetres (Kinect, RealSense, TUM, ScanNet): taken as
+  // scene units it would be a scene a thousand times too large. The manifest says which.
+  if (dsize->integer_max > 0 && !f.find("depth_scale")) {
+    f.at("depth").error(c.depth_path.string() + ": integer depth (" +
+                        std::to_string(int(dsize->integer_max) == 255 ? 8 : 16) +
+                        "-bit) without \"depth_scale\": its values are likely millimetres; set "
+                        "\"depth_scale\": 0.001 (or 1 if they are scene units)");
   }
   c.camera = parse_camera(f.at("camera"), info->width, info->height);
   return c;
@@ -189,8 +204,26 @@ Result<Image> read_depth_file(const fs::path& path, const std::string& channel) 
       if (info.channel_names[k] == channel) index = static_cast<int>(k);
     }
     if (index < 0) return fail(path.string() + ": no depth channel \"" + channel + "\"");
+    return read_image_raw(path, index);
   }
-  return read_image_raw(path, index);
+  IBR_TRY(all, read_image_raw(path, -1));
+  // A color image given as depth: its first three channels differ somewhere (a gray image
+  // stored as RGB has three equal ones and is accepted).
+  if (all.channels >= 3) {
+    for (std::size_t p = 0; p < all.pixels.size(); p += std::size_t(all.channels)) {
+      if (all.pixels[p] != all.pixels[p + 1] || all.pixels[p] != all.pixels[p + 2]) {
+        return fail(path.string() + ": a color image given as depth (" +
+                    std::to_string(all.channels) +
+                    " channels that differ); give a depth image, or name its depth channel "
+                    "with \"depth_channel\"");
+      }
+    }
+  }
+  if (all.channels == 1) return all;
+  Image first(all.width, all.height, 1);
+  for (std::size_t p = 0; p < first.pixels.size(); ++p)
+    first.pixels[p] = all.pixels[p * std::size_t(all.channels)];
+  return first;
 }
 
 namespace {

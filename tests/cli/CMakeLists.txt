@@ -148,6 +148,10 @@ ibr_cli_check_error(bad_depth_kind bad/bad_depth_kind.json
                     [[components\[0\]\.depth_kind: must be "range" or "z", got "disparity"]])
 ibr_cli_check_error(duplicate_name bad/duplicate_name.json
                     [[components\[1\]\.name: duplicate component name "ref0"]])
+ibr_cli_check_error(integer_depth_without_scale bad/integer_depth.json
+                    [[integer_depth\.json: components\[0\]\.depth: .*native/ref1\.png: integer depth \(8-bit\) without "depth_scale": its values are likely millimetres. set "depth_scale": 0\.001]])
+ibr_cli_check_error(color_image_as_depth bad/color_as_depth.json
+                    [[color_as_depth\.json: ref0: .*native/ref1\.png: a color image given as depth]])
 ibr_cli_check_error(depth_all_invalid bad/depth_all_invalid.json
                     [[depth_all_invalid\.json: ref0: .*zeros\.bin: depth has no valid pixel]])
 ibr_cli_check_error(unreadable_image bad/unreadable_image.json
@@ -767,6 +771,9 @@ ibr_cli_paint_error(error.color_name 1
                     --box ${IBR_CLI_BOX} --color blue)
 ibr_cli_paint_error(error.color_short_hex 1 [[--color: "#12345" is not a color]]
                     --box ${IBR_CLI_BOX} --color "#12345")
+ibr_cli_paint_error(error.color_above_one 1
+                    [[--color: "255,0,0": components are linear 0\.\.1. did you mean 1,0,0 \(linear\) or #ff0000 \(sRGB\)\?]]
+                    --box ${IBR_CLI_BOX} --color 255,0,0)
 ibr_cli_paint_error(error.color_negative 1 [[--color: "1,-1,0" is not a color]]
                     --box ${IBR_CLI_BOX} --color 1,-1,0)
 # (No "]" in a regex here: an unbalanced bracket stops CMake from splitting the list of args.)

@@ -71,6 +71,12 @@ manifest zero_focal.json "$(pinhole 0 150 "$identity_pose")"
 manifest negative_focal.json "$(pinhole 150 -150 "$identity_pose")"
 manifest bad_depth_kind.json "$look_at" ../native/ref0.png ../native/ref0.exr disparity
 
+# A color PNG given as depth: integer data without depth_scale (likely millimetres), and
+# with a depth_scale its three channels differ (a color image).
+manifest integer_depth.json "$look_at" ../native/ref0.png ../native/ref1.png
+manifest color_as_depth.json "$look_at" ../native/ref0.png ../native/ref1.png
+sed -i 's/"depth_kind": "z",/"depth_kind": "z", "depth_scale": 1,/' color_as_depth.json
+
 # An all-zero depth map: a COLMAP dense map (header "W&H&C&" then float32 zeros).
 printf '160&120&1&' >zeros.bin
 head -c $((160 * 120 * 4)) /dev/zero >>zeros.bin

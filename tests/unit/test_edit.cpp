@@ -55,6 +55,23 @@ class EditTest : public ::testing::Test {
     return classify(state, *load_draw_list(*scene_, state), view, plate_selection(view.camera),
                     kDefaultTolerance, context_.get());
   }
+  // Calls f(c, p, hit, x, y, disp) for every valid pixel p of references c >= `first`, warped
+  // into `view` (x, y, disp there); `hit`: whether hits->masks[0][c] has it.
+  template <class F>
+  static void for_each_reference_pixel(const Hits& hits, const Camera& view, std::size_t first,
+                                       F&& f) {
+    for (std::size_t c = first; c < scene_->components.size(); ++c) {
+      const ComponentInfo& info = scene_->components[c];
+      ComponentData d = *load_component(info);
+      const Mask& hit = hits.masks[0][c];
+      const glm::dmat4 A = warp_matrix(info.camera, glm::dmat4(1.0), view);
+      for_each_warped_pixel(A, d.disparity, 0, d.disparity.height,
+                            [&](int i, int j, double x, double y, double disp) {
+                              const std::size_t p = std::size_t(j) * d.disparity.width + i;
+                              f(c, p, !hit.empty() && hit[p], x, y, disp);
+                            });
+    }
+  }
   static inline Scene* scene_ = nullptr;
   static inline synth::Scene* synth_ = nullptr;
   static inline std::unique_ptr<gl::Context> context_;
@@ -71,27 +88,20 @@ TEST_F(EditTest, CuttingAPlateTakesThePlateAndNothingElse) {
   // the view's ground truth at its depth.
   synth::Raster gt = *synth::rasterize(*synth_, view.camera, *context_);
   std::uint64_t plate_visible = 0, plate_hit = 0, other = 0, other_hit = 0;
-  for (std::size_t c = 0; c < scene_->components.size(); ++c) {
-    const ComponentInfo& info = scene_->components[c];
-    ComponentData d = *load_component(info);
-    const Mask& hit = hits->masks[0][c];
-    const glm::dmat4 A = warp_matrix(info.camera, glm::dmat4(1.0), view.camera);
-    for_each_warped_pixel(
-        A, d.disparity, 0, d.disparity.height, [&](int i, int j, double x, double y, double disp) {
-          const std::size_t p = std::size_t(j) * d.disparity.width + i;
-          const bool h = !hit.empty() && hit[p];
-          if (objects_[c].pixels[p] != plate_) {
-            ++other;
-            other_hit += h;
-            return;
-          }
-          if (!(x >= 0 && x < view.camera.width && y >= 0 && y < view.camera.height)) return;
-          const float z = gt.z.at(int(x), int(y));
-          if (gt.object.at(int(x), int(y)) != plate_ || std::abs(1.0 / disp - z) > 0.01 * z) return;
-          ++plate_visible;
-          plate_hit += h;
-        });
-  }
+  for_each_reference_pixel(
+      *hits, view.camera, 0,
+      [&](std::size_t c, std::size_t p, bool h, double x, double y, double disp) {
+        if (objects_[c].pixels[p] != plate_) {
+          ++other;
+          other_hit += h;
+          return;
+        }
+        if (!(x >= 0 && x < view.camera.width && y >= 0 && y < view.camera.height)) return;
+        const float z = gt.z.at(int(x), int(y));
+        if (gt.object.at(int(x), int(y)) != plate_ || std::abs(1.0 / disp - z) > 0.01 * z) return;
+        ++plate_visible;
+        plate_hit += h;
+      });
   std::printf("plate: %llu of %llu visible reference pixels hit; others: %llu of %llu\n",
               (unsigned long long)plate_hit, (unsigned long long)plate_visible,
               (unsigned long long)other_hit, (unsigned long long)other);
@@ -119,6 +129,62 @@ TEST_F(EditTest, CuttingAPlateTakesThePlateAndNothingElse) {
   EXPECT_EQ(from_removed, 0u);
   // The state grows with the edit, not with the pixel count.
   EXPECT_LE(dump_json(state_to_json(state)).size(), 65536u);
+}
+
+// The ghost at silhouettes: an object's exact mask in ref0's view must take, from the other
+// references, that object's pixels the view sees and (almost) no background pixels. The
+// slope term of the tolerance once spanned the depth jump at every silhouette pixel, so the
+// background behind the object's outline was taken too (3.2-18% of the object's pixels here).
+TEST_F(EditTest, ExactMaskCutTakesNoBackgroundAtSilhouettes) {
+  State state = initial_state(*scene_);
+  const DisplayView& view = state.views[0];  // ref0's camera
+  const DrawList list = *load_draw_list(*scene_, state);
+  synth::Raster gt = *synth::rasterize(*synth_, view.camera, *context_);
+  std::uint64_t all_object = 0, all_background = 0;
+  for (const char* name : {"plate0", "cup", "vase", "teapot", "chair0", "table"}) {
+    float id = 0;
+    for (const synth::Object& o : synth_->objects) id = o.name == name ? o.id : id;
+    ASSERT_GT(id, 0.f) << name;
+    Selection sel{view.camera.width, view.camera.height,
+                  std::vector<std::uint8_t>(std::size_t(view.camera.width) * view.camera.height)};
+    std::size_t selected = 0;
+    for (std::size_t p = 0; p < sel.selected.size(); ++p)
+      selected += sel.selected[p] = gt.object.pixels[p] == id;
+    ASSERT_GT(selected, 100u) << name;
+    auto hits = classify(state, list, view, sel, kDefaultTolerance, context_.get());
+    ASSERT_TRUE(hits) << hits.error().message;
+    // In the other references: object pixels taken, background pixels taken, and the object
+    // pixels the view sees (they land on the object in its ground truth, at its depth).
+    std::uint64_t object_taken = 0, background_taken = 0, object_visible = 0, visible_taken = 0;
+    for_each_reference_pixel(
+        *hits, view.camera, 1,
+        [&](std::size_t c, std::size_t p, bool h, double x, double y, double disp) {
+          const bool object = objects_[c].pixels[p] == id;
+          object_taken += h && object;
+          background_taken += h && !object;
+          if (!object || !(x >= 0 && x < view.camera.width && y >= 0 && y < view.camera.height))
+            return;
+          const float z = gt.z.at(int(x), int(y));
+          if (gt.object.at(int(x), int(y)) != id || std::abs(1.0 / disp - z) > 0.01 * z) return;
+          ++object_visible;
+          visible_taken += h;
+        });
+    std::printf(
+        "%s: other references: %llu object pixels taken, %llu background (%.2f%%); "
+        "%llu of %llu visible object pixels taken (%.2f%% left)\n",
+        name, (unsigned long long)object_taken, (unsigned long long)background_taken,
+        100.0 * double(background_taken) / double(std::max<std::uint64_t>(object_taken, 1)),
+        (unsigned long long)visible_taken, (unsigned long long)object_visible,
+        100.0 * (1.0 - double(visible_taken) / double(std::max<std::uint64_t>(object_visible, 1))));
+    // What remains taken is where the object rests on another (the table at the cup's foot:
+    // the same depth, which no depth test tells apart): at most 1% over all, 1.5% for the
+    // smallest object (the cup, 4 table pixels of 278 when measured).
+    EXPECT_GT(object_visible, 100u) << name;
+    EXPECT_LE(double(background_taken), 0.015 * double(object_taken)) << name;
+    EXPECT_GE(double(visible_taken), 0.99 * double(object_visible)) << name;
+    all_object += object_taken, all_background += background_taken;
+  }
+  EXPECT_LE(double(all_background), 0.01 * double(all_object));
 }
 
 TEST_F(EditTest, CutThenPasteRendersTheSameBytes) {
@@ -286,7 +352,23 @@ TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
     ASSERT_TRUE(hits);
     apply_cut(state, *hits, {false, true});
   }
-  std::size_t plate_pixels = 0;
+  // The control: what is not the plate stays in the layer (a cut emptying the layer would
+  // leave no plate pixel either). Reference pixels of other objects still on: >= 99%.
+  std::uint64_t others = 0, others_on = 0;
+  for (std::size_t c = 0; c < scene_->components.size(); ++c) {
+    const Mask on =
+        *decode_mask(state.layers[state.active_layer].sublayers[0].masks[c],
+                     scene_->components[c].camera.width, scene_->components[c].camera.height);
+    for (std::size_t p = 0; p < on.size(); ++p) {
+      if (objects_[c].pixels[p] == plate_ || objects_[c].pixels[p] == 0) continue;
+      ++others;
+      others_on += on[p];
+    }
+  }
+  EXPECT_GT(others, 100000u);
+  EXPECT_GE(double(others_on), 0.99 * double(others)) << others_on << " of " << others;
+  State uncut = initial_state(*scene_);
+  std::size_t plate_pixels = 0, other_pixels = 0, other_pixels_uncut = 0;
   // (With the first view alone, plate pixels remain: checked when the test was written.)
   for (int k = 0; k < 8; ++k) {
     const double a = (-60.0 + 120.0 * k / 7) * 3.14159265358979323846 / 180;
@@ -300,12 +382,22 @@ TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
     s.aovs.component = s.aovs.source = true;
     auto r = render_scene(*scene_, state, v, s, {});
     ASSERT_TRUE(r);
+    auto before = render_scene(*scene_, uncut, v, s, {});
+    ASSERT_TRUE(before);
     for (std::size_t p = 0; p < r->result.ids.size() / 4; ++p) {
       const std::uint32_t comp = r->result.ids[4 * p], src = r->result.ids[4 * p + 1];
       if (comp != ~0u) plate_pixels += objects_[comp].pixels[src] == plate_;
+      if (comp != ~0u) other_pixels += objects_[comp].pixels[src] != plate_;
+      const std::uint32_t comp0 = before->result.ids[4 * p], src0 = before->result.ids[4 * p + 1];
+      if (comp0 != ~0u) other_pixels_uncut += objects_[comp0].pixels[src0] != plate_;
     }
   }
   EXPECT_EQ(plate_pixels, 0u);
+  // The renders still show the rest of the room: as many pixels of other objects as before
+  // the cut, less what the plate covered of them (gaps, not filled) — at least 98%.
+  std::printf("after the cut: %zu pixels of other objects in 8 views, %zu before\n", other_pixels,
+              other_pixels_uncut);
+  EXPECT_GE(double(other_pixels), 0.98 * double(other_pixels_uncut));
 }
 
 // DESIGN §5.2 / the issue: a 4 x 1024^2 scene's state after a plate cut stays under 64 KB.

@@ -121,9 +121,29 @@ TEST(ParseColor, LinearTripletIsExact) {
   auto c = parse_color("0.5,0.25,1");
   ASSERT_TRUE(c) << c.error().message;
   EXPECT_EQ(*c, glm::vec3(0.5f, 0.25f, 1.f));
-  auto spaced = parse_color(" 2, 0 ,0.125");  // linear values may exceed 1 (HDR)
+  auto spaced = parse_color(" 1, 0 ,0.125");
   ASSERT_TRUE(spaced) << spaced.error().message;
-  EXPECT_EQ(*spaced, glm::vec3(2.f, 0.f, 0.125f));
+  EXPECT_EQ(*spaced, glm::vec3(1.f, 0.f, 0.125f));
+}
+
+// 8-bit values written as a linear triplet: refused, suggesting the linear and sRGB forms.
+TEST(ParseColor, ComponentsAboveOneAreRefusedWithTheFix) {
+  auto c = parse_color("255,0,0");
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().message.find("\"255,0,0\": components are linear 0..1; did you mean 1,0,0 "
+                                   "(linear) or #ff0000 (sRGB)?"),
+            std::string::npos)
+      << c.error().message;
+  auto half = parse_color("128,64,1.5");
+  ASSERT_FALSE(half);
+  EXPECT_NE(half.error().message.find("did you mean 0.502,0.251,0.005882 (linear) or #804002"),
+            std::string::npos)
+      << half.error().message;
+  auto huge = parse_color("1000,0,0");  // not bytes: no suggestion, the rule only
+  ASSERT_FALSE(huge);
+  EXPECT_EQ(huge.error().message.find("did you mean"), std::string::npos);
+  EXPECT_NE(huge.error().message.find("#rrggbb gives sRGB 8-bit"), std::string::npos);
+  EXPECT_TRUE(parse_color("1.0,1,0"));
 }
 
 TEST(ParseColor, RefusesOtherText) {

@@ -92,6 +92,13 @@ TEST_F(SceneTest, Png16DepthWithScaleAndNamedChannel) {
   }
   Json m = manifest();
   m["components"][0]["depth"] = "d16.png";
+  {  // without depth_scale, millimetres would be taken as metres: refused with the fix
+    auto mm = load(m);
+    ASSERT_FALSE(mm);
+    EXPECT_NE(mm.error().message.find("integer depth (16-bit) without \"depth_scale\""),
+              std::string::npos)
+        << mm.error().message;
+  }
   m["components"][0]["depth_scale"] = 0.001;
   m["components"][2]["depth"] = "two.exr";
   m["components"][2]["depth_channel"] = "depth.Z";
@@ -156,9 +163,27 @@ TEST_F(SceneTest, RefusalsNameTheFieldAndFile) {
   EXPECT_NE(load(m).error().message.find("components[0].color: a file name may not contain a NUL"),
             std::string::npos);
 
+  // A color PNG given as depth: integer data without depth_scale is refused on load (likely
+  // millimetres); with one, its differing channels are refused when the pixels are read.
   m = manifest();
-  m["components"][1]["depth"] = "ref0.png";  // same size: fine; 3-channel PNG as depth
-  EXPECT_TRUE(load(m));
+  m["components"][1]["depth"] = "ref0.png";
+  auto integer = load(m);
+  ASSERT_FALSE(integer);
+  EXPECT_NE(integer.error().message.find(
+                "components[1].depth: " + (kDir / "native" / "ref0.png").string() +
+                ": integer depth (8-bit) without \"depth_scale\": its values are likely "
+                "millimetres; set \"depth_scale\": 0.001"),
+            std::string::npos)
+      << integer.error().message;
+  m["components"][1]["depth_scale"] = 1;
+  auto color = load(m);
+  ASSERT_TRUE(color) << color.error().message;
+  auto pixels = load_component(color->components[1]);
+  ASSERT_FALSE(pixels);
+  EXPECT_NE(pixels.error().message.find("ref0.png: a color image given as depth (3 channels "
+                                        "that differ)"),
+            std::string::npos)
+      << pixels.error().message;
 }
 
 TEST_F(SceneTest, AllInvalidDepthIsRefusedOnLoad) {
