@@ -65,7 +65,7 @@ endif()
 
 add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/import_colmap.cpp scene/import_list.cpp
-                             scene/describe.cpp)
+                             scene/describe.cpp scene/fingerprint.cpp)
 target_link_libraries(ibr_scene PUBLIC ibr_warp)
 
 add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp state/workspace.cpp)

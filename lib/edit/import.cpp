@@ -52,7 +52,7 @@ bool same_scene(const Scene& a, const Scene& b) {
   std::error_code e1, e2;
   const auto pa = std::filesystem::weakly_canonical(a.manifest_path, e1);
   const auto pb = std::filesystem::weakly_canonical(b.manifest_path, e2);
-  return !e1 && !e2 && pa == pb && a.fingerprint == b.fingerprint;
+  return !e1 && !e2 && pa == pb && fingerprint_difference(a.fingerprint, b.fingerprint, b).empty();
 }
 
 std::string unique_component_name(const State& s, const std::string& want) {

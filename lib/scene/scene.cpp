@@ -184,7 +184,8 @@ Result<Scene> load_scene(const fs::path& manifest, const std::set<std::string>& 
   IBR_TRY(text, read_text_file(manifest, JsonLimits{}.max_bytes));
   IBR_TRY(j, parse_json(text, manifest.string()));
   IBR_TRY(scene, scene_from_json(j, manifest, skip));
-  scene.fingerprint = fingerprint_of(text);
+  IBR_TRY(fp, fingerprint_scene(j, text, scene));
+  scene.fingerprint = std::move(fp);
   return scene;
 }
 

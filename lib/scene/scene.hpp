@@ -15,6 +15,7 @@
 #include "core/image.hpp"
 #include "core/json_io.hpp"
 #include "core/result.hpp"
+#include "scene/fingerprint.hpp"
 #include "warp/warp.hpp"
 
 namespace ibr {
@@ -37,7 +38,7 @@ struct ComponentInfo {
 
 struct Scene {
   std::filesystem::path manifest_path;
-  std::string fingerprint;  // "fnv1a64:<16 hex digits>" of the manifest's bytes
+  SceneFingerprint fingerprint;  // load_scene: fingerprint_scene (scene/fingerprint.hpp)
   std::string name;
   std::string units;
   std::vector<ComponentInfo> components;
@@ -47,7 +48,8 @@ struct Scene {
 // and their validity, that every referenced file opens as an image, that color and depth
 // sizes agree and that a named depth channel exists. Reads image headers only, and none of
 // the components named in `skip` (DESIGN §7: what is not drawn is not read); those are
-// marked `skipped` and their files are never opened.
+// marked `skipped` and their files are never opened. The fingerprint reads every other
+// referenced file once (its bytes hashed; a few ms per megabyte).
 Result<Scene> load_scene(const std::filesystem::path& manifest,
                          const std::set<std::string>& skip = {});
 
@@ -76,10 +78,13 @@ std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo
                                                    int threads = 0);
 
 // Reads a depth file: any image OpenImageIO reads (channel by name or the first), or a COLMAP
-// dense depth map (*.bin: "W&H&C&" header then float32 rows). Raw stored values.
+// dense depth map (*.bin: "W&H&C&" header then float32 rows). Raw stored values. Without a
+// named channel, an image whose first three channels differ somewhere (a color image) is
+// refused.
 Result<Image> read_depth_file(const std::filesystem::path& path, const std::string& channel);
 
-// "fnv1a64:<16 hex digits>": the FNV-1a 64-bit hash of a manifest's bytes (states record it).
+// "fnv1a64:<16 hex digits>": the FNV-1a 64-bit hash of a manifest's bytes (the fingerprint
+// states recorded before content fingerprints; SceneFingerprint::legacy).
 std::string fingerprint_of(std::string_view bytes);
 
 // Writes a manifest document atomically (deterministic bytes).

@@ -90,8 +90,8 @@ Json state_to_json(const State& s, const std::filesystem::path& folder) {
   Json scenes = Json::array(), comps = Json::array(), layers = Json::array(), views = Json::array();
   for (std::size_t k = 0; k < s.scenes.size(); ++k) {  // [0]: as given to -s (informational)
     const SceneRef& r = s.scenes[k];
-    scenes.push_back(
-        {{"path", k == 0 ? r.path : relative_to(r.path, folder)}, {"fingerprint", r.fingerprint}});
+    scenes.push_back({{"path", k == 0 ? r.path : relative_to(r.path, folder)},
+                      {"fingerprint", fingerprint_to_json(r.fingerprint)}});
   }
   for (const ComponentRef& c : s.components) {
     Json e{{"scene", c.scene}, {"name", c.name}, {"width", c.width}, {"height", c.height}};
@@ -153,7 +153,7 @@ Result<State> parse_state(const Json& j, const std::string& source,
       f.allow_only({"path", "fingerprint"});
       std::filesystem::path p(k == 0 ? f.at("path").string() : f.at("path").path_string());
       if (k > 0 && p.is_relative()) p = (folder / p).lexically_normal();
-      s.scenes.push_back({p.generic_string(), f.at("fingerprint").nonempty_string()});
+      s.scenes.push_back({p.generic_string(), fingerprint_from_json(f.at("fingerprint"))});
     }
     JsonField comps = root.at("components");
     if (comps.size() > kMaxComponents)
@@ -272,16 +272,21 @@ Status check_state_scenes(State& s, std::span<const Scene> scenes, const std::st
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     const SceneRef& r = s.scenes[k];
     const Scene& sc = scenes[k];
-    if (r.fingerprint == sc.fingerprint) continue;
+    const std::string what = fingerprint_difference(r.fingerprint, sc.fingerprint, sc);
+    if (what.empty()) continue;
+    if (k == 0 && r.path == sc.manifest_path.generic_string()) {
+      return fail(source + ": scenes[0]: scene " + r.path +
+                  " has changed since the state was made: " + what);
+    }
     if (k == 0) {
-      return fail(source + ": scenes[0]: the state was made from scene " + r.path +
-                  " (fingerprint " + r.fingerprint + "), not from " + sc.manifest_path.string() +
-                  " (fingerprint " + sc.fingerprint + ")");
+      return fail(source + ": scenes[0]: the state was made from scene " + r.path + ", not from " +
+                  sc.manifest_path.string() + ": " + what);
     }
     return fail(source + ": scenes[" + std::to_string(k) + "]: imported scene " +
-                sc.manifest_path.string() + " has changed since the import (fingerprint " +
-                sc.fingerprint + ", the state recorded " + r.fingerprint + ")");
+                sc.manifest_path.string() + " has changed since the import: " + what);
   }
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+    s.scenes[k].fingerprint = merge_fingerprints(s.scenes[k].fingerprint, scenes[k].fingerprint);
   for (std::size_t k = 0; k < s.components.size(); ++k) {
     const ComponentRef& c = s.components[k];
     const Scene& sc = scenes[c.scene];

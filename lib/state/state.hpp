@@ -35,7 +35,7 @@ constexpr std::size_t kMaxLayers = 65536;
 // folder holding a state and its scenes can move as a whole.
 struct SceneRef {
   std::string path;
-  std::string fingerprint;  // Scene::fingerprint
+  SceneFingerprint fingerprint;  // Scene::fingerprint
 };
 
 struct ComponentRef {
@@ -106,9 +106,11 @@ Result<State> parse_state(const Json& j, const std::string& source,
                           const std::filesystem::path& folder);
 
 // Checks a parsed state against its scenes, loaded (`scenes[k]` for `state.scenes[k]`): the
-// fingerprints (a state made from another scene, or from a manifest since changed, is refused
-// naming both), that every component exists in its scene and has its size (unless skipped).
-// Sets scenes[k]'s path in the state to the loaded manifest's.
+// fingerprints (a state made from another scene, or from a scene since changed, is refused
+// naming both and what differs: a field, a component, a file), that every component exists
+// in its scene and has its size (unless skipped). Sets scenes[k]'s path in the state to the
+// loaded manifest's and its fingerprint to the scene's (merge_fingerprints: a state written
+// before content fingerprints is upgraded).
 Status check_state_scenes(State& state, std::span<const Scene> scenes, const std::string& source);
 
 // parse_state + check_state_scenes for a state of one scene (no imports).

@@ -440,7 +440,7 @@ ibr_cli_cut_error(usage.ellipse_zero_radius 2 [[--ellipse: radii must be positiv
 ibr_cli_cut_error(usage.tolerance_zero 2 [[--tolerance]] --box 40,40,100,90 --tolerance 0)
 # Failures (exit 1).
 ibr_cli_cut_error(error.other_scene 1
-                  [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+                  [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json, not from synth/dining/scene\.json]]
                   -i edit/teapot.json --box 40,40,100,90)
 ibr_cli_cut_error(error.active_layer_out_of_range 1
                   [[edit/active_layer_3\.json: active_layer: layer 3 out of range \(0\.\.0\)]]
@@ -487,7 +487,7 @@ ibr_cli_error(paste.usage.no_output ibr-paste 2 [[--output is required]] -
               -s synth/dining/scene.json -i edit/cut.json)
 ibr_cli_paste_error(error.empty_clipboard 1 [[the clipboard is empty]])
 ibr_cli_paste_error(error.other_scene 1
-                    [[edit/native\.json: scenes\[0\]: the state was made from scene native/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+                    [[edit/native\.json: scenes\[0\]: the state was made from scene native/scene\.json, not from synth/dining/scene\.json]]
                     -i edit/native.json)
 ibr_cli_paste_error(error.active_layer_out_of_range 1
                     [[edit/active_layer_negative\.json: active_layer: layer -1 out of range \(0\.\.0\)]]
@@ -647,7 +647,7 @@ ibr_cli_import_error(error.no_such_from 1 [[synth/nope\.json: no such file]]
 ibr_cli_import_error(error.no_such_from_state 1 [[import/nope\.json: no such file]]
                      --from synth/teapot/scene.json --from-state import/nope.json)
 ibr_cli_import_error(error.from_state_other_scene 1
-                     [[edit/paste\.json: scenes\[0\]: the state was made from scene synth/dining/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/teapot/scene\.json]]
+                     [[edit/paste\.json: scenes\[0\]: the state was made from scene synth/dining/scene\.json, not from synth/teapot/scene\.json]]
                      --from synth/teapot/scene.json --from-state edit/paste.json)
 ibr_cli_import_error(error.other_scene 1
                      [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json]]
@@ -674,7 +674,7 @@ ibr_cli_error(import.error.output_folder_is_file ibr-import 1
               -s synth/dining/scene.json --from synth/teapot/scene.json -o edit/paste.json/state.json)
 ibr_cli_error(import.error.output_is_folder ibr-import 1 [[synth/folder\.png: cannot write: is a folder]] -
               -s synth/dining/scene.json --from synth/teapot/scene.json -o synth/folder.png)
-# A state whose imported scene moved away, or whose manifest changed since the import, is
+# A state whose imported scene moved away, or whose depth file changed since the import, is
 # refused by every tool that reads it, naming the scene.
 ibr_cli_import_error(error.imported_scene_missing 1
                      [[import/moved/state\.json: scenes\[1\]: imported scene: import/moved/teapot/scene\.json: .*no such file]]
@@ -686,7 +686,7 @@ ibr_cli_error(import.error.info_imported_scene_missing ibr-info 1
               [[import/moved/state\.json: scenes\[1\]: imported scene: import/moved/teapot/scene\.json: .*no such file]]
               - -s synth/dining/scene.json -i import/moved/state.json)
 ibr_cli_import_error(error.imported_scene_changed 1
-                     [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import \(fingerprint fnv1a64:[0-9a-f]+, the state recorded fnv1a64:[0-9a-f]+\)]]
+                     [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import: component "ref0": depth file import/changed/teapot/ref0_depth\.exr changed \(]]
                      -i import/changed/state.json --from synth/teapot/scene.json)
 ibr_cli_error(import.error.render_imported_scene_changed ibr-render 1
               [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import]]
@@ -821,7 +821,7 @@ ibr_cli_paint_error(error.canvas_folder_missing 1
                     [[@OUT@/missing/canvas\.png: cannot write: folder does not exist]]
                     --box ${IBR_CLI_BOX} --save-canvas @OUT@/missing/canvas.png)
 ibr_cli_error(paint.error.other_scene ibr-paint 1
-              [[paint/views\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+              [[paint/views\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json, not from synth/dining/scene\.json]]
               @OUT@/state.json -s synth/dining/scene.json -i paint/views.json --box ${IBR_CLI_BOX}
               -o @OUT@/state.json)
 ibr_cli_error(paint.error.output_folder_missing ibr-paint 1

@@ -158,9 +158,10 @@ column_norms() {
 }
 # translation MATRIX: the last column of the first three rows, space-separated.
 translation() { awk -v m="$(numbers "$1")" 'BEGIN { split(m, a, " "); print a[4], a[8], a[12] }'; }
-# fingerprint FILE K: the fingerprint of scenes[K].
+# fingerprint FILE K: the fingerprint of scenes[K] (compact JSON; "path" follows it).
 fingerprint() {
-  state_compact "$1" scenes | grep -o '"fingerprint":"[^"]*"' | sed -n "$(($2 + 1))p" | cut -d '"' -f 4
+  state_compact "$1" scenes | sed 's/,"path":"[^"]*"}/\n/g' | sed -n "$(($2 + 1))p" |
+    sed 's/^[^{]*{"fingerprint"://'
 }
 # scene_path FILE K: the recorded path of scenes[K].
 scene_path() {
@@ -180,7 +181,7 @@ case $case in
     [[ $(scene_path "$s" 1) == ../../../synth/teapot/scene.json ]] ||
       fail "$s: scenes[1].path is \"$(scene_path "$s" 1)\", expected \"../../../synth/teapot/scene.json\""
     [[ $(scene_path "$s" 0) == "$scene" ]] || fail "$s: scenes[0].path is \"$(scene_path "$s" 0)\""
-    [[ $(fingerprint "$s" 1) == "$(fingerprint "$edited" 0)" && $(fingerprint "$s" 1) == fnv1a64:* ]] ||
+    [[ $(fingerprint "$s" 1) == "$(fingerprint "$edited" 0)" && $(fingerprint "$s" 1) == '{"components":[{"color":"'* ]] ||
       fail "$s: scenes[1].fingerprint $(fingerprint "$s" 1) is not the teapot's ($(fingerprint "$edited" 0))"
     want='"components":[{"height":120,"name":"ref0","scene":0,"width":160},{"height":120,"name":"ref1","scene":0,"width":160},{"component":"ref0","height":120,"name":"teapot/ref0","scene":1,"width":160},{"component":"ref1","height":120,"name":"teapot/ref1","scene":1,"width":160}],'
     [[ $(state_compact "$s" components) == "$want" ]] || fail "$s: components $(state_compact "$s" components)"

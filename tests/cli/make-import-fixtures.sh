@@ -10,7 +10,8 @@
 #   moved/state.json     ibr-import of a copy of synth/teapot in moved/teapot, whose folder
 #                        was then renamed moved/away: the imported scene is missing
 #   changed/state.json   ibr-import of a copy of synth/teapot in changed/teapot, whose
-#                        manifest then had a space appended: its fingerprint changed
+#                        ref0_depth.exr was then replaced by ref1_depth.exr: its
+#                        fingerprint changed (a manifest reformatted would not change it)
 #   yards/scene.json     a copy of synth/teapot with "units": "yd" (no known conversion to m)
 # Needs bash, coreutils and sed only.
 set -uo pipefail
@@ -57,7 +58,8 @@ for case in moved changed; do
     -o "$dir/$case/state.json"
 done
 mv -- "$dir/moved/teapot" "$dir/moved/away" || fail "cannot rename $dir/moved/teapot"
-printf ' ' >>"$dir/changed/teapot/scene.json" || fail "cannot change $dir/changed/teapot/scene.json"
+cp -- "$dir/changed/teapot/ref1_depth.exr" "$dir/changed/teapot/ref0_depth.exr" ||
+  fail "cannot replace $dir/changed/teapot/ref0_depth.exr"
 
 # --- a scene in units ibr cannot convert -----------------------------------------------------
 cp -- synth/teapot/* "$dir/yards/" || fail "cannot copy synth/teapot"
@@ -76,7 +78,8 @@ count '"clipboard": null' "$dir/teapot_edit.json" 0
 count '"path": "teapot/scene.json"' "$dir/moved/state.json" 1
 count '"path": "teapot/scene.json"' "$dir/changed/state.json" 1
 [[ ! -e $dir/moved/teapot && -s $dir/moved/away/scene.json ]] || fail "$dir/moved: the scene did not move"
-cmp -s -- "$dir/changed/teapot/scene.json" "$teapot" && fail "$dir/changed: the manifest did not change"
+cmp -s -- "$dir/changed/teapot/ref0_depth.exr" synth/teapot/ref0_depth.exr &&
+  fail "$dir/changed: the depth file did not change"
 count '"units": "yd"' "$dir/yards/scene.json" 1
 no_temp_files "$dir"
 echo "make-import-fixtures: wrote $dir"

@@ -2,6 +2,7 @@
 // depth, and the refusals that need no executable.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -184,6 +185,66 @@ TEST_F(SceneTest, RefusalsNameTheFieldAndFile) {
                                         "that differ)"),
             std::string::npos)
       << pixels.error().message;
+}
+
+// XXH64 of the reference implementation (seed 0): empty, short, and one 32-byte stripe + tail.
+TEST(Fingerprint, Xxh64MatchesTheReference) {
+  EXPECT_EQ(xxh64(""), 0xEF46DB3751D8E999ull);
+  EXPECT_EQ(xxh64("a"), 0xD24EC4F1A98C6E5Bull);
+  EXPECT_EQ(xxh64("abc"), 0x44BC2CF5AD770999ull);
+  EXPECT_EQ(xxh64("Nobody inspects the spammish repetition"), 0xFBCEA83C8A378BF1ull);
+  const std::string text(1000, 'x');  // fed in uneven parts: the same digest
+  Xxh64 parts;
+  for (std::size_t at = 0, n = 1; at < text.size(); at += n, n = n * 3 % 37 + 1)
+    parts.update(text.data() + at, std::min(n, text.size() - at));
+  EXPECT_EQ(parts.digest(), xxh64(text));
+  EXPECT_EQ(canonical_json(Json::parse(R"({"b": [1.0, 2.50], "a": "x"})")),
+            R"({"a":"x","b":[1,2.5]})");
+}
+
+// Reformatting the manifest keeps its fingerprint; a changed field, or a replaced depth file,
+// is named.
+TEST_F(SceneTest, FingerprintIsOfTheContentAndNamesWhatChanged) {
+  const fs::path dir = kDir / "native";
+  const Json m = manifest();
+  auto a = load(m, "fp.json");
+  ASSERT_TRUE(a) << a.error().message;
+  std::string pretty = m.dump(4);  // other whitespace, and "./" before a file name
+  const std::string color = m["components"][0]["color"].get<std::string>();
+  pretty.replace(pretty.find('"' + color + '"'), color.size() + 2, "\"./" + color + "\"");
+  ASSERT_TRUE(write_file_atomic(dir / "fp_pretty.json", pretty));
+  auto b = load_scene(dir / "fp_pretty.json");
+  ASSERT_TRUE(b) << b.error().message;
+  EXPECT_NE(a->fingerprint.legacy, b->fingerprint.legacy);  // the bytes differ
+  EXPECT_EQ(fingerprint_difference(a->fingerprint, b->fingerprint, *b), "");
+
+  Json moved = m;
+  moved["components"][1]["camera"] = m["components"][2]["camera"];
+  auto c = load(moved, "fp_moved.json");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(fingerprint_difference(a->fingerprint, c->fingerprint, *c),
+            "component \"" + m["components"][1]["name"].get<std::string>() +
+                "\": field \"camera\" changed");
+
+  // The same manifest, its depth file of component 2 replaced by another of the same size.
+  const std::string depth = m["components"][2]["depth"].get<std::string>();
+  const std::string other = m["components"][3]["depth"].get<std::string>();
+  fs::copy_file(dir / depth, dir / "fp_depth_copy.bin", fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / other, dir / depth, fs::copy_options::overwrite_existing);
+  auto d = load(m, "fp.json");
+  fs::copy_file(dir / "fp_depth_copy.bin", dir / depth, fs::copy_options::overwrite_existing);
+  ASSERT_TRUE(d) << d.error().message;
+  const std::string what = fingerprint_difference(a->fingerprint, d->fingerprint, *d);
+  EXPECT_NE(what.find("component \"" + m["components"][2]["name"].get<std::string>() +
+                      "\": depth file " + (dir / depth).string() + " changed ("),
+            std::string::npos)
+      << what;
+  // Skipped components are not read: their files are not compared.
+  auto skipped = load_scene(dir / "fp.json", {m["components"][2]["name"].get<std::string>()});
+  ASSERT_TRUE(skipped);
+  EXPECT_EQ(fingerprint_difference(d->fingerprint, skipped->fingerprint, *skipped), "");
+  EXPECT_EQ(merge_fingerprints(d->fingerprint, skipped->fingerprint).components[2].depth,
+            d->fingerprint.components[2].depth);
 }
 
 TEST_F(SceneTest, AllInvalidDepthIsRefusedOnLoad) {

@@ -96,25 +96,51 @@ TEST_F(StateTest, InitialStateRoundTripsByteForByte) {
 TEST(State, UneditedFourMegapixelSceneIsSmall) {
   Scene scene;
   scene.manifest_path = "big/scene.json";
-  scene.fingerprint = fingerprint_of("{}");
   for (int k = 0; k < 4; ++k) {
     ComponentInfo c;
     c.name = "ref" + std::to_string(k);
     c.camera = *camera_from_look_at(testdata::view(k), 1024, 1024);
     scene.components.push_back(c);
+    // A full fingerprint: every manifest field and both files.
+    ComponentFingerprint f{c.name, {}, "4194304:0123456789abcdef", "4194304:0123456789abcdef"};
+    for (const char* key : {"name", "color", "depth", "depth_kind", "depth_scale", "camera"})
+      f.fields[key] = "0123456789abcdef";
+    scene.fingerprint.components.push_back(f);
   }
+  scene.fingerprint.fields = {{"ibr_scene", "0123456789abcdef"}, {"name", "0123456789abcdef"}};
   EXPECT_LE(dump_json(state_to_json(initial_state(scene))).size(), 8192u);
 }
 
 TEST_F(StateTest, RefusesOtherScenesAndBadFields) {
   Json good = state_to_json(initial_state(*scene_));
   Json j = good;
-  j["scenes"][0]["fingerprint"] = "fnv1a64:0000000000000000";
+  j["scenes"][0]["fingerprint"]["components"][0]["name"] = "elsewhere";
   auto other = state_from_json(j, "s.json", *scene_);
   ASSERT_FALSE(other);
-  EXPECT_NE(other.error().message.find("s.json: scenes[0]: the state was made from scene"),
+  EXPECT_NE(other.error().message.find("s.json: scenes[0]: scene " +
+                                       scene_->manifest_path.generic_string() +
+                                       " has changed since the state was made"),
             std::string::npos)
       << other.error().message;
+  EXPECT_NE(other.error().message.find("its components are ref0, "), std::string::npos)
+      << other.error().message;
+  // A state written before content fingerprints: its fingerprint is of the manifest's bytes.
+  // Matching, it loads (and is written with the content fingerprint); otherwise the refusal
+  // says so and how to re-bind.
+  j = good;
+  j["scenes"][0]["fingerprint"] = scene_->fingerprint.legacy;
+  auto legacy = state_from_json(j, "s.json", *scene_);
+  ASSERT_TRUE(legacy) << legacy.error().message;
+  EXPECT_EQ(state_to_json(*legacy)["scenes"][0]["fingerprint"], good["scenes"][0]["fingerprint"]);
+  j["scenes"][0]["fingerprint"] = "fnv1a64:0000000000000000";
+  auto stale = state_from_json(j, "s.json", *scene_);
+  ASSERT_FALSE(stale);
+  EXPECT_NE(stale.error().message.find(
+                "the state predates content fingerprints; its fingerprint fnv1a64:0000000000000000 "
+                "is of the manifest's bytes, now " +
+                scene_->fingerprint.legacy),
+            std::string::npos)
+      << stale.error().message;
   j = good;
   j["active_layer"] = 3;
   EXPECT_NE(state_from_json(j, "s.json", *scene_)
