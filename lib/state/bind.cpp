@@ -15,16 +15,21 @@ Status check_state_scenes(State& s, std::span<const Scene> scenes, const std::st
   for (std::size_t k = 0; k < scenes.size(); ++k) {
     const SceneRef& r = s.scenes[k];
     const Scene& sc = scenes[k];
-    if (r.fingerprint == sc.fingerprint) continue;
+    const std::string what = fingerprint_difference(r.fingerprint, sc.fingerprint, sc);
+    if (what.empty()) continue;
+    if (k == 0 && r.path == sc.manifest_path.generic_string()) {
+      return fail(source + ": scenes[0]: scene " + r.path +
+                  " has changed since the state was made: " + what);
+    }
     if (k == 0) {
-      return fail(source + ": scenes[0]: the state was made from scene " + r.path +
-                  " (fingerprint " + r.fingerprint + "), not from " + sc.manifest_path.string() +
-                  " (fingerprint " + sc.fingerprint + ")");
+      return fail(source + ": scenes[0]: the state was made from scene " + r.path + ", not from " +
+                  sc.manifest_path.string() + ": " + what);
     }
     return fail(source + ": scenes[" + std::to_string(k) + "]: imported scene " +
-                sc.manifest_path.string() + " has changed since the import (fingerprint " +
-                sc.fingerprint + ", the state recorded " + r.fingerprint + ")");
+                sc.manifest_path.string() + " has changed since the import: " + what);
   }
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+    s.scenes[k].fingerprint = merge_fingerprints(s.scenes[k].fingerprint, scenes[k].fingerprint);
   for (std::size_t k = 0; k < s.components.size(); ++k) {
     const ComponentRef& c = s.components[k];
     const Scene& sc = scenes[c.scene];

@@ -68,7 +68,8 @@ bool finite(const double* v, int n) {
 Status check_state(const State& s) {
   if (s.scenes.empty()) return fail("scenes: no scene");
   for (std::size_t k = 0; k < s.scenes.size(); ++k) {
-    if (s.scenes[k].fingerprint.empty())
+    const SceneFingerprint& fp = s.scenes[k].fingerprint;
+    if (fp.fields.empty() && fp.components.empty() && fp.legacy.empty())
       return fail(at("scenes", k) + ".fingerprint: must not be empty");
   }
   if (s.components.size() > kMaxComponents)

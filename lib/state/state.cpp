@@ -69,8 +69,8 @@ Json state_to_json(const State& s, const std::filesystem::path& folder) {
   Json scenes = Json::array(), comps = Json::array(), layers = Json::array(), views = Json::array();
   for (std::size_t k = 0; k < s.scenes.size(); ++k) {  // [0]: as given to -s (informational)
     const SceneRef& r = s.scenes[k];
-    scenes.push_back(
-        {{"path", k == 0 ? r.path : relative_to(r.path, folder)}, {"fingerprint", r.fingerprint}});
+    scenes.push_back({{"path", k == 0 ? r.path : relative_to(r.path, folder)},
+                      {"fingerprint", fingerprint_to_json(r.fingerprint)}});
   }
   for (const ComponentRef& c : s.components) {
     Json e{{"scene", c.scene}, {"name", c.name}, {"width", c.width}, {"height", c.height}};
@@ -131,7 +131,7 @@ Result<State> parse_state(const Json& j, const std::string& source,
       f.allow_only({"path", "fingerprint"});
       std::filesystem::path p(k == 0 ? f.at("path").string() : f.at("path").path_string());
       if (k > 0 && p.is_relative()) p = (folder / p).lexically_normal();
-      s.scenes.push_back({p.generic_string(), f.at("fingerprint").nonempty_string()});
+      s.scenes.push_back({p.generic_string(), fingerprint_from_json(f.at("fingerprint"))});
     }
     JsonField comps = root.at("components");
     if (comps.size() > kMaxComponents)

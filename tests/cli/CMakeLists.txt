@@ -148,6 +148,10 @@ ibr_cli_check_error(bad_depth_kind bad/bad_depth_kind.json
                     [[components\[0\]\.depth_kind: must be "range" or "z", got "disparity"]])
 ibr_cli_check_error(duplicate_name bad/duplicate_name.json
                     [[components\[1\]\.name: duplicate component name "ref0"]])
+ibr_cli_check_error(integer_depth_without_scale bad/integer_depth.json
+                    [[integer_depth\.json: components\[0\]\.depth: .*native/ref1\.png: integer depth \(8-bit\) without "depth_scale": its values are likely millimetres. set "depth_scale": 0\.001]])
+ibr_cli_check_error(color_image_as_depth bad/color_as_depth.json
+                    [[color_as_depth\.json: ref0: .*native/ref1\.png: a color image given as depth]])
 ibr_cli_check_error(depth_all_invalid bad/depth_all_invalid.json
                     [[depth_all_invalid\.json: ref0: .*zeros\.bin: depth has no valid pixel]])
 ibr_cli_check_error(unreadable_image bad/unreadable_image.json
@@ -436,7 +440,7 @@ ibr_cli_cut_error(usage.ellipse_zero_radius 2 [[--ellipse: radii must be positiv
 ibr_cli_cut_error(usage.tolerance_zero 2 [[--tolerance]] --box 40,40,100,90 --tolerance 0)
 # Failures (exit 1).
 ibr_cli_cut_error(error.other_scene 1
-                  [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+                  [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json, not from synth/dining/scene\.json]]
                   -i edit/teapot.json --box 40,40,100,90)
 ibr_cli_cut_error(error.active_layer_out_of_range 1
                   [[edit/active_layer_3\.json: active_layer: layer 3 out of range \(0\.\.0\)]]
@@ -483,7 +487,7 @@ ibr_cli_error(paste.usage.no_output ibr-paste 2 [[--output is required]] -
               -s synth/dining/scene.json -i edit/cut.json)
 ibr_cli_paste_error(error.empty_clipboard 1 [[the clipboard is empty]])
 ibr_cli_paste_error(error.other_scene 1
-                    [[edit/native\.json: scenes\[0\]: the state was made from scene native/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+                    [[edit/native\.json: scenes\[0\]: the state was made from scene native/scene\.json, not from synth/dining/scene\.json]]
                     -i edit/native.json)
 ibr_cli_paste_error(error.active_layer_out_of_range 1
                     [[edit/active_layer_negative\.json: active_layer: layer -1 out of range \(0\.\.0\)]]
@@ -643,7 +647,7 @@ ibr_cli_import_error(error.no_such_from 1 [[synth/nope\.json: no such file]]
 ibr_cli_import_error(error.no_such_from_state 1 [[import/nope\.json: no such file]]
                      --from synth/teapot/scene.json --from-state import/nope.json)
 ibr_cli_import_error(error.from_state_other_scene 1
-                     [[edit/paste\.json: scenes\[0\]: the state was made from scene synth/dining/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/teapot/scene\.json]]
+                     [[edit/paste\.json: scenes\[0\]: the state was made from scene synth/dining/scene\.json, not from synth/teapot/scene\.json]]
                      --from synth/teapot/scene.json --from-state edit/paste.json)
 ibr_cli_import_error(error.other_scene 1
                      [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json]]
@@ -670,7 +674,7 @@ ibr_cli_error(import.error.output_folder_is_file ibr-import 1
               -s synth/dining/scene.json --from synth/teapot/scene.json -o edit/paste.json/state.json)
 ibr_cli_error(import.error.output_is_folder ibr-import 1 [[synth/folder\.png: cannot write: is a folder]] -
               -s synth/dining/scene.json --from synth/teapot/scene.json -o synth/folder.png)
-# A state whose imported scene moved away, or whose manifest changed since the import, is
+# A state whose imported scene moved away, or whose depth file changed since the import, is
 # refused by every tool that reads it, naming the scene.
 ibr_cli_import_error(error.imported_scene_missing 1
                      [[import/moved/state\.json: scenes\[1\]: imported scene: import/moved/teapot/scene\.json: .*no such file]]
@@ -682,7 +686,7 @@ ibr_cli_error(import.error.info_imported_scene_missing ibr-info 1
               [[import/moved/state\.json: scenes\[1\]: imported scene: import/moved/teapot/scene\.json: .*no such file]]
               - -s synth/dining/scene.json -i import/moved/state.json)
 ibr_cli_import_error(error.imported_scene_changed 1
-                     [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import \(fingerprint fnv1a64:[0-9a-f]+, the state recorded fnv1a64:[0-9a-f]+\)]]
+                     [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import: component "ref0": depth file import/changed/teapot/ref0_depth\.exr changed \(]]
                      -i import/changed/state.json --from synth/teapot/scene.json)
 ibr_cli_error(import.error.render_imported_scene_changed ibr-render 1
               [[import/changed/state\.json: scenes\[1\]: imported scene import/changed/teapot/scene\.json has changed since the import]]
@@ -767,6 +771,9 @@ ibr_cli_paint_error(error.color_name 1
                     --box ${IBR_CLI_BOX} --color blue)
 ibr_cli_paint_error(error.color_short_hex 1 [[--color: "#12345" is not a color]]
                     --box ${IBR_CLI_BOX} --color "#12345")
+ibr_cli_paint_error(error.color_above_one 1
+                    [[--color: "255,0,0": components are linear 0\.\.1. did you mean 1,0,0 \(linear\) or #ff0000 \(sRGB\)\?]]
+                    --box ${IBR_CLI_BOX} --color 255,0,0)
 ibr_cli_paint_error(error.color_negative 1 [[--color: "1,-1,0" is not a color]]
                     --box ${IBR_CLI_BOX} --color 1,-1,0)
 # (No "]" in a regex here: an unbalanced bracket stops CMake from splitting the list of args.)
@@ -814,7 +821,7 @@ ibr_cli_paint_error(error.canvas_folder_missing 1
                     [[@OUT@/missing/canvas\.png: cannot write: folder does not exist]]
                     --box ${IBR_CLI_BOX} --save-canvas @OUT@/missing/canvas.png)
 ibr_cli_error(paint.error.other_scene ibr-paint 1
-              [[paint/views\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json \(fingerprint fnv1a64:[0-9a-f]+\), not from synth/dining/scene\.json]]
+              [[paint/views\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json, not from synth/dining/scene\.json]]
               @OUT@/state.json -s synth/dining/scene.json -i paint/views.json --box ${IBR_CLI_BOX}
               -o @OUT@/state.json)
 ibr_cli_error(paint.error.output_folder_missing ibr-paint 1
