@@ -2,10 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(ibr VERSION 0.1.0 LANGUAGES CXX)
 
 # ibr: image-based scene editing toolchain. Layers, each a static library that depends only
-# on the ones before it (COLMAP-style):
-#   ibr_core   (errors, JSON, images, files)  ->  ibr_camera (camera forms, matrices)
-#   ->  ibr_warp (McMillan-Bishop warping)    ->  ibr_scene  (manifests, importers)
-# Tools in tools/ are thin mains over these libraries.
+# on the ones before it (lib/CMakeLists.txt lists them); tools in tools/ are thin mains over
+# these libraries. The design: docs/design.md.
 
 set(CMAKE_CXX_STANDARD 23)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,7 +11,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wshadow)
+# CI builds with -DIBR_WERROR=ON (scripts/build reads IBR_WERROR=1 from the environment).
 option(IBR_WERROR "Treat warnings as errors" OFF)
 if(IBR_WERROR)
   add_compile_options(-Werror)
@@ -71,6 +70,8 @@ endif()
 
 add_subdirectory(lib)
 add_subdirectory(tools)
+include(cmake/version.cmake)
+include(cmake/install.cmake)  # cmake --install build --prefix DIR (README "Build and install")
 
 include(CTest)
 if(BUILD_TESTING)

@@ -10,7 +10,7 @@
 #   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp core/png_io.cpp
                            core/exr_io.cpp)
-target_include_directories(ibr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(ibr_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 # PNG and EXR are read and written directly (libpng, OpenEXR: PUBLIC, so the tests can write
 # fixtures of every kind); OpenImageIO only in the ibr_oiio plugin below, loaded with dlopen
 # the first time a file of another format is read (core/image_plugin.hpp).
@@ -18,7 +18,8 @@ target_link_libraries(ibr_core PUBLIC nlohmann_json::nlohmann_json PkgConfig::PN
                                       OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 
 # The plugin: OpenImageIO behind a small C ABI (core/oiio_plugin_abi.h). ibr_core finds it in
-# the build tree by this compiled-in path (or $IBR_OIIO_PLUGIN, or <prefix>/lib/ibr/ installed),
+# the build tree by this compiled-in path (or $IBR_OIIO_PLUGIN, or <prefix>/lib/ibr/ installed:
+# cmake/install.cmake),
 # and every target that reads images (all link ibr_core) has it built first.
 add_library(ibr_oiio MODULE core/oiio_plugin.cpp)
 target_include_directories(ibr_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -27,13 +28,13 @@ set_target_properties(ibr_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
                                           VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(ibr_core PRIVATE IBR_OIIO_PLUGIN_BUILD_PATH="$<TARGET_FILE:ibr_oiio>")
 add_dependencies(ibr_core ibr_oiio)
-install(TARGETS ibr_oiio LIBRARY DESTINATION lib/ibr)
 
 # The program's operator new and delete (core/big_alloc.cpp: big blocks on transparent huge
-# pages), linked into every executable that links ibr_core; sanitizers bring their own.
+# pages), linked into every executable of the build tree that links ibr_core; sanitizers bring
+# their own, and programs built against the installed libraries keep the standard ones.
 if(NOT IBR_SANITIZE AND NOT IBR_FUZZ)
   add_library(ibr_alloc OBJECT core/big_alloc.cpp)
-  target_link_libraries(ibr_core INTERFACE $<TARGET_OBJECTS:ibr_alloc>)
+  target_link_libraries(ibr_core INTERFACE $<BUILD_INTERFACE:$<TARGET_OBJECTS:ibr_alloc>>)
 endif()
 
 add_library(ibr_camera STATIC camera/camera.cpp)

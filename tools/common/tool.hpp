@@ -15,11 +15,12 @@
 #include "core/image.hpp"
 #include "core/result.hpp"
 #include "gl/context.hpp"
+#include "ibr/version.hpp"
 
 namespace ibr::tool {
 
 constexpr int kOk = 0, kFailure = 1, kUsage = 2;
-constexpr const char* kVersion = "0.1.0";
+constexpr const char* kVersion = IBR_VERSION;  // project(VERSION) in CMakeLists.txt
 
 // Prints "<tool>: error: <message>" as one line on stderr and returns kFailure.
 inline int report(const std::string& tool, const Error& e) {
