@@ -3,7 +3,7 @@
 #   DIR/lib/ibr/ibr_oiio.so           the OpenImageIO plugin, where the tools look for it
 #                                     (<exe dir>/../lib/ibr/, lib/core/image_plugin.hpp)
 #   DIR/share/man/man1/ibr-*.1        the man pages
-#   DIR/share/doc/ibr/                README.md and docs/
+#   DIR/share/doc/ibr/                README.md and docs/ (as in the tree: its links hold)
 #   DIR/include/ibr/<layer>/*.hpp     the library headers (-I DIR/include/ibr), and
 #   DIR/include/ibr/version.hpp       the version header (-I DIR/include, "ibr/version.hpp")
 #   DIR/<libdir>/libibr_*.a           the static libraries, with
@@ -39,7 +39,7 @@ install(TARGETS ibr_oiio LIBRARY DESTINATION lib/ibr)  # fixed: the tools look i
 file(GLOB ibr_man_pages ${PROJECT_SOURCE_DIR}/man/*.1)
 install(FILES ${ibr_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs DESTINATION ${CMAKE_INSTALL_DOCDIR})  # README.md links docs/
 
 # The libraries: every static ibr_* library as ibr::<layer>, and ibr::ibr for all of them.
 ibr_targets_of(ibr_libs STATIC_LIBRARY ${PROJECT_SOURCE_DIR}/lib)

@@ -72,6 +72,35 @@ set_tests_properties(cli.man.groff PROPERTIES SKIP_RETURN_CODE 77)
 ibr_cli_test(errors_doc check-errors-doc.sh ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR}
              ${PROJECT_SOURCE_DIR}/docs/errors.md)
 
+# --- the installed layout (cmake/install.cmake) and the documents --------------------------
+# cli.install.fixture installs the build into build/install-test; the others use it from there.
+set(IBR_INSTALL_TEST_PREFIX ${CMAKE_BINARY_DIR}/install-test)
+add_test(NAME cli.install.fixture
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/check-install.sh install ${CMAKE_COMMAND}
+                 ${CMAKE_BINARY_DIR} ${IBR_INSTALL_TEST_PREFIX})
+set_tests_properties(cli.install.fixture PROPERTIES FIXTURES_SETUP ibr_install LABELS cli)
+foreach(check tools man cmake pkgconfig)
+  set(args ${IBR_INSTALL_TEST_PREFIX})
+  if(check STREQUAL cmake)
+    list(APPEND args ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER})
+  elseif(check STREQUAL pkgconfig)
+    list(APPEND args ${CMAKE_CXX_COMPILER})
+  endif()
+  add_test(NAME cli.install.${check}
+           COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/check-install.sh ${check} ${args})
+  set_tests_properties(cli.install.${check} PROPERTIES FIXTURES_REQUIRED ibr_install TIMEOUT 300
+                                                       SKIP_RETURN_CODE 77 LABELS cli)
+endforeach()
+# docs/state.md's Python mask decoder on a state the tools wrote.
+add_test(NAME cli.docs.state_masks
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/check-state-doc.sh $<TARGET_FILE:ibr-synth>
+                 $<TARGET_FILE:ibr-cut> ${PROJECT_SOURCE_DIR}/docs/state.md)
+set_tests_properties(cli.docs.state_masks PROPERTIES SKIP_RETURN_CODE 77 LABELS cli)
+# Every "docs/design.md §N" in the tracked files names a section of docs/design.md.
+add_test(NAME cli.docs.design_refs
+         COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/check-design-refs.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.docs.design_refs PROPERTIES SKIP_RETURN_CODE 77 LABELS cli)
+
 # --- ibr-scene: conversions and --check ------------------------------------------------------
 foreach(format transforms colmap list)
   ibr_cli_test(scene.convert.${format} check-convert.sh $<TARGET_FILE:ibr-scene> ${format})

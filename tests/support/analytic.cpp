@@ -205,7 +205,7 @@ Status write_colmap_scene(const fs::path& dir, int n, int w, int h) {
     glm::dmat3 R = glm::transpose(glm::dmat3(ph.world_from_camera));  // camera_from_world
     glm::dvec3 t = -(R * glm::dvec3(ph.world_from_camera[3]));
     // Rotation matrix -> Hamilton quaternion (w, x, y, z); element (row r, col c) = R[c][r].
-    auto e = [&](int r, int c) { return R[c][r]; };
+    auto e = [&](int row, int col) { return R[col][row]; };
     double tr = e(0, 0) + e(1, 1) + e(2, 2), qw, qx, qy, qz;
     if (tr > 0) {
       double s = 2 * std::sqrt(1 + tr);
