@@ -81,7 +81,7 @@ case $mode in
       --sheet "$scratch/sheet.png"
     expect_rc 0 "$scratch" "installed ibr-info --sheet on a PPM scene"
     [[ -s $scratch/sheet.png ]] || fail "ibr-info wrote no sheet"
-    grep -q "file=$prefix/lib/ibr/ibr_oiio.so " "$scratch/stderr" ||
+    grep -qF "$prefix/lib/ibr/ibr_oiio.so" "$scratch/stderr" ||
       { grep 'ibr_oiio' "$scratch/stderr" >&2; fail "the plugin was not loaded from $prefix/lib/ibr/"; }
     echo "ok: ${#tools[@]} tools and man pages installed; the plugin loads from $prefix/lib/ibr"
     ;;

@@ -193,8 +193,9 @@ TEST_P(GlBackendTest, SecondThreadContext) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, GlBackendTest,
-                         ::testing::Values(Backend::kOsMesa, Backend::kEgl), [](const auto& info) {
-                           return std::string(gl::backend_name(info.param));
+                         ::testing::Values(Backend::kOsMesa, Backend::kEgl),
+                         [](const auto& backend) {
+                           return std::string(gl::backend_name(backend.param));
                          });
 
 // --- the same bytes from both backends -----------------------------------------------------

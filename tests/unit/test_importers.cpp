@@ -44,9 +44,9 @@ void check_round_trip(const Result<Json>& m, const fs::path& out, double depth_t
   testdata::Rendered r = testdata::render(src, DepthKind::kZ);
   Image disp = disparity_map(src, r.depth, DepthKind::kZ, 1.0);
   std::vector<glm::dvec2> want(disp.pixels.size(), glm::dvec2(-1)), got = want;
-  auto collect = [](const glm::dmat4& A, const Image& dm, std::vector<glm::dvec2>& out) {
+  auto collect = [](const glm::dmat4& A, const Image& dm, std::vector<glm::dvec2>& positions) {
     for_each_warped_pixel(A, dm, 0, dm.height, [&](int i, int j, double x, double y, double) {
-      out[std::size_t(j) * dm.width + i] = {x, y};
+      positions[std::size_t(j) * dm.width + i] = {x, y};
     });
   };
   collect(warp_matrix(src, glm::dmat4(1.0), dst), disp, want);

@@ -232,11 +232,13 @@ TEST(Synth, ShadingIsLambertUnderTheFixedLight) {
     double volume, tol;
   };
   const Case cases[] = {
-      {"sphere", [](Mesh& m, const Part& p) { add_sphere(m, p, 1.0, 64, 32); }, 4 * pi / 3, 0.01},
-      {"cylinder", [](Mesh& m, const Part& p) { add_cylinder(m, p, 1.0, 0, 2, 128); }, 2 * pi,
+      {"sphere", [](Mesh& mesh, const Part& part) { add_sphere(mesh, part, 1.0, 64, 32); },
+       4 * pi / 3, 0.01},
+      {"cylinder", [](Mesh& mesh, const Part& part) { add_cylinder(mesh, part, 1.0, 0, 2, 128); },
+       2 * pi, 0.01},
+      {"cone", [](Mesh& mesh, const Part& part) { add_frustum(mesh, part, 1.0, 0, 0, 3, 128); }, pi,
        0.01},
-      {"cone", [](Mesh& m, const Part& p) { add_frustum(m, p, 1.0, 0, 0, 3, 128); }, pi, 0.01},
-      {"torus", [](Mesh& m, const Part& p) { add_torus(m, p, 2.0, 0.5, 128, 64); },
+      {"torus", [](Mesh& mesh, const Part& part) { add_torus(mesh, part, 2.0, 0.5, 128, 64); },
        2 * pi * pi * 2.0 * 0.25, 0.01},
   };
   for (const Case& c : cases) {
