@@ -12,32 +12,29 @@ src=${1:?usage: check-design-refs.sh SOURCE_DIR}
 design=$src/docs/design.md
 [[ -f $design ]] || fail "$design: missing"
 command -v git >/dev/null || { echo "skipped: git not found"; exit 77; }
-files=$(git -C "$src" ls-files 2>/dev/null) || { echo "skipped: $src is not a git checkout"; exit 77; }
+git -C "$src" ls-files >/dev/null 2>&1 || { echo "skipped: $src is not a git checkout"; exit 77; }
 export LC_ALL=C
 # The section numbers docs/design.md defines: "## 6. Algorithms" -> 6, "### 6.3 Classify" -> 6.3.
 sections=$(sed -nE 's/^##+ ([0-9]+(\.[0-9]+)*)\.? .*/\1/p' "$design" | sort -u)
 [[ -n $sections ]] || fail "$design: no numbered headings"
 bad=0
 cd "$src" || fail "cannot enter $src"
-while IFS= read -r f; do
-  [[ -f $f ]] || continue
-  # The old form; the pattern is written so that this script does not match itself.
-  if grep -nH 'DESIGN[ ]§' -- "$f" >/dev/null 2>&1; then
-    grep -nH 'DESIGN[ ]§' -- "$f" | sed 's/^/old citation: /' >&2
-    bad=1
-  fi
-  while IFS= read -r hit; do
-    loc=${hit%%:design.md*}
-    refs=${hit#*§}
-    for n in ${refs//-/ }; do
-      n=${n%.}
-      if ! grep -qxF -- "$n" <<<"$sections"; then
-        echo "$loc: design.md §$n: docs/design.md has no section $n" >&2
-        bad=1
-      fi
-    done
-  done < <(grep -noE 'design\.md §[0-9]+(\.[0-9]+)*(-[0-9]+(\.[0-9]+)*)?' -- "$f" 2>/dev/null |
-             sed "s|^|$f:|")
-done <<<"$files"
+# The old form; the pattern is written so that this script does not match itself.
+old=$(git ls-files -z | xargs -0 grep -nH 'DESIGN[ ]§' -- 2>/dev/null)
+if [[ -n $old ]]; then
+  sed 's/^/old citation: /' <<<"$old" >&2
+  bad=1
+fi
+while IFS= read -r hit; do
+  [[ -n $hit ]] || continue
+  loc=${hit%%:design.md*}
+  refs=${hit#*§}
+  for n in ${refs//-/ }; do
+    if ! grep -qxF -- "$n" <<<"$sections"; then
+      echo "$loc: design.md §$n: docs/design.md has no section $n" >&2
+      bad=1
+    fi
+  done
+done < <(git ls-files -z | xargs -0 grep -nHoE 'design\.md §[0-9]+(\.[0-9]+)*(-[0-9]+(\.[0-9]+)*)?' -- 2>/dev/null)
 [[ $bad -eq 0 ]] || fail "citations of the design document that do not resolve (above)"
 echo "ok: every design.md § citation names a section of docs/design.md ($(wc -l <<<"$sections") sections)"
