@@ -85,3 +85,8 @@ target_link_libraries(ibr_edit PUBLIC ibr_render)
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp
                              synth/scenes.cpp synth/synth.cpp synth/raster.cpp synth/write.cpp)
 target_link_libraries(ibr_synth PUBLIC ibr_warp ibr_gl)
+
+# The tools' operations (each tool's main parses its command line and calls these).
+target_sources(ibr_edit PRIVATE edit/view_ops.cpp edit/paint_op.cpp edit/relight_op.cpp
+                               edit/extent.cpp)
+target_sources(ibr_scene PRIVATE scene/check_json.cpp)

@@ -10,10 +10,10 @@ target_compile_options(ibr_tool INTERFACE $<$<CONFIG:Release>:-O1>)
 add_executable(ibr-scene ibr-scene.cpp)
 target_link_libraries(ibr-scene PRIVATE ibr_scene ibr_tool)
 add_executable(ibr-info ibr-info.cpp)
-target_link_libraries(ibr-info PRIVATE ibr_render ibr_tool)
+target_link_libraries(ibr-info PRIVATE ibr_edit ibr_tool)
 
 add_executable(ibr-render ibr-render.cpp)
-target_link_libraries(ibr-render PRIVATE ibr_render ibr_tool)
+target_link_libraries(ibr-render PRIVATE ibr_edit ibr_tool)
 
 add_executable(ibr-synth ibr-synth.cpp)
 target_link_libraries(ibr-synth PRIVATE ibr_synth ibr_tool)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "common/report_args.hpp"
 #include "common/selection_args.hpp"
 #include "common/shown_view.hpp"
 #include "common/tool.hpp"
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
   ibr::tool::add_gl_option(app);
   std::string scene_path, state_path, output, view, save_path;
   ibr::tool::SelectionArgs select;
-  bool copy = false, more = false, allow_empty = false, stats = false;
+  bool copy = false, more = false, allow_empty = false;
   double tolerance = ibr::kDefaultTolerance;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
@@ -36,7 +37,8 @@ int main(int argc, char** argv) {
       ->check(ibr::tool::positive_finite());
   app.add_flag("--allow-empty", allow_empty, "an empty selection or no hit is not an error");
   app.add_option("--save-selection", save_path, "write the display-space selection as a PNG");
-  app.add_flag("--stats", stats, "print counters as one JSON object on stderr");
+  ibr::tool::Report report(tool);
+  report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
   if (!select.given()) {
     return ibr::tool::usage_error(
@@ -55,6 +57,8 @@ int main(int argc, char** argv) {
   if (!opened) return ibr::tool::report(tool, opened.error());
   ibr::tool::ShownView& o = **opened;
   ibr::State& state = o.work.state;
+  report.record("load", o.ms_load);
+  report.record("render", o.ms_render);
   auto sel = select.build(*o.view, o.shown.color);
   if (!sel) return ibr::tool::report(tool, sel.error());
   if (sel->count() == 0 && !allow_empty)
@@ -68,18 +72,17 @@ int main(int argc, char** argv) {
                                               state.layers[state.active_layer].name + "\""});
   }
   ibr::apply_cut(state, *hits, {copy, more});
+  report.stage("cut");
   if (!save_path.empty()) {
     if (auto s = ibr::save_selection(save_path, *sel); !s)
       return ibr::tool::report(tool, s.error());
   }
   if (auto w = ibr::write_state(output, state); !w) return ibr::tool::report(tool, w.error());
-  if (stats) {
-    std::cerr << ibr::Json{{"selected_pixels", sel->count()},
-                           {"pixels_tested", hits->pixels_tested},
-                           {"hits", hits->count},
-                           {"triangles_drawn", hits->render.triangles_drawn}}
-                     .dump()
-              << "\n";
-  }
+  report.stage("write");
+  report.counters = {{"selected_pixels", sel->count()},
+                     {"pixels_tested", hits->pixels_tested},
+                     {"hits", hits->count},
+                     {"triangles_drawn", hits->render.triangles_drawn}};
+  report.print_stats();
   return ibr::tool::kOk;
 }

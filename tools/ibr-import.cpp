@@ -3,10 +3,12 @@
 #include <filesystem>
 #include <iostream>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/import.hpp"
 #include "edit/select.hpp"
+#include "edit/view_ops.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
@@ -33,6 +35,8 @@ int main(int argc, char** argv) {
   app.add_option("--view", view, "display view for --place view (default: the active one)");
   app.add_flag("--keep-layers", keep_layers,
                "one new layer per imported layer (default: one layer for the whole import)");
+  ibr::tool::Report report(tool);
+  report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
   if (p->count() && t->count())
     return ibr::tool::usage_error(tool, "give --place or --transform, not both");
@@ -74,10 +78,17 @@ int main(int argc, char** argv) {
   if (!base) return ibr::tool::report(tool, base.error());
   auto other = ibr::open_workspace(from, from_state);
   if (!other) return ibr::tool::report(tool, other.error());
-  auto v = ibr::find_view(base->state, view);
+  report.stage("load");
+  const std::size_t layers_before = base->state.layers.size();
+  auto v = ibr::find_view_by(base->state, view);
   if (!v) return ibr::tool::report(tool, v.error());
   auto r = ibr::apply_import(*base, *other, **v, opt);
   if (!r) return ibr::tool::report(tool, r.error());
+  report.stage("import");
   if (auto w = ibr::write_state(output, base->state); !w) return ibr::tool::report(tool, w.error());
+  report.stage("write");
+  report.counters["layers"] = base->state.layers.size();
+  report.counters["layers_added"] = base->state.layers.size() - layers_before;
+  report.print_stats();
   return ibr::tool::kOk;
 }

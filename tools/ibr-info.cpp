@@ -3,8 +3,10 @@
 #include <iostream>
 #include <optional>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/image.hpp"
+#include "edit/extent.hpp"
 #include "gl/context.hpp"
 #include "render/scene_render.hpp"
 #include "scene/describe.hpp"
@@ -22,7 +24,9 @@ int main(int argc, char** argv) {
   std::string gl_backend;
   app.add_option("-s,--scene", scene_path, "scene manifest (required, but for --gl)");
   app.add_option("-i,--state", state_path, "also describe this edit state ('-' = stdin)");
-  app.add_flag("--json", as_json, "print a machine-readable JSON summary instead of text");
+  app.add_flag("--json", as_json,
+               "print a machine-readable JSON summary instead of text, with the bounding box "
+               "and centroid of each component and layer (reads every pixel)");
   app.add_option("--sheet", sheet,
                  "write a contact sheet of the reference images (.png or .exr); with -i, the "
                  "state's masks over them, a row per layer");
@@ -34,6 +38,8 @@ int main(int argc, char** argv) {
                  ->expected(0, 1)
                  ->type_name("[BACKEND]")
                  ->check(ibr::tool::gl_backend_check(true));
+  ibr::tool::Report report(tool);
+  report.add_to(app, false);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   if (gl->count() > 0) {  // a context as the rendering tools make it, described
@@ -55,11 +61,13 @@ int main(int argc, char** argv) {
 
   auto scene = ibr::load_scene(scene_path);
   if (!scene) return ibr::tool::report(tool, scene.error());
+  report.stage("load scene");
   std::optional<ibr::Workspace> work;  // the state with the scenes it imported
   if (!state_path.empty()) {
     auto w = ibr::open_workspace(scene_path, state_path);
     if (!w) return ibr::tool::report(tool, w.error());
     work = std::move(*w);
+    report.stage("load state");
   }
   if (!sheet.empty()) {
     // With a state: its masks over the references (thesis Fig. 5.6), a row per layer.
@@ -67,10 +75,22 @@ int main(int argc, char** argv) {
                     : ibr::contact_sheet(*scene, thumb);
     if (!img) return ibr::tool::report(tool, img.error());
     if (auto w = ibr::write_image(sheet, *img); !w) return ibr::tool::report(tool, w.error());
+    report.stage("sheet");
   }
   ibr::Json d = ibr::describe_scene(*scene);
+  if (as_json) {  // where the surfaces lie: reads every pixel the state uses
+    if (!work) {
+      auto w = ibr::open_workspace(scene_path, "");
+      if (!w) return ibr::tool::report(tool, w.error());
+      work = std::move(*w);
+    }
+    auto e = ibr::scene_extents(work->scenes, work->state);
+    if (!e) return ibr::tool::report(tool, e.error());
+    d["extent"] = ibr::extents_json(*e, work->state);
+    report.stage("extent");
+  }
   std::string state_text;
-  if (work) {
+  if (work && !state_path.empty()) {
     ibr::Json sd = ibr::describe_state(work->state);
     state_text = ibr::format_state(sd);
     d["state"] = sd;

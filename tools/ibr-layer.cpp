@@ -3,10 +3,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/layers.hpp"
 #include "edit/select.hpp"
+#include "edit/view_ops.hpp"
 #include "state/workspace.hpp"
 
 namespace {
@@ -23,16 +25,20 @@ int main(int argc, char** argv) {
   CLI::App app{"List, activate, combine, delete, rename, move and scale layers.", tool};
   ibr::tool::add_version(app);
   app.require_subcommand(1);
+  // The tool's own options are accepted before or after the subcommand.
+  app.fallthrough();
   std::string scene_path, state_path, output, view;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout); not for list");
   app.add_option("--view", view,
                  "display view whose axes a move is typed in (default: the active one)");
-  std::string which, name, translate, rotate, pivot = "centroid", about = "eye", onoff;
+  std::string which, name, translate, rotate, pivot = "centroid", about, onoff;
   std::vector<std::string> several;
   double factor = 1;
+  bool as_json = false;
   auto* list = app.add_subcommand("list", "print the layers (to stdout)");
+  list->add_flag("--json", as_json, "print the layers as one JSON object (see the man page)");
   auto* activate = app.add_subcommand("activate", "make layer N the active layer");
   activate->add_option("layer", which, "index or name")->required();
   auto* combine = app.add_subcommand("combine", "group layers into the first one given");
@@ -52,18 +58,27 @@ int main(int argc, char** argv) {
   scale->add_option("factor", factor, "scale factor")
       ->required()
       ->check(ibr::tool::positive_finite());
-  scale->add_option("--about", about, "eye (default; the view looks unchanged) | centroid")
+  scale->add_option("--pivot", pivot,
+                    "scaling center: centroid | eye (the view looks unchanged) | x,y,z (default "
+                    "centroid)");
+  scale->add_option("--about", about, "deprecated spelling of --pivot (eye | centroid)")
       ->check(CLI::IsMember({"eye", "centroid"}));
   auto* show = app.add_subcommand("show-only", "render only the active layer: on | off");
   show->add_option("on|off", onoff, "on or off")->required()->check(CLI::IsMember({"on", "off"}));
   auto* dim = app.add_subcommand("dim", "dim inactive layers when rendering: on | off");
   dim->add_option("on|off", onoff, "on or off")->required()->check(CLI::IsMember({"on", "off"}));
+  ibr::tool::Report report(tool);
+  report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   const bool listing = list->parsed();
   if (!listing && output.empty()) return ibr::tool::usage_error(tool, "-o/--output is required");
   if (move->parsed() && translate.empty() && rotate.empty()) {
     return ibr::tool::usage_error(tool, "move needs --translate and/or --rotate");
+  }
+  if (!about.empty()) {
+    std::cerr << tool << ": warning: --about is deprecated; use --pivot\n";
+    pivot = about;
   }
   glm::dvec3 t(0.0), pivot_point(0.0);
   char axis = 0;
@@ -95,10 +110,11 @@ int main(int argc, char** argv) {
   if (!loaded) return ibr::tool::report(tool, loaded.error());
   auto& [scenes, state] = *loaded;
   auto fail = [&](const ibr::Error& e) { return ibr::tool::report(tool, e); };
+  report.stage("load");
 
   if (listing) {
     ibr::Json d = ibr::describe_state(state);
-    std::cout << ibr::format_state(d);
+    std::cout << (as_json ? d.dump() + "\n" : ibr::format_state(d));
     return ibr::tool::kOk;
   }
   ibr::Status done;
@@ -121,18 +137,16 @@ int main(int argc, char** argv) {
   } else if (dim->parsed()) {
     state.render.dim_inactive = onoff == "on";
   } else {  // move, scale: in the view's camera
-    auto v = ibr::find_view(state, view);
+    auto v = ibr::find_view_by(state, view);
     if (!v) return fail(v.error());
     const ibr::Camera& cam = (*v)->camera;
-    const bool need_centroid =
-        (move->parsed() && axis && pivot == "centroid") || (scale->parsed() && about == "centroid");
+    const bool need_centroid = (scale->parsed() || axis) && pivot == "centroid";
     if (need_centroid) {
       auto c = ibr::layer_centroid(scenes, state, state.active_layer);
       if (!c) return fail(c.error());
       pivot_point = *c;
     }
-    if ((move->parsed() && pivot == "eye") || (scale->parsed() && about == "eye"))
-      pivot_point = cam.eyep;
+    if (pivot == "eye") pivot_point = cam.eyep;
     glm::dmat4 m(1.0);
     if (move->parsed()) {
       if (axis) m = ibr::rotation_in_camera(cam, axis, degrees, pivot_point);
@@ -143,6 +157,11 @@ int main(int argc, char** argv) {
     ibr::transform_layer(state, state.active_layer, m);
   }
   if (!done) return fail(done.error());
+  report.stage("edit");
   if (auto w = ibr::write_state(output, state); !w) return fail(w.error());
+  report.stage("write");
+  report.counters["layers"] = state.layers.size();
+  report.counters["active_layer"] = state.active_layer;
+  report.print_stats();
   return ibr::tool::kOk;
 }

@@ -1,5 +1,6 @@
 // ibr-paste: a new layer from the clipboard, with the transforms it was cut with
 // (thesis §5.7, DESIGN §6.4).
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/cut.hpp"
@@ -14,12 +15,20 @@ int main(int argc, char** argv) {
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
   app.add_option("--name", name, "name of the new layer (default layerN)");
+  ibr::tool::Report report(tool);
+  report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   auto loaded = ibr::open_workspace(scene_path, state_path);
   if (!loaded) return ibr::tool::report(tool, loaded.error());
+  report.stage("load");
   if (auto s = ibr::apply_paste(loaded->state, name); !s) return ibr::tool::report(tool, s.error());
+  report.stage("paste");
   if (auto w = ibr::write_state(output, loaded->state); !w)
     return ibr::tool::report(tool, w.error());
+  report.stage("write");
+  report.counters["layers"] = loaded->state.layers.size();
+  report.counters["sublayers_pasted"] = loaded->state.layers.back().sublayers.size();
+  report.print_stats();
   return ibr::tool::kOk;
 }

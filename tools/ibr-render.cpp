@@ -5,8 +5,10 @@
 #include <set>
 #include <sstream>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
+#include "edit/view_ops.hpp"
 #include "render/scene_render.hpp"
 #include "state/workspace.hpp"
 
@@ -27,10 +29,10 @@ int main(int argc, char** argv) {
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
   std::string scene_path, state_path, view, camera_path, output,
-      mode = "triangle", blend = "zbuffer", aov_list, magnify, size;
+      mode = "triangle", blend = "zbuffer", aov_list, magnify, size, from_ref;
   int width = 0, height = 0, point_size = 1, supersample = 1;
   double threshold = ibr::kDefaultSkinThreshold, zoom = 2;
-  bool fill_holes = false, shade = false, stats = false, quiet = false;
+  bool fill_holes = false, shade = false, stats = false;
   std::vector<std::string> disabled;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
@@ -38,6 +40,8 @@ int main(int argc, char** argv) {
   app.add_option("--camera", camera_path,
                  "display camera file (a camera object plus width and height); default: the "
                  "first component's camera");
+  app.add_option("--from-ref", from_ref,
+                 "render from this reference's camera, at its size: a component name or index");
   app.add_option("-o,--output", output,
                  "output image: .png (8-bit sRGB RGBA) or .exr (linear float)")
       ->required();
@@ -61,10 +65,13 @@ int main(int argc, char** argv) {
   app.add_option("--magnify", magnify, "X,Y: render the region around display pixel X,Y");
   app.add_option("--zoom", zoom, "with --magnify: zoom factor (default 2)")
       ->check(ibr::tool::positive_finite());
-  app.add_option("--size", size, "with --magnify: output size WxH (default the display size)");
+  app.add_option("--size", size,
+                 "output size WxH (--width and --height together; with --magnify the "
+                 "magnified image's size, default the display size)");
   app.add_option("--aov", aov_list, "extra EXR channels: any of Z,component,source,layer");
   app.add_flag("--stats", stats, "print counters and per-stage times as one JSON object on stderr");
-  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  ibr::tool::Report report(tool);
+  report.add_to(app, false);  // --stats is the renderer's own (render/scene_render.hpp)
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   ibr::RenderSettings s;
@@ -100,11 +107,19 @@ int main(int argc, char** argv) {
   if ((s.aovs.z || s.aovs.ids()) && ext != ".exr") {
     return ibr::tool::usage_error(tool, "--aov needs an .exr output");
   }
-  if (magnify.empty() && (app.count("--zoom") || app.count("--size"))) {
-    return ibr::tool::usage_error(tool, "--zoom and --size go with --magnify");
+  if (magnify.empty() && app.count("--zoom"))
+    return ibr::tool::usage_error(tool, "--zoom goes with --magnify");
+  if (!size.empty() && (width || height))
+    return ibr::tool::usage_error(tool, "give --size or --width/--height, not both");
+  double size_w = 0, size_h = 0;
+  if (!size.empty() &&
+      (!parse_pair(size, 'x', size_w, size_h) || size_w < 1 || size_h < 1 || size_w > 16384 ||
+       size_h > 16384 || size_w != std::floor(size_w) || size_h != std::floor(size_h))) {
+    return ibr::tool::usage_error(tool, "--size expects WxH, integers in 1..16384");
   }
-  if (!camera_path.empty() && !view.empty()) {
-    return ibr::tool::usage_error(tool, "give --view or --camera, not both");
+  if (!size.empty() && magnify.empty()) width = int(size_w), height = int(size_h);
+  if (int(!camera_path.empty()) + int(!view.empty()) + int(!from_ref.empty()) > 1) {
+    return ibr::tool::usage_error(tool, "give one of --view, --camera, --from-ref");
   }
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
 
@@ -120,11 +135,16 @@ int main(int argc, char** argv) {
            : mode == "line" ? ibr::RenderMode::kLine
                             : ibr::RenderMode::kTriangle;
   s.skin_threshold = threshold;
-  auto v = ibr::find_view(state, view);
+  auto v = ibr::find_view_by(state, view);
   if (!v) return ibr::tool::report(tool, v.error());
   ibr::Camera display = (*v)->camera;
   if (!camera_path.empty()) {
     auto cam = ibr::read_camera_file(camera_path);
+    if (!cam) return ibr::tool::report(tool, cam.error());
+    display = *cam;
+  }
+  if (!from_ref.empty()) {
+    auto cam = ibr::reference_camera(work->scenes, from_ref);
     if (!cam) return ibr::tool::report(tool, cam.error());
     display = *cam;
   }
@@ -139,10 +159,7 @@ int main(int argc, char** argv) {
     double x, y, mw = display.width, mh = display.height;
     if (!parse_pair(magnify, ',', x, y))
       return ibr::tool::usage_error(tool, "--magnify expects X,Y");
-    if (!size.empty() && (!parse_pair(size, 'x', mw, mh) || mw < 1 || mh < 1 || mw > 16384 ||
-                          mh > 16384 || mw != std::floor(mw) || mh != std::floor(mh))) {
-      return ibr::tool::usage_error(tool, "--size expects WxH, integers in 1..16384");
-    }
+    if (!size.empty()) mw = size_w, mh = size_h;
     auto m = ibr::magnified(display, x, y, zoom, int(mw), int(mh));
     if (!m) return ibr::tool::report(tool, m.error());
     display = *m;
@@ -155,6 +172,8 @@ int main(int argc, char** argv) {
     return ibr::tool::report(tool, w.error());
   r->stats.ms_write =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (stats) std::cerr << ibr::stats_json(r->stats).dump() << "\n";
+  const ibr::Json j = ibr::stats_json(r->stats);
+  for (const auto& [stage, ms] : j["ms"].items()) report.record(stage, ms.get<double>());
+  if (stats) std::cerr << j.dump() << "\n";
   return ibr::tool::kOk;
 }

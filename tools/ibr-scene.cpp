@@ -1,8 +1,10 @@
 // ibr-scene: make, convert and validate scene manifests (DESIGN §5.1, §9).
 #include <iostream>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
+#include "scene/check_json.hpp"
 #include "scene/describe.hpp"
 #include "scene/importers.hpp"
 #include "scene/scene.hpp"
@@ -13,7 +15,7 @@ int main(int argc, char** argv) {
   ibr::tool::add_version(app);
   std::string transforms, colmap, list, check, output, depth_dir, image_dir;
   double depth_scale = 1.0;
-  bool quiet = false;
+  bool as_json = false;
   auto* m1 = app.add_option("--from-transforms", transforms,
                             "nerfstudio / instant-ngp transforms.json to convert");
   auto* m2 = app.add_option("--from-colmap", colmap,
@@ -34,7 +36,10 @@ int main(int argc, char** argv) {
       ->needs(m2)
       ->check(ibr::tool::positive_finite());
   app.add_option("-o,--output", output, "output manifest (conversions; '-' = stdout)");
-  app.add_flag("-q,--quiet", quiet, "print nothing on success");
+  app.add_flag("--json", as_json,
+               "with --check: print one JSON array, an object per component (see the man page)");
+  ibr::tool::Report report(tool);
+  report.add_to(app, false);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   if (!check.empty()) {
@@ -43,11 +48,15 @@ int main(int argc, char** argv) {
     if (!scene) return ibr::tool::report(tool, scene.error());
     auto lines = ibr::check_scene(*scene);
     if (!lines) return ibr::tool::report(tool, lines.error());
-    if (!quiet) {
+    report.stage("check");
+    if (as_json) {
+      std::cout << ibr::check_lines_json(*lines, scene->units).dump() << "\n";
+    } else {
       for (const auto& c : *lines) std::cout << ibr::format_check_line(c, scene->units) << "\n";
     }
     return ibr::tool::kOk;
   }
+  if (as_json) return ibr::tool::usage_error(tool, "--json goes with --check");
   if (transforms.empty() && colmap.empty() && list.empty()) {
     return ibr::tool::usage_error(
         tool, "give one of --from-transforms, --from-colmap, --from-list, --check");
@@ -73,9 +82,10 @@ int main(int argc, char** argv) {
   if (!manifest) return ibr::tool::report(tool, manifest.error());
   if (auto w = ibr::write_manifest(output, *manifest); !w)
     return ibr::tool::report(tool, w.error());
-  if (!quiet && output != "-") {
-    std::cerr << tool << ": wrote " << output << " (" << (*manifest)["components"].size()
-              << " components)\n";
+  report.stage("write");
+  if (output != "-") {
+    report.info("wrote " + output + " (" + std::to_string((*manifest)["components"].size()) +
+                " components)");
   }
   return ibr::tool::kOk;
 }

@@ -2,11 +2,13 @@
 // one-pixel-wide polyline with the scalpel (the cut pixels are discarded, not kept).
 #include <iostream>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/select.hpp"
+#include "edit/view_ops.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
@@ -27,6 +29,8 @@ int main(int argc, char** argv) {
                            "cut along the polyline \"x,y;x,y;...\" (display pixels)");
   app.add_option("--tolerance", tolerance, "scalpel: relative depth tolerance (default 0.01)")
       ->check(ibr::tool::positive_finite());
+  ibr::tool::Report report(tool);
+  report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
   if (!t->count() && !k->count())
     return ibr::tool::usage_error(tool, "give --threshold or --scalpel");
@@ -43,9 +47,11 @@ int main(int argc, char** argv) {
   auto loaded = ibr::open_workspace(scene_path, state_path);
   if (!loaded) return ibr::tool::report(tool, loaded.error());
   auto& [scenes, state] = *loaded;
+  report.stage("load");
+  std::uint64_t cut = 0;
   if (t->count()) state.render.skin_threshold = threshold;
   if (!line.empty()) {
-    auto v = ibr::find_view(state, view);
+    auto v = ibr::find_view_by(state, view);
     if (!v) return ibr::tool::report(tool, v.error());
     const ibr::Camera& cam = (*v)->camera;
     ibr::Selection sel{cam.width, cam.height,
@@ -60,7 +66,13 @@ int main(int argc, char** argv) {
     ibr::CutOptions o;
     o.discard = true;
     ibr::apply_cut(state, *hits, o);
+    cut = hits->count;
+    report.stage("scalpel");
   }
   if (auto w = ibr::write_state(output, state); !w) return ibr::tool::report(tool, w.error());
+  report.stage("write");
+  report.counters["scalpel_hits"] = cut;
+  report.counters["skin_threshold"] = state.render.skin_threshold;
+  report.print_stats();
   return ibr::tool::kOk;
 }

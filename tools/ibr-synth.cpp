@@ -3,6 +3,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "synth/synth.hpp"
 #include "synth/write.hpp"
@@ -14,7 +15,7 @@ int main(int argc, char** argv) {
   ibr::tool::add_gl_option(app);
   std::string name, output, size = "640x480", camera_path, aov_list;
   int views = 3;
-  bool list = false, quiet = false;
+  bool list = false, as_json = false;
   std::vector<std::string> without;
   app.add_option("name", name, "scene: dining | teapot | statue | office");
   app.add_option("-o,--output", output,
@@ -26,17 +27,26 @@ int main(int argc, char** argv) {
   app.add_option("--without", without, "with --render: leave these objects out")->delimiter(',');
   app.add_option("--aov", aov_list, "with --render: extra EXR channels: any of Z,object");
   app.add_flag("--list", list, "print the scenes and their objects");
-  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.add_flag("--json", as_json,
+               "with --list: one JSON array of {\"name\", \"objects\": [names]}");
+  ibr::tool::Report report(tool);
+  report.add_to(app, false);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
+  if (as_json && !list) return ibr::tool::usage_error(tool, "--json goes with --list");
   if (list) {
+    ibr::Json scenes = ibr::Json::array();
+    std::string text;
     for (const std::string& n : ibr::synth::scene_names()) {
       auto s = ibr::synth::make_scene(n);
       if (!s) return ibr::tool::report(tool, s.error());
-      std::cout << n << ":";
-      for (const auto& o : s->objects) std::cout << " " << o.name;
-      std::cout << "\n";
+      ibr::Json objects = ibr::Json::array();
+      text += n + ":";
+      for (const auto& o : s->objects) text += " " + o.name, objects.push_back(o.name);
+      text += "\n";
+      scenes.push_back({{"name", n}, {"objects", objects}});
     }
+    std::cout << (as_json ? scenes.dump() + "\n" : text);
     return ibr::tool::kOk;
   }
   if (name.empty()) return ibr::tool::usage_error(tool, "give a scene name (or --list)");
@@ -53,10 +63,9 @@ int main(int argc, char** argv) {
     }
     auto r = ibr::synth::write_scene(name, output, views, w, h);
     if (!r) return ibr::tool::report(tool, r.error());
-    if (!quiet) {
-      std::cerr << tool << ": wrote " << output << "/scene.json (" << r->views << " views of "
-                << r->triangles << " triangles)\n";
-    }
+    report.stage("write");
+    report.info("wrote " + output + "/scene.json (" + std::to_string(r->views) + " views of " +
+                std::to_string(r->triangles) + " triangles)");
     return ibr::tool::kOk;
   }
   ibr::synth::GroundTruthOptions o;
@@ -79,5 +88,6 @@ int main(int argc, char** argv) {
   if (!cam) return ibr::tool::report(tool, cam.error());
   if (auto s = ibr::synth::write_ground_truth(name, *cam, o, output); !s)
     return ibr::tool::report(tool, s.error());
+  report.stage("render");
   return ibr::tool::kOk;
 }

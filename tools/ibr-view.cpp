@@ -1,190 +1,141 @@
-// ibr-view: the camera tool and the display views of a state (thesis §3.7, DESIGN §6.5).
-#include <algorithm>
+// ibr-view: the camera tool and the display views of a state (thesis §3.7, DESIGN §6.5). The
+// operations are edit/view_ops.hpp's; this main parses and validates the command line.
 #include <iostream>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/select.hpp"
-#include "edit/views.hpp"
-#include "render/scene_render.hpp"
+#include "edit/view_ops.hpp"
 #include "state/workspace.hpp"
-
-namespace {
-
-// The orbit's default pivot: the scene point at the view's center, at the depth a point-mode
-// render shows there (or the median depth of the view when the center is a hole).
-ibr::Result<glm::dvec3> center_point(std::span<const ibr::Scene> scenes, const ibr::State& state,
-                                     const ibr::Camera& cam) {
-  ibr::RenderSettings s;
-  s.mode = ibr::RenderMode::kPoint;
-  s.aovs.z = true;
-  IBR_TRY(r, ibr::render_scene(scenes, state, cam, s, {}));
-  const ibr::Image& z = r.result.z;
-  double d = z.at(cam.width / 2, cam.height / 2);
-  if (!(d > 0)) {
-    std::vector<float> valid;
-    for (float v : z.pixels) {
-      if (v > 0) valid.push_back(v);
-    }
-    if (valid.empty()) return ibr::fail("orbit: the view shows nothing; give --pivot");
-    std::nth_element(valid.begin(), valid.begin() + valid.size() / 2, valid.end());
-    d = valid[valid.size() / 2];
-  }
-  return cam.eyep + cam.ray(cam.width / 2.0, cam.height / 2.0) * d;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-view";
   CLI::App app{"Move a display view (camera tool) and manage the display views of a state.", tool};
   ibr::tool::add_version(app);
   app.require_subcommand(1);
+  // The tool's own options are accepted before or after the subcommand.
+  app.fallthrough();
   std::string scene_path, state_path, output, view, arg, pivot, from, camera_path, name;
+  bool as_json = false;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout); not for list");
-  app.add_option("--view", view, "the display view to move (default: the active one)");
-  auto* pan = app.add_subcommand("pan", "move the eye by DX,DY along the camera's x and y axes");
-  pan->add_option("dx_dy", arg, "DX,DY in scene units")->required();
-  auto* dolly = app.add_subcommand("dolly", "move the eye by D along the optical axis");
-  dolly->add_option("D", arg, "scene units (+ forward)")->required();
-  auto* orbit = app.add_subcommand("orbit", "rotate the view about a pivot: azimuth, elevation");
-  orbit->add_option("az_el", arg, "AZ,EL in degrees")->required();
-  orbit->add_option("--pivot", pivot, "x,y,z (default: the scene point at the view's center)");
-  auto* spin = app.add_subcommand("spin", "turn the view about its vertical axis");
-  spin->add_option("DEG", arg, "degrees")->required();
-  auto* twist = app.add_subcommand("twist", "roll the view about its optical axis");
-  twist->add_option("DEG", arg, "degrees")->required();
-  auto* look = app.add_subcommand("look-at", "turn the view to look at a world point");
-  look->add_option("point", arg, "x,y,z: a world point")->required();
+  app.add_option("--view", view,
+                 "the display view to move: name or index (default: the active one)");
+  struct Motion {
+    const char* name;
+    ibr::ViewMotion motion;
+    const char* help;
+    const char* arg;
+    const char* arg_help;
+  };
+  const Motion motions[] = {
+      {"pan", ibr::ViewMotion::kPan, "move the eye by DX,DY along the camera's x and y axes",
+       "dx_dy", "DX,DY in scene units"},
+      {"dolly", ibr::ViewMotion::kDolly, "move the eye by D along the optical axis", "D",
+       "scene units (+ forward)"},
+      {"orbit", ibr::ViewMotion::kOrbit, "rotate the view about a pivot: azimuth, elevation",
+       "az_el", "AZ,EL in degrees"},
+      {"spin", ibr::ViewMotion::kSpin, "turn the view about its vertical axis", "DEG", "degrees"},
+      {"twist", ibr::ViewMotion::kTwist, "roll the view about its optical axis", "DEG", "degrees"},
+      {"look-at", ibr::ViewMotion::kLookAt, "turn the view to look at a world point", "point",
+       "x,y,z: a world point"},
+  };
+  std::vector<CLI::App*> moves;
+  for (const Motion& m : motions) {
+    moves.push_back(app.add_subcommand(m.name, m.help));
+    moves.back()->add_option(m.arg, arg, m.arg_help)->required();
+  }
+  moves[2]->add_option("--pivot", pivot, "x,y,z (default: the scene point at the view's center)");
   auto* reset =
       app.add_subcommand("reset", "back to the first component's camera, at the view's size");
   auto* add = app.add_subcommand("add", "add a display view");
-  add->add_option("NAME", name, "view name")->required();
+  add->add_option("NAME", name, "view name (not empty, not all digits)")->required();
   add->add_option("--camera", camera_path, "camera file (a camera object plus width, height)");
-  add->add_option("--from", from, "copy of this view");
+  add->add_option("--from", from, "copy of this view (name or index)");
   auto* remove = app.add_subcommand("remove", "remove a display view");
-  remove->add_option("NAME", name, "view name")->required();
+  remove->add_option("VIEW", name, "view name or index")->required();
   auto* activate = app.add_subcommand("activate", "make a display view the active one");
-  activate->add_option("NAME", name, "view name")->required();
+  activate->add_option("VIEW", name, "view name or index")->required();
   auto* list = app.add_subcommand("list", "print the display views (to stdout)");
+  list->add_flag("--json", as_json,
+                 "print a JSON array of {name, index, width, height, eye, active}");
   auto* save = app.add_subcommand(
       "export", "write the view (--view, default the active one) to -o as a camera file");
+  ibr::tool::Report report(tool);
+  report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+  auto usage = [&](const std::string& m) { return ibr::tool::usage_error(tool, m); };
 
-  if (!list->parsed() && output.empty())
-    return ibr::tool::usage_error(tool, "-o/--output is required");
-  if (add->parsed() && camera_path.empty() == from.empty()) {
-    return ibr::tool::usage_error(tool, "add needs exactly one of --camera, --from");
+  if (!list->parsed() && output.empty()) return usage("-o/--output is required");
+  if (add->parsed() && camera_path.empty() == from.empty())
+    return usage("add needs exactly one of --camera, --from");
+  ibr::ViewMove move;
+  const CLI::App* moving = nullptr;
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    if (!moves[k]->parsed()) continue;
+    moving = moves[k];
+    move.motion = motions[k].motion;
+    const std::size_t want = k == 0 || k == 2 ? 2 : k == 5 ? 3 : 1;
+    auto v = ibr::parse_numbers(motions[k].name, arg, want);
+    if (!v) return usage(v.error().message);
+    move.numbers = *v;
   }
-  std::vector<double> nums;
-  const std::size_t want = pan->parsed() || orbit->parsed()                         ? 2
-                           : look->parsed()                                         ? 3
-                           : (dolly->parsed() || spin->parsed() || twist->parsed()) ? 1
-                                                                                    : 0;
-  if (want) {
-    auto v = ibr::parse_numbers(pan->parsed()     ? "pan"
-                                : orbit->parsed() ? "orbit"
-                                : look->parsed()  ? "look-at"
-                                : dolly->parsed() ? "dolly"
-                                : spin->parsed()  ? "spin"
-                                                  : "twist",
-                                arg, want);
-    if (!v) return ibr::tool::usage_error(tool, v.error().message);
-    nums = *v;
-  }
-  std::vector<double> pv;
+  if (reset->parsed()) moving = reset, move.motion = ibr::ViewMotion::kReset;
   if (!pivot.empty()) {
     auto v = ibr::parse_numbers("--pivot", pivot, 3);
-    if (!v) return ibr::tool::usage_error(tool, v.error().message);
-    pv = *v;
+    if (!v) return usage(v.error().message);
+    move.pivot = glm::dvec3((*v)[0], (*v)[1], (*v)[2]);
   }
+  auto fail = [&](const ibr::Error& e) { return ibr::tool::report(tool, e); };
   if (!output.empty()) {
-    if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
+    if (auto w = ibr::check_writable_target(output); !w) return fail(w.error());
   }
   auto loaded = ibr::open_workspace(scene_path, state_path);
-  if (!loaded) return ibr::tool::report(tool, loaded.error());
+  if (!loaded) return fail(loaded.error());
   auto& [scenes, state] = *loaded;
-  auto fail = [&](const ibr::Error& e) { return ibr::tool::report(tool, e); };
+  report.stage("load");
 
+  ibr::Status done;
   if (save->parsed()) {  // a camera file: ibr-render --camera, ibr-synth --render, view add
-    auto v = ibr::find_view(state, view);
-    if (!v) return fail(v.error());
-    ibr::Json cam = ibr::camera_to_json((*v)->camera);
-    cam["width"] = (*v)->camera.width;
-    cam["height"] = (*v)->camera.height;
-    if (auto w = ibr::write_file_atomic(output, ibr::dump_json(cam)); !w) return fail(w.error());
+    auto k = ibr::find_view_index(state, view);
+    if (!k) return fail(k.error());
+    const std::string text = ibr::dump_json(ibr::camera_file_json(state.views[*k].camera));
+    if (auto w = ibr::write_file_atomic(output, text); !w) return fail(w.error());
+    report.stage("write");
+    report.counters["views"] = state.views.size();
+    report.print_stats();
     return ibr::tool::kOk;
   }
   if (list->parsed()) {
-    for (const ibr::DisplayView& v : state.views) {
-      std::cout << v.name << "  " << v.camera.width << "x" << v.camera.height << "  eye ("
-                << v.camera.eyep.x << ", " << v.camera.eyep.y << ", " << v.camera.eyep.z << ")"
-                << (v.name == state.active_view ? "  (active)" : "") << "\n";
-    }
+    std::cout << (as_json ? ibr::views_json(state).dump() + "\n" : ibr::views_text(state));
     return ibr::tool::kOk;
   }
-  auto index_of = [&](const std::string& n) -> int {
-    for (std::size_t k = 0; k < state.views.size(); ++k) {
-      if (state.views[k].name == n) return int(k);
-    }
-    return -1;
-  };
   if (add->parsed()) {
-    if (index_of(name) >= 0) return fail({"a display view named \"" + name + "\" exists already"});
     ibr::Camera cam;
     if (!camera_path.empty()) {
       auto c = ibr::read_camera_file(camera_path);
       if (!c) return fail(c.error());
       cam = *c;
     } else {
-      auto v = ibr::find_view(state, from);
-      if (!v) return fail(v.error());
-      cam = (*v)->camera;
+      auto k = ibr::find_view_index(state, from);
+      if (!k) return fail(k.error());
+      cam = state.views[*k].camera;
     }
-    state.views.push_back({name, cam});
-  } else if (remove->parsed() || activate->parsed()) {
-    const int k = index_of(name);
-    if (k < 0) return fail(ibr::find_view(state, name).error());
-    if (activate->parsed()) {
-      state.active_view = name;
-    } else {
-      if (state.views.size() == 1) return fail({"cannot remove the only display view"});
-      state.views.erase(state.views.begin() + k);
-      if (state.active_view == name) state.active_view = state.views[0].name;
-    }
-  } else {
-    auto v = ibr::find_view(state, view);
-    if (!v) return fail(v.error());
-    ibr::DisplayView& dv = state.views[index_of((*v)->name)];
-    const ibr::Camera& c = dv.camera;
-    if (pan->parsed()) dv.camera = ibr::panned(c, nums[0], nums[1]);
-    if (dolly->parsed()) dv.camera = ibr::dollied(c, nums[0]);
-    if (spin->parsed()) dv.camera = ibr::spun(c, nums[0]);
-    if (twist->parsed()) dv.camera = ibr::twisted(c, nums[0]);
-    if (orbit->parsed()) {
-      glm::dvec3 p;
-      if (!pv.empty()) {
-        p = {pv[0], pv[1], pv[2]};
-      } else {
-        auto cp = center_point(scenes, state, c);
-        if (!cp) return fail(cp.error());
-        p = *cp;
-      }
-      dv.camera = ibr::orbited(c, nums[0], nums[1], p);
-    }
-    if (look->parsed()) {
-      auto l = ibr::looking_at(c, {nums[0], nums[1], nums[2]});
-      if (!l) return fail(l.error());
-      dv.camera = *l;
-    }
-    if (reset->parsed()) {
-      auto r = ibr::resized(scenes[0].components[0].camera, c.width, c.height);
-      if (!r) return fail(r.error());
-      dv.camera = *r;
-    }
+    done = ibr::add_view(state, name, cam);
+  } else if (remove->parsed()) {
+    done = ibr::remove_view(state, name);
+  } else if (activate->parsed()) {
+    done = ibr::activate_view(state, name);
+  } else if (moving) {
+    done = ibr::move_view(scenes, state, view, move);
   }
+  if (!done) return fail(done.error());
+  report.stage("edit");
   if (auto w = ibr::write_state(output, state); !w) return fail(w.error());
+  report.stage("write");
+  report.counters["views"] = state.views.size();
+  report.print_stats();
   return ibr::tool::kOk;
 }

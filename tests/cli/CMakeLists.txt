@@ -41,7 +41,8 @@ endfunction()
 # ibr_cli_error(NAME TOOL CODE REGEX OUTPUT ARGS...): cli.NAME runs TOOL ARGS... through
 # cli/expect-error.sh: exit status CODE, one "TOOL: error: " line on stderr matching the
 # extended regex REGEX, nothing on stdout, and OUTPUT ("-": none) not created. "@OUT@" in
-# OUTPUT and ARGS is the test's own fresh output folder, err/NAME.
+# OUTPUT and ARGS is the test's own fresh output folder, err/NAME; an argument "@EMPTY@" is
+# the empty string.
 function(ibr_cli_error name tool code regex output)
   set(dir err/${name})
   string(REPLACE "@OUT@" "${dir}" output "${output}")
@@ -302,7 +303,7 @@ ibr_cli_error(synth.error.output_folder_missing ibr-synth 1
 foreach(mode point line triangle)
   ibr_cli_test(render.mode.${mode} check-render.sh $<TARGET_FILE:ibr-render> mode ${mode})
 endforeach()
-foreach(case aov stats options keeps_output)
+foreach(case aov stats options size from_ref keeps_output)
   ibr_cli_test(render.${case} check-render.sh $<TARGET_FILE:ibr-render> ${case})
 endforeach()
 foreach(case disable unread aov point)
@@ -339,6 +340,16 @@ ibr_cli_render_error(usage.threshold_above_one 2 [[--threshold must be in \(0, 1
                      @OUT@/out.png --threshold 1.5 -o @OUT@/out.png)
 ibr_cli_render_error(usage.width_zero 2 [[--width: .*0]] @OUT@/out.png
                      --width 0 -o @OUT@/out.png)
+ibr_cli_render_error(usage.size_and_width 2 [[give --size or --width/--height, not both]]
+                     @OUT@/out.png --size 80x60 --width 80 -o @OUT@/out.png)
+ibr_cli_render_error(usage.bad_size 2 [[--size expects WxH, integers in 1\.\.16384]] @OUT@/out.png
+                     --size 80 -o @OUT@/out.png)
+ibr_cli_render_error(usage.from_ref_and_view 2 [[give one of --view, --camera, --from-ref]]
+                     @OUT@/out.png --from-ref ref0 --view main -o @OUT@/out.png)
+ibr_cli_render_error(error.from_ref_unknown 1 [[no reference "ref7" \(components: ref0, ref1\)]]
+                     @OUT@/out.png --from-ref ref7 -o @OUT@/out.png)
+ibr_cli_render_error(error.from_ref_out_of_range 1 [[reference 2 out of range \(0\.\.1\)]]
+                     @OUT@/out.png --from-ref 2 -o @OUT@/out.png)
 ibr_cli_render_error(usage.bad_magnify 2 [[--magnify expects X,Y]] @OUT@/out.png
                      --magnify 80 -o @OUT@/out.png)
 ibr_cli_render_error(usage.no_output 2 [[--output is required]] -)
@@ -502,7 +513,7 @@ set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth)  # tests added below need no ed
 # --- ibr-layer, ibr-skin, ibr-view, ibr-info -i: layers, the hand and camera tools, skins ----
 # (DESIGN §6.5, §6.6) on the edit states of edit/ (make-edit-fixtures.sh).
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_edit)
-foreach(case list activate rename delete combine move rotate scale show_only dim)
+foreach(case list activate rename delete combine move rotate scale show_only dim anywhere list_json)
   ibr_cli_test(layer.${case} check-layer.sh $<TARGET_FILE:ibr-layer> $<TARGET_FILE:ibr-render>
                ${case})
 endforeach()
@@ -510,7 +521,7 @@ foreach(case threshold scalpel scalpel_layers)
   ibr_cli_test(skin.${case} check-skin.sh $<TARGET_FILE:ibr-skin> $<TARGET_FILE:ibr-render>
                ${case})
 endforeach()
-foreach(case manage moves reset render)
+foreach(case manage moves reset render anywhere list_json)
   ibr_cli_test(view.${case} check-view.sh $<TARGET_FILE:ibr-view> $<TARGET_FILE:ibr-render>
                ${case})
 endforeach()
@@ -571,6 +582,14 @@ ibr_cli_view_error(error.unknown_view 1 [[no display view "side" \(views: main\)
 ibr_cli_view_error(error.add_existing 1 [[a display view named "main" exists already]]
                    add main --from main)
 ibr_cli_view_error(error.remove_only 1 [[cannot remove the only display view]] remove main)
+ibr_cli_view_error(error.add_empty_name 1 [[a display view name must not be empty]]
+                   add @EMPTY@ --from main)
+ibr_cli_view_error(error.add_digit_name 1 [[display view name "7" is all digits]] add 7 --from main)
+ibr_cli_view_error(error.remove_empty 1 [[remove: give a display view name or index]] remove @EMPTY@)
+ibr_cli_view_error(error.activate_empty 1 [[activate: give a display view name or index]]
+                   activate @EMPTY@)
+ibr_cli_view_error(error.index_out_of_range 1
+                   [[display view 3 out of range \(views 0\.\.0: main\)]] --view 3 pan 1,2)
 # The eye of "main" (ref0's) exactly as the state stores it, 1.8499999999999999 (one ulp below
 # 1.85; "look-at 0,1.75,1.85", the eye as "ibr-view list" prints it, is not refused).
 ibr_cli_view_error(error.look_at_eye 1 [[look-at: the target is the eye]]
@@ -736,10 +755,14 @@ ibr_cli_paint_error(usage.erase_with_ops 2 [[--erase-paint takes a selection, no
 ibr_cli_paint_error(usage.erase_without_selection 2
                     [[--erase-paint needs a selection: --box, --ellipse, --polygon, --mask or --scissors]]
                     --erase-paint)
-ibr_cli_paint_error(usage.mask_without_erase 2 [[--mask and --scissors select for --erase-paint]]
-                    --mask paint/box.png --box ${IBR_CLI_BOX})
-ibr_cli_paint_error(usage.scissors_without_erase 2 [[--mask and --scissors select for --erase-paint]]
+ibr_cli_paint_error(usage.scissors_without_erase 2 [[--scissors selects for --erase-paint]]
                     --scissors 40,40$<SEMICOLON>100,90)
+ibr_cli_paint_error(usage.mask_and_stencil 2 [[give --mask or --stencil, not both]]
+                    --mask paint/box.png --stencil paint/box.png)
+# Several malformed operations: the first is the error, alone on its line.
+ibr_cli_paint_error(usage.two_bad_shapes 2
+                    [[: error: --stroke: "1,2.3": expected "x,y.x,y.\.\.\."( \(see ibr-paint --help\))?$]]
+                    --stroke 1,2$<SEMICOLON>3 --box 1,2,3)
 ibr_cli_paint_error(usage.stroke_bad_point 2 [[--stroke: "1,2.3": expected "x,y.x,y.\.\.\."]]
                     --stroke 1,2$<SEMICOLON>3)
 ibr_cli_paint_error(usage.box_three_numbers 2 [[--box: "1,2,3" is not 4 comma-separated numbers]]
@@ -806,10 +829,10 @@ ibr_cli_paint_error(error.erase_box_outside 1 [[--box lies outside the 160x120 d
                     --erase-paint --box 1000,1000,2000,2000)
 ibr_cli_paint_error(error.unknown_view 1 [[no display view "top" \(views: main, side, small\)]]
                     --view top --box ${IBR_CLI_BOX})
-ibr_cli_paint_error(error.stencil_wrong_size 1
+ibr_cli_paint_error(error.mask_wrong_size 1
                     [[paint/box\.png: mask is 160x120, the display view is 80x60]]
-                    --view small --stencil paint/box.png)
-ibr_cli_paint_error(error.no_such_stencil 1 [[paint/nope\.png: no such file]] --stencil paint/nope.png)
+                    --view small --mask paint/box.png)
+ibr_cli_paint_error(error.no_such_mask 1 [[paint/nope\.png: no such file]] --mask paint/nope.png)
 ibr_cli_paint_error(error.canvas_folder_missing 1
                     [[@OUT@/missing/canvas\.png: cannot write: folder does not exist]]
                     --box ${IBR_CLI_BOX} --save-canvas @OUT@/missing/canvas.png)

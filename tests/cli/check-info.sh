@@ -124,11 +124,28 @@ case $mode in
     j=$scratch/stdout
     [[ $(head -c 1 "$j") == "{" && $(grep -v '^[[:space:]]*$' "$j" | tail -n 1) == "}" ]] ||
       { show "$scratch"; fail "not a JSON object"; }
-    for key in '^  "state": \{$' '^  "name": "dining",$' '^    "active_layer": 1,$' '^    "clipboard": \{$' \
-      '"name": "layer0"' '"name": "plates"'; do
+    for key in '^  "state": \{$' '^  "name": "dining",$' '^    "active_layer": 1,$' '^    "clipboard": \{$'; do
       [[ $(grep -Ec -- "$key" "$j") -eq 1 ]] || { show "$scratch"; fail "--json -i: not one $key"; }
     done
     [[ $(grep -c '"on_pixels": {' "$j") -eq 3 ]] || fail "--json -i: not 3 sublayers with on_pixels (2 layers, the clipboard)"
+    # The extent: per component and per layer; the two layers split the pixels, so the
+    # components' points add up to the layers', and each layer's box lies in the union of the
+    # components' boxes (nothing moved).
+    python3 - "$j" <<'PY' || fail "--json -i: extent"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert [l["name"] for l in d["state"]["layers"]] == ["layer0", "plates"]
+e = d["extent"]
+assert [c["name"] for c in e["components"]] == ["ref0", "ref1"], e
+assert [l["name"] for l in e["layers"]] == ["layer0", "plates"], e
+assert all(x["points"] > 0 for x in e["components"] + e["layers"]), e
+assert sum(c["points"] for c in e["components"]) == sum(l["points"] for l in e["layers"])
+lo = [min(c["min"][k] for c in e["components"]) for k in range(3)]
+hi = [max(c["max"][k] for c in e["components"]) for k in range(3)]
+for l in e["layers"]:
+    for k in range(3):
+        assert lo[k] <= l["min"][k] <= l["centroid"][k] <= l["max"][k] <= hi[k], (l, lo, hi)
+PY
     [[ $(tr -cd '{' <"$j" | wc -c) -eq $(tr -cd '}' <"$j" | wc -c) &&
        $(tr -cd '[' <"$j" | wc -c) -eq $(tr -cd ']' <"$j" | wc -c) ]] || fail "unbalanced JSON"
     ;;

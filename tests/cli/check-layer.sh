@@ -26,8 +26,12 @@
 #   rotate        move --rotate y,30 about the eye, the centroid (default) and a world point:
 #                 the same rotation part, three different translations, layer0 unmoved, the
 #                 render changes; --rotate y,0 keeps the bytes
-#   scale         scale 2 (about the eye): diagonal 2, translation -eye; --about centroid
-#                 another translation; layer0 unmoved; scale 1 keeps the bytes
+#   scale         scale 2 --pivot eye: diagonal 2, translation -eye (--about eye, the old
+#                 spelling, the same, with one warning); --pivot centroid another translation,
+#                 and the default; --pivot 0,0,0 no translation; layer0 unmoved; scale 1 keeps
+#                 the bytes
+#   anywhere      -i, -o after the subcommand (move, rename) give the bytes of before it
+#   list_json     list --json is JSON (python3): the layers, active layer and view, clipboard
 #   show_only     show-only on sets "show_only_active": true and renders like the state
 #                 without layer0 (not like the full state); show-only off gives the bytes back
 #   dim           dim on sets "dim_inactive": true (nothing else) and changes the render (layer0
@@ -222,9 +226,13 @@ case $case in
     same "$dir/zero.json" "$paste" "move --rotate y,0"
     ;;
   scale)
-    layer -i "$paste" -o "$dir/s.json" scale 2
-    layer -i "$paste" -o "$dir/eye.json" scale 2 --about eye
-    same "$dir/eye.json" "$dir/s.json" "scale 2 vs scale 2 --about eye"
+    layer -i "$paste" -o "$dir/s.json" scale 2 --pivot eye
+    # --about, the old spelling of --pivot: the same state, and one warning line.
+    run_capture "$scratch" "$ibr_layer" -s "$scene" -i "$paste" -o "$dir/about.json" scale 2 --about eye
+    expect_rc 0 "$scratch" "scale 2 --about eye"
+    [[ $(<"$scratch/stderr") == "ibr-layer: warning: --about is deprecated; use --pivot" ]] ||
+      fail "scale --about: stderr $(<"$scratch/stderr")"
+    same "$dir/about.json" "$dir/s.json" "scale 2 --pivot eye vs scale 2 --about eye"
     [[ $(wfo "$dir/s.json" 0) == "$state_identity" ]] || fail "scale: layer0 moved"
     m=$(wfo "$dir/s.json" 1)
     [[ $(rotation_part "$m") == '[[2.0,0.0,0.0],[0.0,2.0,0.0],[0.0,0.0,2.0],[0.0,0.0,0.0]]' ]] ||
@@ -232,10 +240,17 @@ case $case in
     # About the eye (0, 1.75, 1.85): the translation is eye * (1 - 2).
     [[ $(translation "$m") =~ ^-?0\.0\ -1\.75\ -1\.8(5|49999*[0-9]*)$ ]] ||
       fail "scale 2 about the eye: translation $(translation "$m"), expected -eye"
-    layer -i "$paste" -o "$dir/centroid.json" scale 2 --about centroid
+    layer -i "$paste" -o "$dir/centroid.json" scale 2 --pivot centroid
     m2=$(wfo "$dir/centroid.json" 1)
     [[ $(rotation_part "$m2") == "$(rotation_part "$m")" && $(translation "$m2") != "$(translation "$m")" ]] ||
-      fail "scale 2 --about centroid: $m2 (about the eye: $m)"
+      fail "scale 2 --pivot centroid: $m2 (about the eye: $m)"
+    # The default pivot is the centroid, as for move --rotate.
+    layer -i "$paste" -o "$dir/default.json" scale 2
+    same "$dir/default.json" "$dir/centroid.json" "scale 2 vs scale 2 --pivot centroid"
+    layer -i "$paste" -o "$dir/point.json" scale 2 --pivot 0,0,0
+    m3=$(wfo "$dir/point.json" 1)
+    [[ $(translation "$m3") =~ ^-?0\.0\ -?0\.0\ -?0\.0$ ]] ||
+      fail "scale 2 --pivot 0,0,0: translation $(translation "$m3"), expected 0"
     unchanged "$paste" "$dir/centroid.json" clipboard views render
     layer -i "$paste" -o "$dir/one.json" scale 1
     same "$dir/one.json" "$paste" "scale 1"
@@ -260,6 +275,27 @@ case $case in
     differ "$dir/on.png" "$initial" "dim on (layer0 inactive) vs the full render"
     layer -i "$dir/on.json" -o "$dir/off.json" dim off
     same "$dir/off.json" "$paste" "dim on, dim off"
+    ;;
+  anywhere)
+    # The tool's own options after the subcommand give what they give before it.
+    layer -i "$paste" -o "$dir/before.json" move --translate 0.5,0,0
+    layer move --translate 0.5,0,0 -i "$paste" -o "$dir/after.json"
+    same "$dir/after.json" "$dir/before.json" "options after move"
+    layer -i "$paste" rename plates dishes -o "$dir/renamed.json"
+    layer -i "$paste" -o "$dir/renamed_before.json" rename plates dishes
+    same "$dir/renamed.json" "$dir/renamed_before.json" "-o after rename"
+    ;;
+  list_json)
+    layer -i "$paste" list --json
+    python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+assert [l["name"] for l in d["layers"]] == ["layer0", "plates"], d["layers"]
+assert d["active_layer"] == 1 and d["active_view"] == "main", d
+assert d["clipboard"] is not None and d["views"][0]["width"] == 160, d
+' <"$scratch/stdout" || { show "$scratch" >&2; fail "list --json: not the expected JSON"; }
+    layer list -i "$paste" --json
+    python3 -c 'import json, sys; json.load(sys.stdin)' <"$scratch/stdout" || fail "list -i --json"
     ;;
   *) fail "unknown case $case" ;;
 esac

@@ -18,7 +18,8 @@
 #                     leaves fewer painted pixels
 #   eraser_ops        an --ops file that paints a stroke and then erases it gives the input
 #                     state's bytes (from the unpainted and from a painted state)
-#   ops_and_cmdline   the same box via --box, --ops and --stencil (of its selection PNG) gives
+#   ops_and_cmdline   the same box via --box, --ops and --mask (of its selection PNG; also as
+#                     --stencil, its deprecated spelling, which warns once) gives
 #                     the same bytes, also through pipes; a stroke likewise; --eyedrop inside a
 #                     painted box then a stroke elsewhere paints the picked color (whatever
 #                     --color says), wherever --eyedrop stands on the command line, and the
@@ -29,7 +30,7 @@
 #                     the outline leaks far beyond
 #   deterministic     the same paint and relight commands twice give the same bytes (state,
 #                     --save-canvas, --save-normals), and LP_NUM_THREADS=1 the same
-#   inputs_unchanged  the -i state, the scene's files, the --ops file and the --stencil/--mask
+#   inputs_unchanged  the -i state, the scene's files, the --ops file and the --mask
 #                     image keep their md5sums after paints, erases, relights and failed runs,
 #                     and a failed run leaves an existing output as it was
 #   stats             --stats prints one JSON line on stderr (ibr-paint: selected_pixels,
@@ -309,8 +310,14 @@ case $case in
     printf '[{"op": "box", "box": [%s], "color": "%s"}]\n' "$box" "$green" >"$dir/box_ops.json"
     paint -i "$views" --ops "$dir/box_ops.json" -o "$dir/ops.json"
     same "$dir/ops.json" "$dir/box.json" "--ops box vs --box"
-    paint -i "$views" --stencil paint/box.png --color "$green" -o "$dir/stencil.json"
-    same "$dir/stencil.json" "$dir/box.json" "--stencil of the box's selection vs --box"
+    paint -i "$views" --mask paint/box.png --color "$green" -o "$dir/mask.json"
+    same "$dir/mask.json" "$dir/box.json" "--mask of the box's selection vs --box"
+    # --stencil, the old spelling of --mask: the same state, and one warning line.
+    "$ibr_paint" -s "$scene" -i "$views" --stencil paint/box.png --color "$green" \
+      -o "$dir/stencil.json" 2>"$scratch/stencil.err" || fail "ibr-paint --stencil failed"
+    same "$dir/stencil.json" "$dir/box.json" "--stencil vs --box"
+    [[ $(<"$scratch/stencil.err") == "ibr-paint: warning: --stencil is deprecated; use --mask" ]] ||
+      fail "--stencil: stderr $(<"$scratch/stencil.err")"
     # Standard input and output.
     "$ibr_paint" -s "$scene" -i "$views" --ops - -o "$dir/ops_stdin.json" <"$dir/box_ops.json" ||
       fail "ibr-paint --ops - failed"
@@ -411,7 +418,7 @@ case $case in
     md5sum -- "${files[@]}" >"$scratch/before"
     wait_next_second
     paint -i "$dir/in.json" --ops "$dir/ops.json" --box "$box" -o "$dir/p.json"
-    paint -i "$dir/in.json" --stencil "$dir/box.png" -o "$dir/p2.json"
+    paint -i "$dir/in.json" --mask "$dir/box.png" -o "$dir/p2.json"
     paint -i "$dir/p.json" --erase-paint --mask "$dir/box.png" -o "$dir/e.json"
     relight -i "$dir/in.json" --add --direction 0,1,0 --mask "$dir/box.png" -o "$dir/l.json"
     relight -i "$dir/in.json" --subtract --direction-from 80,60 --stroke "40,60;120,60" -o "$dir/l2.json"

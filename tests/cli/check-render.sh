@@ -20,6 +20,12 @@
 #                          mode M); the EXR runs straddle a second, so a time stamp shows
 #   threads M              LP_NUM_THREADS=1 and the default thread count give the same PNG
 #                          and the same EXR (time stamps masked), mode M
+#   size                   --size WxH gives a WxH image, the same bytes as --width W --height H;
+#                          with --magnify, the magnified image's size
+#   from_ref               --from-ref ref0 renders like the state's main view (ref0's camera),
+#                          --from-ref 1 like --from-ref ref1, at ref1's size; a point-mode
+#                          self-view of ref1 alone has ref1's own color bytes at every pixel it
+#                          covers (alpha 255), and covers most of the image
 #   keeps_output           failed renders leave an existing output file as it was
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
@@ -117,6 +123,79 @@ case $case in
     expect_png "$dir/t1.png" 160 120
     if cmp -s "$dir/ss.png" "$dir/t1.png"; then fail "--supersample 2 ... and --threshold 1 gave the same image"; fi
     render -o "$dir/default_cam.png"   # without --camera: the first component's camera
+    ;;
+  size)
+    render -o "$dir/s.png" --size 64x40
+    expect_png "$dir/s.png" 64 40
+    render -o "$dir/wh.png" --width 64 --height 40
+    cmp -- "$dir/s.png" "$dir/wh.png" >&2 || fail "--size 64x40 vs --width 64 --height 40"
+    render -o "$dir/mag.png" --magnify 80,60 --size 50x30
+    expect_png "$dir/mag.png" 50 30
+    ;;
+  from_ref)
+    # Without --camera (render() passes one): the binary itself.
+    ref() {
+      run_capture "$scratch" "$ibr_render" -s "$scene" "$@"
+      expect_rc 0 "$scratch" "ibr-render $*"
+      [[ ! -s $scratch/stdout && ! -s $scratch/stderr ]] || { show "$scratch" >&2; fail "ibr-render $*: printed"; }
+    }
+    ref -o "$dir/main.png"
+    ref -o "$dir/ref0.png" --from-ref ref0
+    cmp -- "$dir/ref0.png" "$dir/main.png" >&2 || fail "--from-ref ref0 vs the main view (ref0's camera)"
+    ref -o "$dir/ref1.png" --from-ref ref1
+    ref -o "$dir/one.png" --from-ref 1
+    cmp -- "$dir/one.png" "$dir/ref1.png" >&2 || fail "--from-ref 1 vs --from-ref ref1"
+    if cmp -s -- "$dir/ref1.png" "$dir/ref0.png"; then fail "--from-ref ref1 rendered like ref0"; fi
+    ref -o "$dir/self.png" --from-ref ref1 --mode point --disable ref0
+    expect_png "$dir/self.png" 160 120
+    color=$(sed -nE 's/.*"color": *"([^"]*ref1[^"]*)".*/\1/p' "$scene" | head -n 1)
+    [[ -n $color ]] || fail "$scene: no color file for ref1"
+    python3 - "$dir/self.png" "$(dirname -- "$scene")/$color" <<'PY' || fail "--from-ref ref1 point self-view: not ref1's pixels"
+import struct, sys, zlib
+
+def read_png(path):  # 8-bit, not interlaced: (width, height, channels, rows)
+    d = open(path, "rb").read()
+    i, idat = 8, b""
+    while i < len(d):
+        (n,) = struct.unpack(">I", d[i : i + 4])
+        t, c = d[i + 4 : i + 8], d[i + 8 : i + 8 + n]
+        i += 12 + n
+        if t == b"IHDR":
+            w, h, bits, ctype, _, _, lace = struct.unpack(">IIBBBBB", c)
+        elif t == b"IDAT":
+            idat += c
+    assert bits == 8 and lace == 0, (path, bits, lace)
+    ch = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
+    raw, stride, rows, prev, p = zlib.decompress(idat), w * ch, [], bytearray(w * ch), 0
+    for _ in range(h):
+        f, line = raw[p], bytearray(raw[p + 1 : p + 1 + stride])
+        p += 1 + stride
+        for x in range(stride):
+            a = line[x - ch] if x >= ch else 0
+            b, c = prev[x], (prev[x - ch] if x >= ch else 0)
+            if f == 1: line[x] = (line[x] + a) & 255
+            elif f == 2: line[x] = (line[x] + b) & 255
+            elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
+            elif f == 4:
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(line)
+        prev = line
+    return w, h, ch, rows
+
+w, h, ch, out = read_png(sys.argv[1])
+rw, rh, rch, ref = read_png(sys.argv[2])
+assert (w, h) == (rw, rh) and ch == 4 and rch >= 3, (w, h, ch, rw, rh, rch)
+covered = bad = 0
+for y in range(h):
+    for x in range(w):
+        px = out[y][4 * x : 4 * x + 4]
+        if px[3] != 255: continue
+        covered += 1
+        bad += px[:3] != ref[y][rch * x : rch * x + 3]
+print(covered, bad, file=sys.stderr)
+sys.exit(0 if bad == 0 and covered > w * h // 2 else 1)
+PY
     ;;
   economy_disable)
     render -o "$dir/all.png" --stats

@@ -14,6 +14,9 @@
 #            both; the two orbits differ; reset brings side back to main's camera
 #   reset    pan (of the active view, main) then reset: the views of the initial state
 #            (edit/copy.json's, which a cut does not change)
+#   anywhere -o, -i, --view after the subcommand give the bytes of before it; --view 1,
+#            activate 1 and remove 0 address the views by index
+#   list_json list --json is JSON (python3): names, indices, sizes, eye, the active one
 #   render   ibr-render --view side of a copy of main renders like main; after orbiting
 #            side, --view side differs and main (the active view) still renders as before;
 #            with side active, ibr-render without --view renders side
@@ -153,6 +156,33 @@ case $case in
     view -i "$dir/o.json" -o "$dir/active.json" activate side
     render -i "$dir/active.json" -o "$dir/active.png"
     same "$dir/active.png" "$dir/side.png" "side active, no --view vs --view side"
+    ;;
+  anywhere)
+    # The tool's own options after the subcommand; views by index.
+    view -o "$dir/before.json" add side --from main
+    view add side --from main -o "$dir/after.json"
+    same "$dir/after.json" "$dir/before.json" "-o after add"
+    view -i "$dir/before.json" -o "$dir/name.json" --view side pan 0.1,0.2
+    view pan 0.1,0.2 -i "$dir/before.json" --view 1 -o "$dir/index.json"
+    same "$dir/index.json" "$dir/name.json" "pan of --view 1 vs --view side"
+    view -i "$dir/before.json" -o "$dir/act_name.json" activate side
+    view -i "$dir/before.json" -o "$dir/act_index.json" activate 1
+    same "$dir/act_index.json" "$dir/act_name.json" "activate 1 vs activate side"
+    view -i "$dir/before.json" -o "$dir/rm_index.json" remove 0
+    views_are "$dir/rm_index.json" side
+    ;;
+  list_json)
+    view -o "$dir/a.json" add side --from main
+    view -i "$dir/a.json" -o "$dir/b.json" activate side
+    view -i "$dir/b.json" list --json
+    python3 -c '
+import json, sys
+v = json.load(sys.stdin)
+assert [x["name"] for x in v] == ["main", "side"], v
+assert [x["index"] for x in v] == [0, 1] and [x["active"] for x in v] == [False, True], v
+assert (v[0]["width"], v[0]["height"]) == (160, 120), v
+assert all(abs(a - b) < 1e-9 for a, b in zip(v[0]["eye"], [0, 1.75, 1.85])), v
+' <"$scratch/stdout" || { show "$scratch" >&2; fail "list --json: not the expected JSON"; }
     ;;
   *) fail "unknown case $case" ;;
 esac

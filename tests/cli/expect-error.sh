@@ -8,6 +8,8 @@
 #   - nothing is printed on stdout;
 #   - OUTPUT (the path the command was asked to write; "-" for none) does not exist
 #     afterwards, and its folder holds no temporary file ".*.tmp*".
+# An argument "@EMPTY@" in COMMAND ARGS is passed as the empty string (CMake drops empty
+# list elements, so a test cannot spell "" itself).
 # --fresh DIR empties (or creates) DIR before running, so each test starts from a clean
 # output folder. With IBR_ERRORS_LOG set, a passing case appends "NAME<TAB>CODE<TAB>LINE" to
 # that file (NAME = DIR's last component; scripts/errors-doc).
@@ -43,7 +45,12 @@ fi
 # (Few processes: every tool start already costs ~0.2 s.)
 scratch=${TMPDIR:-/tmp}/ibr-cli-expect-error.$$
 trap 'rm -f -- "$scratch.stdout" "$scratch.stderr"' EXIT
-"$@" >"$scratch.stdout" 2>"$scratch.stderr" </dev/null
+command=()
+for a in "$@"; do
+  [[ $a == @EMPTY@ ]] && a=
+  command+=("$a")
+done
+"${command[@]}" >"$scratch.stdout" 2>"$scratch.stderr" </dev/null
 rc=$?
 IFS= read -r -d '' stderr_text <"$scratch.stderr"
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "edit/classify.hpp"
+#include "edit/view_ops.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr::tool {
@@ -32,7 +33,7 @@ inline Result<std::unique_ptr<ShownView>> open_and_render(const std::string& sce
   auto s = std::make_unique<ShownView>();
   IBR_TRY(work, open_workspace(scene_path, state_path));
   s->work = std::move(work);
-  IBR_TRY(v, find_view(s->work.state, view));
+  IBR_TRY(v, find_view_by(s->work.state, view));
   s->view = v;
   IBR_TRY(list, load_draw_list(s->work.scenes, s->work.state));
   s->list = std::move(list);
