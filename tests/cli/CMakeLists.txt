@@ -525,6 +525,12 @@ foreach(case manage moves reset render anywhere list_json)
   ibr_cli_test(view.${case} check-view.sh $<TARGET_FILE:ibr-view> $<TARGET_FILE:ibr-render>
                ${case})
 endforeach()
+# The options every tool shares: --stats, -q, -v; --json listings (docs/cli.md).
+ibr_cli_test(conventions.stats check-conventions.sh stats $<TARGET_FILE:ibr-paste>
+             $<TARGET_FILE:ibr-layer> $<TARGET_FILE:ibr-view> $<TARGET_FILE:ibr-import>
+             $<TARGET_FILE:ibr-skin>)
+ibr_cli_test(conventions.json check-conventions.sh json $<TARGET_FILE:ibr-synth>
+             $<TARGET_FILE:ibr-scene>)
 foreach(mode state_text state_json state_sheet)
   ibr_cli_test(info.${mode} check-info.sh $<TARGET_FILE:ibr-info> ${mode})
 endforeach()
