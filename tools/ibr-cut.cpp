@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
   app.add_option("--view", view,
-                 "display view the selection is drawn in (default: the active one)");
+                 "display view the selection is drawn in (name or index; default: the active one)");
   select.add_to(app);
   app.add_flag("--copy", copy, "copy to the clipboard; the active layer keeps its pixels");
   app.add_flag("--more", more, "add to the clipboard instead of replacing it");

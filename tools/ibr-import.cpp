@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   auto* t = app.add_option("--transform", transform,
                            "explicit placement: 16 numbers (spaces or commas between), row-major "
                            "world_from_object (base world from the imported world)");
-  app.add_option("--view", view, "display view for --place view (default: the active one)");
+  app.add_option("--view", view,
+                 "display view for --place view (name or index; default: the active one)");
   app.add_flag("--keep-layers", keep_layers,
                "one new layer per imported layer (default: one layer for the whole import)");
   ibr::tool::Report report(tool);

@@ -31,8 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout); not for list");
-  app.add_option("--view", view,
-                 "display view whose axes a move is typed in (default: the active one)");
+  app.add_option(
+      "--view", view,
+      "display view whose axes a move is typed in (name or index; default: the active one)");
   std::string which, name, translate, rotate, pivot = "centroid", about, onoff;
   std::vector<std::string> several;
   double factor = 1;

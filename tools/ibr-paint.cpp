@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
-  app.add_option("--view", view, "display view painted in (default: the active one)");
+  app.add_option("--view", view,
+                 "display view painted in (name or index; default: the active one)");
   app.add_option("--color", color_text,
                  "paint color: #rrggbb (sRGB) or r,g,b (linear floats); default #ff0000");
   app.add_option("--brush", brush, "brush diameter in display pixels (default 15)");

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
-  app.add_option("--view", view, "display view lit in (default: the active one)");
+  app.add_option("--view", view, "display view lit in (name or index; default: the active one)");
   app.add_flag("--add", add, "add light");
   app.add_flag("--subtract", subtract, "remove light");
   app.add_option("--light-color", light_text,

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> disabled;
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("--view", view, "display view of the state (default: its active view)");
+  app.add_option("--view", view,
+                 "display view of the state (name or index; default: its active view)");
   app.add_option("--camera", camera_path,
                  "display camera file (a camera object plus width and height); default: the "
                  "first component's camera");

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   app.add_option("-s,--scene", scene_path, "scene manifest")->required();
   app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
   app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
-  app.add_option("--view", view, "display view the scalpel is drawn in (default: the active one)");
+  app.add_option("--view", view,
+                 "display view the scalpel is drawn in (name or index; default: the active one)");
   auto* t = app.add_option("--threshold", threshold,
                            "the Threshold lever in (0, 1]: drop quads whose edges run this close "
                            "to the reference ray (cosine); 1 keeps every quad");

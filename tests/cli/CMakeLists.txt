@@ -67,6 +67,13 @@ foreach(tool ibr-layer ibr-view)
   ibr_cli_test(${short}.man_subcommands check-man-subcommands.sh $<TARGET_FILE:${tool}>
                ${PROJECT_SOURCE_DIR}/man/${tool}.1)
 endforeach()
+# docs/cli.md, the consistency table: options and defaults as every --help prints them.
+set(ibr_cli_doc_tools)
+foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste ibr-layer ibr-skin
+             ibr-view ibr-import ibr-paint ibr-relight)
+  list(APPEND ibr_cli_doc_tools $<TARGET_FILE:${tool}>)
+endforeach()
+ibr_cli_test(cli_doc check-cli-doc.sh ${PROJECT_SOURCE_DIR}/docs/cli.md ${ibr_cli_doc_tools})
 ibr_cli_test(man.groff check-man-groff.sh ${PROJECT_SOURCE_DIR}/man)
 set_tests_properties(cli.man.groff PROPERTIES SKIP_RETURN_CODE 77)
 # docs/errors.md (scripts/errors-doc) lists every error test below.
