@@ -27,7 +27,7 @@ if(IBR_SANITIZE)
 endif()
 
 find_package(PkgConfig REQUIRED)
-# find_package(OpenImageIO CONFIG) breaks the generate step on Debian 12 (see DESIGN §10).
+# find_package(OpenImageIO CONFIG) breaks the generate step on Debian 12 (see docs/design.md §10).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)  # the ibr_oiio plugin only
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 # OpenGL: headers only. lib/gl loads libOSMesa or libEGL with dlopen when the first context

@@ -1,4 +1,4 @@
-// bench-warp: the core of point mode and of classification (DESIGN §4): warp and depth-test
+// bench-warp: the core of point mode and of classification (docs/design.md §4): warp and depth-test
 // 3 reference images of SIZE x SIZE into a SIZE x SIZE depth buffer on the CPU.
 // Prints one JSON object with the median over REPEATS runs of each variant, all measured in
 // the same process so their ratios are meaningful on a noisy machine:

@@ -73,7 +73,7 @@ endif()
 
 add_library(ibr_scene STATIC scene/scene.cpp scene/import_transforms.cpp
                              scene/import_colmap.cpp scene/import_list.cpp
-                             scene/describe.cpp scene/fingerprint.cpp)
+                             scene/describe.cpp scene/fingerprint.cpp scene/check_json.cpp)
 target_link_libraries(ibr_scene PUBLIC ibr_warp)
 
 add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp state/check.cpp
@@ -84,12 +84,16 @@ add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/points.cp
                               render/scene_render.cpp render/normals.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 
-# Edit operations: classification, cut / copy / paste, layers, views, painting.
-add_library(ibr_edit STATIC edit/classify.cpp edit/cut.cpp edit/layers.cpp
-                            edit/import.cpp edit/paint.cpp)
+# Edit operations: classification, cut / copy / paste, layers, views, painting, and the
+# tools' operations (view_ops, paint_op, relight_op, extent: each tool's main parses its
+# command line and calls one of these).
+add_library(ibr_edit STATIC edit/classify.cpp edit/cut.cpp edit/layers.cpp edit/import.cpp
+                            edit/paint.cpp edit/view_ops.cpp edit/paint_op.cpp edit/relight_op.cpp
+                            edit/extent.cpp)
 target_link_libraries(ibr_edit PUBLIC ibr_render ibr_raster)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp
                              synth/scenes.cpp synth/synth.cpp synth/raster.cpp synth/write.cpp)
 target_link_libraries(ibr_synth PUBLIC ibr_warp ibr_gl)
+

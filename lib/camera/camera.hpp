@@ -36,7 +36,7 @@ struct LookAt {
   glm::dvec3 eye, target, up;
   double fov_deg = 60.0;  // horizontal, in (0, 180)
 };
-// thesis §4.5 / DESIGN §4: du = normalize(dir x up), dv = normalize(dir x du), n = du x dv.
+// thesis §4.5 / docs/design.md §4: du = normalize(dir x up), dv = normalize(dir x du), n = du x dv.
 Result<Camera> camera_from_look_at(const LookAt& la, int width, int height);
 
 enum class CameraAxes { kOpenCV, kOpenGL };  // +x right,+y down,+z fwd | +x right,+y up,-z fwd
@@ -48,7 +48,7 @@ struct Pinhole {
 // eyep = t, P = R_cv * K^-1 with R_cv = R (opencv) or R * diag(1,-1,-1) (opengl).
 Result<Camera> camera_from_pinhole(const Pinhole& ph, int width, int height);
 
-// Parses one camera object (exactly one form; DESIGN §5.1). `field` locates it in messages.
+// Parses one camera object (exactly one form; docs/design.md §5.1). `field` locates it in messages.
 // Throws ErrorException (parser-internal use; see core/result.hpp).
 Camera parse_camera(const JsonField& field, int width, int height);
 

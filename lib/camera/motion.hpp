@@ -1,4 +1,4 @@
-// Camera motions: the camera tool's moves of a display view (thesis §3.7, DESIGN §6.5) and the
+// Camera motions: the camera tool's moves of a display view (thesis §3.7, docs/design.md §6.5) and the
 // hand tool's world motions built in a camera's axes (thesis §3.12). Motions are in the
 // camera's own axes (camera_axes: +x right, +y down, +z forward); world units and degrees.
 #pragma once

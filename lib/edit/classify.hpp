@@ -1,4 +1,4 @@
-// Classification (thesis §5.3.3, DESIGN §6.3), the core of every edit: which reference pixels
+// Classification (thesis §5.3.3, docs/design.md §6.3), the core of every edit: which reference pixels
 // of the active layer a display-space selection hits. The display view is rendered (all
 // visible layers, the state's mode) for its z-buffer; every on-pixel of the active layer's
 // sublayers is warped into the display, and it is a hit when it lands in a selected pixel

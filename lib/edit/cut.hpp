@@ -1,4 +1,4 @@
-// Cut, copy, more and paste (thesis §5.3–5.7, DESIGN §6.4), as changes of a State's masks.
+// Cut, copy, more and paste (thesis §5.3–5.7, docs/design.md §6.4), as changes of a State's masks.
 #pragma once
 
 #include <string>

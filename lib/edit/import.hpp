@@ -1,4 +1,4 @@
-// Import (thesis §5.10-5.11, DESIGN §6.7): another scene, or an edited scene (its state),
+// Import (thesis §5.10-5.11, docs/design.md §6.7): another scene, or an edited scene (its state),
 // becomes part of this one. Its components are appended (each scene and component once:
 // importing one scene twice shares its pixels, image-based clip art), every existing sublayer
 // and the clipboard gain all-off masks for them, and the import becomes a new layer placed by

@@ -1,4 +1,4 @@
-// Layer operations (thesis §3.5, §3.7, §3.12, §5.8, §5.9, §6.1; DESIGN §6.4-6.5): address,
+// Layer operations (thesis §3.5, §3.7, §3.12, §5.8, §5.9, §6.1; docs/design.md §6.4-6.5): address,
 // activate, combine, delete, rename, and the hand tool: move and scale a layer with motion
 // typed in a display camera's axes, applied to the sublayer transforms so that every display
 // view sees the same 3D motion.

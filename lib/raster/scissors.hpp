@@ -1,5 +1,5 @@
 // Intelligent scissors: E. N. Mortensen, W. A. Barrett, "Intelligent Scissors for Image
-// Composition", SIGGRAPH 1995 (thesis §5.1, DESIGN §6.2). Least-cost 8-connected paths between
+// Composition", SIGGRAPH 1995 (thesis §5.1, docs/design.md §6.2). Least-cost 8-connected paths between
 // consecutive seed points over a cost that is low on edges, closed back to the first seed; the
 // selection is the closed path and its inside.
 #pragma once

@@ -1,4 +1,4 @@
-// Selections in display space (thesis §5.1, DESIGN §6.2): a mask over the display view's
+// Selections in display space (thesis §5.1, docs/design.md §6.2): a mask over the display view's
 // pixels, the union of any number of shapes. Coordinates are display pixels in the frame of
 // core/conventions.hpp; a pixel is selected when its center (i + 0.5, j + 0.5) is inside.
 #pragma once

@@ -1,4 +1,4 @@
-// Rendering reference images from any display camera (thesis §4.5-4.7, §5.3.5; DESIGN §6.1):
+// Rendering reference images from any display camera (thesis §4.5-4.7, §5.3.5; docs/design.md §6.1):
 // every on-pixel of every drawn component is warped (warp/warp.hpp) into the display and
 // drawn as a point, as the edges of its pixel-quad triangles (line mode) or as those
 // triangles with interpolated colors (triangle mode), with a z-buffer.

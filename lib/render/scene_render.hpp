@@ -1,5 +1,5 @@
 // Rendering a scene and an edit state (state/state.hpp) from a display camera: the state's
-// draw list (layers, sublayers, masks, transforms), loading only what is drawn (DESIGN §7);
+// draw list (layers, sublayers, masks, transforms), loading only what is drawn (docs/design.md §7);
 // writing the result; the mask sheet of ibr-info.
 #pragma once
 
@@ -27,14 +27,14 @@ struct SceneRender {
   SceneRenderStats stats;
 };
 
-// What a state draws (DESIGN §6.1): for every visible layer (all, or only the active one with
+// What a state draws (docs/design.md §6.1): for every visible layer (all, or only the active one with
 // show_only_active) and sublayer, every component whose mask there is not "none" and that is
 // neither disabled (the state's list or `disabled`) nor skipped, with the mask decoded.
 // Sublayers of a component with equal transforms are drawn as one item, the union of their
 // masks (so a cut pasted back without a move leaves no seam); such an item's layer is the
 // lowest of theirs. With dim_inactive, inactive layers' items are drawn at kDimFactor of
 // their color (and not merged with the active layer's). Components drawn by no item are not read
-// from disk (DESIGN §7). `items` point into this object and into the scene, which must outlive
+// from disk (docs/design.md §7). `items` point into this object and into the scene, which must outlive
 // them.
 struct DrawList {
   std::vector<ComponentData> data;  // loaded components

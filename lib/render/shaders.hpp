@@ -6,7 +6,7 @@ namespace ibr::shaders {
 
 // Line and triangle modes (point mode runs on the CPU, points.hpp). Positions arrive in
 // display pixel coordinates, warped in double on the CPU, so no large world coordinate ever
-// reaches the GPU (DESIGN §10) and the CPU's culling sees exactly what the GPU draws.
+// reaches the GPU (docs/design.md §10) and the CPU's culling sees exactly what the GPU draws.
 inline constexpr const char* kWarpVertex = R"(#version 450 core
 // Per vertex = per reference pixel: its display position (x, y continuous pixels, z display
 // depth; computed in double on the CPU by warp_positions) and linear color. The pixel index

@@ -39,7 +39,7 @@ struct ComponentFingerprint {
   // JSON (file names lexically normalized).
   std::map<std::string, std::string> fields;
   // The files' identity, "<bytes>:<16 hex XXH64 of the bytes>"; empty when not read (the
-  // component was skipped: DESIGN §7, what is not drawn is not read).
+  // component was skipped: docs/design.md §7, what is not drawn is not read).
   std::string color, depth;
   bool operator==(const ComponentFingerprint&) const = default;
 };

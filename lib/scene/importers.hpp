@@ -1,4 +1,4 @@
-// Converters from other scene descriptions to an ibr manifest (DESIGN §5.1): nerfstudio /
+// Converters from other scene descriptions to an ibr manifest (docs/design.md §5.1): nerfstudio /
 // instant-ngp transforms.json, COLMAP text models plus depth maps, and the thesis' own list
 // of (image, depth/camera EXR) pairs. Each returns the manifest document, with file paths
 // written relative to `out_manifest`'s folder, and validated by scene_from_json (so an

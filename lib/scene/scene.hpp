@@ -1,4 +1,4 @@
-// Scene manifests (DESIGN §5.1): parsing, validation against the image headers, and loading
+// Scene manifests (docs/design.md §5.1): parsing, validation against the image headers, and loading
 // a component's pixels on demand. A manifest is never modified by any tool.
 #pragma once
 
@@ -47,7 +47,7 @@ struct Scene {
 // Parses and validates a manifest: fields and types, unique component names, camera forms
 // and their validity, that every referenced file opens as an image, that color and depth
 // sizes agree and that a named depth channel exists. Reads image headers only, and none of
-// the components named in `skip` (DESIGN §7: what is not drawn is not read); those are
+// the components named in `skip` (docs/design.md §7: what is not drawn is not read); those are
 // marked `skipped` and their files are never opened. The fingerprint reads every other
 // referenced file once (its bytes hashed; a few ms per megabyte).
 Result<Scene> load_scene(const std::filesystem::path& manifest,

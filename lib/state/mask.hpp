@@ -1,4 +1,4 @@
-// Per-reference-pixel masks (DESIGN §2, §5.2): one on/off byte per pixel in memory, run-length
+// Per-reference-pixel masks (docs/design.md §2, §5.2): one on/off byte per pixel in memory, run-length
 // encoded in state files so that a state grows with the edits, not with the pixel count.
 //
 // Text form: "all" (every pixel on), "none" (every pixel off), or "rle:" + base64 (RFC 4648,

@@ -1,4 +1,4 @@
-// Paint colors (thesis §6.2.2-6.2.4: the color array beside each mask's bit array; DESIGN §5.2,
+// Paint colors (thesis §6.2.2-6.2.4: the color array beside each mask's bit array; docs/design.md §5.2,
 // §6.8): per sublayer and component, a linear RGB color for the painted reference pixels only,
 // so a state grows with the paint, not with the pixel count. A painted pixel draws with its
 // paint color instead of the reference color; erasing paint brings the reference color back.

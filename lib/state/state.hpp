@@ -1,4 +1,4 @@
-// The edit state (DESIGN §5.2; layout in docs/state.md): what every editing tool reads and
+// The edit state (docs/design.md §5.2; layout in docs/state.md): what every editing tool reads and
 // writes. One self-contained JSON document: the scenes it was made from (with fingerprints),
 // the components in use, layers -> sublayers -> per-component masks and a world_from_object
 // transform, display views, the active layer and view, the clipboard and render settings.
@@ -121,7 +121,7 @@ Result<State> read_state(const std::filesystem::path& path, const Scene& base);
 Status write_state(const std::filesystem::path& path, const State& state);
 
 // The component names of scene `scene` that no layer or clipboard sublayer has on, or that are
-// disabled: what a tool never needs to open (DESIGN §7).
+// disabled: what a tool never needs to open (docs/design.md §7).
 std::set<std::string> unused_components(const State& state, std::uint32_t scene,
                                         const std::set<std::string>& disabled);
 

@@ -1,5 +1,5 @@
 // Rasterizing synthetic meshes for ground truth (see raster.hpp). Positions reach the GPU
-// relative to the camera eye, composed in double on the CPU (DESIGN §10).
+// relative to the camera eye, composed in double on the CPU (docs/design.md §10).
 #include "synth/raster.hpp"
 
 #include <cstdio>

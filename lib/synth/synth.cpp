@@ -1,5 +1,5 @@
 // ibr-synth's public interface (synth.hpp): the scene table, object removal, and the
-// reference views, whose cameras cycle through the three manifest forms of DESIGN §5.1
+// reference views, whose cameras cycle through the three manifest forms of docs/design.md §5.1
 // (look-at, pinhole in OpenCV or OpenGL axes, thesis eyep+P) while all describing the same
 // intended look-at camera.
 #include "synth/synth.hpp"

@@ -40,7 +40,7 @@ struct Object {
 };
 
 // A reference view of a synthetic scene: the camera as a manifest camera object (one of the
-// DESIGN §5.1 forms, so the scenes exercise all of them) and the depth kind it is stored in.
+// docs/design.md §5.1 forms, so the scenes exercise all of them) and the depth kind it is stored in.
 struct View {
   std::string name;  // "ref0", ...
   Json camera;       // {"look_at": ...} | {"pinhole": ...} | {"eyep": ..., "P": ...}
@@ -62,7 +62,7 @@ const std::vector<std::string>& scene_names();
 Result<Scene> make_scene(const std::string& name);
 
 // `count` reference views of the scene at width x height, spread around its front, cycling
-// camera forms and depth kinds (DESIGN §5.1) as documented per scene.
+// camera forms and depth kinds (docs/design.md §5.1) as documented per scene.
 std::vector<View> reference_views(const std::string& scene, int count, int width, int height);
 
 // Removes the triangles of the named object (ground truth "--without OBJECT"); an unknown

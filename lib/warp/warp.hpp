@@ -1,4 +1,4 @@
-// McMillan & Bishop 3D image warping, as in the thesis §4.5 (with DESIGN §4's corrections).
+// McMillan & Bishop 3D image warping, as in the thesis §4.5 (with docs/design.md §4's corrections).
 //   L. McMillan, G. Bishop, "Plenoptic Modeling: An Image-Based Rendering System",
 //   SIGGRAPH 1995; L. McMillan, "An Image-Based Approach to Three-Dimensional Computer
 //   Graphics", PhD thesis, UNC 1997.

@@ -111,7 +111,7 @@ top() {
   sed -n -E "s/^  \"$2\": (.*[^,]),?\$/\\1/p" "$1"
 }
 # mask_runs TEXT: the run lengths of an "rle:" mask, one a line, alternating off and on,
-# starting with off (DESIGN §5.2: base64 of LEB128 varints).
+# starting with off (docs/design.md §5.2: base64 of LEB128 varints).
 mask_runs() {
   local enc=${1#rle:} v=0 sh=0 x
   while ((${#enc} % 4)); do enc+='='; done

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # check-keeps-output.sh IBR_SCENE IBR_INFO   (run in the fixture folder)
-# A failed command leaves an existing output file as it was (DESIGN §5.3): a conversion and
+# A failed command leaves an existing output file as it was (docs/design.md §5.3): a conversion and
 # a contact sheet that fail do not replace or truncate the file they were asked to write.
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"

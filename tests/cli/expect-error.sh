@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # expect-error.sh [--code N] [--fresh DIR] TOOL REGEX OUTPUT -- COMMAND [ARGS...]
 #
-# Runs COMMAND and checks the error contract of DESIGN §9 / §5.3:
+# Runs COMMAND and checks the error contract of docs/design.md §9 / §5.3:
 #   - the exit status is N (default 1; 2 for usage errors);
 #   - stderr is exactly one line, starting with "TOOL: error: " and matching the extended
 #     regular expression REGEX (POSIX ERE, bash =~);
 #   - nothing is printed on stdout;
 #   - OUTPUT (the path the command was asked to write; "-" for none) does not exist
 #     afterwards, and its folder holds no temporary file ".*.tmp*".
+# An argument "@EMPTY@" in COMMAND ARGS is passed as the empty string (CMake drops empty
+# list elements, so a test cannot spell "" itself).
 # --fresh DIR empties (or creates) DIR before running, so each test starts from a clean
 # output folder. With IBR_ERRORS_LOG set, a passing case appends "NAME<TAB>CODE<TAB>LINE" to
 # that file (NAME = DIR's last component; scripts/errors-doc).
@@ -43,7 +45,12 @@ fi
 # (Few processes: every tool start already costs ~0.2 s.)
 scratch=${TMPDIR:-/tmp}/ibr-cli-expect-error.$$
 trap 'rm -f -- "$scratch.stdout" "$scratch.stderr"' EXIT
-"$@" >"$scratch.stdout" 2>"$scratch.stderr" </dev/null
+command=()
+for a in "$@"; do
+  [[ $a == @EMPTY@ ]] && a=
+  command+=("$a")
+done
+"${command[@]}" >"$scratch.stdout" 2>"$scratch.stderr" </dev/null
 rc=$?
 IFS= read -r -d '' stderr_text <"$scratch.stderr"
 

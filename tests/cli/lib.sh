@@ -124,7 +124,7 @@ json_int() {
   grep -oE "\"$2\": *-?[0-9]+" -- "$1" | head -n 1 | grep -oE -- '-?[0-9]+$'
 }
 
-# --- reading ibr states (DESIGN §5.2; sorted keys, 2-space indentation: top-level keys at 2
+# --- reading ibr states (docs/design.md §5.2; sorted keys, 2-space indentation: top-level keys at 2
 # spaces, a layer or view object at 4) with sed only --------------------------------------
 # state_section FILE KEY: the lines of the top-level member KEY (a multi-line value with its
 # closing line).
@@ -182,7 +182,7 @@ state_masks() {
   grep -o -E '"[^"]+":"(all|none|rle:[^"]*)"' <<<"$part" | sed -E 's/^"([^"]+)":"(.*)"$/\1 \2/'
 }
 # mask_count TEXT NPIX: the number of on-pixels of a mask ("all", "none" or "rle:": base64 of
-# LEB128 varint run lengths, alternating off and on, starting with off; DESIGN §5.2).
+# LEB128 varint run lengths, alternating off and on, starting with off; docs/design.md §5.2).
 mask_count() {
   local enc v=0 sh=0 x on=0 n=0
   case $1 in

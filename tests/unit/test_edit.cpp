@@ -401,7 +401,7 @@ TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
   EXPECT_GE(double(other_pixels), 0.98 * double(other_pixels_uncut));
 }
 
-// DESIGN §5.2 / the issue: a 4 x 1024^2 scene's state after a plate cut stays under 64 KB.
+// docs/design.md §5.2 / the issue: a 4 x 1024^2 scene's state after a plate cut stays under 64 KB.
 TEST(EditSize, PlateCutStateOfAFourMegapixelSceneIsSmall) {
   const fs::path dir = testdata::scratch("edit/dining1024");
   ASSERT_TRUE(synth::write_scene("dining", dir, 4, 1024, 1024));
@@ -435,7 +435,7 @@ TEST(HandTool, ThousandSmallRotationsAndTheirInversesReturnToIdentity) {
   std::mt19937 rng(3);
   std::vector<glm::dmat4> steps;
   glm::dmat4 m(1.0);
-  m[3] = glm::dvec4(1e5, -2.0, 3.0, 1.0);  // start far from the origin, as DESIGN §8 asks
+  m[3] = glm::dvec4(1e5, -2.0, 3.0, 1.0);  // start far from the origin, as docs/design.md §8 asks
   const glm::dmat4 start = m;
   const char axes[3] = {'x', 'y', 'z'};
   for (int k = 0; k < 1000; ++k) {

@@ -1,6 +1,6 @@
 // Editing II (import, thesis §5.10-5.11) on ibr-synth scenes: placement by the display view,
 // edited scenes keeping their edits, imports of imports, shared components, economy, and the
-// DESIGN §8 hard cases (a scene 1e5 units away, a scene in mm).
+// docs/design.md §8 hard cases (a scene 1e5 units away, a scene in mm).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -324,7 +324,7 @@ TEST_F(ImportTest, EveryEditWorksOnImportedComponents) {
   EXPECT_EQ(sheet->width, 5 * 36 + 4);
 }
 
-// DESIGN §8: the same teapot 1e5 units away, or in mm, renders the same once placed.
+// docs/design.md §8: the same teapot 1e5 units away, or in mm, renders the same once placed.
 TEST_F(ImportTest, FarAndMillimetreScenesRenderTheSame) {
   const Workspace pot = open(teapot());
   const fs::path far = transformed_copy(pot.scenes[0], "far.json", 1.0, {1e5, -2e5, 1e5}, "m");

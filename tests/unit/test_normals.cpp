@@ -1,6 +1,6 @@
 // normals_from_z (thesis §6.3.1) against closed-form z-buffers: planes facing the camera,
 // tilted and grazing, a sphere, a sphere in front of a plane (the threshold at silhouettes),
-// holes, borders, a scene 1e5 units from the origin (DESIGN §8), thread-count independence.
+// holes, borders, a scene 1e5 units from the origin (docs/design.md §8), thread-count independence.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -297,7 +297,7 @@ TEST(Normals, GrazingPlaneAndFarFromTheOrigin) {
   EXPECT_EQ(e.missing, 0u);
   EXPECT_LE(e.max, 0.1);
 
-  // Camera and geometry 1e5 units away (DESIGN §8): the same normals.
+  // Camera and geometry 1e5 units away (docs/design.md §8): the same normals.
   const Grazing far = grazing({1e5, -4e4, 1e5});
   const NormalMap mf = normals_from_z(far.truth.z, far.cam);
   const Errors ef = errors(mf, far.truth);

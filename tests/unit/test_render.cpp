@@ -1,5 +1,5 @@
 // The renderer against its own references and closed-form scenes: exact point-mode
-// self-views, triangle-mode PSNR, skins, AOVs and economy counters, DESIGN §8 hard cases.
+// self-views, triangle-mode PSNR, skins, AOVs and economy counters, docs/design.md §8 hard cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -162,7 +162,7 @@ TEST_F(RenderTest, SkinTestDropsQuadsAcrossDepthJumps) {
   EXPECT_LT(drop.triangles_skin, drop.triangles_built / 10);
 }
 
-// DESIGN §8: the scene 1e5 units from the origin and/or in millimetres renders the same
+// docs/design.md §8: the scene 1e5 units from the origin and/or in millimetres renders the same
 // image. One reference: same coverage, PSNR >= 60 dB (float rounding of the interpolation
 // only). Two overlapping references: where both see a surface the z-test between them may
 // go either way (their samples of the same surface tie within float precision), so: same

@@ -1,4 +1,4 @@
-// The warp of thesis §4.5 against closed-form geometry, and the DESIGN §8 hard cases.
+// The warp of thesis §4.5 against closed-form geometry, and the docs/design.md §8 hard cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +18,7 @@ Camera make(const LookAt& la, int w = 96, int h = 72) {
   return *c;
 }
 
-// The four camera forms of DESIGN §5.1 for one look-at view, parsed from JSON.
+// The four camera forms of docs/design.md §5.1 for one look-at view, parsed from JSON.
 Camera as_form(const Camera& c, int form) {
   Json j;
   if (form == 0) return c;
@@ -92,7 +92,7 @@ TEST(Warp, MatchesAnalyticProjectionAcrossCameraForms) {
   }
 }
 
-// DESIGN §8: the scene moved 1e5 units away and expressed in mm gives the same pixel
+// docs/design.md §8: the scene moved 1e5 units away and expressed in mm gives the same pixel
 // positions (1e-4 px).
 TEST(Warp, OffsetAndUnitScaleGiveSamePixelPositions) {
   struct Frame {

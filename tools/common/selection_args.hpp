@@ -1,5 +1,5 @@
 // The display-space selection options shared by ibr-cut, ibr-paint --erase-paint and
-// ibr-relight (DESIGN §9): --box, --ellipse, --polygon (repeatable), --mask, --scissors
+// ibr-relight (docs/design.md §9): --box, --ellipse, --polygon (repeatable), --mask, --scissors
 // (repeatable), unioned. Shapes are parsed before any file is read, so malformed syntax is a
 // usage error; a shape wholly outside the view is an error naming the view.
 #pragma once

@@ -1,5 +1,5 @@
 // What every ibr tool's main shares: the error line, exit codes, CLI11 setup.
-//   exit 0 ok, 1 failure (bad data, I/O), 2 usage (DESIGN §9).
+//   exit 0 ok, 1 failure (bad data, I/O), 2 usage (docs/design.md §9).
 #pragma once
 
 #include <unistd.h>
@@ -93,7 +93,7 @@ inline int parse(CLI::App& app, int argc, char** argv) {
   return -1;
 }
 
-// --version, and --max-image-mb (DESIGN §10: bound what untrusted headers may ask for).
+// --version, and --max-image-mb (docs/design.md §10: bound what untrusted headers may ask for).
 inline void add_version(CLI::App& app) {
   app.set_version_flag("--version", kVersion);
   app.add_option("--max-image-mb", max_image_mb_option(),
