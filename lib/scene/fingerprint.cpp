@@ -140,13 +140,19 @@ std::string canonical_json(const Json& v) {
   if (v.is_object()) {  // nlohmann::json keeps object keys sorted
     std::string s = "{";
     for (const auto& [key, value] : v.items()) {
-      s += (s.size() > 1 ? "," : "") + Json(key).dump() + ":" + canonical_json(value);
+      if (s.size() > 1) s += ',';
+      s += Json(key).dump();
+      s += ':';
+      s += canonical_json(value);
     }
     return s + "}";
   }
   if (v.is_array()) {
     std::string s = "[";
-    for (std::size_t k = 0; k < v.size(); ++k) s += (k ? "," : "") + canonical_json(v[k]);
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (k) s += ',';
+      s += canonical_json(v[k]);
+    }
     return s + "]";
   }
   if (v.is_number()) {
