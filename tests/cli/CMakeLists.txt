@@ -76,6 +76,8 @@ endforeach()
 ibr_cli_test(cli_doc check-cli-doc.sh ${PROJECT_SOURCE_DIR}/docs/cli.md ${ibr_cli_doc_tools})
 ibr_cli_test(man.groff check-man-groff.sh ${PROJECT_SOURCE_DIR}/man)
 set_tests_properties(cli.man.groff PROPERTIES SKIP_RETURN_CODE 77)
+# Every ```sh block of README runs as written, in order, in one fresh folder.
+ibr_cli_test(readme check-readme.sh $<TARGET_FILE_DIR:ibr-render> ${PROJECT_SOURCE_DIR}/README.md)
 # docs/errors.md (scripts/errors-doc) lists every error test below.
 ibr_cli_test(errors_doc check-errors-doc.sh ${CMAKE_CTEST_COMMAND} ${CMAKE_BINARY_DIR}
              ${PROJECT_SOURCE_DIR}/docs/errors.md)

@@ -38,7 +38,7 @@ for b in "${blocks[@]}"; do
   status=$?
   if [[ $status -ne 0 ]]; then
     tail -n 20 "$scratch/out" | sed 's/^/| /' >&2
-    fail "README.md:$line: the block exits $status: $(head -n 1 "$b")"
+    fail "$(basename -- "$readme"):$line: the block exits $status: $(head -n 1 "$b")"
   fi
   ran=$((ran + 1))
 done
