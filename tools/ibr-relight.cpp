@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
     return usage("give --stroke or a selection (--box, --ellipse, --polygon, --mask, --scissors)");
   if (std::string e = select.parse(); !e.empty()) return usage(e);
   ibr::RelightRequest request;
+  request.direction_from_where = "--direction-from", request.stroke_where = "--stroke";
   for (const auto& t : strokes) {
     auto v = ibr::parse_points("--stroke", t, 1);
     if (!v) return usage(v.error().message);

@@ -128,6 +128,8 @@ int main(int argc, char** argv) {
                                   std::set<std::string>(disabled.begin(), disabled.end()));
   if (!work) return ibr::tool::report(tool, work.error());
   const ibr::State& state = work->state;
+  if (auto c = ibr::check_component_names(state, disabled); !c)
+    return ibr::tool::report(tool, ibr::fail_with("--disable", c.error()).error());
   // The state's render settings, unless given here.
   if (!app.count("--mode")) s.mode = state.render.mode;
   if (!app.count("--threshold")) threshold = state.render.skin_threshold;

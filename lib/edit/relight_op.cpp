@@ -35,10 +35,10 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
   if (request.direction_from) {
     const glm::dvec2 p = *request.direction_from;
     if (!(p.x >= 0 && p.x < cam.width && p.y >= 0 && p.y < cam.height))
-      return fail("--direction-from " + xy_text(p) + " is outside the display view");
+      return fail(request.direction_from_where + " " + xy_text(p) + " is outside the display view");
     const glm::vec3 n = out.normals.n[std::size_t(p.y) * cam.width + std::size_t(p.x)];
     if (n == glm::vec3(0.f))
-      return fail("--direction-from " + xy_text(p) + " is a hole: no surface there");
+      return fail(request.direction_from_where + " " + xy_text(p) + " is a hole: no surface there");
     light.direction = glm::normalize(glm::dvec3(n));
   }
   // Each stroke (or the selection) lights the pixels it touches once; strokes compound.
@@ -46,9 +46,10 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
   std::vector<Selection> regions;
   if (request.selection) regions.push_back(*request.selection);
   for (const auto& xy : request.strokes) {
-    if (auto s = check_stroke(xy, request.brush); !s) return fail("--stroke: " + s.error().message);
+    if (auto s = check_stroke(xy, request.brush); !s)
+      return fail_with(request.stroke_where, s.error());
     if (outside({cam.width, cam.height, {}}, xy)) {
-      return fail("--stroke lies outside the " + std::to_string(cam.width) + "x" +
+      return fail(request.stroke_where + " lies outside the " + std::to_string(cam.width) + "x" +
                   std::to_string(cam.height) + " display view \"" + view.name + "\"");
     }
     regions.push_back(

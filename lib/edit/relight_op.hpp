@@ -1,10 +1,11 @@
-// Re-lighting a display view as one library call (thesis §6.3, docs/design.md §6.9): normals from the
-// display's z-buffer, the light direction (given, or the normal at a clicked pixel), and the
+// Re-lighting a display view as one library call (thesis §6.3, docs/design.md §6.9): normals from
+// the display's z-buffer, the light direction (given, or the normal at a clicked pixel), and the
 // light applied once per stroke (strokes compound) or once over a selection (edit/paint.hpp's
 // apply_light). ibr-relight parses its command line and calls relight_view.
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "edit/classify.hpp"
@@ -19,7 +20,9 @@ struct RelightRequest {
   Light light;  // its direction is used unless direction_from is given
   // d = the display normal at this display pixel (x, y), which must be on a surface.
   std::optional<glm::dvec2> direction_from;
-  std::vector<std::vector<double>> strokes;           // display polylines x0, y0, x1, y1, ...
+  std::vector<std::vector<double>> strokes;  // display polylines x0, y0, x1, y1, ...
+  // What errors call direction_from and a stroke (a tool names its options: "--stroke").
+  std::string direction_from_where = "direction point", stroke_where = "stroke";
   double brush = kDefaultBrush;                       // stroke diameter in display pixels
   std::optional<Selection> selection;                 // lit once, before the strokes
   double tolerance = kDefaultTolerance;               // of a hit (edit/classify.hpp)

@@ -10,19 +10,23 @@
 
 namespace ibr {
 
-Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
-                                const std::vector<std::string>& disabled) {
-  std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
-  for (const std::string& name : disabled) {
+Status check_component_names(const State& state, const std::vector<std::string>& names) {
+  for (const std::string& name : names) {
     bool known = false;
     for (const ComponentRef& c : state.components) known = known || c.name == name;
-    if (!known) {
-      std::string names;
-      for (const ComponentRef& c : state.components) names += (names.empty() ? "" : ", ") + c.name;
-      return fail("--disable: no component named \"" + name + "\" (components: " + names + ")");
-    }
-    off.insert(name);
+    if (known) continue;
+    std::string all;
+    for (const ComponentRef& c : state.components) all += (all.empty() ? "" : ", ") + c.name;
+    return fail("no component named \"" + name + "\" (components: " + all + ")");
   }
+  return {};
+}
+
+Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
+                                const std::vector<std::string>& disabled) {
+  IBR_CHECK(check_component_names(state, disabled));
+  std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
+  off.insert(disabled.begin(), disabled.end());
   // Group (component, transform) -> sublayers, in first-seen order.
   struct Group {
     std::size_t component;

@@ -27,15 +27,15 @@ struct SceneRender {
   SceneRenderStats stats;
 };
 
-// What a state draws (docs/design.md §6.1): for every visible layer (all, or only the active one with
-// show_only_active) and sublayer, every component whose mask there is not "none" and that is
+// What a state draws (docs/design.md §6.1): for every visible layer (all, or only the active one
+// with show_only_active) and sublayer, every component whose mask there is not "none" and that is
 // neither disabled (the state's list or `disabled`) nor skipped, with the mask decoded.
 // Sublayers of a component with equal transforms are drawn as one item, the union of their
 // masks (so a cut pasted back without a move leaves no seam); such an item's layer is the
 // lowest of theirs. With dim_inactive, inactive layers' items are drawn at kDimFactor of
 // their color (and not merged with the active layer's). Components drawn by no item are not read
-// from disk (docs/design.md §7). `items` point into this object and into the scene, which must outlive
-// them.
+// from disk (docs/design.md §7). `items` point into this object and into the scene, which must
+// outlive them.
 struct DrawList {
   std::vector<ComponentData> data;  // loaded components
   std::vector<Mask> masks;          // decoded masks the items point to
@@ -43,8 +43,13 @@ struct DrawList {
   std::vector<DrawItem> items;
   std::uint64_t pixels_warped = 0;  // valid, on pixels of the items
 };
+// Refuses a name in `names` that is no component of `state`: `no component named "x"
+// (components: a, b)`; the caller prefixes where the names came from.
+Status check_component_names(const State& state, const std::vector<std::string>& names);
+
 // `scenes[k]` is the loaded scene of state.scenes[k] (state/workspace.hpp); the single-scene
 // forms are for states without imports. Items' `component` is the state component index.
+// Unknown names in `disabled` are check_component_names' error.
 Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled = {});
 inline Result<DrawList> load_draw_list(const Scene& scene, const State& state,
