@@ -49,7 +49,8 @@ struct Pinhole {
 Result<Camera> camera_from_pinhole(const Pinhole& ph, int width, int height);
 
 // Parses one camera object (exactly one form; docs/design.md §5.1). `field` locates it in messages.
-// Throws ErrorException (parser-internal use; see core/result.hpp).
+// Throws ErrorException: a building block for parsers, which catch it at their boundary
+// (core/result.hpp); everything else calls camera_from_json.
 Camera parse_camera(const JsonField& field, int width, int height);
 
 // Result-returning form of parse_camera for a whole document node.

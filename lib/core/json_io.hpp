@@ -40,8 +40,9 @@ std::string dump_json(const Json& j);
 bool is_utf8(std::string_view s);
 
 // Typed, checked access into a parsed document. Every failure throws ErrorException with
-// "<source>: <path>: <what>" (for use inside parsers that convert to Result at their API
-// boundary, see core/result.hpp). `path` is the JSON path, e.g. components[2].camera.
+// "<source>: <path>: <what>": a building block for parsers, which catch it and return a
+// Result at their boundary (core/result.hpp); tools never use it. `path` is the JSON path, e.g.
+// components[2].camera.
 class JsonField {
  public:
   JsonField(const Json& node, std::string source, std::string path)

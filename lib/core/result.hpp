@@ -1,7 +1,12 @@
 // ibr's one error model (after OpenImageIO's): every public library function that can fail
 // returns Result<T>, which holds either the value or an Error with a one-line, user-facing
-// message naming the file, field or position at fault. The library never prints, never
-// exits and lets no exception escape a public function. Tools print the message as
+// message naming the file, field or position at fault. The library never prints and never
+// exits. No exception escapes a Result-returning function: the three parser building blocks
+// that throw ErrorException (below) by design, JsonField (core/json_io.hpp), parse_camera
+// (camera/camera.hpp) and fingerprint_from_json (scene/fingerprint.hpp), are called only
+// inside the public parsers (camera_from_json, read_camera_file, parse_state, read_state,
+// scene_from_json, load_scene, parse_paint_ops, read_paint_ops, ...), which catch it at their
+// boundary. Tools call the Result-returning forms. They print the message as
 // "<tool>: error: <message>" and exit 1.
 #pragma once
 
@@ -29,8 +34,8 @@ inline std::unexpected<Error> fail_with(const std::string& context, const Error&
   return fail(context + ": " + e.message);
 }
 
-// Internal unwinding aid for deep parsers: .cpp files may throw ErrorException and catch it
-// at their public function's boundary, turning it into a Result. It never leaves lib/.
+// Internal unwinding aid for deep parsers: they throw ErrorException and the public parser
+// that calls them catches it at its boundary, turning it into a Result. It never leaves lib/.
 struct ErrorException {
   Error error;
 };

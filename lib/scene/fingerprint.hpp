@@ -84,7 +84,8 @@ SceneFingerprint merge_fingerprints(const SceneFingerprint& recorded,
 // The state's form: {"fields": {...}, "components": [{"name", "fields", "color", "depth"}]}
 // (file ids omitted when empty). A legacy fingerprint is its "fnv1a64:..." string.
 Json fingerprint_to_json(const SceneFingerprint& fp);
-// Parses either form; throws the field's error (JsonField) on a malformed one.
+// Parses either form; throws the field's error (JsonField) on a malformed one: a building
+// block for parse_state, which catches it (core/result.hpp).
 SceneFingerprint fingerprint_from_json(const JsonField& f);
 
 }  // namespace ibr
