@@ -1,5 +1,5 @@
-// ibr-view: the camera tool and the display views of a state (thesis §3.7, docs/design.md §6.5). The
-// operations are edit/view_ops.hpp's; this main parses and validates the command line.
+// ibr-view: the camera tool and the display views of a state (thesis §3.7, docs/design.md §6.5).
+// The operations are edit/view_ops.hpp's; this main parses and validates the command line.
 #include <iostream>
 
 #include "common/report_args.hpp"
@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   if (save->parsed()) {  // a camera file: ibr-render --camera, ibr-synth --render, view add
     auto k = ibr::find_view_index(state, view);
     if (!k) return fail(k.error());
-    const std::string text = ibr::dump_json(ibr::camera_file_json(state.views[*k].camera));
+    const std::string text = ibr::dump_json(ibr::sized_camera_to_json(state.views[*k].camera));
     if (auto w = ibr::write_file_atomic(output, text); !w) return fail(w.error());
     report.stage("write");
     report.counters["views"] = state.views.size();

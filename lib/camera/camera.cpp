@@ -215,17 +215,20 @@ Result<Camera> camera_from_json(const Json& j, int width, int height, const std:
   }
 }
 
+Camera parse_sized_camera(const JsonField& f) {
+  f.require_object();
+  long long w = f.at("width").integer(), h = f.at("height").integer();
+  if (w <= 0 || h <= 0 || w > 65536 || h > 65536) {
+    f.error("width and height must be in 1..65536, got " + std::to_string(w) + "x" +
+            std::to_string(h));
+  }
+  return parse_camera(f, static_cast<int>(w), static_cast<int>(h));
+}
+
 Result<Camera> read_camera_file(const std::filesystem::path& path) {
   IBR_TRY(j, read_json_file(path));
   try {
-    JsonField f(j, path.string(), "");
-    f.require_object();
-    long long w = f.at("width").integer(), h = f.at("height").integer();
-    if (w <= 0 || h <= 0 || w > 65536 || h > 65536) {
-      f.error("width and height must be in 1..65536, got " + std::to_string(w) + "x" +
-              std::to_string(h));
-    }
-    return parse_camera(f, static_cast<int>(w), static_cast<int>(h));
+    return parse_sized_camera(JsonField(j, path.string(), ""));
   } catch (const ErrorException& e) {
     return std::unexpected(e.error);
   }
@@ -233,6 +236,13 @@ Result<Camera> read_camera_file(const std::filesystem::path& path) {
 
 Json camera_to_json(const Camera& c) {
   return Json{{"eyep", {c.eyep.x, c.eyep.y, c.eyep.z}}, {"P", rows_of(c.P)}};
+}
+
+Json sized_camera_to_json(const Camera& c) {
+  Json cam = camera_to_json(c);
+  cam["width"] = c.width;
+  cam["height"] = c.height;
+  return cam;
 }
 
 }  // namespace ibr

@@ -56,11 +56,18 @@ Camera parse_camera(const JsonField& field, int width, int height);
 // Result-returning form of parse_camera for a whole document node.
 Result<Camera> camera_from_json(const Json& j, int width, int height, const std::string& source);
 
-// A stand-alone camera file: one camera object plus "width" and "height".
+// A camera with its size, as a camera file and a state's view hold it: one camera object
+// plus integer "width" and "height" in 1..65536. Throws like parse_camera.
+Camera parse_sized_camera(const JsonField& field);
+
+// A stand-alone camera file: parse_sized_camera of the file's document.
 Result<Camera> read_camera_file(const std::filesystem::path& path);
 
 // The thesis form {"eyep": [...], "P": [rows]} (canonical P); exact round trip in double.
 Json camera_to_json(const Camera& c);
+// camera_to_json plus "width" and "height": what parse_sized_camera reads (camera files,
+// ibr-view's export, a state's views).
+Json sized_camera_to_json(const Camera& c);
 
 // Row-major JSON helpers shared with the importers.
 glm::dmat3 mat3_from_rows(const std::vector<std::vector<double>>& rows);

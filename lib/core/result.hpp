@@ -3,10 +3,10 @@
 // message naming the file, field or position at fault. The library never prints and never
 // exits. No exception escapes a Result-returning function: the three parser building blocks
 // that throw ErrorException (below) by design, JsonField (core/json_io.hpp), parse_camera
-// (camera/camera.hpp) and fingerprint_from_json (scene/fingerprint.hpp), are called only
-// inside the public parsers (camera_from_json, read_camera_file, parse_state, read_state,
-// scene_from_json, load_scene, parse_paint_ops, read_paint_ops, ...), which catch it at their
-// boundary. Tools call the Result-returning forms. They print the message as
+// (camera/camera.hpp, and parse_sized_camera) and fingerprint_from_json (scene/fingerprint.hpp),
+// are called only inside the public parsers (camera_from_json, read_camera_file, parse_state,
+// read_state, scene_from_json, load_scene, parse_paint_ops, read_paint_ops, ...), which catch it at
+// their boundary. Tools call the Result-returning forms. They print the message as
 // "<tool>: error: <message>" and exit 1.
 #pragma once
 

@@ -195,11 +195,4 @@ Result<Camera> reference_camera(std::span<const Scene> scenes, const std::string
   return fail("no reference \"" + which + "\" (components: " + known + ")");
 }
 
-Json camera_file_json(const Camera& camera) {
-  Json cam = camera_to_json(camera);
-  cam["width"] = camera.width;
-  cam["height"] = camera.height;
-  return cam;
-}
-
 }  // namespace ibr

@@ -58,7 +58,4 @@ std::string views_text(const State& state);
 // order, or an index (all digits) into the first scene's components.
 Result<Camera> reference_camera(std::span<const Scene> scenes, const std::string& which);
 
-// A camera file's JSON (camera object plus width, height): ibr-view export.
-Json camera_file_json(const Camera& camera);
-
 }  // namespace ibr

@@ -83,10 +83,7 @@ Json state_to_json(const State& s, const std::filesystem::path& folder) {
     layers.push_back({{"name", l.name}, {"sublayers", subs}});
   }
   for (const DisplayView& v : s.views) {
-    Json cam = camera_to_json(v.camera);
-    cam["width"] = v.camera.width;
-    cam["height"] = v.camera.height;
-    views.push_back({{"name", v.name}, {"camera", cam}});
+    views.push_back({{"name", v.name}, {"camera", sized_camera_to_json(v.camera)}});
   }
   Json clip = nullptr;
   if (s.clipboard) {
@@ -180,11 +177,7 @@ Result<State> parse_state(const Json& j, const std::string& source,
       f.allow_only({"name", "camera"});
       DisplayView v;
       v.name = f.at("name").nonempty_string();
-      JsonField cam = f.at("camera");
-      long long w = cam.at("width").integer(), h = cam.at("height").integer();
-      if (w <= 0 || h <= 0 || w > 65536 || h > 65536)
-        cam.error("width and height must be in 1..65536");
-      v.camera = parse_camera(cam, int(w), int(h));
+      v.camera = parse_sized_camera(f.at("camera"));
       s.views.push_back(std::move(v));
     }
     s.active_view = root.at("active_view").nonempty_string();

@@ -150,5 +150,27 @@ TEST(Camera, ThesisJsonRoundTripIsExact) {
   EXPECT_LT(rel_diff(*c, *back), 1e-15);
 }
 
+// The camera-with-size object (camera files, ibr-view's export, a state's views): written by
+// sized_camera_to_json, read back with its size by parse_sized_camera; bad sizes refused.
+TEST(Camera, SizedCameraJsonRoundTripsWithItsSize) {
+  auto c = camera_from_look_at(testdata::view(1), 321, 123);
+  ASSERT_TRUE(c);
+  const Json j = Json::parse(sized_camera_to_json(*c).dump());
+  EXPECT_EQ(j.at("width"), 321);
+  EXPECT_EQ(j.at("height"), 123);
+  const Camera back = parse_sized_camera(JsonField(j, "c.json", ""));
+  EXPECT_EQ(back.width, 321);
+  EXPECT_EQ(back.height, 123);
+  EXPECT_LT(rel_diff(*c, back), 1e-15);
+  Json bad = j;
+  bad["width"] = 0;
+  try {
+    (void)parse_sized_camera(JsonField(bad, "c.json", ""));
+    ADD_FAILURE() << "a zero width was accepted";
+  } catch (const ErrorException& e) {
+    EXPECT_EQ(e.error.message, "c.json: width and height must be in 1..65536, got 0x123");
+  }
+}
+
 }  // namespace
 }  // namespace ibr
