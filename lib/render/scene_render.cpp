@@ -4,6 +4,7 @@
 #include <set>
 #include <thread>
 
+#include "core/thumbnails.hpp"
 #include "core/timer.hpp"
 #include "render/points.hpp"
 #include "state/workspace.hpp"
@@ -160,36 +161,23 @@ Result<Image> mask_sheet(std::span<const Scene> scenes, const State& state, int 
   for (const Layer& l : state.layers) rows.push_back(&l.sublayers);
   if (state.clipboard && !state.clipboard->sublayers.empty())
     rows.push_back(&state.clipboard->sublayers);
-  const int cols = int(state.components.size()), gap = 4, cell = thumb + gap;
-  Image sheet(cols * cell + gap, int(rows.size()) * cell + gap, 3, 0.05f);
+  const int cols = int(state.components.size());
+  Image sheet = thumbnail_sheet(cols, int(rows.size()), thumb);
   for (int c = 0; c < cols; ++c) {
     const ComponentRef& cr = state.components[c];
     IBR_TRY(img, read_color_image(component_info(scenes, state, c).color_path));
     const glm::vec3 hue = component_hue(std::uint32_t(c));
-    const double s = std::max(1.0, std::max(img.width, img.height) / double(thumb));
-    const int tw = std::max(1, int(img.width / s)), th = std::max(1, int(img.height / s));
     for (std::size_t r = 0; r < rows.size(); ++r) {
       Mask on(std::size_t(cr.width) * cr.height, 0);
       for (const Sublayer& sub : *rows[r]) {
         IBR_TRY(m, decode_mask(sub.masks[c], cr.width, cr.height));
         for (std::size_t p = 0; p < on.size(); ++p) on[p] |= m[p];
       }
-      const int ox = gap + c * cell + (thumb - tw) / 2, oy = gap + int(r) * cell + (thumb - th) / 2;
-      for (int y = 0; y < th; ++y) {
-        const int y0 = int(y * s), y1 = std::max(y0 + 1, std::min(img.height, int((y + 1) * s)));
-        for (int x = 0; x < tw; ++x) {
-          const int x0 = int(x * s), x1 = std::max(x0 + 1, std::min(img.width, int((x + 1) * s)));
-          double sum[3] = {0, 0, 0};
-          for (int j = y0; j < y1; ++j) {
-            for (int i = x0; i < x1; ++i) {
-              if (!on[std::size_t(j) * img.width + i]) continue;
-              for (int ch = 0; ch < 3; ++ch) sum[ch] += 0.5 * img.at(i, j, ch) + 0.5 * hue[ch];
-            }
-          }
-          const double n = double(x1 - x0) * (y1 - y0);
-          for (int ch = 0; ch < 3; ++ch) sheet.at(ox + x, oy + y, ch) = float(sum[ch] / n);
-        }
-      }
+      // Off pixels count in the mean as black.
+      draw_thumbnail(sheet, thumb, c, int(r), img.width, img.height, [&](int i, int j, int ch) {
+        if (!on[std::size_t(j) * img.width + i]) return 0.0;
+        return 0.5 * img.at(i, j, ch) + 0.5 * hue[ch];
+      });
     }
   }
   return sheet;

@@ -6,6 +6,7 @@
 
 #include "core/file_io.hpp"
 #include "core/parallel.hpp"
+#include "core/thumbnails.hpp"
 
 namespace ibr {
 
@@ -105,30 +106,13 @@ Result<Image> contact_sheet(const Scene& scene, int thumb) {
   const int n = static_cast<int>(scene.components.size());
   const int cols = static_cast<int>(std::ceil(std::sqrt(double(n))));
   const int rows = (n + cols - 1) / cols;
-  const int gap = 4, cell = thumb + gap;
-  Image sheet(cols * cell + gap, rows * cell + gap, 3, 0.05f);
+  Image sheet = thumbnail_sheet(cols, rows, thumb);
   for (int k = 0; k < n; ++k) {
     const ComponentInfo& info = scene.components[k];
     auto img = read_color_image(info.color_path);
     if (!img) return fail_with(scene.manifest_path.string() + ": " + info.name, img.error());
-    // Box filter: each thumbnail pixel averages the source pixels whose centers fall in it.
-    double s = std::max(1.0, std::max(img->width, img->height) / double(thumb));
-    int tw = std::max(1, int(img->width / s)), th = std::max(1, int(img->height / s));
-    int ox = gap + (k % cols) * cell + (thumb - tw) / 2,
-        oy = gap + (k / cols) * cell + (thumb - th) / 2;
-    for (int y = 0; y < th; ++y) {
-      int y0 = int(y * s), y1 = std::max(y0 + 1, std::min(img->height, int((y + 1) * s)));
-      for (int x = 0; x < tw; ++x) {
-        int x0 = int(x * s), x1 = std::max(x0 + 1, std::min(img->width, int((x + 1) * s)));
-        for (int c = 0; c < 3; ++c) {
-          double sum = 0;
-          for (int j = y0; j < y1; ++j) {
-            for (int i = x0; i < x1; ++i) sum += img->at(i, j, c);
-          }
-          sheet.at(ox + x, oy + y, c) = float(sum / ((x1 - x0) * (y1 - y0)));
-        }
-      }
-    }
+    draw_thumbnail(sheet, thumb, k % cols, k / cols, img->width, img->height,
+                   [&](int i, int j, int c) { return double(img->at(i, j, c)); });
   }
   return sheet;
 }
