@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
                        std::vector<std::uint8_t>(std::size_t(cam.width) * cam.height, 0)};
     if (ibr::outside(sel, line)) {
       return ibr::tool::report(
-          tool, ibr::Error{"--scalpel lies outside the display view \"" + (*v)->name + "\""});
+          tool, ibr::outside_view_error("--scalpel", cam.width, cam.height, (*v)->name));
     }
     ibr::add_polyline(sel, line);
     auto hits = ibr::classify_view(scenes, state, **v, sel, tolerance);

@@ -48,8 +48,7 @@ Status check_ops_in_view(const std::vector<PaintOp>& ops, const DisplayView& vie
     if (op.kind == PaintOpKind::kEllipse)
       box = {op.xy[0] - op.xy[2], op.xy[1] - op.xy[3], op.xy[0] + op.xy[2], op.xy[1] + op.xy[3]};
     if (outside(bounds, box)) {
-      return fail(op.where + " lies outside the " + std::to_string(bounds.width) + "x" +
-                  std::to_string(bounds.height) + " display view \"" + view.name + "\"");
+      return std::unexpected(outside_view_error(op.where, bounds.width, bounds.height, view.name));
     }
   }
   return {};

@@ -35,7 +35,8 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
   if (request.direction_from) {
     const glm::dvec2 p = *request.direction_from;
     if (!(p.x >= 0 && p.x < cam.width && p.y >= 0 && p.y < cam.height))
-      return fail(request.direction_from_where + " " + xy_text(p) + " is outside the display view");
+      return std::unexpected(outside_view_error(request.direction_from_where + " " + xy_text(p),
+                                                cam.width, cam.height, view.name));
     const glm::vec3 n = out.normals.n[std::size_t(p.y) * cam.width + std::size_t(p.x)];
     if (n == glm::vec3(0.f))
       return fail(request.direction_from_where + " " + xy_text(p) + " is a hole: no surface there");
@@ -49,8 +50,8 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
     if (auto s = check_stroke(xy, request.brush); !s)
       return fail_with(request.stroke_where, s.error());
     if (outside({cam.width, cam.height, {}}, xy)) {
-      return fail(request.stroke_where + " lies outside the " + std::to_string(cam.width) + "x" +
-                  std::to_string(cam.height) + " display view \"" + view.name + "\"");
+      return std::unexpected(
+          outside_view_error(request.stroke_where, cam.width, cam.height, view.name));
     }
     regions.push_back(
         {cam.width, cam.height, stroke_footprint(cam.width, cam.height, xy, request.brush)});

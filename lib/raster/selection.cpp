@@ -120,6 +120,11 @@ bool outside(const Selection& s, const std::vector<double>& xy) {
   return x1 < 0 || y1 < 0 || x0 > s.width || y0 > s.height;
 }
 
+Error outside_view_error(const std::string& what, int width, int height, const std::string& view) {
+  return Error{what + " lies outside the " + std::to_string(width) + "x" + std::to_string(height) +
+               " display view \"" + view + "\""};
+}
+
 Status save_selection(const std::filesystem::path& path, const Selection& s) {
   Image img(s.width, s.height, 1);
   for (std::size_t p = 0; p < s.selected.size(); ++p) img.pixels[p] = s.selected[p] ? 1.f : 0.f;

@@ -40,8 +40,13 @@ void add_polyline(Selection& s, const std::vector<double>& xy);
 Status add_mask_file(Selection& s, const std::filesystem::path& path);
 
 // True when the shape's bounding box misses the display entirely (a likely mistake: the
-// tools refuse it as "outside the display").
+// tools refuse it with outside_view_error).
 bool outside(const Selection& s, const std::vector<double>& xy);
+
+// The one wording of that refusal, for a shape or point `what` (an option name, or one with
+// its value) that misses the width x height display view `view`:
+// `<what> lies outside the 160x120 display view "main"`.
+Error outside_view_error(const std::string& what, int width, int height, const std::string& view);
 
 // Writes the selection as an 8-bit gray PNG (255 = selected).
 Status save_selection(const std::filesystem::path& path, const Selection& s);

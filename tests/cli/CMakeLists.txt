@@ -620,7 +620,7 @@ ibr_cli_skin_error(usage.threshold_above_one 2 [[--threshold must be in \(0, 1.]
                    --threshold 1.5)
 ibr_cli_skin_error(usage.scalpel_one_point 2 [[--scalpel: needs at least 2 points, got 1]]
                    --scalpel 10,60)
-ibr_cli_skin_error(error.scalpel_outside 1 [[--scalpel lies outside the display view "main"]]
+ibr_cli_skin_error(error.scalpel_outside 1 [[--scalpel lies outside the 160x120 display view "main"]]
                    --scalpel 1000,1000$<SEMICOLON>2000,2000)
 
 ibr_cli_view_error(error.unknown_view 1 [[no display view "side" \(views: main\)]]
@@ -915,7 +915,7 @@ ibr_cli_error(relight.usage.no_output ibr-relight 2 [[--output is required]] -
               -s synth/teapot/scene.json --add --direction 0,1,0 --box ${IBR_CLI_BOX})
 ibr_cli_relight_error(error.direction_from_hole 1 [[--direction-from 159,5 is a hole: no surface there]]
                       --view side --add --direction-from 159,5 --box ${IBR_CLI_BOX})
-ibr_cli_relight_error(error.direction_from_outside 1 [[--direction-from 500,5 is outside the display view]]
+ibr_cli_relight_error(error.direction_from_outside 1 [[--direction-from 500,5 lies outside the 160x120 display view "main"]]
                       --add --direction-from 500,5 --box ${IBR_CLI_BOX})
 ibr_cli_relight_error(error.direction_zero 1 [[--direction must be a nonzero, finite vector]]
                       --add --direction 0,0,0 --box ${IBR_CLI_BOX})

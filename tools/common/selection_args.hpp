@@ -65,8 +65,7 @@ struct SelectionArgs {
                   std::vector<std::uint8_t>(std::size_t(cam.width) * cam.height, 0)};
     auto inside = [&](const std::string& what, const std::vector<double>& xy) -> Status {
       if (!outside(sel, xy)) return {};
-      return fail(what + " lies outside the " + std::to_string(cam.width) + "x" +
-                  std::to_string(cam.height) + " display view \"" + view.name + "\"");
+      return std::unexpected(outside_view_error(what, cam.width, cam.height, view.name));
     };
     for (const auto& x : box) {
       IBR_CHECK(inside("--box", x));
