@@ -7,6 +7,7 @@
 #include "common/report_args.hpp"
 #include "common/selection_args.hpp"
 #include "common/shown_view.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
@@ -24,17 +25,13 @@ int main(int argc, char** argv) {
   ibr::tool::SelectionArgs select;
   bool copy = false, more = false, allow_empty = false;
   double tolerance = ibr::kDefaultTolerance;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
-  app.add_option("--view", view,
-                 "display view the selection is drawn in (name or index; default: the active one)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output);
+  ibr::tool::add_view_option(app, view, "the selection is drawn in");
   select.add_to(app);
   app.add_flag("--copy", copy, "copy to the clipboard; the active layer keeps its pixels");
   app.add_flag("--more", more, "add to the clipboard instead of replacing it");
-  app.add_option("--tolerance", tolerance,
-                 "relative depth tolerance of a hit, plus the local depth slope (default 0.01)")
-      ->check(ibr::tool::positive_finite());
+  ibr::tool::add_tolerance_option(app, tolerance);
   app.add_flag("--allow-empty", allow_empty, "an empty selection or no hit is not an error");
   app.add_option("--save-selection", save_path, "write the display-space selection as a PNG");
   ibr::tool::Report report(tool);

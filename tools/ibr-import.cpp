@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "common/report_args.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/import.hpp"
@@ -19,9 +20,8 @@ int main(int argc, char** argv) {
   std::string scene_path, state_path, output, from, from_state, name, place = "view", transform,
                                                                       view;
   bool keep_layers = false;
-  app.add_option("-s,--scene", scene_path, "scene manifest (the base scene)")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output);
   app.add_option("--from", from, "the scene manifest to import")->required();
   app.add_option("--from-state", from_state,
                  "an edited state of --from to import (its layers, with their edits)");
@@ -33,8 +33,7 @@ int main(int argc, char** argv) {
   auto* t = app.add_option("--transform", transform,
                            "explicit placement: 16 numbers (spaces or commas between), row-major "
                            "world_from_object (base world from the imported world)");
-  app.add_option("--view", view,
-                 "display view for --place view (name or index; default: the active one)");
+  ibr::tool::add_view_option(app, view, "for --place view");
   app.add_flag("--keep-layers", keep_layers,
                "one new layer per imported layer (default: one layer for the whole import)");
   ibr::tool::Report report(tool);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/report_args.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/layers.hpp"
@@ -28,12 +29,9 @@ int main(int argc, char** argv) {
   // The tool's own options are accepted before or after the subcommand.
   app.fallthrough();
   std::string scene_path, state_path, output, view;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout); not for list");
-  app.add_option(
-      "--view", view,
-      "display view whose axes a move is typed in (name or index; default: the active one)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output, "list");
+  ibr::tool::add_view_option(app, view, "whose axes a move is typed in");
   std::string which, name, translate, rotate, pivot = "centroid", about, onoff;
   std::vector<std::string> several;
   double factor = 1;

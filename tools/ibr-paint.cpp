@@ -1,11 +1,12 @@
 // ibr-paint: paint on surfaces in display space and commit the paint to every reference pixel
-// seen under it (thesis §6.2, docs/design.md §6.8); --erase-paint removes paint under a selection. The
-// drawing is edit/paint_op.hpp's draw_paint, the commit edit/paint.hpp's.
+// seen under it (thesis §6.2, docs/design.md §6.8); --erase-paint removes paint under a selection.
+// The drawing is edit/paint_op.hpp's draw_paint, the commit edit/paint.hpp's.
 #include <iostream>
 
 #include "common/report_args.hpp"
 #include "common/selection_args.hpp"
 #include "common/shown_view.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
@@ -25,11 +26,9 @@ int main(int argc, char** argv) {
          tolerance = ibr::kDefaultTolerance;
   bool outline = false, erase = false;
   ibr::tool::SelectionArgs select;  // shapes to paint, or with --erase-paint the selection
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
-  app.add_option("--view", view,
-                 "display view painted in (name or index; default: the active one)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output);
+  ibr::tool::add_view_option(app, view, "painted in");
   app.add_option("--color", color_text,
                  "paint color: #rrggbb (sRGB) or r,g,b (linear floats); default #ff0000");
   app.add_option("--brush", brush, "brush diameter in display pixels (default 15)");
@@ -54,9 +53,7 @@ int main(int argc, char** argv) {
                  "or with --erase-paint selected");
   app.add_option("--scissors", select.scissors,
                  "--erase-paint: intelligent scissors through seeds \"x,y;x,y;...\"");
-  app.add_option("--tolerance", tolerance,
-                 "relative depth tolerance of a hit, plus the local depth slope (default 0.01)")
-      ->check(ibr::tool::positive_finite());
+  ibr::tool::add_tolerance_option(app, tolerance);
   app.add_option("--save-canvas", canvas_path, "write the painted display as a PNG");
   ibr::tool::Report report(tool);
   report.add_to(app);

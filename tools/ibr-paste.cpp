@@ -1,6 +1,7 @@
 // ibr-paste: a new layer from the clipboard, with the transforms it was cut with
 // (thesis §5.7, docs/design.md §6.4).
 #include "common/report_args.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/cut.hpp"
@@ -11,9 +12,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Paste the clipboard as a new layer (nothing moves until you move it).", tool};
   ibr::tool::add_version(app);
   std::string scene_path, state_path, output, name;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output);
   app.add_option("--name", name, "name of the new layer (default layerN)");
   ibr::tool::Report report(tool);
   report.add_to(app);

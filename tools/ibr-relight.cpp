@@ -8,6 +8,7 @@
 #include "common/report_args.hpp"
 #include "common/selection_args.hpp"
 #include "common/shown_view.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
@@ -28,10 +29,9 @@ int main(int argc, char** argv) {
          threshold = ibr::kDefaultNormalThreshold, tolerance = ibr::kDefaultTolerance;
   bool add = false, subtract = false;
   ibr::tool::SelectionArgs select;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
-  app.add_option("--view", view, "display view lit in (name or index; default: the active one)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output);
+  ibr::tool::add_view_option(app, view, "lit in");
   app.add_flag("--add", add, "add light");
   app.add_flag("--subtract", subtract, "remove light");
   app.add_option("--light-color", light_text,
@@ -48,9 +48,7 @@ int main(int argc, char** argv) {
   select.add_to(app);
   app.add_option("--normal-threshold", threshold,
                  "normals: skip neighbours farther than this times the depth (default 0.05)");
-  app.add_option("--tolerance", tolerance,
-                 "relative depth tolerance of a hit, plus the local depth slope (default 0.01)")
-      ->check(ibr::tool::positive_finite());
+  ibr::tool::add_tolerance_option(app, tolerance);
   app.add_option("--save-normals", normals_path, "write the display normals as an EXR (x,y,z)");
   ibr::tool::Report report(tool);
   report.add_to(app);

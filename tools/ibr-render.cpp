@@ -7,6 +7,7 @@
 
 #include "camera/framing.hpp"
 #include "common/report_args.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/view_ops.hpp"
@@ -35,10 +36,8 @@ int main(int argc, char** argv) {
   double threshold = ibr::kDefaultSkinThreshold, zoom = 2;
   bool fill_holes = false, shade = false, stats = false;
   std::vector<std::string> disabled;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("--view", view,
-                 "display view of the state (name or index; default: its active view)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_view_option(app, view, "rendered");
   app.add_option("--camera", camera_path,
                  "display camera file (a camera object plus width and height); default: the "
                  "first component's camera");

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "common/report_args.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
@@ -18,18 +19,15 @@ int main(int argc, char** argv) {
   ibr::tool::add_gl_option(app);
   std::string scene_path, state_path, output, view, scalpel;
   double threshold = 0, tolerance = ibr::kDefaultTolerance;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout)")->required();
-  app.add_option("--view", view,
-                 "display view the scalpel is drawn in (name or index; default: the active one)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output);
+  ibr::tool::add_view_option(app, view, "the scalpel is drawn in");
   auto* t = app.add_option("--threshold", threshold,
                            "the Threshold lever in (0, 1]: drop quads whose edges run this close "
                            "to the reference ray (cosine); 1 keeps every quad");
   auto* k = app.add_option("--scalpel", scalpel,
                            "cut along the polyline \"x,y;x,y;...\" (display pixels)");
-  app.add_option("--tolerance", tolerance, "scalpel: relative depth tolerance (default 0.01)")
-      ->check(ibr::tool::positive_finite());
+  ibr::tool::add_tolerance_option(app, tolerance);
   ibr::tool::Report report(tool);
   report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;

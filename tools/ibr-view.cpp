@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "common/report_args.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/view_ops.hpp"
@@ -18,11 +19,9 @@ int main(int argc, char** argv) {
   app.fallthrough();
   std::string scene_path, state_path, output, view, arg, pivot, from, camera_path, name;
   bool as_json = false;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout); not for list");
-  app.add_option("--view", view,
-                 "the display view to move: name or index (default: the active one)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output, "list");
+  ibr::tool::add_view_option(app, view, "to move");
   struct Motion {
     const char* name;
     ibr::ViewMotion motion;
