@@ -1,8 +1,9 @@
-// ibr-view: the camera tool and the display views of a state (thesis §3.7, docs/design.md §6.5). The
-// operations are edit/view_ops.hpp's; this main parses and validates the command line.
+// ibr-view: the camera tool and the display views of a state (thesis §3.7, docs/design.md §6.5).
+// The operations are edit/view_ops.hpp's; this main parses and validates the command line.
 #include <iostream>
 
 #include "common/report_args.hpp"
+#include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "edit/view_ops.hpp"
@@ -18,11 +19,9 @@ int main(int argc, char** argv) {
   app.fallthrough();
   std::string scene_path, state_path, output, view, arg, pivot, from, camera_path, name;
   bool as_json = false;
-  app.add_option("-s,--scene", scene_path, "scene manifest")->required();
-  app.add_option("-i,--state", state_path, "input state ('-' = stdin); default: the initial state");
-  app.add_option("-o,--output", output, "output state ('-' = stdout); not for list");
-  app.add_option("--view", view,
-                 "the display view to move: name or index (default: the active one)");
+  ibr::tool::add_scene_state_options(app, scene_path, state_path);
+  ibr::tool::add_output_state_option(app, output, "list");
+  ibr::tool::add_view_option(app, view, "to move");
   struct Motion {
     const char* name;
     ibr::ViewMotion motion;
@@ -101,7 +100,7 @@ int main(int argc, char** argv) {
   if (save->parsed()) {  // a camera file: ibr-render --camera, ibr-synth --render, view add
     auto k = ibr::find_view_index(state, view);
     if (!k) return fail(k.error());
-    const std::string text = ibr::dump_json(ibr::camera_file_json(state.views[*k].camera));
+    const std::string text = ibr::dump_json(ibr::sized_camera_to_json(state.views[*k].camera));
     if (auto w = ibr::write_file_atomic(output, text); !w) return fail(w.error());
     report.stage("write");
     report.counters["views"] = state.views.size();
