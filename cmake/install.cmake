@@ -82,6 +82,12 @@ set(CMAKE_DL_LIBS_FLAG)
 if(CMAKE_DL_LIBS)
   set(CMAKE_DL_LIBS_FLAG -l${CMAKE_DL_LIBS})
 endif()
+# Libraries built with the sanitizers (IBR_SANITIZE) need their runtimes in every program that
+# links them: the installed package and ibr.pc say so.
+if(IBR_SANITIZE)
+  target_link_options(ibr_core INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+  string(APPEND CMAKE_DL_LIBS_FLAG " -fsanitize=address,undefined")
+endif()
 # The prefix is the one `cmake --install --prefix` is given: ibr.pc is written at install time.
 install(CODE "
   set(CMAKE_INSTALL_LIBDIR \"${CMAKE_INSTALL_LIBDIR}\")
