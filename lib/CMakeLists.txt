@@ -67,7 +67,9 @@ endif()
 if(IBR_SANITIZE AND IBR_HAVE_OSMESA_H)
   pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
   if(OSMESA_FOUND)
-    target_link_libraries(ibr_gl PUBLIC -Wl,--no-as-needed PkgConfig::OSMESA -Wl,--as-needed)
+    # (Installed, the package names the library itself: PkgConfig::OSMESA is the build's.)
+    target_link_libraries(ibr_gl PUBLIC -Wl,--no-as-needed $<BUILD_INTERFACE:PkgConfig::OSMESA>
+                                        $<INSTALL_INTERFACE:OSMesa> -Wl,--as-needed)
   endif()
 endif()
 
