@@ -1,5 +1,4 @@
 // ibr-render: render a scene from a display camera (docs/design.md §6.1, §5.3, §7).
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <set>
@@ -10,6 +9,7 @@
 #include "common/state_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
+#include "core/timer.hpp"
 #include "edit/view_ops.hpp"
 #include "render/scene_render.hpp"
 #include "state/workspace.hpp"
@@ -165,11 +165,10 @@ int main(int argc, char** argv) {
 
   auto r = ibr::render_scene(work->scenes, state, display, s, disabled);
   if (!r) return ibr::tool::report(tool, r.error());
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = ibr::Clock::now();
   if (auto w = ibr::write_render(output, r->result, s.aovs); !w)
     return ibr::tool::report(tool, w.error());
-  r->stats.ms_write =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r->stats.ms_write = ibr::ms_since(t0);
   const ibr::Json j = ibr::stats_json(r->stats);
   for (const auto& [stage, ms] : j["ms"].items()) report.record(stage, ms.get<double>());
   if (stats) std::cerr << j.dump() << "\n";

@@ -2,16 +2,13 @@
 // and the light applied to each.
 #include "edit/relight_op.hpp"
 
-#include <chrono>
 #include <string>
+
+#include "core/timer.hpp"
 
 namespace ibr {
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string xy_text(const glm::dvec2& p) {
   std::string x = std::to_string(p.x), y = std::to_string(p.y);
@@ -28,7 +25,7 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
                                    const RenderResult& shown, const RelightRequest& request) {
   const Camera& cam = view.camera;
   RelightResult out;
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = Clock::now();
   out.normals = normals_from_z(shown.z, cam, request.normal_threshold);
   out.ms_normals = ms_since(t0);
   Light light = request.light;
@@ -43,7 +40,7 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
     light.direction = glm::normalize(glm::dvec3(n));
   }
   // Each stroke (or the selection) lights the pixels it touches once; strokes compound.
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   std::vector<Selection> regions;
   if (request.selection) regions.push_back(*request.selection);
   for (const auto& xy : request.strokes) {
