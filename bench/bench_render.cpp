@@ -3,7 +3,8 @@
 // mode REPEATS times and prints one JSON line per mode with the median total and per-stage
 // milliseconds and the counters.
 // usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]
-//   modes: point line triangle, triangle-nocull (triangle without ViewCull's culling), cut
+//   modes: point line triangle, triangle-nocull (triangle without ViewCull's culling),
+//   triangle-nomerge (triangle without merging planar quads, render/mesh.hpp), cut
 //   (classify the view's central quarter against a triangle z-buffer and cut it), paint (the
 //   ibr-paint work: render the view with its z-buffer, paint a 40 px stroke across it on the
 //   canvas, classify and commit) and relight (render, normals, the same stroke's footprint,
@@ -124,6 +125,7 @@ int main(int argc, char** argv) {
              : m == "line" ? RenderMode::kLine
                            : RenderMode::kTriangle;
     s.cull_empty = m != "triangle-nocull";
+    s.merge_planar = m != "triangle-nomerge";
     std::map<std::string, std::vector<double>> t;
     RenderStats last;
     for (int r = 0; r < repeats; ++r) {

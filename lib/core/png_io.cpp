@@ -306,7 +306,9 @@ inline unsigned quantize(float v, bool srgb, unsigned max) {
 // 8-bit sRGB encoding without a pow per value: threshold[k] is the smallest float that
 // quantize(·, true, 255) maps to k or more (found by bisection over the floats' bit patterns,
 // quantize being monotonic), so the code of v is the number of thresholds <= v — the same
-// byte as quantize gives, for every float (NaN gives 0, as lround's result cast did).
+// byte as quantize gives, for every float (NaN gives 0, as lround's result cast did). The
+// code of the smallest float of v's bucket (its bit pattern's top 16 bits: 1/128 of an
+// octave, at most one code wide on this curve) starts a scan that takes at most two steps.
 class Srgb8Encoder {
  public:
   Srgb8Encoder() {
@@ -319,18 +321,25 @@ class Srgb8Encoder {
       }
       threshold_[k] = std::bit_cast<float>(hi);
     }
+    for (std::uint32_t b = 0; b < kBuckets; ++b) {
+      const float v = std::bit_cast<float>(b << 16);
+      unsigned k = 0;
+      while (k < 255 && threshold_[k + 1] <= v) ++k;
+      bucket_[b] = std::uint8_t(k);
+    }
   }
   unsigned operator()(float v) const {
     if (!(v > 0.f)) return 0;  // also NaN
-    unsigned k = 0;            // the largest k with threshold_[k] <= v (thresholds never decrease)
-    for (unsigned step = 128; step; step >>= 1) {
-      if (threshold_[k + step] <= v) k += step;
-    }
+    if (v >= threshold_[255]) return 255;
+    unsigned k = bucket_[std::bit_cast<std::uint32_t>(v) >> 16];  // v < 1: in the table
+    while (threshold_[k + 1] <= v) ++k;  // k + 1 <= 255, as v < threshold_[255]
     return k;
   }
 
  private:
+  static constexpr std::uint32_t kBuckets = (0x3F800000u >> 16) + 1;  // floats in [0, 1]
   float threshold_[256];
+  std::uint8_t bucket_[kBuckets];
 };
 
 const Srgb8Encoder& srgb8() {
@@ -358,17 +367,22 @@ Result<std::string> encode_png(const Image& image, int bits, int zlib_level, int
     const std::size_t rowbytes = w * nc * (bits / 8);
     std::vector<unsigned char> buf(rowbytes * h);
     std::vector<png_bytep> rows(h);
-    std::vector<unsigned> px(nc);
+    unsigned px[4];
     const Srgb8Encoder& enc = srgb8();
     for (std::size_t y = 0; y < h; ++y) {
       unsigned char* row = rows[y] = buf.data() + y * rowbytes;
       for (std::size_t x = 0; x < w; ++x) {
         const float* v = image.pixels.data() + (y * w + x) * nc;
         for (int c = 0; c < nc; ++c) {
-          px[c] = bits == 8 && c != alpha ? enc(v[c]) : quantize(v[c], c != alpha && !data16, max);
+          if (c == alpha) {  // alpha is mostly exactly 0 or 1: no rounding call for those
+            px[c] = v[c] == 1.f ? max : v[c] == 0.f ? 0 : quantize(v[c], false, max);
+          } else {
+            px[c] = bits == 8 ? enc(v[c]) : quantize(v[c], !data16, max);
+          }
         }
-        if (alpha >= 0 && px[alpha] != 0) {
-          // OpenImageIO 2.4's PNG writer takes color as associated and divides it by alpha.
+        if (alpha >= 0 && px[alpha] != 0 && px[alpha] != max) {
+          // OpenImageIO 2.4's PNG writer takes color as associated and divides it by alpha
+          // (a no-op for an opaque pixel).
           for (int c = 0; c < alpha; ++c) px[c] = std::min(max, px[c] * max / px[alpha]);
         }
         for (int c = 0; c < nc; ++c) {

@@ -78,9 +78,13 @@
     (GLint x, GLint y, GLsizei width, GLsizei height, GLenum format, GLenum type, void* pixels))   \
   X(void, ShaderSource,                                                                            \
     (GLuint shader, GLsizei count, const GLchar* const* string, const GLint* length))              \
+  X(void, TexBuffer, (GLenum target, GLenum internalformat, GLuint buffer))                        \
   X(void, TexParameteri, (GLenum target, GLenum pname, GLint param))                               \
   X(void, TexStorage2D,                                                                            \
     (GLenum target, GLsizei levels, GLenum internalformat, GLsizei width, GLsizei height))         \
+  X(void, TexSubImage2D,                                                                           \
+    (GLenum target, GLint level, GLint xoffset, GLint yoffset, GLsizei width, GLsizei height,      \
+     GLenum format, GLenum type, const void* pixels))                                              \
   X(void, Uniform1f, (GLint location, GLfloat v0))                                                 \
   X(void, Uniform1i, (GLint location, GLint v0))                                                   \
   X(void, Uniform2f, (GLint location, GLfloat v0, GLfloat v1))                                     \
@@ -156,8 +160,10 @@ IBR_GL_FUNCTIONS(IBR_GL_DECLARE)
 #define glReadBuffer ibr_glReadBuffer
 #define glReadPixels ibr_glReadPixels
 #define glShaderSource ibr_glShaderSource
+#define glTexBuffer ibr_glTexBuffer
 #define glTexParameteri ibr_glTexParameteri
 #define glTexStorage2D ibr_glTexStorage2D
+#define glTexSubImage2D ibr_glTexSubImage2D
 #define glUniform1f ibr_glUniform1f
 #define glUniform1i ibr_glUniform1i
 #define glUniform2f ibr_glUniform2f

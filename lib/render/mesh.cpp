@@ -1,12 +1,16 @@
-// The CPU mesh building of render.hpp (build_mesh, ViewCull): thesis §4.6 (triangle meshes of
-// pixel quads), §4.7 (skin removal by the Threshold lever), in row bands on every hardware
-// thread, concatenated in band order so the mesh does not depend on the thread count.
+// The meshes of mesh.hpp: thesis §4.6 (triangle meshes of pixel quads), §4.7 (skin removal by
+// the Threshold lever), planar quads merged in quad-tree blocks (the regular-grid terrain
+// simplification of Lindstrom et al., "Real-time, continuous level of detail rendering of
+// height fields", SIGGRAPH 1996, with an exact planarity test instead of a view-dependent
+// error, and border fans instead of restricted splits against T-junctions). Row bands on every
+// hardware thread, concatenated in band order so nothing depends on the thread count.
+#include "render/mesh.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
-#include "render/render.hpp"
 
 namespace ibr {
 namespace {
@@ -64,22 +68,20 @@ bool ViewCull::may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) c
   return false;
 }
 
-ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
-                    const ViewCull* cull) {
+namespace {
+
+// Phase 1, bands of quad rows: kept[j * w + i] for the quad of pixels (i..i+1, j..j+1): its four
+// pixels on and valid, and not a skin.
+std::vector<std::uint8_t> kept_quads(const DrawItem& item, double threshold,
+                                     std::uint64_t& built_out, std::uint64_t& skins_out) {
   const Image& disp = item.data->disparity;
   const Camera& cam = item.info->camera;
   const int w = disp.width, h = disp.height;
-  const int r0 = std::clamp(item.row_begin, 0, h),
-            r1 = item.row_end < 0 ? h : std::clamp(item.row_end, r0, h);
   const double t2 = threshold * threshold;
   const int threads = hardware_threads();
-  // Phase 1, bands of quad rows: which quads are kept (on, valid, not a skin). Quad row
-  // r0 - 1 is examined too (pixel row r0's points depend on it) but not counted or drawn.
   std::vector<std::uint8_t> kept(std::size_t(w) * h, 0);
   std::vector<std::uint64_t> built(threads, 0), skins(threads, 0);
-  const int q0 = std::max(r0 - 1, 0), q1 = std::min(r1, h - 1);
-  for_each_band(std::max(q1 - q0, 0), threads, [&](int t, int j0, int j1) {
-    j0 += q0, j1 += q0;
+  for_each_band(std::max(h - 1, 0), threads, [&](int t, int j0, int j1) {
     // Per row: the reference ray of each pixel and its point relative to the eye
     // (ray / disparity); valid = on and with depth.
     std::vector<glm::dvec3> ray0(w), ray1(w), pt0(w), pt1(w);
@@ -99,10 +101,8 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
       std::swap(ray0, ray1), std::swap(pt0, pt1), std::swap(ok0, ok1);
       row(j + 1, ray1, pt1, ok1);
       for (int i = 0; i + 1 < w; ++i) {
-        const std::size_t a = std::size_t(j) * w + i;
         if (!(ok0[i] & ok0[i + 1] & ok1[i] & ok1[i + 1])) continue;
-        const bool mine = j >= r0;
-        built[t] += mine ? 2 : 0;
+        built[t] += 2;
         // Thesis §4.7 with p3 = pixel (i, j): drop the quad when an edge from p3 runs along
         // p3's reference ray: (r . v)^2 > T^2 |r|^2 |v|^2.
         const glm::dvec3& r = ray0[i];
@@ -115,55 +115,207 @@ ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
           skin |= rv * rv > t2 * rr * glm::dot(v, v);
         }
         if (skin) {
-          skins[t] += mine ? 2 : 0;
+          skins[t] += 2;
         } else {
-          kept[a] = 1;
+          kept[std::size_t(j) * w + i] = 1;
         }
       }
     }
   });
-  // Phase 2, bands of rows: triangles of kept quads; points for pixels on the mesh's border.
-  // A pixel inside the mesh (its four quads kept) is covered by its triangles; one on the
-  // border may not be (a sample exactly on a bottom or right edge belongs to no triangle
-  // under GL's fill rule), so it is also drawn as a point, behind any triangle at the same
-  // depth (the z-test is strict).
-  std::vector<std::vector<std::uint32_t>> tris(threads), pts(threads);
-  std::vector<std::uint64_t> culled(threads, 0);
-  for_each_band(r1 - r0, threads, [&](int t, int j0, int j1) {
-    j0 += r0, j1 += r0;
-    std::vector<std::uint32_t>& out = tris[t];
-    out.resize(std::size_t(j1 - j0) * w * 6);
-    std::uint32_t* o = out.data();
-    for (int j = j0; j < j1; ++j) {
+  for (int t = 0; t < threads; ++t) built_out += built[t], skins_out += skins[t];
+  return kept;
+}
+
+struct Block {
+  int x, y, s;  // quads [x, x + s) x [y, y + s)
+};
+
+// The quad-tree split of one part's kMaxBlock tiles into blocks (phase 2).
+struct Blocker {
+  const float* d;            // disparity, w per row
+  int w, qw;                 // pixels and quads per row
+  const std::uint32_t* sat;  // kept quads' summed-area table, (qw + 1) per row
+  bool merge;
+
+  std::uint32_t kept_in(int x0, int y0, int x1, int y1) const {  // quads [x0, x1) x [y0, y1)
+    const std::size_t s = std::size_t(qw) + 1;
+    return sat[y1 * s + x1] - sat[y0 * s + x1] - sat[y1 * s + x0] + sat[y0 * s + x0];
+  }
+  bool planar(const Block& b) const {
+    const float* o = d + std::size_t(b.y) * w + b.x;
+    const double d00 = o[0], gx = (double(o[b.s]) - d00) / b.s,
+                 gy = (double(o[std::size_t(b.s) * w]) - d00) / b.s;
+    for (int v = 0; v <= b.s; ++v) {
+      const float* row = o + std::size_t(v) * w;
+      const double base = d00 + gy * v;
+      for (int u = 0; u <= b.s; ++u) {
+        const double fit = base + gx * u;
+        if (!(std::abs(row[u] - fit) <= kPlanarTolerance * fit)) return false;
+      }
+    }
+    return true;
+  }
+  // Quads [x, x + s) x [y, y + s) clipped to columns < qw and rows < y_end.
+  void split(int x, int y, int s, int y_end, std::vector<Block>& out) const {
+    const int x1 = std::min(x + s, qw), y1 = std::min(y + s, y_end);
+    if (x >= x1 || y >= y1) return;
+    const std::uint32_t kept = kept_in(x, y, x1, y1);
+    if (kept == 0) return;
+    if (s == 1 || (merge && x1 == x + s && y1 == y + s && kept == std::uint32_t(s) * s &&
+                   planar({x, y, s}))) {
+      out.push_back({x, y, s});
+      return;
+    }
+    const int h = s / 2;
+    split(x, y, h, y_end, out), split(x + h, y, h, y_end, out);
+    split(x, y + h, h, y_end, out), split(x + h, y + h, h, y_end, out);
+  }
+};
+
+}  // namespace
+
+ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split) {
+  const Image& disp = item.data->disparity;
+  const int w = disp.width, h = disp.height;
+  ItemTopology topo;
+  if (w < 1 || h < 1) return topo;
+  const std::vector<std::uint8_t> kept =
+      kept_quads(item, threshold, topo.triangles_built, topo.triangles_skin);
+  const int qw = std::max(w - 1, 0), qh = std::max(h - 1, 0);
+  std::vector<std::uint32_t> sat((std::size_t(qw) + 1) * (std::size_t(qh) + 1), 0);
+  for (int j = 0; j < qh; ++j) {
+    std::uint32_t run = 0;
+    for (int i = 0; i < qw; ++i) {
+      run += kept[std::size_t(j) * w + i];
+      sat[(std::size_t(j) + 1) * (qw + 1) + i + 1] = sat[std::size_t(j) * (qw + 1) + i + 1] + run;
+    }
+  }
+  // Phase 2: blocks per part, tile rows in bands, concatenated in order.
+  split = std::clamp(split, 0, h);
+  const Blocker blocker{disp.pixels.data(), w, qw, sat.data(), merge};
+  const int part_rows[2][2] = {{0, std::min(split, qh)}, {std::min(split, qh), qh}};
+  std::array<std::vector<Block>, 2> blocks;
+  for (int p = 0; p < 2; ++p) {
+    const int y0 = part_rows[p][0], y1 = part_rows[p][1];
+    const int tile_rows = (y1 - y0 + kMaxBlock - 1) / kMaxBlock;
+    std::vector<std::vector<Block>> band(std::max(tile_rows, 1));
+    for_each_task(std::size_t(tile_rows), 0, [&](std::size_t r) {
+      const int y = y0 + int(r) * kMaxBlock;
+      for (int x = 0; x < qw; x += kMaxBlock) blocker.split(x, y, kMaxBlock, y1, band[r]);
+    });
+    for (const std::vector<Block>& b : band) blocks[p].insert(blocks[p].end(), b.begin(), b.end());
+  }
+  // Phase 3: vertices, the corners of every block and the lone points (on pixels with fewer
+  // than four kept quads around: a sample exactly on a bottom or right mesh edge belongs to no
+  // triangle under GL's fill rule, so it is also drawn as a point, behind any triangle at the
+  // same depth: the z-test is strict).
+  std::vector<std::uint8_t> corner(std::size_t(w) * h, 0);
+  for (int p = 0; p < 2; ++p) {
+    for (const Block& b : blocks[p]) {
+      const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
+      corner[a] = corner[a + s] = corner[a + s * w] = corner[a + s * w + s] = 1;
+      if (b.s > 1) topo.quads_merged += s * s;
+    }
+  }
+  std::vector<std::uint8_t> lone(std::size_t(w) * h, 0);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const std::size_t a = std::size_t(j) * w + i;
+      if (!on(item, a)) continue;
+      const int quads = (i > 0 && j > 0 && kept[a - w - 1]) + (j > 0 && kept[a - w]) +
+                        (i > 0 && kept[a - 1]) + kept[a];
+      lone[a] = quads < 4;
+    }
+  }
+  // Phase 4, per part: its vertices (the pixels its triangles and points use, ascending);
+  // each block's fan from its top-right pixel over its border's corners, clockwise in the
+  // image (right edge down, bottom edge left, left edge up, top edge right). The triangles
+  // along the two edges through the apex have no area in exact arithmetic but are kept: once
+  // warped and rounded, they fill the slivers between those edges' chords and the neighbours'
+  // edges through the same corners.
+  constexpr std::uint32_t kNone = ~0u;
+  std::vector<std::uint32_t> index(std::size_t(w) * h, kNone);
+  std::vector<std::uint32_t> ring;
+  for (int p = 0; p < 2; ++p) {
+    ItemTopology::Part& part = topo.parts[p];
+    std::vector<std::uint8_t> used(std::size_t(w) * h, 0);
+    for (const Block& b : blocks[p]) {  // the corners on each block's border
+      const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
+      for (std::size_t k = 0; k <= s; ++k) {
+        for (std::size_t q : {a + k, a + s * w + k, a + k * w, a + k * w + s}) used[q] = corner[q];
+      }
+    }
+    for (int j = 0; j < h; ++j) {
       for (int i = 0; i < w; ++i) {
         const std::size_t a = std::size_t(j) * w + i;
-        if (kept[a] && j < h - 1) {
-          const std::uint32_t ua = std::uint32_t(a), ub = ua + 1, uc = ua + std::uint32_t(w),
-                              ud = uc + 1;
-          const bool first = !cull || cull->may_cover(ua, uc, ub);
-          o[0] = ua, o[1] = uc, o[2] = ub;
-          o += first ? 3 : 0;
-          const bool second = !cull || cull->may_cover(ub, uc, ud);
-          o[0] = ub, o[1] = uc, o[2] = ud;
-          o += second ? 3 : 0;
-          culled[t] += !first + !second;
-        }
-        if (!on(item, a)) continue;
-        const int quads = (i > 0 && j > 0 && kept[a - w - 1]) + (j > 0 && kept[a - w]) +
-                          (i > 0 && kept[a - 1]) + kept[a];
-        if (quads < 4) pts[t].push_back(std::uint32_t(a));
+        const bool point = lone[a] && (p == 0 ? j < split : j >= split);
+        if (!used[a] && !point) continue;
+        index[a] = std::uint32_t(part.vertices.size());
+        part.vertices.push_back(std::uint32_t(a));
+        if (point) part.points.push_back(index[a]);
       }
     }
-    out.resize(std::size_t(o - out.data()));
-  });
-  ItemMesh mesh;
-  for (int t = 0; t < threads; ++t) {
-    mesh.triangles.insert(mesh.triangles.end(), tris[t].begin(), tris[t].end());
-    mesh.points.insert(mesh.points.end(), pts[t].begin(), pts[t].end());
-    stats.triangles_built += built[t];
-    stats.triangles_skin += skins[t];
-    stats.triangles_culled += culled[t];
+    for (const Block& b : blocks[p]) {
+      const int x1 = b.x + b.s, y1 = b.y + b.s;
+      const std::array<std::uint16_t, 4> bounds = {std::uint16_t(b.x), std::uint16_t(b.y),
+                                                   std::uint16_t(x1), std::uint16_t(y1)};
+      if (b.s == 1) {  // thesis §4.6's two triangles, as (a, c, b) and (b, c, d)
+        const std::size_t a = std::size_t(b.y) * w + b.x;
+        const std::uint32_t ia = index[a], ib = index[a + 1], ic = index[a + w],
+                            id = index[a + w + 1];
+        part.triangles.insert(part.triangles.end(), {ia, ic, ib, ib, ic, id});
+        part.blocks.insert(part.blocks.end(), {bounds, bounds});
+        continue;
+      }
+      const std::uint32_t apex = index[std::size_t(b.y) * w + x1];
+      ring.clear();
+      auto add = [&](int i, int j) {
+        if (corner[std::size_t(j) * w + i]) ring.push_back(std::uint32_t(j) * w + i);
+      };
+      for (int j = b.y + 1; j <= y1; ++j) add(x1, j);
+      for (int i = x1 - 1; i >= b.x; --i) add(i, y1);
+      for (int j = y1 - 1; j >= b.y; --j) add(b.x, j);
+      for (int i = b.x + 1; i < x1; ++i) add(i, b.y);
+      for (std::size_t k = 0; k + 1 < ring.size(); ++k) {
+        const std::uint32_t u = ring[k], v = ring[k + 1];
+        part.triangles.insert(part.triangles.end(), {apex, index[u], index[v]});
+        part.blocks.push_back(bounds);
+      }
+    }
+    for (std::uint32_t a : part.vertices) index[a] = kNone;
   }
+  return topo;
+}
+
+const ItemTopology& MeshCache::get(const DrawItem& item, double threshold, bool merge, int split) {
+  const Key key{item.data, item.mask, threshold, merge, split};
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = topologies_.find(key);
+  if (it == topologies_.end()) {
+    it = topologies_.emplace(key, build_topology(item, threshold, merge, split)).first;
+  }
+  return it->second;
+}
+
+ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
+                    const ViewCull* cull) {
+  const ItemTopology topo = build_topology(item, threshold, false, item.data->disparity.height);
+  ItemMesh mesh;
+  for (const ItemTopology::Part& part : topo.parts) {
+    for (std::size_t k = 0; k < part.triangles.size(); k += 3) {
+      const std::uint32_t a = part.vertices[part.triangles[k]],
+                          b = part.vertices[part.triangles[k + 1]],
+                          c = part.vertices[part.triangles[k + 2]];
+      if (cull && !cull->may_cover(a, b, c)) {
+        ++stats.triangles_culled;
+        continue;
+      }
+      mesh.triangles.insert(mesh.triangles.end(), {a, b, c});
+    }
+    for (std::uint32_t v : part.points) mesh.points.push_back(part.vertices[v]);
+  }
+  stats.triangles_built += topo.triangles_built;
+  stats.triangles_skin += topo.triangles_skin;
   stats.triangles_drawn += mesh.triangles.size() / 3;
   stats.points_drawn += mesh.points.size();
   return mesh;

@@ -14,6 +14,7 @@
 #include "gl/framebuffer.hpp"
 #include "gl/gl.hpp"
 #include "gl/program.hpp"
+#include "render/mesh.hpp"
 #include "render/points.hpp"
 #include "render/post.hpp"
 #include "render/shaders.hpp"
@@ -21,90 +22,146 @@
 namespace ibr {
 namespace {
 
-// GPU copies of one item for one view.
+// GPU copies of one part of one item (ItemTopology) for one view.
 struct ItemBuffers {
-  GLuint vao = 0, vbo = 0, ibo = 0;
+  GLuint vao = 0, vbo = 0, ibo = 0, block_buffer = 0, block_texture = 0, color_texture = 0;
   GLsizei triangle_indices = 0, point_indices = 0;
-  GLint first_vertex = 0;  // pixel index of the buffer's first vertex
+  int row0 = 0;  // the first reference row in color_texture
+  std::size_t item = 0;
+  GLint triangle_base = 0;  // the item's triangles in earlier parts of this render_gl
   ItemBuffers() = default;
   ItemBuffers(const ItemBuffers&) = delete;
   ItemBuffers(ItemBuffers&& o) noexcept { *this = std::move(o); }
   ItemBuffers& operator=(ItemBuffers&& o) noexcept {
     std::swap(vao, o.vao), std::swap(vbo, o.vbo), std::swap(ibo, o.ibo);
+    std::swap(block_buffer, o.block_buffer), std::swap(block_texture, o.block_texture);
+    std::swap(color_texture, o.color_texture);
     triangle_indices = o.triangle_indices, point_indices = o.point_indices;
-    first_vertex = o.first_vertex;
+    row0 = o.row0, item = o.item, triangle_base = o.triangle_base;
     return *this;
   }
   ~ItemBuffers() {
-    if (ibo) glDeleteBuffers(1, &ibo);
-    if (vbo) glDeleteBuffers(1, &vbo);
+    for (GLuint t : {block_texture, color_texture}) {
+      if (t) glDeleteTextures(1, &t);
+    }
+    for (GLuint b : {block_buffer, ibo, vbo}) {
+      if (b) glDeleteBuffers(1, &b);
+    }
     if (vao) glDeleteVertexArrays(1, &vao);
   }
 };
 
-ItemBuffers upload(const DrawItem& item, const glm::dmat4& A, const Camera& display,
-                   const RenderSettings& s, RenderStats& stats, std::vector<ItemMesh>* keep) {
-  std::vector<float> xyz;  // the rows this item draws, and the row below for its last quads
-  warp_positions(A, item.data->disparity, xyz, 0, item.row_begin,
-                 item.row_end < 0 ? -1 : item.row_end + 1);
-  const ViewCull cull{xyz.data(), display.width, display.height};
-  ItemMesh mesh = build_mesh(item, s.skin_threshold, stats, s.cull_empty ? &cull : nullptr);
-  ItemBuffers b;
-  b.triangle_indices = GLsizei(mesh.triangles.size());
-  b.point_indices = GLsizei(mesh.points.size());
+// A mapped, write-only buffer of `bytes` (at least 4) bound to `target`.
+void* map_new_buffer(GLenum target, GLuint& name, std::size_t bytes) {
+  bytes = std::max<std::size_t>(bytes, 4);
+  glGenBuffers(1, &name);
+  glBindBuffer(target, name);
+  glBufferStorage(target, GLsizeiptr(bytes), nullptr, GL_MAP_WRITE_BIT);
+  return glMapBufferRange(target, 0, GLsizeiptr(bytes),
+                          GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT);
+}
 
-  // Vertices: x, y, z (float) and linear color as 16-bit normalized RGB(A): 20 bytes, written
-  // straight into the mapped buffer by both threads; only the pixel rows the item's rows
-  // reference (row_begin .. row_end, one more for the last quads), offset by first_vertex.
-  const int w = item.data->disparity.width, h = item.data->disparity.height;
-  const int r0 = std::clamp(item.row_begin, 0, h),
-            r1 = item.row_end < 0 ? h : std::clamp(item.row_end, r0, h);
-  b.first_vertex = GLint(r0 * w);
-  const std::size_t n = std::size_t(std::min(r1 + 1, h) - r0) * w;
-  constexpr std::size_t kStride = 20;
+ItemBuffers upload(const DrawItem& item, std::size_t k, const ItemTopology::Part& part,
+                   const glm::dmat4& A, const Camera& display, const RenderSettings& s,
+                   RenderStats& stats, ItemMesh* keep) {
+  const Image& disp = item.data->disparity;
+  const int w = disp.width;
+  std::vector<float> xyz, clip;
+  warp_pixel_list(A, disp, part.vertices, xyz, &clip);
+  // The triangles that may cover a display pixel center (ViewCull), in bands, in order.
+  const ViewCull cull{xyz.data(), display.width, display.height};
+  const int ntri = int(part.triangles.size() / 3);
+  const int threads = band_threads(0, ntri, 4096);
+  std::vector<std::vector<std::uint32_t>> kept(threads);
+  for_each_band(ntri, threads, [&](int t, int t0, int t1) {
+    for (int q = t0; q < t1; ++q) {
+      const std::uint32_t* v = &part.triangles[3 * std::size_t(q)];
+      if (!s.cull_empty || cull.may_cover(v[0], v[1], v[2])) kept[t].push_back(std::uint32_t(q));
+    }
+  });
+  std::size_t drawn = 0;
+  for (const auto& band : kept) drawn += band.size();
+  stats.triangles_culled += std::uint64_t(ntri) - drawn;
+  stats.triangles_drawn += drawn;
+  stats.points_drawn += part.points.size();
+
+  ItemBuffers b;
+  b.item = k;
+  b.triangle_indices = GLsizei(3 * drawn);
+  b.point_indices = GLsizei(part.points.size());
+  b.row0 = part.vertices.empty() ? 0 : int(part.vertices.front() / unsigned(w));
+  const int row1 = part.vertices.empty() ? 0 : int(part.vertices.back() / unsigned(w)) + 1;
+
+  // Vertices: x z, y z, z (the clip position) and q (float, shaders.hpp): 24 bytes, written
+  // straight into the mapped buffer by every thread.
+  const std::size_t n = part.vertices.size();
+  constexpr std::size_t kStride = 24;
   glGenVertexArrays(1, &b.vao);
   glBindVertexArray(b.vao);
-  glGenBuffers(1, &b.vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-  glBufferStorage(GL_ARRAY_BUFFER, GLsizeiptr(n * kStride), nullptr, GL_MAP_WRITE_BIT);
-  auto* v = static_cast<unsigned char*>(
-      glMapBufferRange(GL_ARRAY_BUFFER, 0, GLsizeiptr(n * kStride),
-                       GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
-  const float* color = item.colors().pixels.data();
-  for_each_band(int(n), hardware_threads(), [&](int, int k0, int k1) {
-    for (int k = k0; k < k1; ++k) {
-      unsigned char* o = v + std::size_t(k) * kStride;
-      const std::size_t px = std::size_t(k) + std::size_t(b.first_vertex);
-      std::memcpy(o, &xyz[3 * px], 12);
-      std::uint16_t c[4] = {0, 0, 0, 0};
-      for (int ch = 0; ch < 3; ++ch) {
-        c[ch] = std::uint16_t(std::clamp(color[3 * px + ch], 0.f, 1.f) * 65535.f + 0.5f);
-      }
-      std::memcpy(o + 12, c, 8);
+  auto* v = static_cast<float*>(map_new_buffer(GL_ARRAY_BUFFER, b.vbo, n * kStride));
+  for_each_band(int(n), band_threads(0, int(n), 4096), [&](int, int k0, int k1) {
+    for (int q = k0; q < k1; ++q) {
+      const std::uint32_t px = part.vertices[q];
+      const double inv = 1.0 / double(disp.pixels[px]);
+      float* o = v + 6 * std::size_t(q);
+      std::memcpy(o, &clip[3 * std::size_t(q)], 12);
+      o[3] = float((px % unsigned(w) + 0.5) * inv);
+      o[4] = float((int(px / unsigned(w)) - b.row0 + 0.5) * inv);
+      o[5] = float(inv);
     }
   });
   glUnmapBuffer(GL_ARRAY_BUFFER);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_UNSIGNED_SHORT, GL_TRUE, kStride, reinterpret_cast<void*>(12));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(12));
 
-  const std::size_t ni = mesh.triangles.size() + mesh.points.size();
-  glGenBuffers(1, &b.ibo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ibo);
-  glBufferStorage(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(std::max<std::size_t>(ni, 1) * 4), nullptr,
-                  GL_MAP_WRITE_BIT);
-  auto* idx = static_cast<std::uint32_t*>(
-      glMapBufferRange(GL_ELEMENT_ARRAY_BUFFER, 0, GLsizeiptr(std::max<std::size_t>(ni, 1) * 4),
-                       GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT));
-  std::copy(mesh.triangles.begin(), mesh.triangles.end(), idx);
-  std::copy(mesh.points.begin(), mesh.points.end(), idx + mesh.triangles.size());
+  // Indices: the drawn triangles, then the points; their blocks in a buffer texture.
+  auto* idx = static_cast<std::uint32_t*>(map_new_buffer(
+      GL_ELEMENT_ARRAY_BUFFER, b.ibo, (3 * drawn + part.points.size()) * sizeof(std::uint32_t)));
+  std::vector<std::array<std::uint16_t, 4>> blocks;
+  blocks.reserve(drawn);
+  for (const auto& band : kept) {
+    for (std::uint32_t q : band) {
+      std::memcpy(idx, &part.triangles[3 * std::size_t(q)], 12);
+      idx += 3;
+      blocks.push_back(part.blocks[q]);
+    }
+  }
+  std::copy(part.points.begin(), part.points.end(), idx);
   glUnmapBuffer(GL_ELEMENT_ARRAY_BUFFER);
-  if (keep) keep->push_back(std::move(mesh));
+  if (keep) {
+    for (const auto& band : kept) {
+      for (std::uint32_t q : band) {
+        for (int c = 0; c < 3; ++c)
+          keep->triangles.push_back(part.vertices[part.triangles[3 * q + c]]);
+      }
+    }
+    for (std::uint32_t q : part.points) keep->points.push_back(part.vertices[q]);
+  }
+  void* bl = map_new_buffer(GL_TEXTURE_BUFFER, b.block_buffer, blocks.size() * 8);
+  if (!blocks.empty()) std::memcpy(bl, blocks.data(), blocks.size() * 8);
+  glUnmapBuffer(GL_TEXTURE_BUFFER);
+  glGenTextures(1, &b.block_texture);
+  glBindTexture(GL_TEXTURE_BUFFER, b.block_texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, b.block_buffer);
+
+  // Colors of the rows the part's vertices lie on.
+  glGenTextures(1, &b.color_texture);
+  glBindTexture(GL_TEXTURE_2D, b.color_texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  const Image& color = item.colors();
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGB32F, w, std::max(row1 - b.row0, 1));
+  if (row1 > b.row0) {
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, w, row1 - b.row0, GL_RGB, GL_FLOAT,
+                    color.pixels.data() + std::size_t(b.row0) * w * 3);
+  }
   return b;
 }
 
-Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera& display,
+Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
+                               const std::vector<const ItemTopology*>& topologies,
+                               std::initializer_list<int> parts, const Camera& display,
                                const RenderSettings& s, bool need_z) {
   RenderResult out;
   RenderStats& stats = out.stats;
@@ -117,9 +174,16 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
                                   defines + (s.aovs.ids() ? "#define IDS 1\n" : "")));
   auto t0 = Clock::now();
   std::vector<ItemBuffers> buffers;
-  for (const DrawItem& item : items) {  // (build_mesh counts triangles into stats)
-    glm::dmat4 A = warp_matrix(item.info->camera, item.world_from_object, display);
-    buffers.push_back(upload(item, A, display, s, stats, s.keep_meshes ? &out.meshes : nullptr));
+  if (s.keep_meshes) out.meshes.resize(items.size());
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const glm::dmat4 A = warp_matrix(items[k].info->camera, items[k].world_from_object, display);
+    GLint base = 0;
+    for (int p : parts) {
+      buffers.push_back(upload(items[k], k, topologies[k]->parts[p], A, display, s, stats,
+                               s.keep_meshes ? &out.meshes[k] : nullptr));
+      buffers.back().triangle_base = base;
+      base += buffers.back().triangle_indices / 3;
+    }
   }
   stats.ms_mesh = ms_since(t0);
 
@@ -130,29 +194,34 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
     glUniform1i(p.uniform("shade"), s.shade_components ? 1 : 0);
     glUniform1f(p.uniform("agree"), kBlendAgreement);
     glUniform1i(p.uniform("zbuffer"), 0);
+    glUniform1i(p.uniform("colors"), 1);
+    glUniform1i(p.uniform("blocks"), 2);
     glUniformMatrix3fv(p.uniform("display_P"), 1, GL_FALSE, &display_P[0][0]);
-    for (std::size_t k = 0; k < items.size(); ++k) {
-      const DrawItem& item = items[k];
+    for (const ItemBuffers& b : buffers) {
+      const DrawItem& item = items[b.item];
       glm::dvec3 eye =
           glm::dvec3(item.world_from_object * glm::dvec4(item.info->camera.eyep, 1.0)) -
           display.eyep;
       glUniform3f(p.uniform("ref_eye"), float(eye.x), float(eye.y), float(eye.z));
       glUniform1i(p.uniform("ref_width"), item.data->disparity.width);
+      glUniform1i(p.uniform("row0"), b.row0);
+      glUniform1i(p.uniform("triangle_base"), b.triangle_base);
       glm::vec3 tint = component_hue(item.component);
       glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
       glUniform2ui(p.uniform("ids"), item.component, item.layer);
       glUniform1f(p.uniform("dim"), item.dim);
-      glBindVertexArray(buffers[k].vao);
-      const ItemBuffers& b = buffers[k];
-      glUniform1i(p.uniform("source_offset"), b.first_vertex);
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, b.color_texture);
+      glActiveTexture(GL_TEXTURE2);
+      glBindTexture(GL_TEXTURE_BUFFER, b.block_texture);
+      glActiveTexture(GL_TEXTURE0);
+      glBindVertexArray(b.vao);
       glUniform1i(p.uniform("lone_points"), 0);
-      glDrawElementsBaseVertex(GL_TRIANGLES, b.triangle_indices, GL_UNSIGNED_INT, nullptr,
-                               -b.first_vertex);
+      glDrawElements(GL_TRIANGLES, b.triangle_indices, GL_UNSIGNED_INT, nullptr);
       glUniform1i(p.uniform("lone_points"), 1);
-      glDrawElementsBaseVertex(
+      glDrawElements(
           GL_POINTS, b.point_indices, GL_UNSIGNED_INT,
-          reinterpret_cast<void*>(std::size_t(b.triangle_indices) * sizeof(std::uint32_t)),
-          -b.first_vertex);
+          reinterpret_cast<void*>(std::size_t(b.triangle_indices) * sizeof(std::uint32_t)));
     }
   };
 
@@ -209,14 +278,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items, const Camera&
 // top or the bottom half of every item's rows, then the two are merged per pixel by depth,
 // the second winning only where strictly nearer. The split does not depend on the machine,
 // so neither do the bytes.
-Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items, const Camera& display,
-                                     const RenderSettings& s) {
-  std::vector<DrawItem> first = items, second = items;
-  for (std::size_t k = 0; k < items.size(); ++k) {
-    const int h = items[k].data->disparity.height, mid = h / 2;
-    first[k].row_begin = 0, first[k].row_end = mid;
-    second[k].row_begin = mid, second[k].row_end = h;
-  }
+Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
+                                     const std::vector<const ItemTopology*>& topologies,
+                                     const Camera& display, const RenderSettings& s) {
   Result<RenderResult> other = fail("second context did not run");
   std::thread worker([&] {
     auto context = gl::create_context();
@@ -224,27 +288,26 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items, const C
       other = std::unexpected(context.error());
       return;
     }
-    other = render_gl(second, display, s, true);
+    other = render_gl(items, topologies, {1}, display, s, true);
   });
-  Result<RenderResult> mine = render_gl(first, display, s, true);
+  Result<RenderResult> mine = render_gl(items, topologies, {0}, display, s, true);
   worker.join();
   if (!mine) return mine;
   if (!other) return other;
   RenderResult& a = *mine;
   const RenderResult& b = *other;
   const std::size_t n = a.z.pixels.size();
-  std::vector<std::uint8_t> from_second(n, 0);
+  std::vector<std::uint8_t> from_second(a.ids.empty() ? 0 : n, 0);
   for (std::size_t p = 0; p < n; ++p) {
     const float zb = b.z.pixels[p], za = a.z.pixels[p];
     if (!(zb > 0 && (za == 0 || zb < za))) continue;
-    from_second[p] = 1;
     a.z.pixels[p] = zb;
     std::copy_n(&b.color.pixels[4 * p], 4, &a.color.pixels[4 * p]);
-    if (!a.ids.empty()) std::copy_n(&b.ids[4 * p], 4, &a.ids[4 * p]);
+    if (!a.ids.empty()) std::copy_n(&b.ids[4 * p], 4, &a.ids[4 * p]), from_second[p] = 1;
   }
   for (std::size_t k = 0; k < b.meshes.size() && k < a.meshes.size(); ++k) {
-    // Keep one mesh per item: the second half's triangles after the first's. Triangle ids
-    // (ids[3]) of second-half pixels index into the second half; shift them.
+    // One mesh per item: the second half's triangles after the first's. Triangle ids (ids[3])
+    // of second-half pixels index into the second half; shift them.
     const std::uint32_t shift = std::uint32_t(a.meshes[k].triangles.size() / 3);
     for (std::size_t p = 0; p < n && !a.ids.empty(); ++p) {
       if (a.ids[4 * p] == items[k].component && from_second[p] && a.ids[4 * p + 3] != ~0u)
@@ -257,8 +320,8 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items, const C
   }
   RenderStats& st = a.stats;
   const RenderStats& o = b.stats;
-  st.points_drawn += o.points_drawn, st.triangles_built += o.triangles_built;
-  st.triangles_drawn += o.triangles_drawn, st.triangles_skin += o.triangles_skin;
+  st.points_drawn += o.points_drawn;
+  st.triangles_drawn += o.triangles_drawn;
   st.triangles_culled += o.triangles_culled;
   st.ms_mesh = std::max(st.ms_mesh, o.ms_mesh), st.ms_raster = std::max(st.ms_raster, o.ms_raster);
   st.ms_readback = std::max(st.ms_readback, o.ms_readback);
@@ -269,7 +332,7 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items, const C
 }  // namespace
 
 Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& display_in,
-                            const RenderSettings& s, gl::Context* context) {
+                            const RenderSettings& s, gl::Context* context, MeshCache* cache) {
   if (s.point_size < 1 || s.point_size > 64) return fail("point size must be in 1..64");
   if (s.supersample < 1 || s.supersample > 8) return fail("supersample must be in 1..8");
   if (!(s.skin_threshold > 0 && s.skin_threshold <= 1)) return fail("threshold must be in (0, 1]");
@@ -284,12 +347,30 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
   RenderResult out;
   if (points) {
     out = render_points(items, display, s);
-  } else if (s.blend == BlendMode::kZBuffer) {
-    IBR_TRY(r, render_gl_split(items, display, s));
-    out = std::move(r);
   } else {
-    IBR_TRY(r, render_gl(items, display, s, false));
-    out = std::move(r);
+    // The items' topologies (split at their middle row for the two contexts), cached or not.
+    auto t0 = Clock::now();
+    const bool merge = s.merge_planar && s.mode == RenderMode::kTriangle;
+    MeshCache local;
+    MeshCache& topo = cache ? *cache : local;
+    std::vector<const ItemTopology*> topologies(items.size());
+    for_each_task(items.size(), 0, [&](std::size_t k) {
+      topologies[k] =
+          &topo.get(items[k], s.skin_threshold, merge, items[k].data->disparity.height / 2);
+    });
+    const double ms_topology = ms_since(t0);
+    if (s.blend == BlendMode::kZBuffer) {
+      IBR_TRY(r, render_gl_split(items, topologies, display, s));
+      out = std::move(r);
+    } else {
+      IBR_TRY(r, render_gl(items, topologies, {0, 1}, display, s, false));
+      out = std::move(r);
+    }
+    out.stats.ms_mesh += ms_topology;
+    for (const ItemTopology* t : topologies) {
+      out.stats.triangles_built += t->triangles_built;
+      out.stats.triangles_skin += t->triangles_skin;
+    }
   }
   auto t0 = Clock::now();
   if (ss > 1) downsample(ss, out.color, out.z, out.ids);

@@ -1,5 +1,5 @@
-// Rendering reference images from any display camera (thesis §4.5-4.7, §5.3.5; docs/design.md §6.1):
-// every on-pixel of every drawn component is warped (warp/warp.hpp) into the display and
+// Rendering reference images from any display camera (thesis §4.5-4.7, §5.3.5; docs/design.md
+// §6.1): every on-pixel of every drawn component is warped (warp/warp.hpp) into the display and
 // drawn as a point, as the edges of its pixel-quad triangles (line mode) or as those
 // triangles with interpolated colors (triangle mode), with a z-buffer.
 #pragma once
@@ -46,6 +46,10 @@ struct RenderSettings {
   // Line/triangle: leave out triangles that contain no pixel center (ViewCull). Changes no
   // pixel (tested); off only to measure what it buys.
   bool cull_empty = true;
+  // Triangle mode: planar quads drawn as merged blocks (render/mesh.hpp). Changes colors by
+  // float rounding only (tested); off only to measure what it buys. Line mode never merges
+  // (it shows the quads).
+  bool merge_planar = true;
 };
 
 // One thing to draw: a component's pixels, an optional on/off mask (1 byte per reference
@@ -63,7 +67,7 @@ struct DrawItem {
   const Image& colors() const { return color ? *color : data->color; }
 };
 
-// One item's mesh for one view (build_mesh below).
+// One item's mesh for one view (render/mesh.hpp: build_mesh).
 struct ItemMesh {
   std::vector<std::uint32_t> triangles;  // reference pixel indices, 3 per triangle
   std::vector<std::uint32_t> points;     // reference pixel indices
@@ -82,33 +86,23 @@ struct RenderStats {
 struct RenderResult {
   Image color;  // RGBA linear, alpha 0 in holes, display size
   Image z;      // display z, 0 in holes (only with aovs.z)
-  // 4 per pixel: component, source (reference pixel index), layer, triangle (index into
-  // meshes[item].triangles / 3 in line/triangle mode; ~0 for points); ~0 in holes.
+  // 4 per pixel: component, source (reference pixel index: the splatted pixel, or in line and
+  // triangle modes the pixel nearest to the fragment's reference position), layer, triangle
+  // (index into meshes[item].triangles / 3 in line/triangle mode; ~0 for points); ~0 in holes.
   std::vector<std::uint32_t> ids;
-  std::vector<ItemMesh> meshes;  // with settings.keep_meshes, one per item
+  // With settings.keep_meshes, one per item: the triangles drawn (merged blocks' triangles
+  // name block corners) and the lone points, in reference pixel indices.
+  std::vector<ItemMesh> meshes;
   RenderStats stats;
 };
 
-// The mesh of one item (line and triangle modes, thesis §4.6): two triangles per 2x2 pixel
-// quad whose four pixels are on and valid, minus the quads the skin test drops (thesis §4.7,
-// with p3 = the quad's top-left pixel; the test uses the reference's own 3D points, so it
-// does not depend on the display camera). On, valid pixels on the mesh's border or in no
-// triangle (silhouettes, thin features, single pixels) are also listed as points, so no pixel
-// disappears from the render. Counts into `stats`.
-// Per-view culling: a triangle that contains no display pixel center (or lies off the
-// display) makes no fragment, so leaving it out changes nothing but the rasterizer's work.
-// Tested with a 1/64 px margin in the triangle's favour (GPUs snap vertices to a subpixel grid).
-struct ViewCull {
-  const float* xyz;  // warp_positions() of the item into the display
-  int width, height;
-  bool may_cover(std::uint32_t a, std::uint32_t b, std::uint32_t c) const;
-};
-ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
-                    const ViewCull* cull = nullptr);
+class MeshCache;  // render/mesh.hpp
 
 // Renders `items` seen by `display` (its width x height). Line and triangle modes need a
-// current GL context; point mode runs on the CPU and takes none (context may be null).
+// current GL context; point mode runs on the CPU and takes none (context may be null). With
+// `cache`, the items' display-independent meshes are built once for all renders that pass it.
 Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& display,
-                            const RenderSettings& settings, gl::Context* context);
+                            const RenderSettings& settings, gl::Context* context,
+                            MeshCache* cache = nullptr);
 
 }  // namespace ibr

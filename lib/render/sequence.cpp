@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "core/timer.hpp"
+#include "render/mesh.hpp"
 #include "render/select.hpp"
 #include "scene/proxy.hpp"
 #include "state/workspace.hpp"
@@ -88,11 +89,12 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
       if (pending.valid()) pending.wait();
     }
   } writer;
+  MeshCache meshes;  // the items' meshes, built on first use, for every frame
   for (std::size_t k = 0; k < displays.size(); ++k) {
     if (options.before) options.before(k, displays.size());
     t0 = Clock::now();
     IBR_TRY(items, items_for(displays[k]));
-    IBR_TRY(r, render(items, displays[k], rs, context.get()));
+    IBR_TRY(r, render(items, displays[k], rs, context.get(), &meshes));
     stats.ms_render += ms_since(t0);
     auto out = std::make_shared<RenderResult>(std::move(r));
     IBR_CHECK(writer.wait());

@@ -7,60 +7,45 @@ namespace ibr::shaders {
 // Line and triangle modes (point mode runs on the CPU, points.hpp). Positions arrive in
 // display pixel coordinates, warped in double on the CPU, so no large world coordinate ever
 // reaches the GPU (docs/design.md §10) and the CPU's culling sees exactly what the GPU draws.
+// Colors are the reference's, read per fragment at the fragment's reference position
+// (mesh.hpp: a merged block is drawn with the colors of the quads it stands for).
 inline constexpr const char* kWarpVertex = R"(#version 450 core
-// Per vertex = per reference pixel: its display position (x, y continuous pixels, z display
-// depth; computed in double on the CPU by warp_positions) and linear color. The pixel index
-// (j * ref_width + i) is gl_VertexID + source_offset.
-layout(location = 0) in vec3 xyz;
-layout(location = 1) in vec3 color;
-uniform int ref_width;
-uniform int source_offset;       // pixel index of vertex 0 (an item drawing some rows only)
+// Per vertex = per reference pixel (i, j) of the mesh: its display position as (x z, y z, z)
+// (x, y continuous pixels, z display depth, negative behind the display; computed in double on
+// the CPU by warp_pixel_list), so a triangle across the display plane is clipped right, and
+// q = (i + 0.5, j + 0.5 - row0, 1) / disparity, which is affine in the 3D point, so
+// perspective-correct interpolation gives every fragment its reference position q.xy / q.z.
+layout(location = 0) in vec3 xzyzz;
+layout(location = 1) in vec3 q;
 uniform vec2 display_size;
 uniform mat3 display_P;          // weighted blend: the display's P (eye-relative rays)
 uniform vec3 ref_eye;            // weighted blend: reference eye, display-eye-relative
 // Only the varyings a variant needs: llvmpipe sets up every one for every triangle.
-out vec3 v_color;
-#ifdef IDS
-flat out uint v_source;
-#endif
+out vec3 v_q;
 #ifdef WEIGHTED
 out float v_z;
-out vec2 v_ref;
 out float v_angle_weight;
 #endif
 void main() {
-  float z = xyz.z;
-  v_color = color;
-  int source = gl_VertexID + source_offset;
-#ifdef IDS
-  v_source = uint(source);
-#endif
+  float z = xzyzz.z;
+  v_q = q;
   gl_PointSize = 1.0;
 #ifdef WEIGHTED
   v_z = z;
-  v_ref = vec2(float(source % ref_width), float(source / ref_width));
-  vec3 x = z * (display_P * vec3(xyz.xy, 1.0));   // the point, relative to the display eye
+  vec3 x = display_P * vec3(xzyzz.xy, z);   // the point, relative to the display eye
   float c = dot(normalize(x - ref_eye), normalize(x));
   v_angle_weight = 1.0 / (0.01 + acos(clamp(c, -1.0, 1.0)));
 #endif
-  if (!(z > 0.0)) {
-    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume: never drawn
-  } else {
-    // Image row 0 -> framebuffer bottom row: readback is top-down (gl/framebuffer.hpp).
-    vec2 ndc = 2.0 * xyz.xy / display_size - 1.0;
-    gl_Position = vec4(ndc * z, NEAR_Z, z);  // depth = NEAR_Z / z (reversed z)
-  }
+  // Image row 0 -> framebuffer bottom row: readback is top-down (gl/framebuffer.hpp).
+  // Clip (ndc z, NEAR_Z, z): depth = NEAR_Z / z (reversed z); z < NEAR_Z is clipped.
+  gl_Position = vec4(2.0 * xzyzz.xy / display_size - z, NEAR_Z, z);
 }
 )";
 
 inline constexpr const char* kWarpFragment = R"(#version 450 core
-in vec3 v_color;
-#ifdef IDS
-flat in uint v_source;
-#endif
+in vec3 v_q;
 #ifdef WEIGHTED
 in float v_z;
-in vec2 v_ref;
 in float v_angle_weight;
 #endif
 uniform vec3 tint;            // shade components: hue, else (1, 1, 1)
@@ -68,14 +53,43 @@ uniform int shade;
 uniform float dim;            // color factor of the item (dimmed inactive layers)
 uniform uvec2 ids;            // component, layer
 uniform int lone_points;      // 1 while drawing the mesh's lone points
+uniform int triangle_base;    // the item's triangles drawn before this draw call
+uniform int ref_width;
+uniform int row0;             // the first reference row in `colors`
+uniform sampler2D colors;     // linear reference colors of rows row0.., RGB float
+uniform usamplerBuffer blocks;  // per triangle: its block's pixels i0, j0, i1, j1
 uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEAR_Z / z)
 uniform float agree;          // weighted blend: relative depth tolerance
 layout(location = 0) out vec4 out_color;
 #ifdef IDS
 layout(location = 1) out uvec4 out_ids;
 #endif
+vec3 texel(ivec2 k) { return clamp(texelFetch(colors, k, 0).rgb, 0.0, 1.0); }
 void main() {
-  vec3 c = v_color;
+  vec2 p = v_q.xy / v_q.z - 0.5;  // reference pixel coordinates, centers on integers
+  vec3 c;
+  ivec2 nearest;
+  if (lone_points != 0) {
+    nearest = ivec2(round(p));
+    c = texel(nearest);
+  } else {
+    // The quad of the block under p, and the linear interpolation on its triangle (split
+    // top-right to bottom-left, thesis §4.6); p clamped to the block, whose pixels all exist.
+    uvec4 b = texelFetch(blocks, gl_PrimitiveID);
+    vec2 lo = vec2(b.x, float(b.y) - float(row0)), hi = vec2(b.z, float(b.w) - float(row0));
+    vec2 pc = clamp(p, lo, hi);
+    ivec2 k = min(ivec2(floor(pc)), ivec2(hi) - 1);
+    vec2 f = pc - vec2(k);
+    vec3 cb = texel(k + ivec2(1, 0)), cc = texel(k + ivec2(0, 1));
+    if (f.x + f.y <= 1.0) {
+      vec3 ca = texel(k);
+      c = ca + f.x * (cb - ca) + f.y * (cc - ca);
+    } else {
+      vec3 cd = texel(k + ivec2(1, 1));
+      c = cd + (1.0 - f.x) * (cc - cd) + (1.0 - f.y) * (cb - cd);
+    }
+    nearest = ivec2(round(pc));
+  }
   if (shade != 0) c = tint * (0.3 + 0.7 * dot(c, vec3(0.2126, 0.7152, 0.0722)));
   c *= dim;
 #ifdef WEIGHTED
@@ -84,15 +98,17 @@ void main() {
   float w = v_angle_weight;
   // Reference pixels per display pixel: small for stretched (skin-like) triangles. Lone
   // points drawn with the triangles have no derivatives: weight 1.
-  float stretch = abs(determinant(mat2(dFdx(v_ref), dFdy(v_ref))));
+  float stretch = abs(determinant(mat2(dFdx(p), dFdy(p))));
   w *= stretch > 0.0 ? min(stretch, 1.0) : 1.0;
   out_color = vec4(c * w, w);
 #else
   out_color = vec4(c, 1.0);
 #endif
 #ifdef IDS
-  // 4th id: the triangle's index in the item's triangle list (ItemMesh), ~0 for points.
-  out_ids = uvec4(ids.x, v_source, ids.y, lone_points != 0 ? 0xffffffffu : uint(gl_PrimitiveID));
+  // source: the reference pixel nearest to the fragment's reference position; the 4th id:
+  // the triangle's index in the item's mesh (RenderResult::meshes).
+  out_ids = uvec4(ids.x, uint((nearest.y + row0) * ref_width + nearest.x), ids.y,
+                  lone_points != 0 ? 0xffffffffu : uint(triangle_base + gl_PrimitiveID));
 #endif
 }
 )";

@@ -141,6 +141,42 @@ void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<flo
   });
 }
 
+void warp_pixel_list(const glm::dmat4& A, const Image& disparity,
+                     const std::vector<std::uint32_t>& pixels, std::vector<float>& xyz,
+                     std::vector<float>* clip, int threads) {
+  const int w = disparity.width;
+  xyz.resize(pixels.size() * 3);
+  if (clip) clip->resize(pixels.size() * 3);
+  const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
+  for_each_band(int(pixels.size()), band_threads(threads, int(pixels.size()), 4096),
+                [&](int, int k0, int k1) {
+                  for (int k = k0; k < k1; ++k) {
+                    const int i = int(pixels[k] % unsigned(w)), j = int(pixels[k] / unsigned(w));
+                    const glm::dvec4 b = A * glm::dvec4(0.5, j + 0.5, 1.0, 0.0);
+                    const double base[4] = {b.x, b.y, b.z, b.w};
+                    double x, y, disp;
+                    const double d =
+                        warp_pixel(disparity.pixels[pixels[k]], i, base, a0, a3, x, y, disp);
+                    const bool ok = (d > 0) & (disp > 0) & (disp < HUGE_VAL);
+                    const float df = ok ? static_cast<float>(disp) : 0.f;
+                    float* out = xyz.data() + 3 * std::size_t(k);
+                    out[0] = df > 0 ? float(x) : 0.f;
+                    out[1] = df > 0 ? float(y) : 0.f;
+                    out[2] = df > 0 ? 1.f / df : 0.f;
+                    if (clip) {
+                      // (a, b, c) / w of the homogeneous image point (a, b, c, w), w = the
+                      // reference disparity (> 0): finite in front of, on and behind the plane.
+                      const double di = i, dd = d;
+                      const double inv_q = 1.0 / (base[3] + di * a0[3] + dd * a3[3]);
+                      float* o = clip->data() + 3 * std::size_t(k);
+                      o[0] = float((base[0] + di * a0[0] + dd * a3[0]) * inv_q);
+                      o[1] = float((base[1] + di * a0[1] + dd * a3[1]) * inv_q);
+                      o[2] = float((base[2] + di * a0[2] + dd * a3[2]) * inv_q);
+                    }
+                  }
+                });
+}
+
 namespace {
 
 // Rows [j0, j1) of one reference into an IdBuffer with N x N point footprints.

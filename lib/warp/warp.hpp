@@ -123,6 +123,14 @@ SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, i
 // thread count gives the same bytes.
 void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
                     int threads = 0, int row_begin = 0, int row_end = -1);
+// warp_positions for the listed reference pixels only (j * width + i each): 3 floats per
+// listed pixel, in list order, the same values warp_positions gives those pixels. With
+// `clip`, also (x z, y z, z) for every listed pixel, behind the display too (z < 0): the
+// homogeneous position a rasterizer clips correctly (A's last row must keep w, as warp_matrix
+// does, and the pixels must have disparity > 0).
+void warp_pixel_list(const glm::dmat4& A, const Image& disparity,
+                     const std::vector<std::uint32_t>& pixels, std::vector<float>& xyz,
+                     std::vector<float>* clip = nullptr, int threads = 0);
 
 // A z-buffer that also keeps which point won: per destination pixel one 64-bit word,
 //   bits 63..32: the point's destination disparity 1/z as float bits (positive floats order

@@ -20,7 +20,7 @@ new_scratch
 listing() { (cd -- "$(dirname -- "$snakefile")" && find . | LC_ALL=C sort); }
 before=$(listing)
 
-config=(bin="$bin" out=. frames=16 shards=4 size=96x72)
+config=(bin="$bin" out=. frames=16 shards=4 size=96x72 mode=point)
 run_capture "$scratch" snakemake -s "$snakefile" -d "$dir/work" --cores 2 -q --config "${config[@]}"
 expect_rc 0 "$scratch" "snakemake"
 w=$dir/work

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <unordered_set>
 
+#include "render/mesh.hpp"
+
 namespace ibr::testdata {
 
 SkinScore score_skin_test(const std::vector<DrawItem>& items, const std::vector<Image>& objects,

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "camera/framing.hpp"
+#include "render/mesh.hpp"
 #include "render/post.hpp"
 #include "render/render.hpp"
 #include "support/analytic.hpp"
@@ -106,7 +107,7 @@ TEST_F(RenderTest, TriangleModeSelfViewAbove40dB) {
   RenderResult r = run(cs, cs[0].info.camera, s);
   double p = psnr(r.color, cs[0].data.color, cs[0].data.disparity);
   EXPECT_GE(p, 40.0);
-  EXPECT_GT(r.stats.triangles_drawn, 50000u);
+  EXPECT_GT(r.stats.triangles_drawn, 1000u);
   EXPECT_EQ(r.stats.aov_readbacks, 0u);  // economy: no AOV read back unless asked
   EXPECT_TRUE(r.z.pixels.empty());
   EXPECT_TRUE(r.ids.empty());
@@ -141,6 +142,36 @@ TEST_F(RenderTest, CullingEmptyTrianglesChangesNoPixel) {
     EXPECT_EQ(culled.color.pixels, all.color.pixels) << size;
     EXPECT_EQ(culled.z.pixels, all.z.pixels) << size;
     EXPECT_GT(culled.stats.triangles_culled, all.stats.triangles_culled) << size;
+  }
+}
+
+// Planar quads merged into blocks (render/mesh.hpp) change the rasterizer's work, not the
+// image: from a display coarser than, equal to and finer than the references, the same pixels
+// are covered (no crack at a T-junction or along a fan) and the image is as close to the
+// ground truth (where the two references tie in depth on a wall, merged and unmerged depths
+// round differently, so either reference may win a pixel), with several times fewer
+// triangles (the analytic room is walls, a floor and a sphere).
+TEST_F(RenderTest, MergingPlanarQuadsDrawsFewerTrianglesForTheSameImage) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 200, 150, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 200, 150, DepthKind::kRange)};
+  for (int size : {120, 200, 320}) {
+    Camera d = *camera_from_look_at(testdata::view(1), size, size * 3 / 4);
+    const testdata::Rendered truth = testdata::render(d, DepthKind::kZ, {}, 1.0);
+    RenderSettings s;
+    s.aovs.z = true;
+    RenderResult merged = run(cs, d, s);
+    s.merge_planar = false;
+    RenderResult quads = run(cs, d, s);
+    std::size_t coverage = 0;
+    for (std::size_t p = 0; p < merged.z.pixels.size(); ++p) {
+      coverage += merged.color.pixels[4 * p + 3] != quads.color.pixels[4 * p + 3];
+    }
+    EXPECT_EQ(coverage, 0u) << size;
+    EXPECT_GE(psnr(merged.color, truth.color, merged.z),
+              psnr(quads.color, truth.color, quads.z) - 0.5)
+        << size;
+    EXPECT_LT(merged.stats.triangles_drawn * 2, quads.stats.triangles_drawn) << size;
+    EXPECT_EQ(merged.stats.triangles_built, quads.stats.triangles_built) << size;
   }
 }
 

@@ -1,0 +1,86 @@
+// The triangle meshes of line and triangle modes (thesis §4.6-4.7; docs/design.md §6.1): which
+// triangles and points an item draws, independent of the display, and the per-view culling.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <tuple>
+#include <vector>
+
+#include "render/render.hpp"
+
+namespace ibr {
+
+// A block of quads is planar when every pixel's disparity is within this fraction of the
+// plane through its three corners' disparities (disparity is affine in pixel coordinates
+// exactly on a plane, warp/warp.hpp). 1e-5 moves a vertex along its reference ray by 1e-5
+// of its depth: 0.006 px for a display of 600 px focal length with a baseline as long as the
+// depth. Stored float depth rounds at ~6e-8, so captured (noisy) depth never merges.
+constexpr double kPlanarTolerance = 1e-5;
+// The largest merged block: kMaxBlock x kMaxBlock quads (aligned to this grid).
+constexpr int kMaxBlock = 64;
+
+// What an item draws, for every display (build_topology). Quads are merged into square
+// blocks (quad-tree cells of the kMaxBlock grid) where they are all kept and planar; each
+// block is a fan from its top-right pixel over every block corner on its border, so blocks
+// of different sizes share edges vertex for vertex (no T-junction cracks). A block of one
+// quad is the two triangles of thesis §4.6, split along its top-right to bottom-left
+// diagonal. The colors come from the reference image (render.cpp samples it per fragment,
+// linearly on the quad's triangles), so merging changes no color, only the triangle count.
+struct ItemTopology {
+  struct Part {
+    std::vector<std::uint32_t> vertices;   // reference pixel index (j * width + i), ascending
+    std::vector<std::uint32_t> triangles;  // 3 indices into `vertices` per triangle
+    // Per triangle: its block's first and last pixel column and row (i0, j0, i1, j1).
+    std::vector<std::array<std::uint16_t, 4>> blocks;
+    std::vector<std::uint32_t> points;  // indices into `vertices`: the lone points
+  };
+  // Quad rows [0, split) with the lone points of pixel rows [0, split), then the rest: the
+  // two halves render_gl_split draws on two contexts.
+  std::array<Part, 2> parts;
+  std::uint64_t triangles_built = 0;  // as RenderStats: quads' triangles considered
+  std::uint64_t triangles_skin = 0;   // dropped by the skin test
+  std::uint64_t quads_merged = 0;     // quads inside blocks of more than one quad
+};
+
+// The topology of `item` (its data, mask and skin threshold; not its transform): quads kept
+// by the skin test (thesis §4.7), merged when `merge`, split at pixel row `split` (clamped to
+// the image). Any thread count gives the same result. Pixel coordinates must fit 16 bits.
+ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split);
+
+// Topologies kept across renders of the same items (render()'s `cache`: a camera path, an
+// export's frames), keyed by the item's data and mask (their addresses: they must live, and
+// not change, while the cache is used), the skin threshold, merging and the split row.
+class MeshCache {
+ public:
+  // The topology for these arguments, built on first use. Thread-safe.
+  const ItemTopology& get(const DrawItem& item, double threshold, bool merge, int split);
+
+ private:
+  using Key = std::tuple<const void*, const void*, double, bool, int>;
+  std::mutex mutex_;
+  std::map<Key, ItemTopology> topologies_;
+};
+
+// Per-view culling: a triangle that contains no display pixel center (or lies off the
+// display) makes no fragment, so leaving it out changes nothing but the rasterizer's work.
+// Tested with a 1/64 px margin in the triangle's favour (GPUs snap vertices to a subpixel grid).
+struct ViewCull {
+  const float* xyz;  // display x, y, z of each vertex index the triangles use
+  int width, height;
+  bool may_cover(std::uint32_t a, std::uint32_t b, std::uint32_t c) const;
+};
+
+// The mesh of one item for one view, unmerged, in reference pixel indices (tests, skin
+// scores): two triangles per 2x2 pixel quad whose four pixels are on and valid, minus the
+// quads the skin test drops (thesis §4.7, with p3 = the quad's top-left pixel; the test uses
+// the reference's own 3D points, so it does not depend on the display camera). On, valid
+// pixels on the mesh's border or in no triangle (silhouettes, thin features, single pixels)
+// are also listed as points, so no pixel disappears from the render. `cull` indexes xyz by
+// reference pixel. Counts into `stats`.
+ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
+                    const ViewCull* cull = nullptr);
+
+}  // namespace ibr
