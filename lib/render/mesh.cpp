@@ -190,34 +190,28 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
       sat[(std::size_t(j) + 1) * (qw + 1) + i + 1] = sat[std::size_t(j) * (qw + 1) + i + 1] + run;
     }
   }
-  // Phase 2: blocks per part, tile rows in bands, concatenated in order.
-  split = std::clamp(split, 0, h);
+  // Phase 2: blocks, tile rows in parallel, concatenated in order.
   const Blocker blocker{disp.pixels.data(), w, qw, sat.data(), merge};
-  const int part_rows[2][2] = {{0, std::min(split, qh)}, {std::min(split, qh), qh}};
-  std::array<std::vector<Block>, 2> blocks;
-  for (int p = 0; p < 2; ++p) {
-    const int y0 = part_rows[p][0], y1 = part_rows[p][1];
-    const int tile_rows = (y1 - y0 + kMaxBlock - 1) / kMaxBlock;
-    std::vector<std::vector<Block>> band(std::max(tile_rows, 1));
-    for_each_task(std::size_t(tile_rows), 0, [&](std::size_t r) {
-      const int y = y0 + int(r) * kMaxBlock;
-      for (int x = 0; x < qw; x += kMaxBlock) blocker.split(x, y, kMaxBlock, y1, band[r]);
-    });
-    for (const std::vector<Block>& b : band) blocks[p].insert(blocks[p].end(), b.begin(), b.end());
-  }
+  const int tile_rows = (qh + kMaxBlock - 1) / kMaxBlock;
+  std::vector<std::vector<Block>> band(std::max(tile_rows, 1));
+  for_each_task(std::size_t(tile_rows), 0, [&](std::size_t r) {
+    const int y = int(r) * kMaxBlock;
+    for (int x = 0; x < qw; x += kMaxBlock) blocker.split(x, y, kMaxBlock, qh, band[r]);
+  });
   // Phase 3: vertices, the corners of every block and the lone points (on pixels with fewer
   // than four kept quads around: a sample exactly on a bottom or right mesh edge belongs to no
   // triangle under GL's fill rule, so it is also drawn as a point, behind any triangle at the
   // same depth: the z-test is strict).
   std::vector<std::uint8_t> corner(std::size_t(w) * h, 0);
-  for (int p = 0; p < 2; ++p) {
-    for (const Block& b : blocks[p]) {
+  for (const std::vector<Block>& blocks : band) {
+    for (const Block& b : blocks) {
       const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
       corner[a] = corner[a + s] = corner[a + s * w] = corner[a + s * w + s] = 1;
       if (b.s > 1) topo.quads_merged += s * s;
     }
   }
   std::vector<std::uint8_t> lone(std::size_t(w) * h, 0);
+  std::vector<std::uint64_t> work(std::max(tile_rows, 1), 0);  // primitives per tile row
   for (int j = 0; j < h; ++j) {
     for (int i = 0; i < w; ++i) {
       const std::size_t a = std::size_t(j) * w + i;
@@ -225,7 +219,31 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
       const int quads = (i > 0 && j > 0 && kept[a - w - 1]) + (j > 0 && kept[a - w]) +
                         (i > 0 && kept[a - 1]) + kept[a];
       lone[a] = quads < 4;
+      work[std::min(j / kMaxBlock, std::max(tile_rows - 1, 0))] += lone[a];
     }
+  }
+  // The split: the given row, or (split < 0) the tile-row boundary that best balances the
+  // primitives (triangles about 2 per quad or 1 per border corner of a block, and points)
+  // of the two parts. A tile-row boundary is a block boundary, so the blocks stay as built.
+  if (split < 0) {
+    for (std::size_t r = 0; r < band.size(); ++r) {
+      for (const Block& b : band[r]) work[r] += b.s == 1 ? 2 : 4 * std::uint64_t(b.s);
+    }
+    std::uint64_t total = 0, above = 0, best = ~0ull;
+    for (std::uint64_t v : work) total += v;
+    split = h;
+    for (int r = 1; r < tile_rows; ++r) {
+      above += work[r - 1];
+      const std::uint64_t gap = above > total - above ? 2 * above - total : total - 2 * above;
+      if (gap < best) best = gap, split = r * kMaxBlock;
+    }
+  }
+  // A given split inside the image is rounded down to the tile grid.
+  split = split >= h ? h : std::max(split, 0) / kMaxBlock * kMaxBlock;
+  topo.split = split;
+  std::array<std::vector<Block>, 2> blocks;
+  for (const std::vector<Block>& b : band) {
+    for (const Block& block : b) blocks[block.y < split ? 0 : 1].push_back(block);
   }
   // Phase 4, per part: its vertices (the pixels its triangles and points use, ascending);
   // each block's fan from its top-right pixel over its border's corners, clockwise in the

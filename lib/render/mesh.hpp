@@ -37,8 +37,9 @@ struct ItemTopology {
     std::vector<std::array<std::uint16_t, 4>> blocks;
     std::vector<std::uint32_t> points;  // indices into `vertices`: the lone points
   };
+  int split = 0;
   // Quad rows [0, split) with the lone points of pixel rows [0, split), then the rest: the
-  // two halves render_gl_split draws on two contexts.
+  // two parts render() draws on two contexts.
   std::array<Part, 2> parts;
   std::uint64_t triangles_built = 0;  // as RenderStats: quads' triangles considered
   std::uint64_t triangles_skin = 0;   // dropped by the skin test
@@ -46,8 +47,11 @@ struct ItemTopology {
 };
 
 // The topology of `item` (its data, mask and skin threshold; not its transform): quads kept
-// by the skin test (thesis §4.7), merged when `merge`, split at pixel row `split` (clamped to
-// the image). Any thread count gives the same result. Pixel coordinates must fit 16 bits.
+// by the skin test (thesis §4.7), merged when `merge`, split in two parts at pixel row `split`
+// (>= the height: one part; inside the image: rounded down to a multiple of kMaxBlock; < 0:
+// the multiple of kMaxBlock that best balances the parts' triangles and points, for the two
+// contexts of render()). Any thread count gives the same result. Pixel coordinates must fit
+// 16 bits.
 ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split);
 
 // Topologies kept across renders of the same items (render()'s `cache`: a camera path, an

@@ -348,15 +348,14 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
   if (points) {
     out = render_points(items, display, s);
   } else {
-    // The items' topologies (split at their middle row for the two contexts), cached or not.
+    // The items' topologies (split where it balances the two contexts), cached or not.
     auto t0 = Clock::now();
     const bool merge = s.merge_planar && s.mode == RenderMode::kTriangle;
     MeshCache local;
     MeshCache& topo = cache ? *cache : local;
     std::vector<const ItemTopology*> topologies(items.size());
     for_each_task(items.size(), 0, [&](std::size_t k) {
-      topologies[k] =
-          &topo.get(items[k], s.skin_threshold, merge, items[k].data->disparity.height / 2);
+      topologies[k] = &topo.get(items[k], s.skin_threshold, merge, -1);
     });
     const double ms_topology = ms_since(t0);
     if (s.blend == BlendMode::kZBuffer) {

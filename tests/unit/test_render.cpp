@@ -2,6 +2,8 @@
 // self-views, triangle-mode PSNR, skins, AOVs and economy counters, docs/design.md §8 hard cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "camera/framing.hpp"
@@ -172,6 +174,40 @@ TEST_F(RenderTest, MergingPlanarQuadsDrawsFewerTrianglesForTheSameImage) {
         << size;
     EXPECT_LT(merged.stats.triangles_drawn * 2, quads.stats.triangles_drawn) << size;
     EXPECT_EQ(merged.stats.triangles_built, quads.stats.triangles_built) << size;
+  }
+}
+
+// The topology's two parts (render()'s two contexts): split at the tile-row boundary that
+// balances their primitives, they hold the one-part topology's triangles and points, each once.
+TEST_F(RenderTest, TopologySplitBalancesThePartsAndKeepsEveryPrimitive) {
+  Component c = analytic_component(testdata::view(0), 300, 260, DepthKind::kZ);
+  DrawItem it;
+  it.info = &c.info;
+  it.data = &c.data;
+  for (bool merge : {false, true}) {
+    const ItemTopology one = build_topology(it, kDefaultSkinThreshold, merge, 260);
+    const ItemTopology two = build_topology(it, kDefaultSkinThreshold, merge, -1);
+    EXPECT_EQ(two.split % kMaxBlock, 0);
+    EXPECT_GT(two.split, 0);
+    EXPECT_LT(two.split, 260);
+    auto primitives = [](const ItemTopology::Part& p) {
+      std::vector<std::array<std::uint32_t, 3>> out;
+      for (std::size_t k = 0; k < p.triangles.size(); k += 3) {
+        out.push_back({p.vertices[p.triangles[k]], p.vertices[p.triangles[k + 1]],
+                       p.vertices[p.triangles[k + 2]]});
+      }
+      for (std::uint32_t v : p.points) out.push_back({p.vertices[v], p.vertices[v], p.vertices[v]});
+      return out;
+    };
+    auto whole = primitives(one.parts[0]), a = primitives(two.parts[0]),
+         b = primitives(two.parts[1]);
+    EXPECT_TRUE(one.parts[1].triangles.empty() && one.parts[1].points.empty());
+    const double na = double(a.size()), nb = double(b.size());
+    EXPECT_LT(std::abs(na - nb), 0.5 * (na + nb)) << merge;
+    a.insert(a.end(), b.begin(), b.end());
+    std::sort(a.begin(), a.end());
+    std::sort(whole.begin(), whole.end());
+    EXPECT_EQ(a, whole) << merge;
   }
 }
 
