@@ -83,12 +83,22 @@ ItemBuffers upload(const DrawItem& item, std::size_t k, const ItemTopology::Part
   for (const auto& band : kept) drawn += band.size();
   stats.triangles_culled += std::uint64_t(ntri) - drawn;
   stats.triangles_drawn += drawn;
-  stats.points_drawn += part.points.size();
+  // The points that may cover a display pixel center: a 1-pixel point covers the center
+  // within half a pixel of its position (the same 1/64 px margin as ViewCull's).
+  std::vector<std::uint32_t> points;
+  points.reserve(part.points.size());
+  const float e = 1.f / 64, xmax = float(display.width) + e, ymax = float(display.height) + e;
+  for (std::uint32_t v : part.points) {
+    const float* p = &xyz[3 * std::size_t(v)];
+    const bool inside = p[2] > 0 && p[0] >= -e && p[0] <= xmax && p[1] >= -e && p[1] <= ymax;
+    if (inside || !s.cull_empty) points.push_back(v);
+  }
+  stats.points_drawn += points.size();
 
   ItemBuffers b;
   b.item = k;
   b.triangle_indices = GLsizei(3 * drawn);
-  b.point_indices = GLsizei(part.points.size());
+  b.point_indices = GLsizei(points.size());
   b.row0 = part.vertices.empty() ? 0 : int(part.vertices.front() / unsigned(w));
   const int row1 = part.vertices.empty() ? 0 : int(part.vertices.back() / unsigned(w)) + 1;
 
@@ -118,7 +128,7 @@ ItemBuffers upload(const DrawItem& item, std::size_t k, const ItemTopology::Part
 
   // Indices: the drawn triangles, then the points; their blocks in a buffer texture.
   auto* idx = static_cast<std::uint32_t*>(map_new_buffer(
-      GL_ELEMENT_ARRAY_BUFFER, b.ibo, (3 * drawn + part.points.size()) * sizeof(std::uint32_t)));
+      GL_ELEMENT_ARRAY_BUFFER, b.ibo, (3 * drawn + points.size()) * sizeof(std::uint32_t)));
   std::vector<std::array<std::uint16_t, 4>> blocks;
   blocks.reserve(drawn);
   for (const auto& band : kept) {
@@ -128,7 +138,7 @@ ItemBuffers upload(const DrawItem& item, std::size_t k, const ItemTopology::Part
       blocks.push_back(part.blocks[q]);
     }
   }
-  std::copy(part.points.begin(), part.points.end(), idx);
+  std::copy(points.begin(), points.end(), idx);
   glUnmapBuffer(GL_ELEMENT_ARRAY_BUFFER);
   if (keep) {
     for (const auto& band : kept) {
@@ -137,7 +147,7 @@ ItemBuffers upload(const DrawItem& item, std::size_t k, const ItemTopology::Part
           keep->triangles.push_back(part.vertices[part.triangles[3 * q + c]]);
       }
     }
-    for (std::uint32_t q : part.points) keep->points.push_back(part.vertices[q]);
+    for (std::uint32_t q : points) keep->points.push_back(part.vertices[q]);
   }
   void* bl = map_new_buffer(GL_TEXTURE_BUFFER, b.block_buffer, blocks.size() * 8);
   if (!blocks.empty()) std::memcpy(bl, blocks.data(), blocks.size() * 8);

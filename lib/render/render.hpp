@@ -43,8 +43,8 @@ struct RenderSettings {
   bool shade_components = false;  // one hue per component (thesis §3.4)
   Aovs aovs;
   bool keep_meshes = false;  // line/triangle: return each item's culled mesh (RenderResult)
-  // Line/triangle: leave out triangles that contain no pixel center (ViewCull). Changes no
-  // pixel (tested); off only to measure what it buys.
+  // Line/triangle: leave out triangles that contain no pixel center (ViewCull) and points off
+  // the display. Changes no pixel (tested); off only to measure what it buys.
   bool cull_empty = true;
   // Triangle mode: planar quads drawn as merged blocks (render/mesh.hpp). Changes colors by
   // float rounding only (tested); off only to measure what it buys. Line mode never merges

@@ -130,7 +130,8 @@ TEST_F(RenderTest, RendersAreDeterministic) {
   }
 }
 
-// Culling the triangles that contain no pixel center changes no pixel, only the work.
+// Culling the triangles that contain no pixel center, and the points off the display, changes
+// no pixel, only the work.
 TEST_F(RenderTest, CullingEmptyTrianglesChangesNoPixel) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 200, 150, DepthKind::kZ),
                                analytic_component(testdata::view(2), 200, 150, DepthKind::kRange)};
@@ -144,6 +145,7 @@ TEST_F(RenderTest, CullingEmptyTrianglesChangesNoPixel) {
     EXPECT_EQ(culled.color.pixels, all.color.pixels) << size;
     EXPECT_EQ(culled.z.pixels, all.z.pixels) << size;
     EXPECT_GT(culled.stats.triangles_culled, all.stats.triangles_culled) << size;
+    EXPECT_LE(culled.stats.points_drawn, all.stats.points_drawn) << size;
   }
 }
 
