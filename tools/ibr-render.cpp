@@ -1,10 +1,8 @@
 // ibr-render: render a scene from a display camera (docs/design.md §6.1, §5.3, §7).
-#include <cmath>
 #include <iostream>
 #include <set>
-#include <sstream>
 
-#include "camera/framing.hpp"
+#include "common/display_args.hpp"
 #include "common/path_args.hpp"
 #include "common/report_args.hpp"
 #include "common/state_args.hpp"
@@ -15,35 +13,20 @@
 #include "render/scene_render.hpp"
 #include "state/workspace.hpp"
 
-namespace {
-
-// "a,b" -> two numbers; "WxH" -> two integers.
-bool parse_pair(const std::string& s, char sep, double& a, double& b) {
-  std::istringstream in(s);
-  char c = 0;
-  return (in >> a >> c >> b) && c == sep && in.eof();
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   const std::string tool = "ibr-render";
   CLI::App app{"Render an ibr scene from a display camera to PNG or EXR.", tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
-  std::string scene_path, state_path, view, camera_path, output,
-      mode = "triangle", blend = "zbuffer", aov_list, magnify, size, from_ref;
-  int width = 0, height = 0, point_size = 1, supersample = 1;
-  double threshold = ibr::kDefaultSkinThreshold, zoom = 2;
+  std::string scene_path, state_path, view, output, mode = "triangle", blend = "zbuffer", aov_list;
+  int point_size = 1, supersample = 1;
+  double threshold = ibr::kDefaultSkinThreshold;
   bool fill_holes = false, shade = false, stats = false;
   std::vector<std::string> disabled;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_view_option(app, view, "rendered");
-  app.add_option("--camera", camera_path,
-                 "display camera file (a camera object plus width and height); default: the "
-                 "first component's camera");
-  app.add_option("--from-ref", from_ref,
-                 "render from this reference's camera, at its size: a component name or index");
+  ibr::tool::DisplayArgs shown;
+  shown.add_to(app);
   app.add_option("-o,--output", output,
                  "output image: .png (8-bit sRGB RGBA) or .exr (linear float)")
       ->required();
@@ -51,9 +34,6 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"point", "line", "triangle"}));
   app.add_option("--threshold", threshold,
                  "skin threshold in (0, 1], 1 keeps every quad (default 0.98)");
-  app.add_option("--width", width, "display width in pixels (keeps the horizontal field of view)")
-      ->check(CLI::Range(1, 16384));
-  app.add_option("--height", height, "display height in pixels")->check(CLI::Range(1, 16384));
   app.add_option("--point-size", point_size, "point mode: splat size in display pixels (1..64)")
       ->check(CLI::Range(1, 64));
   app.add_option("--supersample", supersample, "render N x N samples per pixel (1..8)")
@@ -64,12 +44,6 @@ int main(int argc, char** argv) {
   app.add_flag("--shade-components", shade, "color each component with its own hue");
   app.add_option("--disable", disabled, "component names not to draw (not read from disk)")
       ->delimiter(',');
-  app.add_option("--magnify", magnify, "X,Y: render the region around display pixel X,Y");
-  app.add_option("--zoom", zoom, "with --magnify: zoom factor (default 2)")
-      ->check(ibr::tool::positive_finite());
-  app.add_option("--size", size,
-                 "output size WxH (--width and --height together; with --magnify the "
-                 "magnified image's size, default the display size)");
   std::string references;
   ibr::tool::add_references_option(app, references);
   app.add_option("--aov", aov_list, "extra EXR channels: any of Z,component,source,layer");
@@ -90,20 +64,7 @@ int main(int argc, char** argv) {
   s.shade_components = shade;
   if (!(threshold > 0 && threshold <= 1))
     return ibr::tool::usage_error(tool, "--threshold must be in (0, 1]");
-  std::istringstream aovs(aov_list);
-  for (std::string a; std::getline(aovs, a, ',');) {
-    if (a == "Z")
-      s.aovs.z = true;
-    else if (a == "component")
-      s.aovs.component = true;
-    else if (a == "source")
-      s.aovs.source = true;
-    else if (a == "layer")
-      s.aovs.layer = true;
-    else
-      return ibr::tool::usage_error(
-          tool, "--aov: unknown AOV \"" + a + "\" (Z, component, source, layer)");
-  }
+  if (int rc = ibr::tool::parse_aovs(tool, aov_list, s.aovs); rc >= 0) return rc;
   std::string ext = std::filesystem::path(output).extension().string();
   if (ext != ".png" && ext != ".exr") {
     return ibr::tool::usage_error(tool, "-o must end in .png or .exr");
@@ -111,20 +72,7 @@ int main(int argc, char** argv) {
   if ((s.aovs.z || s.aovs.ids()) && ext != ".exr") {
     return ibr::tool::usage_error(tool, "--aov needs an .exr output");
   }
-  if (magnify.empty() && app.count("--zoom"))
-    return ibr::tool::usage_error(tool, "--zoom goes with --magnify");
-  if (!size.empty() && (width || height))
-    return ibr::tool::usage_error(tool, "give --size or --width/--height, not both");
-  double size_w = 0, size_h = 0;
-  if (!size.empty() &&
-      (!parse_pair(size, 'x', size_w, size_h) || size_w < 1 || size_h < 1 || size_w > 16384 ||
-       size_h > 16384 || size_w != std::floor(size_w) || size_h != std::floor(size_h))) {
-    return ibr::tool::usage_error(tool, "--size expects WxH, integers in 1..16384");
-  }
-  if (!size.empty() && magnify.empty()) width = int(size_w), height = int(size_h);
-  if (int(!camera_path.empty()) + int(!view.empty()) + int(!from_ref.empty()) > 1) {
-    return ibr::tool::usage_error(tool, "give one of --view, --camera, --from-ref");
-  }
+  if (int rc = shown.check_usage(tool, app, view); rc >= 0) return rc;
   const auto choice = ibr::tool::parse_references_option(references);
   if (!choice) return ibr::tool::usage_error(tool, choice.error().message);
   if (int rc = path.check_usage(tool, app, output); rc >= 0) return rc;
@@ -154,38 +102,13 @@ int main(int argc, char** argv) {
     po.sequence.settings = s;
     po.sequence.disabled = disabled;
     po.sequence.references = *choice;
-    po.width = width, po.height = height;
+    po.width = shown.width, po.height = shown.height;
     return path.run(tool, report, work->scenes, state, po, stats);
   }
   auto v = ibr::find_view_by(state, view);
   if (!v) return ibr::tool::report(tool, v.error());
-  ibr::Camera display = (*v)->camera;
-  if (!camera_path.empty()) {
-    auto cam = ibr::read_camera_file(camera_path);
-    if (!cam) return ibr::tool::report(tool, cam.error());
-    display = *cam;
-  }
-  if (!from_ref.empty()) {
-    auto cam = ibr::reference_camera(work->scenes, from_ref);
-    if (!cam) return ibr::tool::report(tool, cam.error());
-    display = *cam;
-  }
-  if (width || height) {
-    int w = width ? width : int(std::lround(double(display.width) * height / display.height));
-    int h = height ? height : int(std::lround(double(display.height) * width / display.width));
-    auto r = ibr::resized(display, std::max(w, 1), std::max(h, 1));
-    if (!r) return ibr::tool::report(tool, r.error());
-    display = *r;
-  }
-  if (!magnify.empty()) {
-    double x, y, mw = display.width, mh = display.height;
-    if (!parse_pair(magnify, ',', x, y))
-      return ibr::tool::usage_error(tool, "--magnify expects X,Y");
-    if (!size.empty()) mw = size_w, mh = size_h;
-    auto m = ibr::magnified(display, x, y, zoom, int(mw), int(mh));
-    if (!m) return ibr::tool::report(tool, ibr::fail_with("--magnify", m.error()).error());
-    display = *m;
-  }
+  ibr::Camera display;
+  if (int rc = shown.resolve(tool, work->scenes, (*v)->camera, display); rc >= 0) return rc;
 
   auto r = ibr::render_scene(work->scenes, state, display, s, disabled, *choice);
   if (!r) return ibr::tool::report(tool, r.error());
