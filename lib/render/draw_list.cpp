@@ -24,7 +24,7 @@ struct DrawGroup {
   bool dimmed;  // inactive while the state dims inactive layers: never merged with the active
   std::vector<const std::string*> masks;
   std::vector<const Sublayer*> subs;  // the sublayers of `masks`, for their paint
-  };
+};
 // The candidates' proxies for the selection (render/select.hpp). Packed: the stored proxy;
 // unpacked: from the component's depth, loaded whole and kept in `keep` for the load that
 // follows (which then reads only its color).
@@ -67,15 +67,14 @@ std::vector<Result<ComponentData>> load_with(std::span<const ComponentInfo* cons
   return out;
 }
 
-// Which of the `drawn` components `select` keeps (1 = drawn).
-Result<std::vector<std::uint8_t>> choose_components(std::span<const Scene> scenes,
-                                                    const State& state,
-                                                    const std::vector<DrawGroup>& groups,
-                                                    const std::vector<std::uint8_t>& drawn,
-                                                    const DrawSelection& select,
-                                                    SelectStats& stats,
-                                                    std::vector<std::optional<ComponentData>>& fetched) {
+// Which of the `drawn` components `select` keeps for each of its displays (1 = drawn).
+Result<std::vector<std::vector<std::uint8_t>>> choose_components(
+    std::span<const Scene> scenes, const State& state, const std::vector<DrawGroup>& groups,
+    const std::vector<std::uint8_t>& drawn, const DrawSelection& select, SelectStats& stats,
+    std::vector<std::optional<ComponentData>>& fetched) {
   using Kind = ReferenceChoice::Kind;
+  const std::span<const Camera> displays =
+      select.displays.empty() ? std::span<const Camera>(&select.display, 1) : select.displays;
   std::vector<std::size_t> cands;
   for (std::size_t c = 0; c < drawn.size(); ++c) {
     if (drawn[c]) cands.push_back(c);
@@ -83,11 +82,14 @@ Result<std::vector<std::uint8_t>> choose_components(std::span<const Scene> scene
   std::vector<std::uint8_t> keep(drawn.size(), 0);
   stats = {};
   stats.candidates = cands.size();
+  const auto same_for_all = [&](const std::vector<std::uint8_t>& k) {
+    return std::vector<std::vector<std::uint8_t>>(displays.size(), k);
+  };
   // Each display cell wants kSelectViews views: as few candidates are all drawn.
   if (select.choice.kind == Kind::kAll ||
       (select.choice.kind == Kind::kAuto && cands.size() <= std::size_t(kSelectViews))) {
     stats.selected = cands.size();
-    return drawn;
+    return same_for_all(drawn);
   }
   if (select.choice.kind == Kind::kNames) {
     IBR_CHECK(check_component_names(state, select.choice.names));
@@ -102,7 +104,7 @@ Result<std::vector<std::uint8_t>> choose_components(std::span<const Scene> scene
       }
     }
     stats.selected = select.choice.names.size();
-    return keep;
+    return same_for_all(keep);
   }
   std::vector<SelectCandidate> sc(cands.size());
   for (std::size_t k = 0; k < cands.size(); ++k) {
@@ -126,15 +128,24 @@ Result<std::vector<std::uint8_t>> choose_components(std::span<const Scene> scene
       sc[k].placements.push_back(std::move(pl));
     }
   }
+  // Each candidate's proxy is read once, whatever the number of displays.
+  std::vector<std::optional<DepthProxy>> proxies(cands.size());
   auto fetch = [&](std::size_t k) -> Result<DepthProxy> {
+    if (proxies[k]) return *proxies[k];
     const ComponentInfo& info = component_info(scenes, state, cands[k]);
     auto p = proxy_of(info, fetched[cands[k]]);
     if (!p) return fail_with(state.components[cands[k]].name, p.error());
+    proxies[k] = *p;
     return p;
   };
-  IBR_TRY(chosen, select_references(select.display, sc, select.choice, fetch, &stats));
-  for (std::size_t k : chosen) keep[cands[k]] = 1;
-  return keep;
+  std::vector<std::vector<std::uint8_t>> out;
+  for (const Camera& display : displays) {
+    IBR_TRY(chosen, select_references(display, sc, select.choice, fetch, &stats));
+    std::fill(keep.begin(), keep.end(), std::uint8_t(0));
+    for (std::size_t k : chosen) keep[cands[k]] = 1;
+    out.push_back(keep);
+  }
+  return out;
 }
 
 }  // namespace
@@ -193,9 +204,15 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
   list.drawn = drawn;
   if (select) {
     auto t0 = Clock::now();
-    IBR_TRY(chosen, choose_components(scenes, state, groups, drawn, *select, list.selection,
-                                      fetched));
-    drawn = std::move(chosen);
+    IBR_TRY(chosen,
+            choose_components(scenes, state, groups, drawn, *select, list.selection, fetched));
+    if (!select->load_all) {
+      std::fill(drawn.begin(), drawn.end(), std::uint8_t(0));
+      for (const std::vector<std::uint8_t>& keep : chosen) {
+        for (std::size_t c = 0; c < drawn.size(); ++c) drawn[c] |= keep[c];
+      }
+    }
+    list.chosen = std::move(chosen);
     list.ms_select = ms_since(t0);
   }
   std::vector<int> loaded(state.components.size(), -1);

@@ -18,7 +18,7 @@ namespace ibr {
 
 struct SceneRenderStats {
   std::uint64_t components_loaded = 0;
-  SelectStats selection;  // of --references (render/select.hpp)
+  SelectStats selection;            // of --references (render/select.hpp)
   std::uint64_t pixels_warped = 0;  // valid, on reference pixels sent through the warp
   double ms_context = 0, ms_select = 0, ms_load = 0, ms_write = 0;
   RenderStats render;
@@ -46,15 +46,24 @@ struct DrawList {
   std::vector<Image> colors;        // reference colors with paint applied, for painted items
   std::vector<DrawItem> items;
   std::uint64_t pixels_warped = 0;  // valid, on pixels of the items
-  SelectStats selection;            // with a DrawSelection
+  SelectStats selection;            // with a DrawSelection (of its last display)
   double ms_select = 0;             // of the selection (proxies read and warped)
+  // With a DrawSelection, per display (`display`, or each of `displays`): per state component,
+  // 1 when that display's choice draws it. Items of components no display chose are not loaded
+  // (unless load_all), so filter the items by this for each display.
+  std::vector<std::vector<std::uint8_t>> chosen;
 };
 
 // Which references draw a display (render/select.hpp): only the components `choice` keeps
 // among those the state draws are loaded (kNames: every name must be a drawn component).
+// With `displays` (not empty, instead of `display`): the components any of them keeps, each
+// display chosen for as if it were alone, on every candidate's proxy (so a display's choice
+// never depends on the others); with `load_all`, every drawn component is loaded all the same.
 struct DrawSelection {
   Camera display;
   ReferenceChoice choice;
+  std::span<const Camera> displays = {};
+  bool load_all = false;
 };
 // Refuses a name in `names` that is no component of `state`: `no component named "x"
 // (components: a, b)`; the caller prefixes where the names came from.

@@ -1,7 +1,8 @@
-// Many displays from one load (docs/design.md §7.3): a camera path, an export's frames. Every
-// reference the state draws is read once; each display is drawn by the references `choice`
-// picks for it (render/select.hpp, on proxies of the loaded depth), as render_scene draws that
-// display alone; one GL context serves every frame. Frame k's sink runs on a writer thread
+// Many displays from one load (docs/design.md §7.3): a camera path, an export's frames. Each
+// display is drawn by the references `choice` picks for it (render/select.hpp), as
+// render_scene draws that display alone; they are all chosen first, on the candidates'
+// proxies, and only the references some display picked are read, once (every drawn one when
+// with_list is given); one GL context serves every frame. Frame k's sink runs on a writer thread
 // while frame k + 1 renders (one frame in flight; sinks one at a time, in order), so what it
 // writes never depends on how the displays were split between processes.
 #pragma once
@@ -17,9 +18,9 @@
 namespace ibr {
 
 struct SequenceStats {
-  std::uint64_t frames = 0;         // sunk
+  std::uint64_t frames = 0;  // sunk
   std::uint64_t components_loaded = 0;
-  std::uint64_t pixels_warped = 0;  // of the load
+  std::uint64_t pixels_warped = 0;    // of the load
   double ms_load = 0, ms_render = 0;  // the sinks' own time is theirs to count
 };
 

@@ -68,7 +68,7 @@ TEST_F(SelectSceneTest, ADisplayAtAReferenceChoosesItAndFewOthers) {
     SelectStats st;
     const std::vector<std::size_t> chosen = choose(scene_->components[k].camera, {}, 1, &st);
     EXPECT_NE(std::find(chosen.begin(), chosen.end(), k), chosen.end()) << k;
-    EXPECT_LE(chosen.size(), 8u) << k;  // of 16 views 13 degrees apart
+    EXPECT_LE(chosen.size(), 8u) << k;        // of 16 views 13 degrees apart
     EXPECT_LT(st.proxies_fetched, 16u) << k;  // the patience ends the fetching early
     EXPECT_GE(st.cells_covered + 2, st.cells_seen) << k;
   }
@@ -100,6 +100,36 @@ TEST_F(SelectSceneTest, TheDrawListLoadsOnlyTheChosen) {
   auto disabled = load_draw_list(*scene_, state, {"ref3"}, &off);
   ASSERT_FALSE(disabled);
   EXPECT_NE(disabled.error().message.find("\"ref3\" is not drawn"), std::string::npos);
+}
+
+// Many displays (a camera path): each display's choice is the one it gets alone, and only
+// the components some display chose are loaded (all of them with load_all).
+TEST_F(SelectSceneTest, ManyDisplaysLoadTheUnionOfTheirChoices) {
+  const State state = initial_state(*scene_);
+  const std::vector<Camera> displays = {scene_->components[1].camera, scene_->components[3].camera};
+  DrawSelection many;
+  many.displays = displays;
+  auto list = load_draw_list(*scene_, state, {}, &many);
+  ASSERT_TRUE(list);
+  ASSERT_EQ(list->chosen.size(), 2u);
+  std::vector<std::uint8_t> loaded(16, 0);
+  for (const DrawItem& it : list->items) loaded[it.component] = 1;
+  std::vector<std::uint8_t> either(16, 0);
+  for (std::size_t d = 0; d < displays.size(); ++d) {
+    const DrawSelection alone{displays[d], {}};
+    auto one = load_draw_list(*scene_, state, {}, &alone);
+    ASSERT_TRUE(one);
+    ASSERT_EQ(one->chosen.size(), 1u);
+    EXPECT_EQ(list->chosen[d], one->chosen[0]) << d;
+    for (std::size_t c = 0; c < 16; ++c) either[c] |= one->chosen[0][c];
+  }
+  EXPECT_EQ(loaded, either);
+  EXPECT_LT(list->items.size(), 16u);  // views 1 and 3 of the arc do not need the far end
+  many.load_all = true;
+  auto all = load_draw_list(*scene_, state, {}, &many);
+  ASSERT_TRUE(all);
+  EXPECT_EQ(all->items.size(), 16u);
+  EXPECT_EQ(all->chosen, list->chosen);
 }
 
 // Every point of a box that lands in a selected cell within its depth window must make
@@ -152,7 +182,7 @@ TEST_F(SelectSceneTest, ReachNeverDropsABoxThatLands) {
       EXPECT_TRUE(may) << "trial " << trial;
     }
   }
-  EXPECT_GT(landed, 100);         // the trials do exercise boxes that land
+  EXPECT_GT(landed, 100);          // the trials do exercise boxes that land
   EXPECT_LT(reached, 1000 - 100);  // and the test does drop boxes
 }
 
