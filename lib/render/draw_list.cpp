@@ -214,6 +214,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
     }
     list.chosen = std::move(chosen);
     list.ms_select = ms_since(t0);
+    if (select->choose_only) return list;
   }
   std::vector<int> loaded(state.components.size(), -1);
   std::vector<const ComponentInfo*> to_load;

@@ -58,12 +58,14 @@ struct DrawList {
 // among those the state draws are loaded (kNames: every name must be a drawn component).
 // With `displays` (not empty, instead of `display`): the components any of them keeps, each
 // display chosen for as if it were alone, on every candidate's proxy (so a display's choice
-// never depends on the others); with `load_all`, every drawn component is loaded all the same.
+// never depends on the others); with `load_all`, every drawn component is loaded all the same;
+// with `choose_only`, none is (the list holds `drawn` and `chosen` only).
 struct DrawSelection {
   Camera display;
   ReferenceChoice choice;
   std::span<const Camera> displays = {};
   bool load_all = false;
+  bool choose_only = false;
 };
 // Refuses a name in `names` that is no component of `state`: `no component named "x"
 // (components: a, b)`; the caller prefixes where the names came from.

@@ -24,8 +24,14 @@ struct SequenceStats {
   double ms_load = 0, ms_render = 0;  // the sinks' own time is theirs to count
 };
 
+// The references a sequence holds at once, in bytes (estimated from their sizes: color,
+// depth, disparity and mask per pixel): a path whose frames choose more is drawn in
+// contiguous blocks of frames, each loading only the references its frames choose.
+constexpr std::uint64_t kSequenceBudgetBytes = std::uint64_t(2) << 30;
+
 struct SequenceOptions {
   RenderSettings settings;
+  std::uint64_t budget_bytes = kSequenceBudgetBytes;
   std::vector<std::string> disabled;  // as render_scene's (pass them to open_workspace too)
   ReferenceChoice references;         // auto by default
   // Called on this thread before display k of n renders.

@@ -13,6 +13,7 @@
 #include "edit/reach.hpp"
 #include "render/scene_render.hpp"
 #include "render/select.hpp"
+#include "render/sequence.hpp"
 #include "scene/pack.hpp"
 #include "support/scratch.hpp"
 #include "synth/synth.hpp"
@@ -130,6 +131,36 @@ TEST_F(SelectSceneTest, ManyDisplaysLoadTheUnionOfTheirChoices) {
   ASSERT_TRUE(all);
   EXPECT_EQ(all->items.size(), 16u);
   EXPECT_EQ(all->chosen, list->chosen);
+}
+
+// A sequence reads the references its frames chose, not the capture; over a budget (here two
+// references' worth) it draws its frames in blocks, each loading the references its frames
+// chose: the same frames, byte for byte, for references read again per block.
+TEST_F(SelectSceneTest, ASequenceOverBudgetDrawsTheSameFramesInBlocks) {
+  const State state = initial_state(*scene_);
+  std::vector<Camera> displays;
+  for (std::size_t k : {0u, 1u, 2u, 3u}) displays.push_back(scene_->components[k].camera);
+  auto run = [&](std::uint64_t budget, SequenceStats& st) {
+    SequenceOptions o;
+    o.settings.mode = RenderMode::kPoint;
+    o.budget_bytes = budget;
+    std::vector<Image> frames(displays.size());
+    auto sink = [&](std::size_t k, RenderResult& r) -> Status {
+      frames[k] = r.color;
+      return {};
+    };
+    EXPECT_TRUE(render_sequence(std::span<const Scene>(scene_, 1), state, displays, o, sink, st));
+    return frames;
+  };
+  SequenceStats one, blocks;
+  const std::vector<Image> a = run(kSequenceBudgetBytes, one);
+  const std::vector<Image> b = run(2ull * 320 * 240 * 21, blocks);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].pixels, b[k].pixels) << k;
+  EXPECT_EQ(one.frames, displays.size());
+  EXPECT_EQ(blocks.frames, displays.size());
+  EXPECT_LT(one.components_loaded, 16u);                       // the frames' union, not the capture
+  EXPECT_GT(blocks.components_loaded, one.components_loaded);  // loaded again per block
 }
 
 // Every point of a box that lands in a selected cell within its depth window must make
