@@ -379,6 +379,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     for (const ItemTopology* t : topologies) {
       out.stats.triangles_built += t->triangles_built;
       out.stats.triangles_skin += t->triangles_skin;
+      out.stats.quads_merged += t->quads_merged;
     }
   }
   auto t0 = Clock::now();

@@ -124,6 +124,7 @@ Json stats_json(const SceneRenderStats& s) {
               {"triangles_drawn", r.triangles_drawn},
               {"triangles_skin", r.triangles_skin},
               {"triangles_culled", r.triangles_culled},
+              {"quads_merged", r.quads_merged},
               {"aov_readbacks", r.aov_readbacks},
               {"ms",
                {{"context", s.ms_context},

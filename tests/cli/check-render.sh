@@ -231,7 +231,7 @@ PY
     ;;
   economy_point)
     render -o "$dir/point.png" --stats --mode point
-    for key in triangles_built triangles_drawn triangles_skin triangles_culled; do
+    for key in triangles_built triangles_drawn triangles_skin triangles_culled quads_merged; do
       [[ $(stat $key) -eq 0 ]] || fail "point mode: $key $(stat $key), expected 0"
     done
     [[ $(stat points_drawn) -gt 0 ]] || fail "point mode: points_drawn 0"
@@ -239,6 +239,9 @@ PY
       fail "point mode: points_drawn $(stat points_drawn) != pixels_warped $(stat pixels_warped)"
     render -o "$dir/triangle.png" --stats --mode triangle
     [[ $(stat triangles_built) -gt 0 ]] || fail "triangle mode: triangles_built 0"
+    [[ $(stat quads_merged) -gt 0 ]] || fail "triangle mode: quads_merged 0 (the room's walls are planar)"
+    render -o "$dir/line.png" --stats --mode line
+    [[ $(stat quads_merged) -eq 0 ]] || fail "line mode: quads_merged $(stat quads_merged), expected 0"
     ;;
   deterministic)
     format=$1 mode=$2

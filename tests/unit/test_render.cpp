@@ -176,6 +176,8 @@ TEST_F(RenderTest, MergingPlanarQuadsDrawsFewerTrianglesForTheSameImage) {
         << size;
     EXPECT_LT(merged.stats.triangles_drawn * 2, quads.stats.triangles_drawn) << size;
     EXPECT_EQ(merged.stats.triangles_built, quads.stats.triangles_built) << size;
+    EXPECT_GT(merged.stats.quads_merged, merged.stats.triangles_built / 4) << size;
+    EXPECT_EQ(quads.stats.quads_merged, 0u) << size;
   }
 }
 
