@@ -182,6 +182,17 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
   IBR_TRY(fb, gl::Framebuffer::create(display.width, display.height, s.aovs.ids()));
   IBR_TRY(prog, gl::build_program(shaders::kWarpVertex, shaders::kWarpFragment,
                                   defines + (s.aovs.ids() ? "#define IDS 1\n" : "")));
+  GLint max_texture = 0;  // the reference colors are a texture (shaders.hpp)
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
+  for (const DrawItem& item : items) {
+    const Image& d = item.data->disparity;
+    if (d.width > max_texture || d.height > max_texture) {
+      return fail(item.info->name + " is " + std::to_string(d.width) + "x" +
+                  std::to_string(d.height) + ": line and triangle modes draw references of at " +
+                  "most " + std::to_string(max_texture) +
+                  " pixels a side (point mode has no limit)");
+    }
+  }
   auto t0 = Clock::now();
   std::vector<ItemBuffers> buffers;
   if (s.keep_meshes) out.meshes.resize(items.size());

@@ -215,6 +215,20 @@ TEST_F(RenderTest, TopologySplitBalancesThePartsAndKeepsEveryPrimitive) {
   }
 }
 
+// The reference colors are a GL texture in line and triangle modes: a reference wider than
+// the driver's largest texture is refused, naming it, not drawn wrong; point mode draws it.
+TEST_F(RenderTest, AReferenceWiderThanTheLargestTextureIsRefusedInTriangleMode) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 16385, 2, DepthKind::kZ)};
+  cs[0].info.name = "wide";
+  Camera d = *camera_from_look_at(testdata::view(0), 64, 48);
+  RenderSettings s;
+  auto r = render(items_of(cs), d, s, context_.get());
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("wide is 16385x2"), std::string::npos) << r.error().message;
+  s.mode = RenderMode::kPoint;
+  EXPECT_TRUE(render(items_of(cs), d, s, context_.get()));
+}
+
 TEST_F(RenderTest, SkinTestDropsQuadsAcrossDepthJumps) {
   // The sphere's silhouette against the far wall makes quads that run along the rays.
   Component c = analytic_component(testdata::view(0), 160, 120, DepthKind::kZ);
