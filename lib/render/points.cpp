@@ -83,19 +83,22 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
   for (const DrawItem& it : items) colors.push_back(it.colors().pixels.data());
   // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
   // gives the same bytes).
-  auto source = [&](std::uint32_t id) {  // the color of splatted id
+  auto item_of = [&](std::uint32_t id) {  // the item of splatted id
     std::size_t k = base.size() - 1;
     while (id < base[k]) --k;  // a handful of items: a backward scan beats a search
-    return colors[k] + 3 * std::size_t(id - base[k]);
+    return k;
   };
   auto resolve = [&](std::size_t p0, std::size_t p1) {
     constexpr std::size_t kAhead = 16;  // the reference colors are read out of order: prefetch
     for (std::size_t p = p0; p < p1; ++p) {
-      if (p + kAhead < p1 && zb.filled(p + kAhead)) __builtin_prefetch(source(zb.id(p + kAhead)));
+      if (p + kAhead < p1 && zb.filled(p + kAhead)) {
+        const std::uint32_t ahead = zb.id(p + kAhead);
+        const std::size_t k = item_of(ahead);
+        __builtin_prefetch(colors[k] + 3 * std::size_t(ahead - base[k]));
+      }
       if (!zb.filled(p)) continue;
       const std::uint32_t id = zb.id(p);
-      std::size_t k = base.size() - 1;
-      while (id < base[k]) --k;  // a handful of items: a backward scan beats a search
+      const std::size_t k = item_of(id);
       const std::uint32_t pixel = id - base[k];
       const float* src = colors[k] + 3 * std::size_t(pixel);
       float* dst = &out.color.pixels[4 * p];

@@ -33,7 +33,6 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
   selection.choice = options.references;
   selection.displays = displays;
   selection.load_all = bool(with_list);
-  if (!displays.empty()) selection.display = displays[0];
   std::uint64_t all_bytes = 0;
   for (std::size_t c = 0; c < state.components.size(); ++c) {
     const ComponentInfo& info = component_info(scenes, state, c);
@@ -90,7 +89,6 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
     t0 = Clock::now();
     DrawSelection names;  // a block: the references its displays chose, by name
     if (!plan.empty()) {
-      names.display = displays[k0];
       names.choice.kind = ReferenceChoice::Kind::kNames;
       for (std::size_t c = 0; c < state.components.size(); ++c) {
         bool any = false;
