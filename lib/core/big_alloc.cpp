@@ -7,6 +7,10 @@
 // of a point render's whole process (README "Performance: whole processes"). Smaller blocks
 // come from malloc as usual. Every block carries a 16-byte tag in front of it, so delete tells
 // the two apart; the alignment stays __STDCPP_DEFAULT_NEW_ALIGNMENT__ (16).
+// A freed big mapping is kept (up to kKeepBlocks of them, kKeepBytes in all, the oldest given
+// back first) and handed out again for a block of the same mapping length: a sequence of
+// frames allocates the same buffers every frame, and without this paid the faults of every
+// one of them again each frame. Kept memory is not zeroed again (operator new owes nothing).
 // Linked into every executable that links ibr_core (lib/CMakeLists.txt); not in sanitized
 // builds, whose runtime supplies its own operator new.
 #include <sys/mman.h>
@@ -14,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <mutex>
 #include <new>
 
 namespace {
@@ -29,10 +34,68 @@ struct Tag {
 };
 static_assert(sizeof(Tag) == 16);
 
+constexpr int kKeepBlocks = 8;
+constexpr std::size_t kKeepBytes = std::size_t(256) << 20;
+
+// Freed big mappings, oldest first (base address and length; base null = an empty slot).
+struct Kept {
+  std::mutex mutex;
+  void* base[kKeepBlocks] = {};
+  std::size_t length[kKeepBlocks] = {};
+  std::size_t bytes = 0;
+
+  void* take(std::size_t n) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (int k = kKeepBlocks - 1; k >= 0; --k) {  // the newest first: warm in the caches
+      if (base[k] && length[k] == n) {
+        void* b = base[k];
+        base[k] = nullptr;
+        bytes -= n;
+        return b;
+      }
+    }
+    return nullptr;
+  }
+  // Keeps the mapping, giving back the oldest ones to stay within the limits.
+  void put(void* b, std::size_t n) {
+    if (n > kKeepBytes) {
+      ::munmap(b, n);
+      return;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    int used = 0;
+    for (int k = 0; k < kKeepBlocks; ++k) {  // compact, oldest first
+      if (base[k]) base[used] = base[k], length[used] = length[k], ++used;
+    }
+    for (int k = used; k < kKeepBlocks; ++k) base[k] = nullptr;
+    int drop = 0;
+    while (drop < used && (used - drop >= kKeepBlocks || bytes + n > kKeepBytes)) {
+      ::munmap(base[drop], length[drop]);
+      bytes -= length[drop];
+      ++drop;
+    }
+    for (int k = drop; k < used; ++k) base[k - drop] = base[k], length[k - drop] = length[k];
+    used -= drop;
+    for (int k = used; k < kKeepBlocks; ++k) base[k] = nullptr;
+    base[used] = b, length[used] = n;
+    bytes += n;
+  }
+};
+
+Kept& kept() {
+  static Kept* k = new (std::malloc(sizeof(Kept))) Kept;  // never destroyed: delete may run late
+  return *k;
+}
+
 void* allocate(std::size_t n) noexcept {
   if (n >= kBig && n < SIZE_MAX / 2) {
     // A huge-page-aligned mapping (an over-long one, trimmed), the tag in its first 64 bytes.
     const std::size_t length = (n + kHead + kHuge - 1) / kHuge * kHuge;
+    if (void* base = kept().take(length)) {
+      auto* user = static_cast<unsigned char*>(base) + kHead;
+      *reinterpret_cast<Tag*>(user - sizeof(Tag)) = {kBigTag, length};
+      return user;
+    }
     void* raw =
         ::mmap(nullptr, length + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (raw == MAP_FAILED) return nullptr;
@@ -56,7 +119,7 @@ void release(void* p) noexcept {
   auto* user = static_cast<unsigned char*>(p);
   const Tag& tag = *reinterpret_cast<const Tag*>(user - sizeof(Tag));
   if (tag.kind == kBigTag) {
-    ::munmap(user - kHead, tag.length);
+    kept().put(user - kHead, tag.length);
   } else {
     std::free(user - sizeof(Tag));
   }

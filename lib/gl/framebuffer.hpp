@@ -32,6 +32,7 @@ class Framebuffer {
 
   int width() const { return width_; }
   int height() const { return height_; }
+  bool with_ids() const { return with_ids_; }
   GLuint depth_texture() const { return depth_; }  // sample it and take kNearZ / value
   // Binds, sets the viewport and depth state, clears every attachment.
   void bind_and_clear();

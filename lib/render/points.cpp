@@ -79,43 +79,55 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
       s.aovs.z || s.blend == BlendMode::kWeighted || s.fill_holes || s.supersample > 1;
   if (need_z) out.z = Image(display.width, display.height, 1);
   if (s.aovs.ids()) out.ids.assign(4 * n, ~0u);
-  std::vector<const float*> colors;
-  for (const DrawItem& it : items) colors.push_back(it.colors().pixels.data());
+  // Per item: its first id, colors, color factor and ids; ids of one item are contiguous.
+  struct Source {
+    std::uint32_t base;
+    const float* colors;
+    float dim;
+    std::uint32_t component, layer;
+  };
+  std::vector<Source> sources;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    sources.push_back({base[k], items[k].colors().pixels.data(), items[k].dim, items[k].component,
+                       items[k].layer});
+  }
   // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
   // gives the same bytes).
-  auto item_of = [&](std::uint32_t id) {  // the item of splatted id
-    std::size_t k = base.size() - 1;
-    while (id < base[k]) --k;  // a handful of items: a backward scan beats a search
-    return k;
-  };
-  auto resolve = [&](std::size_t p0, std::size_t p1) {
+  auto resolve = [&, sources = sources.data(), last = sources.size() - 1](std::size_t p0,
+                                                                          std::size_t p1) {
+    const std::uint64_t* packed = zb.packed.data();
+    float* color = out.color.pixels.data();
+    float* z = need_z ? out.z.pixels.data() : nullptr;
+    std::uint32_t* ids = s.aovs.ids() ? out.ids.data() : nullptr;
+    const bool shade = s.shade_components;
+    auto source_of = [&](std::uint32_t id) {  // a handful of items: a backward scan
+      const Source* src = sources + last;
+      while (id < src->base) --src;
+      return src;
+    };
     constexpr std::size_t kAhead = 16;  // the reference colors are read out of order: prefetch
     for (std::size_t p = p0; p < p1; ++p) {
-      if (p + kAhead < p1 && zb.filled(p + kAhead)) {
-        const std::uint32_t ahead = zb.id(p + kAhead);
-        const std::size_t k = item_of(ahead);
-        __builtin_prefetch(colors[k] + 3 * std::size_t(ahead - base[k]));
+      if (p + kAhead < p1 && packed[p + kAhead] != 0) {
+        const std::uint32_t ahead = ~std::uint32_t(packed[p + kAhead]);
+        const Source* src = source_of(ahead);
+        __builtin_prefetch(src->colors + 3 * std::size_t(ahead - src->base));
       }
-      if (!zb.filled(p)) continue;
-      const std::uint32_t id = zb.id(p);
-      const std::size_t k = item_of(id);
-      const std::uint32_t pixel = id - base[k];
-      const float* src = colors[k] + 3 * std::size_t(pixel);
-      float* dst = &out.color.pixels[4 * p];
-      const float f = items[k].dim;
-      if (s.shade_components) {
-        const glm::vec3 c = shaded(glm::vec3(src[0], src[1], src[2]), items[k].component, true);
-        dst[0] = f * c.x, dst[1] = f * c.y, dst[2] = f * c.z;
+      if (packed[p] == 0) continue;
+      const std::uint32_t id = ~std::uint32_t(packed[p]);
+      const Source* src = source_of(id);
+      const std::uint32_t pixel = id - src->base;
+      const float* c = src->colors + 3 * std::size_t(pixel);
+      float* dst = color + 4 * p;
+      const float f = src->dim;
+      if (shade) {
+        const glm::vec3 h = shaded(glm::vec3(c[0], c[1], c[2]), src->component, true);
+        dst[0] = f * h.x, dst[1] = f * h.y, dst[2] = f * h.z;
       } else {
-        dst[0] = f * src[0], dst[1] = f * src[1], dst[2] = f * src[2];
+        dst[0] = f * c[0], dst[1] = f * c[1], dst[2] = f * c[2];
       }
       dst[3] = 1.f;
-      if (need_z) out.z.pixels[p] = 1.f / zb.disparity(p);
-      if (s.aovs.ids()) {
-        out.ids[4 * p] = items[k].component;
-        out.ids[4 * p + 1] = pixel;
-        out.ids[4 * p + 2] = items[k].layer;
-      }
+      if (z) z[p] = 1.f / zb.disparity(p);
+      if (ids) ids[4 * p] = src->component, ids[4 * p + 1] = pixel, ids[4 * p + 2] = src->layer;
     }
   };
   std::thread second(resolve, n / 2, n);

@@ -97,13 +97,14 @@ struct RenderResult {
   RenderStats stats;
 };
 
-class MeshCache;  // render/mesh.hpp
+class RenderCache;  // render/render_cache.hpp
 
 // Renders `items` seen by `display` (its width x height). Line and triangle modes need a
 // current GL context; point mode runs on the CPU and takes none (context may be null). With
-// `cache`, the items' display-independent meshes are built once for all renders that pass it.
+// `cache`, the items' display-independent meshes and GL objects are made once for all renders
+// that pass it (render/render_cache.hpp).
 Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& display,
                             const RenderSettings& settings, gl::Context* context,
-                            MeshCache* cache = nullptr);
+                            RenderCache* cache = nullptr);
 
 }  // namespace ibr

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "core/timer.hpp"
-#include "render/mesh.hpp"
+#include "render/render_cache.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr {
@@ -104,7 +104,7 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
     stats.pixels_warped += list.pixels_warped;
     stats.components_loaded += list.data.size();
     const std::vector<std::vector<std::uint8_t>>& chosen = plan.empty() ? list.chosen : plan;
-    MeshCache meshes;  // the items' meshes, built on first use, for every frame of the block
+    RenderCache cache;  // the items' meshes and GL objects, made on first use, for the block
     for (std::size_t k = k0; k < k1; ++k) {
       if (options.before) options.before(k, displays.size());
       t0 = Clock::now();
@@ -112,7 +112,7 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
       for (const DrawItem& it : list.items) {
         if (chosen[k][it.component]) items.push_back(it);
       }
-      IBR_TRY(r, render(items, displays[k], rs, context.get(), &meshes));
+      IBR_TRY(r, render(items, displays[k], rs, context.get(), &cache));
       stats.ms_render += ms_since(t0);
       auto out = std::make_shared<RenderResult>(std::move(r));
       IBR_CHECK(writer.wait());

@@ -80,14 +80,13 @@ void main() {
     vec2 pc = clamp(p, lo, hi);
     ivec2 k = min(ivec2(floor(pc)), ivec2(hi) - 1);
     vec2 f = pc - vec2(k);
-    vec3 cb = texel(k + ivec2(1, 0)), cc = texel(k + ivec2(0, 1));
-    if (f.x + f.y <= 1.0) {
-      vec3 ca = texel(k);
-      c = ca + f.x * (cb - ca) + f.y * (cc - ca);
-    } else {
-      vec3 cd = texel(k + ivec2(1, 1));
-      c = cd + (1.0 - f.x) * (cc - cd) + (1.0 - f.y) * (cb - cd);
-    }
+    // Upper-left triangle (a, b, c): a + f.x (b - a) + f.y (c - a); lower-right (d, c, b):
+    // d + (1 - f.x) (c - d) + (1 - f.y) (b - d). One form, three fetches, no branch.
+    bool upper = f.x + f.y <= 1.0;
+    ivec2 k1 = k + (upper ? ivec2(1, 0) : ivec2(0, 1)), k2 = k + (upper ? ivec2(0, 1) : ivec2(1, 0));
+    vec2 g = upper ? f : vec2(1.0) - f;
+    vec3 c0 = texel(upper ? k : k + ivec2(1, 1));
+    c = c0 + g.x * (texel(k1) - c0) + g.y * (texel(k2) - c0);
     nearest = ivec2(round(pc));
   }
   if (shade != 0) c = tint * (0.3 + 0.7 * dot(c, vec3(0.2126, 0.7152, 0.0722)));

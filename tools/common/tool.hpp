@@ -55,14 +55,21 @@ inline void setup_process() {
 // start (GLIBC_TUNABLES=glibc.malloc.hugetlb=1); ibr's own big blocks have them anyway
 // (lib/core/big_alloc.cpp), but the GL driver's buffers come from malloc, and their page
 // faults were a fifth of a triangle render's whole process (README "Performance: whole
-// processes"). So a tool runs itself again, once, with the tunable added, unless
-// GLIBC_TUNABLES already names glibc.malloc.hugetlb (=0 turns it off). The PID stays; an exec
-// that fails leaves the process as it is.
-inline void use_huge_pages(char** argv) {
+// processes"). The driver also frees and allocates its big buffers again for every draw; by
+// default glibc gives freed memory at the top of the heap back to the kernel beyond 128 KiB
+// or so and maps blocks of 128 KiB to 32 MiB of its own, so every frame of a camera path
+// faulted them in again. kMallocTunables keeps up to 1 GiB of freed heap and serves blocks up
+// to 32 MiB (glibc's largest setting) from the heap. So a tool runs itself again, once, with
+// the tunables added, unless GLIBC_TUNABLES already names glibc.malloc.hugetlb (=0 turns huge
+// pages off; then none is added). The PID stays; an exec that fails leaves the process as it is.
+inline constexpr const char* kMallocTunables =
+    "glibc.malloc.hugetlb=1:glibc.malloc.trim_threshold=1073741824:"
+    "glibc.malloc.mmap_threshold=33554432";
+inline void use_malloc_tunables(char** argv) {
   const char* old = std::getenv("GLIBC_TUNABLES");
   const std::string tunables = old ? old : "";
   if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) return;
-  const std::string next = tunables + (tunables.empty() ? "" : ":") + "glibc.malloc.hugetlb=1";
+  const std::string next = tunables + (tunables.empty() ? "" : ":") + kMallocTunables;
   if (::setenv("GLIBC_TUNABLES", next.c_str(), 1) != 0) return;
   ::execv("/proc/self/exe", argv);
   if (old) {
@@ -75,7 +82,7 @@ inline void use_huge_pages(char** argv) {
 // Parses argv (after setup_process()); returns -1 to continue, else the exit code (0 after
 // --help/--version).
 inline int parse(CLI::App& app, int argc, char** argv) {
-  use_huge_pages(argv);
+  use_malloc_tunables(argv);
   setup_process();
   try {
     app.parse(argc, argv);

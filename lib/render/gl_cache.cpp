@@ -1,0 +1,145 @@
+// The GL objects kept across renders (render/gl_cache.hpp).
+#include "render/gl_cache.hpp"
+
+#include <algorithm>
+
+#include "gl/context.hpp"
+#include "render/render_cache.hpp"
+#include "render/shaders.hpp"
+
+namespace ibr {
+
+RenderCache::RenderCache() = default;
+RenderCache::~RenderCache() = default;
+
+namespace gl_cache {
+namespace {
+
+// A persistently mapped, coherent, write-only buffer of `bytes` (at least 4) bound to `target`.
+void* persistent_buffer(GLenum target, GLuint& name, std::size_t bytes) {
+  bytes = std::max<std::size_t>(bytes, 4);
+  constexpr GLbitfield kFlags = GL_MAP_WRITE_BIT | GL_MAP_PERSISTENT_BIT | GL_MAP_COHERENT_BIT;
+  glGenBuffers(1, &name);
+  glBindBuffer(target, name);
+  glBufferStorage(target, GLsizeiptr(bytes), nullptr, kFlags);
+  return glMapBufferRange(target, 0, GLsizeiptr(bytes), kFlags);
+}
+
+}  // namespace
+
+PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors, int width) {
+  const std::size_t n = part.vertices.size(), ntri = part.triangles.size() / 3;
+  row0 = part.vertices.empty() ? 0 : int(part.vertices.front() / unsigned(width));
+  const int row1 = part.vertices.empty() ? 0 : int(part.vertices.back() / unsigned(width)) + 1;
+  // Vertices: x z, y z, z (the clip position) and q, 24 bytes (shaders.hpp).
+  constexpr std::size_t kStride = 24;
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  vertices = static_cast<float*>(persistent_buffer(GL_ARRAY_BUFFER, vbo, n * kStride));
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(12));
+  indices = static_cast<std::uint32_t*>(persistent_buffer(
+      GL_ELEMENT_ARRAY_BUFFER, ibo, (3 * ntri + part.points.size()) * sizeof(std::uint32_t)));
+  glBindVertexArray(0);
+  blocks = static_cast<std::array<std::uint16_t, 4>*>(
+      persistent_buffer(GL_TEXTURE_BUFFER, block_buffer, ntri * 8));
+  glGenTextures(1, &block_texture);
+  glBindTexture(GL_TEXTURE_BUFFER, block_texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, block_buffer);
+  // The colors of the rows the part's vertices lie on.
+  glGenTextures(1, &color_texture);
+  glBindTexture(GL_TEXTURE_2D, color_texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGB32F, width, std::max(row1 - row0, 1));
+  if (row1 > row0) {
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, row1 - row0, GL_RGB, GL_FLOAT,
+                    colors.pixels.data() + std::size_t(row0) * width * 3);
+  }
+}
+
+PartBuffers::~PartBuffers() {
+  for (GLuint t : {block_texture, color_texture}) {
+    if (t) glDeleteTextures(1, &t);
+  }
+  for (GLuint b : {block_buffer, ibo, vbo}) {
+    if (b) glDeleteBuffers(1, &b);  // unmaps it
+  }
+  if (vao) glDeleteVertexArrays(1, &vao);
+}
+
+Result<const gl::Program*> Lane::program(const std::string& defines) {
+  auto it = programs_.find(defines);
+  if (it == programs_.end()) {
+    IBR_TRY(p, gl::build_program(shaders::kWarpVertex, shaders::kWarpFragment, defines));
+    it = programs_.emplace(defines, std::move(p)).first;
+  }
+  return &it->second;
+}
+
+Result<gl::Framebuffer*> Lane::target(int slot, int width, int height, bool with_ids) {
+  std::optional<gl::Framebuffer>& t = targets_[slot];
+  if (!t || t->width() != width || t->height() != height || t->with_ids() != with_ids) {
+    t.reset();
+    IBR_TRY(f, gl::Framebuffer::create(width, height, with_ids));
+    t.emplace(std::move(f));
+  }
+  return &*t;
+}
+
+PartBuffers& Lane::part(const ItemTopology::Part& part, const Image& colors, int width) {
+  Entry& e = parts_[{&part, &colors}];
+  if (!e.buffers) e.buffers = std::make_unique<PartBuffers>(part, colors, width);
+  e.used = true;
+  return *e.buffers;
+}
+
+void Lane::drop_unused() {
+  std::erase_if(parts_, [](const auto& kv) { return !kv.second.used; });
+  for (auto& [key, e] : parts_) e.used = false;
+}
+
+Worker::Worker() : thread_([this] { loop(); }) {}
+
+Worker::~Worker() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+void Worker::start(Job job) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  job_ = std::move(job);
+  busy_ = true;
+  cv_.notify_all();
+}
+
+void Worker::wait() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [&] { return !busy_; });
+}
+
+void Worker::loop() {
+  auto context = gl::create_context();
+  auto lane = context ? std::make_unique<Lane>() : nullptr;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    cv_.wait(lock, [&] { return stop_ || busy_; });
+    if (!busy_) break;  // stop_, nothing pending
+    Job job = std::move(job_);
+    lock.unlock();
+    job(lane.get(), context ? nullptr : &context.error());
+    lock.lock();
+    busy_ = false;
+    cv_.notify_all();
+  }
+  lock.unlock();
+  lane.reset();  // its objects, while the context is current
+}
+
+}  // namespace gl_cache
+}  // namespace ibr

@@ -1,0 +1,96 @@
+// The GL objects a RenderCache (render/render_cache.hpp) keeps across renders, per context
+// ("lane"): the programs, the render targets and each item part's storage; and the worker
+// thread that owns the second context of render()'s split. Internal to render.cpp.
+#pragma once
+
+#include <array>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "core/image.hpp"
+#include "core/result.hpp"
+#include "gl/framebuffer.hpp"
+#include "gl/gl.hpp"
+#include "gl/program.hpp"
+#include "render/mesh.hpp"
+
+namespace ibr::gl_cache {
+
+// GPU storage of one topology part (render/mesh.hpp) drawn with one color image: made once,
+// with room for all of the part's vertices, triangles and points, persistently mapped. Each
+// render writes its display's vertices (6 floats each, shaders.hpp) and its culled triangles
+// (3 indices each, then the points' indices; a block per triangle) through the maps; render()
+// waits for the GL to finish before it returns, so the next render may write them again.
+struct PartBuffers {
+  GLuint vao = 0, vbo = 0, ibo = 0, block_buffer = 0, block_texture = 0, color_texture = 0;
+  float* vertices = nullptr;
+  std::uint32_t* indices = nullptr;
+  std::array<std::uint16_t, 4>* blocks = nullptr;
+  int row0 = 0;  // the first reference row in color_texture (the part's first vertex's)
+
+  // `width`: the reference's pixels per row; `colors` its RGB float image.
+  PartBuffers(const ItemTopology::Part& part, const Image& colors, int width);
+  PartBuffers(const PartBuffers&) = delete;
+  PartBuffers& operator=(const PartBuffers&) = delete;
+  ~PartBuffers();
+};
+
+// One context's objects; used on that context's thread only.
+class Lane {
+ public:
+  // The program of the warp shaders (render/shaders.hpp) with these defines, built once.
+  Result<const gl::Program*> program(const std::string& defines);
+  // Render target `slot` (0: the z-buffer pass, 1: the weighted blend's sums) of this size,
+  // made again when the size or the ids attachment differ. The caller binds and clears it.
+  Result<gl::Framebuffer*> target(int slot, int width, int height, bool with_ids);
+  // The storage of `part` drawn with `colors`, made on first use (keyed by their addresses).
+  PartBuffers& part(const ItemTopology::Part& part, const Image& colors, int width);
+  // Deletes the parts' storage that part() did not hand out since the last call.
+  void drop_unused();
+
+ private:
+  struct Entry {
+    std::unique_ptr<PartBuffers> buffers;
+    bool used = false;
+  };
+  std::map<std::string, gl::Program> programs_;
+  std::array<std::optional<gl::Framebuffer>, 2> targets_;
+  std::map<std::pair<const void*, const void*>, Entry> parts_;
+};
+
+// A thread with its own GL context and Lane, running one job at a time. The context is made
+// on the thread when it starts; a job gets the lane, or null and the reason the context
+// could not be made. Destroying the worker deletes the lane's objects and the context on the
+// thread, then joins it.
+class Worker {
+ public:
+  using Job = std::function<void(Lane*, const Error*)>;
+  Worker();
+  ~Worker();
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+  void start(Job job);  // at most one job at a time: wait() before the next start()
+  void wait();          // until the started job has returned
+
+ private:
+  void loop();
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  Job job_;
+  bool busy_ = false, stop_ = false;
+  std::thread thread_;  // last: started once the members above exist
+};
+
+struct Lanes {
+  Lane first;                      // the context of render()'s caller
+  std::unique_ptr<Worker> second;  // made by the first split render
+};
+
+}  // namespace ibr::gl_cache
