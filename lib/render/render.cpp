@@ -36,17 +36,17 @@ struct PartDraw {
 // display pixel center (ViewCull) into `b`.
 PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
               const ItemTopology::Part& part, const glm::dmat4& A, const Camera& display,
-              const RenderSettings& s, RenderStats& stats, ItemMesh* keep) {
+              const RenderSettings& s, int threads, RenderStats& stats, ItemMesh* keep) {
   const Image& disp = item.data->disparity;
   const int w = disp.width;
   std::vector<float> xyz, clip;
-  warp_pixel_list(A, disp, part.vertices, xyz, &clip);
+  warp_pixel_list(A, disp, part.vertices, xyz, &clip, threads);
   // The triangles that may cover a display pixel center, in bands, in order.
   const ViewCull cull{xyz.data(), display.width, display.height};
   const int ntri = int(part.triangles.size() / 3);
-  const int threads = band_threads(0, ntri, 4096);
-  std::vector<std::vector<std::uint32_t>> kept(threads);
-  for_each_band(ntri, threads, [&](int t, int t0, int t1) {
+  const int bands = band_threads(threads, ntri, 4096);
+  std::vector<std::vector<std::uint32_t>> kept(bands);
+  for_each_band(ntri, bands, [&](int t, int t0, int t1) {
     for (int q = t0; q < t1; ++q) {
       const std::uint32_t* v = &part.triangles[3 * std::size_t(q)];
       if (!s.cull_empty || cull.may_cover(v[0], v[1], v[2])) kept[t].push_back(std::uint32_t(q));
@@ -60,7 +60,7 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
   // Vertices: x z, y z, z (the clip position) and q (float, shaders.hpp), written straight
   // into the mapped buffer by every thread.
   const std::size_t n = part.vertices.size();
-  for_each_band(int(n), band_threads(0, int(n), 4096), [&](int, int k0, int k1) {
+  for_each_band(int(n), band_threads(threads, int(n), 4096), [&](int, int k0, int k1) {
     for (int q = k0; q < k1; ++q) {
       const std::uint32_t px = part.vertices[q];
       const double inv = 1.0 / double(disp.pixels[px]);
@@ -135,6 +135,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
   }
   auto t0 = Clock::now();
   std::vector<PartDraw> draws;
+  // One part per context (render_gl_split): the other context's thread runs beside this one,
+  // so this one warps and culls alone (more threads only contended for the cores).
+  const int threads = parts.size() == 1 ? 1 : 0;
   if (s.keep_meshes) out.meshes.resize(items.size());
   for (std::size_t k = 0; k < items.size(); ++k) {
     const DrawItem& item = items[k];
@@ -143,7 +146,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     for (int p : parts) {
       const ItemTopology::Part& part = topologies[k]->parts[p];
       gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity.width);
-      draws.push_back(fill(b, item, k, part, A, display, s, stats,
+      draws.push_back(fill(b, item, k, part, A, display, s, threads, stats,
                            s.keep_meshes ? &out.meshes[k] : nullptr));
       draws.back().triangle_base = base;
       base += draws.back().triangle_indices / 3;
