@@ -2,6 +2,7 @@
 #include "render/gl_cache.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "gl/context.hpp"
 #include "render/render_cache.hpp"
@@ -48,14 +49,20 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors, in
   glGenTextures(1, &block_texture);
   glBindTexture(GL_TEXTURE_BUFFER, block_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, block_buffer);
-  // The colors of the rows the part's vertices lie on.
+  // The colors of the rows the part's vertices lie on, clamped to [0, 1] (what the shader
+  // interpolates), RGBA: llvmpipe fetches 16-byte texels faster than 12-byte ones.
   glGenTextures(1, &color_texture);
   glBindTexture(GL_TEXTURE_2D, color_texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGB32F, width, std::max(row1 - row0, 1));
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, width, std::max(row1 - row0, 1));
   if (row1 > row0) {
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, row1 - row0, GL_RGB, GL_FLOAT,
-                    colors.pixels.data() + std::size_t(row0) * width * 3);
+    std::vector<float> rgba(std::size_t(width) * (row1 - row0) * 4);
+    const float* c = colors.pixels.data() + std::size_t(row0) * width * 3;
+    for (std::size_t k = 0; k < rgba.size() / 4; ++k) {
+      for (int i = 0; i < 3; ++i) rgba[4 * k + i] = std::clamp(c[3 * k + i], 0.f, 1.f);
+      rgba[4 * k + 3] = 1.f;
+    }
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, row1 - row0, GL_RGBA, GL_FLOAT, rgba.data());
   }
 }
 

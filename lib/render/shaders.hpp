@@ -56,7 +56,7 @@ uniform int lone_points;      // 1 while drawing the mesh's lone points
 uniform int triangle_base;    // the item's triangles drawn before this draw call
 uniform int ref_width;
 uniform int row0;             // the first reference row in `colors`
-uniform sampler2D colors;     // linear reference colors of rows row0.., RGB float
+uniform sampler2D colors;     // linear reference colors of rows row0.., clamped to [0, 1]
 uniform usamplerBuffer blocks;  // per triangle: its block's pixels i0, j0, i1, j1
 uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEAR_Z / z)
 uniform float agree;          // weighted blend: relative depth tolerance
@@ -64,7 +64,7 @@ layout(location = 0) out vec4 out_color;
 #ifdef IDS
 layout(location = 1) out uvec4 out_ids;
 #endif
-vec3 texel(ivec2 k) { return clamp(texelFetch(colors, k, 0).rgb, 0.0, 1.0); }
+vec3 texel(ivec2 k) { return texelFetch(colors, k, 0).rgb; }
 void main() {
   vec2 p = v_q.xy / v_q.z - 0.5;  // reference pixel coordinates, centers on integers
   vec3 c;
