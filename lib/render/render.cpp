@@ -24,19 +24,30 @@
 namespace ibr {
 namespace {
 
-// One part of one item as one render draws it: its storage (gl_cache.hpp) and counts.
+// A lone point drawn on the CPU: its display position (continuous pixels) and z, and its
+// reference pixel (j * width + i).
+struct LonePoint {
+  float x, y, z;
+  std::uint32_t pixel;
+};
+
+// One part of one item as one render draws it: its storage (gl_cache.hpp) and counts, and
+// its lone points when the CPU draws them (splat_lone_points).
 struct PartDraw {
   const gl_cache::PartBuffers* buffers = nullptr;
   GLsizei triangle_indices = 0, point_indices = 0;
   std::size_t item = 0;
   GLint triangle_base = 0;  // the item's triangles in earlier parts of this render_gl
+  std::vector<LonePoint> points;
 };
 
-// Writes the display's vertices of `part` and its triangles and points that may cover a
-// display pixel center (ViewCull) into `b`.
+// Writes the display's vertices of `part` and its triangles that may cover a display pixel
+// center (ViewCull) into `b`; its points that may cover one too, or with `cpu_points` into
+// the returned PartDraw's points.
 PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
               const ItemTopology::Part& part, const glm::dmat4& A, const Camera& display,
-              const RenderSettings& s, int threads, RenderStats& stats, ItemMesh* keep) {
+              const RenderSettings& s, int threads, bool cpu_points, RenderStats& stats,
+              ItemMesh* keep) {
   const Image& disp = item.data->disparity;
   const int w = disp.width;
   std::vector<float> xyz, clip;
@@ -83,19 +94,24 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
       *blocks++ = part.blocks[q];
     }
   }
+  PartDraw d;
   const float e = 1.f / 64, xmax = float(display.width) + e, ymax = float(display.height) + e;
   std::uint32_t* first_point = idx;
   for (std::uint32_t v : part.points) {
     const float* p = &xyz[3 * std::size_t(v)];
     const bool inside = p[2] > 0 && p[0] >= -e && p[0] <= xmax && p[1] >= -e && p[1] <= ymax;
-    if (inside || !s.cull_empty) *idx++ = v;
+    if (!inside && s.cull_empty) continue;
+    if (cpu_points) {
+      d.points.push_back({p[0], p[1], p[2], part.vertices[v]});
+    } else {
+      *idx++ = v;
+    }
   }
-  PartDraw d;
   d.buffers = &b;
   d.item = k;
   d.triangle_indices = GLsizei(3 * drawn);
   d.point_indices = GLsizei(idx - first_point);
-  stats.points_drawn += std::uint64_t(d.point_indices);
+  stats.points_drawn += std::uint64_t(d.point_indices) + d.points.size();
   if (keep) {
     for (const auto& band : kept) {
       for (std::uint32_t q : band) {
@@ -105,8 +121,45 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
     }
     for (const std::uint32_t* p = first_point; p != idx; ++p)
       keep->points.push_back(part.vertices[*p]);
+    for (const LonePoint& p : d.points) keep->points.push_back(p.pixel);
   }
   return d;
+}
+
+// Thesis §4.6's lone points drawn on the CPU into a read-back z-buffer render (llvmpipe
+// costs about as much per 1-pixel point as per triangle, and they were a sixth of a frame's
+// raster): each covers the display pixel it falls in, as a GL point of size 1 does (and point
+// mode's splat), where its z is strictly less than what is there, items in order. Against
+// drawing them in GL after each item's triangles, only exact depth ties between a point and
+// a later item's triangle can go the other way. Colors as the fragment shader's for points:
+// the reference pixel's, clamped, shaded, dimmed; ids (component, pixel, layer, ~0).
+void splat_lone_points(const std::vector<DrawItem>& items, const std::vector<PartDraw>& draws,
+                       const RenderSettings& s, RenderResult& out) {
+  const int W = out.z.width, H = out.z.height;
+  for (const PartDraw& d : draws) {
+    const DrawItem& item = items[d.item];
+    const float* colors = item.colors().pixels.data();
+    const glm::vec3 tint = component_hue(item.component);
+    for (const LonePoint& pt : d.points) {
+      if (!(pt.z > 0 && pt.x >= 0 && pt.x < float(W) && pt.y >= 0 && pt.y < float(H))) continue;
+      const std::size_t p = std::size_t(int(pt.y)) * W + std::size_t(int(pt.x));
+      const float zb = out.z.pixels[p];
+      if (zb > 0 && !(pt.z < zb)) continue;
+      out.z.pixels[p] = pt.z;
+      const float* src = colors + 3 * std::size_t(pt.pixel);
+      glm::vec3 c(std::clamp(src[0], 0.f, 1.f), std::clamp(src[1], 0.f, 1.f),
+                  std::clamp(src[2], 0.f, 1.f));
+      if (s.shade_components)
+        c = tint * (0.3f + 0.7f * glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)));
+      c *= item.dim;
+      float* dst = &out.color.pixels[4 * p];
+      dst[0] = c.x, dst[1] = c.y, dst[2] = c.z, dst[3] = 1.f;
+      if (!out.ids.empty()) {
+        std::uint32_t* id = &out.ids[4 * p];
+        id[0] = item.component, id[1] = pt.pixel, id[2] = item.layer, id[3] = ~0u;
+      }
+    }
+  }
 }
 
 Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
@@ -138,6 +191,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
   // One part per context (render_gl_split): the other context's thread runs beside this one,
   // so this one warps and culls alone (more threads only contended for the cores).
   const int threads = parts.size() == 1 ? 1 : 0;
+  // The z-buffer modes draw the lone points on the CPU (splat_lone_points); the weighted
+  // blend sums them with the triangles in GL.
+  const bool cpu_points = !weighted;
   if (s.keep_meshes) out.meshes.resize(items.size());
   for (std::size_t k = 0; k < items.size(); ++k) {
     const DrawItem& item = items[k];
@@ -146,7 +202,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     for (int p : parts) {
       const ItemTopology::Part& part = topologies[k]->parts[p];
       gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity.width);
-      draws.push_back(fill(b, item, k, part, A, display, s, threads, stats,
+      draws.push_back(fill(b, item, k, part, A, display, s, threads, cpu_points, stats,
                            s.keep_meshes ? &out.meshes[k] : nullptr));
       draws.back().triangle_base = base;
       base += draws.back().triangle_indices / 3;
@@ -228,7 +284,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     t0 = Clock::now();
     out.color = fb.read_color();
   }
-  if (need_z || s.aovs.z || s.fill_holes || s.supersample > 1) {
+  if (need_z || cpu_points || s.aovs.z || s.fill_holes || s.supersample > 1) {
     out.z = fb.read_depth();  // for the Z AOV, or needed inside (merge, fill, downsample)
     stats.aov_readbacks += s.aovs.z;
   }
@@ -236,6 +292,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     out.ids = fb.read_ids();
     ++stats.aov_readbacks;
   }
+  if (cpu_points) splat_lone_points(items, draws, s, out);
   stats.ms_readback = ms_since(t0);
   glBindVertexArray(0);
   return out;

@@ -83,7 +83,8 @@ void main() {
     // Upper-left triangle (a, b, c): a + f.x (b - a) + f.y (c - a); lower-right (d, c, b):
     // d + (1 - f.x) (c - d) + (1 - f.y) (b - d). One form, three fetches, no branch.
     bool upper = f.x + f.y <= 1.0;
-    ivec2 k1 = k + (upper ? ivec2(1, 0) : ivec2(0, 1)), k2 = k + (upper ? ivec2(0, 1) : ivec2(1, 0));
+    ivec2 k1 = k + (upper ? ivec2(1, 0) : ivec2(0, 1));
+    ivec2 k2 = k + (upper ? ivec2(0, 1) : ivec2(1, 0));
     vec2 g = upper ? f : vec2(1.0) - f;
     vec3 c0 = texel(upper ? k : k + ivec2(1, 1));
     c = c0 + g.x * (texel(k1) - c0) + g.y * (texel(k2) - c0);

@@ -149,6 +149,55 @@ TEST_F(RenderTest, CullingEmptyTrianglesChangesNoPixel) {
   }
 }
 
+// Lone points (pixels in no kept quad) are drawn on the CPU after the triangles in z-buffer
+// renders (render.cpp): in a self-view each lands on its own pixel with its color, z and ids,
+// hidden by a nearer item's triangles and in front of a farther item's.
+TEST_F(RenderTest, LonePointsLandOnTheirPixelsInZBufferOrder) {
+  constexpr int w = 96, h = 72;
+  std::vector<Component> cs = {analytic_component(testdata::view(0), w, h, DepthKind::kZ)};
+  cs.push_back(cs[0]);
+  std::vector<std::uint8_t> sparse(w * h, 0), left(w * h, 0);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      sparse[j * w + i] = i % 2 == 0 && j % 2 == 0;  // isolated: no quad has four on pixels
+      left[j * w + i] = i < w / 2;
+    }
+  }
+  for (float& c : cs[1].data.color.pixels) c = 0.25f;
+  for (float nearer : {2.f, 0.5f}) {  // the second item's disparity factor: nearer, farther
+    cs[1].data.disparity = cs[0].data.disparity;
+    for (float& d : cs[1].data.disparity.pixels) d *= nearer;
+    std::vector<DrawItem> items = items_of(cs);
+    items[0].mask = &sparse;
+    items[1].mask = &left;
+    RenderSettings s;
+    s.aovs = {true, true, true, false};
+    auto r = render(items, cs[0].info.camera, s, context_.get());
+    ASSERT_TRUE(r) << r.error().message;
+    std::size_t points = 0;
+    for (int j = 0; j < h; j += 2) {
+      for (int i = 0; i < w; i += 2) {
+        const float disparity = cs[0].data.disparity.at(i, j);
+        if (!(disparity > 0) || (i >= w / 2 - 2 && i <= w / 2)) continue;  // skip the seam
+        const std::size_t p = std::size_t(j) * w + i;
+        const bool hidden = nearer > 1 && i < w / 2;
+        ASSERT_EQ(r->ids[4 * p], hidden ? 1u : 0u) << i << "," << j << " x" << nearer;
+        if (hidden) continue;
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(r->color.at(i, j, c), cs[0].data.color.at(i, j, c));
+        ASSERT_EQ(r->color.at(i, j, 3), 1.f);
+        ASSERT_NEAR(r->z.at(i, j), 1.f / disparity, 1e-5f / disparity) << i << "," << j;
+        ASSERT_EQ(r->ids[4 * p + 1], std::uint32_t(p));
+        ASSERT_EQ(r->ids[4 * p + 3], ~0u);  // a point, not a triangle
+        ++points;
+      }
+    }
+    EXPECT_GT(points, std::size_t(nearer > 1 ? 300 : 700)) << nearer;
+    // Between the points of the right half: holes; of the left half: the second item.
+    EXPECT_EQ(r->color.at(w - 5, h / 2 + 1, 3), 0.f);
+    EXPECT_EQ(r->ids[4 * (std::size_t(h / 2 + 1) * w + 5)], 1u);
+  }
+}
+
 // Planar quads merged into blocks (render/mesh.hpp) change the rasterizer's work, not the
 // image: from a display coarser than, equal to and finer than the references, the same pixels
 // are covered (no crack at a T-junction or along a fan) and the image is as close to the
