@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <vector>
 
 #include "core/file_io.hpp"
 #include "core/parallel.hpp"
@@ -103,18 +105,42 @@ std::string format_description(const Json& d) {
   return s;
 }
 
+namespace {
+
+// Draws image k of n (read(k): Result<Image>) into cell k of `sheet`, images read on every
+// hardware thread (decoding is the cost): cells are disjoint, so the sheet does not depend on
+// the thread count. Returns the error of the first image, in order, that could not be read.
+template <class Read>
+Status draw_cells(Image& sheet, int n, int cols, int thumb, Read read) {
+  std::vector<std::optional<Error>> errors(static_cast<std::size_t>(n));
+  for_each_task(std::size_t(n), 0, [&](std::size_t k) {
+    auto img = read(k);
+    if (!img) {
+      errors[k] = img.error();
+      return;
+    }
+    draw_thumbnail(sheet, thumb, int(k) % cols, int(k) / cols, img->width, img->height,
+                   [&](int i, int j, int c) { return double(img->at(i, j, c)); });
+  });
+  for (const std::optional<Error>& e : errors) {
+    if (e) return std::unexpected(*e);
+  }
+  return {};
+}
+
+}  // namespace
+
 Result<Image> contact_sheet(const Scene& scene, int thumb) {
   const int n = static_cast<int>(scene.components.size());
   const int cols = static_cast<int>(std::ceil(std::sqrt(double(n))));
   const int rows = (n + cols - 1) / cols;
   Image sheet = thumbnail_sheet(cols, rows, thumb);
-  for (int k = 0; k < n; ++k) {
+  IBR_CHECK(draw_cells(sheet, n, cols, thumb, [&](std::size_t k) -> Result<Image> {
     const ComponentInfo& info = scene.components[k];
     auto img = load_component_color(info);
     if (!img) return fail_with(scene.manifest_path.string() + ": " + info.name, img.error());
-    draw_thumbnail(sheet, thumb, k % cols, k / cols, img->width, img->height,
-                   [&](int i, int j, int c) { return double(img->at(i, j, c)); });
-  }
+    return img;
+  }));
   return sheet;
 }
 
@@ -124,11 +150,8 @@ Result<Image> images_sheet(std::span<const std::filesystem::path> files, int thu
   const int cols = static_cast<int>(std::ceil(std::sqrt(double(n))));
   const int rows = (n + cols - 1) / cols;
   Image sheet = thumbnail_sheet(cols, rows, thumb);
-  for (int k = 0; k < n; ++k) {
-    IBR_TRY(img, read_color_image(files[std::size_t(k)]));
-    draw_thumbnail(sheet, thumb, k % cols, k / cols, img.width, img.height,
-                   [&](int i, int j, int c) { return double(img.at(i, j, c)); });
-  }
+  IBR_CHECK(
+      draw_cells(sheet, n, cols, thumb, [&](std::size_t k) { return read_color_image(files[k]); }));
   return sheet;
 }
 
