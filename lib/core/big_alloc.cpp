@@ -10,7 +10,8 @@
 // A freed big mapping is kept (up to kKeepBlocks of them, kKeepBytes in all, the oldest given
 // back first) and handed out again for a block of the same mapping length: a sequence of
 // frames allocates the same buffers every frame, and without this paid the faults of every
-// one of them again each frame. Kept memory is not zeroed again (operator new owes nothing).
+// one of them again each frame. A big block of a length none of the kept ones has gives them
+// all back before it is mapped. Kept memory is not zeroed again (operator new owes nothing).
 // Linked into every executable that links ibr_core (lib/CMakeLists.txt); not in sanitized
 // builds, whose runtime supplies its own operator new.
 #include <sys/mman.h>
@@ -54,6 +55,12 @@ struct Kept {
         return b;
       }
     }
+    // A length none of them has: this is not a frame like the last one, so give them all
+    // back first, and the process never holds more than it would without them.
+    for (int k = 0; k < kKeepBlocks; ++k) {
+      if (base[k]) ::munmap(base[k], length[k]), base[k] = nullptr;
+    }
+    bytes = 0;
     return nullptr;
   }
   // Keeps the mapping, giving back the oldest ones to stay within the limits.
