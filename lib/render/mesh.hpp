@@ -54,9 +54,10 @@ struct ItemTopology {
 // 16 bits.
 ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split);
 
-// Topologies kept across renders of the same items (render()'s `cache`: a camera path, an
-// export's frames), keyed by the item's data and mask (their addresses: they must live, and
-// not change, while the cache is used), the skin threshold, merging and the split row.
+// Topologies kept across renders of the same items (RenderCache::meshes: a camera path, an
+// export's frames; render/render_cache.hpp), keyed by the item's data and mask (their
+// addresses: they must live, and not change, while the cache is used), the skin threshold,
+// merging and the split row.
 class MeshCache {
  public:
   // The topology for these arguments, built on first use. Thread-safe.
