@@ -50,19 +50,22 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors, in
   glBindTexture(GL_TEXTURE_BUFFER, block_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, block_buffer);
   // The colors of the rows the part's vertices lie on, clamped to [0, 1] (what the shader
-  // interpolates), RGBA: llvmpipe fetches 16-byte texels faster than 12-byte ones.
+  // interpolates), RGBA: llvmpipe fetches 16-byte texels faster than 12-byte ones. Converted
+  // and sent a band of rows at a time, so the staging stays small and warm.
   glGenTextures(1, &color_texture);
   glBindTexture(GL_TEXTURE_2D, color_texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, width, std::max(row1 - row0, 1));
-  if (row1 > row0) {
-    std::vector<float> rgba(std::size_t(width) * (row1 - row0) * 4);
-    const float* c = colors.pixels.data() + std::size_t(row0) * width * 3;
-    for (std::size_t k = 0; k < rgba.size() / 4; ++k) {
+  const int band = std::max(1, (256 << 10) / (16 * std::max(width, 1)));  // rows of 256 KiB
+  std::vector<float> rgba(std::size_t(width) * std::min(band, std::max(row1 - row0, 0)) * 4);
+  for (int j0 = row0; j0 < row1; j0 += band) {
+    const int rows = std::min(band, row1 - j0);
+    const float* c = colors.pixels.data() + std::size_t(j0) * width * 3;
+    for (std::size_t k = 0; k < std::size_t(width) * rows; ++k) {
       for (int i = 0; i < 3; ++i) rgba[4 * k + i] = std::clamp(c[3 * k + i], 0.f, 1.f);
       rgba[4 * k + 3] = 1.f;
     }
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, width, row1 - row0, GL_RGBA, GL_FLOAT, rgba.data());
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, j0 - row0, width, rows, GL_RGBA, GL_FLOAT, rgba.data());
   }
 }
 
