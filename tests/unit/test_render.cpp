@@ -10,6 +10,7 @@
 #include "render/mesh.hpp"
 #include "render/post.hpp"
 #include "render/render.hpp"
+#include "render/render_cache.hpp"
 #include "support/analytic.hpp"
 
 namespace ibr {
@@ -127,6 +128,36 @@ TEST_F(RenderTest, RendersAreDeterministic) {
     EXPECT_EQ(a.color.pixels, b.color.pixels);
     EXPECT_EQ(a.z.pixels, b.z.pixels);
     EXPECT_EQ(a.ids, b.ids);
+  }
+}
+
+// A RenderCache (a path's frames) changes the work, not the bytes: displays of other sizes and
+// positions, and renders that draw only some of the items (its GL objects for the others are
+// dropped, then made again), give what renders without one give, in every mode and blend.
+TEST_F(RenderTest, RendersWithACacheEqualRendersWithout) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
+  const std::vector<DrawItem> all = items_of(cs), first = {all[0]};
+  const Camera displays[] = {*camera_from_look_at(testdata::view(1), 150, 100),
+                             *camera_from_look_at(testdata::view(0), 96, 72),
+                             *camera_from_look_at(testdata::view(2), 150, 100)};
+  for (RenderMode m : {RenderMode::kPoint, RenderMode::kLine, RenderMode::kTriangle}) {
+    for (BlendMode blend : {BlendMode::kZBuffer, BlendMode::kWeighted}) {
+      RenderSettings s;
+      s.mode = m;
+      s.blend = blend;
+      s.aovs = {true, true, true, true};
+      RenderCache cache;
+      for (int k = 0; k < 6; ++k) {
+        const std::vector<DrawItem>& items = k % 3 == 1 ? first : all;
+        auto a = render(items, displays[k % 3], s, context_.get(), &cache);
+        auto b = render(items, displays[k % 3], s, context_.get());
+        ASSERT_TRUE(a && b);
+        EXPECT_EQ(a->color.pixels, b->color.pixels) << int(m) << " " << k;
+        EXPECT_EQ(a->z.pixels, b->z.pixels) << int(m) << " " << k;
+        EXPECT_EQ(a->ids, b->ids) << int(m) << " " << k;
+      }
+    }
   }
 }
 
