@@ -99,7 +99,8 @@ Result<gl::Framebuffer*> Lane::target(int slot, int width, int height, bool with
 }
 
 PartBuffers& Lane::part(const ItemTopology::Part& part, const Image& colors, int width) {
-  Entry& e = parts_[{&part, &colors}];
+  const int nth = asked_[{&part, &colors}]++;
+  Entry& e = parts_[{&part, &colors, nth}];
   if (!e.buffers) e.buffers = std::make_unique<PartBuffers>(part, colors, width);
   e.used = true;
   return *e.buffers;
@@ -108,6 +109,7 @@ PartBuffers& Lane::part(const ItemTopology::Part& part, const Image& colors, int
 void Lane::drop_unused() {
   std::erase_if(parts_, [](const auto& kv) { return !kv.second.used; });
   for (auto& [key, e] : parts_) e.used = false;
+  asked_.clear();
 }
 
 Worker::Worker() : thread_([this] { loop(); }) {}

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <tuple>
 
 #include "core/image.hpp"
 #include "core/result.hpp"
@@ -50,9 +51,12 @@ class Lane {
   // Render target `slot` (0: the z-buffer pass, 1: the weighted blend's sums) of this size,
   // made again when the size or the ids attachment differ. The caller binds and clears it.
   Result<gl::Framebuffer*> target(int slot, int width, int height, bool with_ids);
-  // The storage of `part` drawn with `colors`, made on first use (keyed by their addresses).
+  // The storage of `part` drawn with `colors`, made on first use (keyed by their addresses
+  // and by how many times they were asked for since drop_unused(): two items of one render
+  // that share a topology and colors, at other transforms, get storage of their own).
   PartBuffers& part(const ItemTopology::Part& part, const Image& colors, int width);
-  // Deletes the parts' storage that part() did not hand out since the last call.
+  // Deletes the parts' storage that part() did not hand out since the last call; call it
+  // after each render.
   void drop_unused();
 
  private:
@@ -62,7 +66,8 @@ class Lane {
   };
   std::map<std::string, gl::Program> programs_;
   std::array<std::optional<gl::Framebuffer>, 2> targets_;
-  std::map<std::pair<const void*, const void*>, Entry> parts_;
+  std::map<std::tuple<const void*, const void*, int>, Entry> parts_;
+  std::map<std::pair<const void*, const void*>, int> asked_;  // since drop_unused()
 };
 
 // A thread with its own GL context and Lane, running one job at a time. The context is made

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "camera/framing.hpp"
 #include "render/mesh.hpp"
@@ -158,6 +159,38 @@ TEST_F(RenderTest, RendersWithACacheEqualRendersWithout) {
         EXPECT_EQ(a->ids, b->ids) << int(m) << " " << k;
       }
     }
+  }
+}
+
+// Two items that share a topology (the same data and mask, other transforms: a component
+// drawn twice) each get their own GL storage: each draws where its own transform puts it.
+TEST_F(RenderTest, ItemsSharingATopologyDrawAtTheirOwnTransforms) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 96, 72, DepthKind::kZ)};
+  const Camera display = *camera_from_look_at(testdata::view(0), 192, 72);
+  DrawItem a = items_of(cs)[0], b = a;
+  // The display is twice as wide; b is moved right along the display's image rows by the
+  // width of the reference's view at the scene's depth, so the two hardly overlap.
+  const glm::dvec3 right = glm::normalize(cs[0].info.camera.P[0]);
+  b.world_from_object = glm::translate(glm::dmat4(1.0), right * 2.0);
+  for (RenderMode m : {RenderMode::kLine, RenderMode::kTriangle}) {
+    RenderSettings s;
+    s.mode = m;
+    auto both = render({a, b}, display, s, context_.get());
+    auto only_a = render({a}, display, s, context_.get());
+    auto only_b = render({b}, display, s, context_.get());
+    ASSERT_TRUE(both && only_a && only_b);
+    std::size_t from_a = 0, from_b = 0, mismatched = 0;
+    for (std::size_t p = 0; p < both->color.pixels.size() / 4; ++p) {
+      const float wa = only_a->color.pixels[4 * p + 3], wb = only_b->color.pixels[4 * p + 3];
+      if ((wa > 0) == (wb > 0)) continue;  // neither, or where the two overlap
+      const Image& one = wa > 0 ? only_a->color : only_b->color;
+      (wa > 0 ? from_a : from_b) += 1;
+      for (int c = 0; c < 4; ++c)
+        mismatched += both->color.pixels[4 * p + c] != one.pixels[4 * p + c];
+    }
+    EXPECT_GT(from_a, 1000u) << int(m);
+    EXPECT_GT(from_b, 1000u) << int(m);
+    EXPECT_EQ(mismatched, 0u) << int(m);
   }
 }
 
