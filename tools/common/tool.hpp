@@ -56,12 +56,13 @@ inline void setup_process() {
 // (lib/core/big_alloc.cpp), but the GL driver's buffers come from malloc, and their page
 // faults were a fifth of a triangle render's whole process (README "Performance: whole
 // processes"). The driver also frees and allocates its big buffers again for every draw; by
-// default glibc gives freed memory at the top of the heap back to the kernel beyond 128 KiB
-// or so and maps blocks of 128 KiB to 32 MiB of its own, so every frame of a camera path
-// faulted them in again. kMallocTunables keeps up to 1 GiB of freed heap and serves blocks up
-// to 32 MiB (glibc's largest setting) from the heap. So a tool runs itself again, once, with
-// the tunables added, unless GLIBC_TUNABLES already names glibc.malloc.hugetlb (=0 turns huge
-// pages off; then none is added). The PID stays; an exec that fails leaves the process as it is.
+// default glibc maps blocks of 128 KiB and more on their own (the threshold rises as they are
+// freed, up to 32 MiB) and gives freed memory at the top of its heap back beyond twice that,
+// so every frame of a camera path faulted them in again. kMallocTunables serves blocks up to
+// 32 MiB (glibc's largest setting) from the heap and keeps up to 1 GiB of it when freed. So a
+// tool runs itself again, once, with the tunables added, unless GLIBC_TUNABLES already names
+// glibc.malloc.hugetlb (=0 turns huge pages off; then none is added). The PID stays; an exec
+// that fails leaves the process as it is.
 inline constexpr const char* kMallocTunables =
     "glibc.malloc.hugetlb=1:glibc.malloc.trim_threshold=1073741824:"
     "glibc.malloc.mmap_threshold=33554432";
