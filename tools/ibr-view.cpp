@@ -2,8 +2,8 @@
 // and camera paths (docs/design.md §5.6).
 // The operations are edit/view_ops.hpp's; this main parses and validates the command line.
 #include <iostream>
-#include <sstream>
 
+#include "common/path_commands.hpp"
 #include "common/report_args.hpp"
 #include "common/state_args.hpp"
 #include "common/tool.hpp"
@@ -65,33 +65,8 @@ int main(int argc, char** argv) {
   auto* save = app.add_subcommand(
       "export", "write the view (--view, default the active one) to -o as a camera file");
   // Camera paths (nerfstudio's camera_path.json) to -o: ibr-render --path renders them.
-  auto* path = app.add_subcommand("path", "write a camera path to -o (nerfstudio camera_path.json)");
-  path->require_subcommand(1);
-  path->fallthrough();
-  int path_frames = 0;
-  double degrees = 360, elevation = 0, fps = 24;
-  std::string path_pivot = "centroid", key_views;
-  path->add_option("--fps", fps, "frames per second of the path (default 24)")
-      ->check(ibr::tool::positive_finite());
-  auto* path_orbit = path->add_subcommand(
-      "orbit", "turn the view (--view) about its vertical axis through a pivot");
-  path_orbit->add_option("--frames", path_frames, "number of frames (1..100000)")
-      ->required()
-      ->check(CLI::Range(1, 100000));
-  path_orbit->add_option("--degrees", degrees, "turn in degrees over the path (default 360)");
-  path_orbit->add_option("--elevation", elevation,
-                         "tilt about the view's horizontal axis first, degrees (default 0)");
-  path_orbit->add_option("--pivot", path_pivot,
-                         "x,y,z | centroid: what the view shows, its mean point (default)");
-  auto* path_interp = path->add_subcommand(
-      "interpolate", "a smooth path through display views (spline positions, slerp rotations)");
-  path_interp->add_option("VIEWS", key_views, "VIEW,VIEW,...: names or indices (at least 2)")
-      ->required();
-  path_interp->add_option("--frames", path_frames, "number of frames (2..100000)")
-      ->required()
-      ->check(CLI::Range(2, 100000));
-  auto* path_refs =
-      path->add_subcommand("references", "the capture's own cameras, in the state's order");
+  ibr::tool::PathCommands path;
+  path.add_to(app);
   ibr::tool::Report report(tool);
   report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
@@ -112,6 +87,7 @@ int main(int argc, char** argv) {
     move.numbers = *v;
   }
   if (reset->parsed()) moving = reset, move.motion = ibr::ViewMotion::kReset;
+  if (int rc = path.check_usage(tool); rc >= 0) return rc;
   if (!pivot.empty()) {
     auto v = ibr::parse_numbers("--pivot", pivot, 3);
     if (!v) return usage(v.error().message);
@@ -127,28 +103,8 @@ int main(int argc, char** argv) {
   report.stage("load");
 
   ibr::Status done;
-  if (path->parsed()) {
-    ibr::Result<ibr::CameraPath> p;
-    if (path_orbit->parsed()) {
-      ibr::OrbitSpec spec;
-      spec.frames = path_frames;
-      spec.degrees = degrees;
-      spec.elevation = elevation;
-      spec.fps = fps;
-      if (path_pivot != "centroid") {
-        auto v = ibr::parse_numbers("--pivot", path_pivot, 3);
-        if (!v) return usage(v.error().message + " or centroid");
-        spec.pivot = glm::dvec3((*v)[0], (*v)[1], (*v)[2]);
-      }
-      p = ibr::orbit_of_view(scenes, state, view, spec);
-    } else if (path_interp->parsed()) {
-      std::vector<std::string> names;
-      std::istringstream in(key_views);
-      for (std::string n; std::getline(in, n, ',');) names.push_back(n);
-      p = ibr::interpolate_views(state, names, path_frames, fps);
-    } else if (path_refs->parsed()) {
-      p = ibr::references_path(scenes, state, fps);
-    }
+  if (path.parsed()) {
+    auto p = path.make(scenes, state, view);
     if (!p) return fail(p.error());
     report.stage("path");
     if (auto w = ibr::write_file_atomic(output, ibr::dump_json(ibr::camera_path_json(*p))); !w)

@@ -1,0 +1,85 @@
+// ibr-view path orbit|interpolate|references (edit/view_ops.hpp: camera paths, nerfstudio's
+// camera_path.json): the subcommands, their checks and the path they make.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/tool.hpp"
+#include "edit/view_ops.hpp"
+#include "raster/selection.hpp"
+
+namespace ibr::tool {
+
+struct PathCommands {
+  CLI::App* path = nullptr;
+  CLI::App *orbit = nullptr, *interpolate = nullptr, *references = nullptr;
+  int frames = 0;
+  double degrees = 360, elevation = 0, fps = 24;
+  std::string pivot_text = "centroid", key_views;
+  std::optional<glm::dvec3> pivot;  // check_usage: orbit's --pivot x,y,z
+
+  bool parsed() const { return path && path->parsed(); }
+
+  void add_to(CLI::App& app) {
+    path = app.add_subcommand("path", "write a camera path to -o (nerfstudio camera_path.json)");
+    path->require_subcommand(1);
+    path->fallthrough();
+    path->add_option("--fps", fps, "frames per second of the path (default 24)")
+        ->check(positive_finite());
+    orbit = path->add_subcommand("orbit",
+                                 "turn the view (--view) about its vertical axis through a pivot");
+    orbit->add_option("--frames", frames, "number of frames (1..100000)")
+        ->required()
+        ->check(CLI::Range(1, 100000));
+    orbit->add_option("--degrees", degrees, "turn in degrees over the path (default 360)");
+    orbit->add_option("--elevation", elevation,
+                      "tilt about the view's horizontal axis first, degrees (default 0)");
+    orbit->add_option("--pivot", pivot_text,
+                      "x,y,z | centroid: what the view shows, its mean point (default)");
+    interpolate = path->add_subcommand(
+        "interpolate", "a smooth path through display views (spline positions, slerp rotations)");
+    interpolate->add_option("VIEWS", key_views, "VIEW,VIEW,...: names or indices (at least 2)")
+        ->required();
+    interpolate->add_option("--frames", frames, "number of frames (2..100000)")
+        ->required()
+        ->check(CLI::Range(2, 100000));
+    references =
+        path->add_subcommand("references", "the capture's own cameras, in the state's order");
+  }
+
+  // Returns -1 when all is well, else the exit status (the line printed).
+  int check_usage(const std::string& tool) {
+    if (!parsed() || !orbit->parsed() || pivot_text == "centroid") return -1;
+    auto v = parse_numbers("--pivot", pivot_text, 3);
+    if (!v) return usage_error(tool, v.error().message + " or centroid");
+    pivot = glm::dvec3((*v)[0], (*v)[1], (*v)[2]);
+    return -1;
+  }
+
+  // The path the parsed subcommand asks for, from display view `view` (orbit).
+  Result<CameraPath> make(std::span<const Scene> scenes, const State& state,
+                          const std::string& view) const {
+    if (orbit->parsed()) {
+      OrbitSpec spec;
+      spec.frames = frames;
+      spec.degrees = degrees;
+      spec.elevation = elevation;
+      spec.fps = fps;
+      spec.pivot = pivot;
+      return orbit_of_view(scenes, state, view, spec);
+    }
+    if (interpolate->parsed()) {
+      std::vector<std::string> names;
+      std::istringstream in(key_views);
+      for (std::string n; std::getline(in, n, ',');) names.push_back(n);
+      return interpolate_views(state, names, frames, fps);
+    }
+    return references_path(scenes, state, fps);
+  }
+};
+
+}  // namespace ibr::tool
