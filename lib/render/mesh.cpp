@@ -70,6 +70,64 @@ bool ViewCull::may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) c
 
 namespace {
 
+// One row of pixels for the skin test, structure of arrays: the reference rays (base + P0 i)
+// and the points relative to the eye (ray / disparity; disparity 1 where off, so no pixel
+// divides by zero), and whether each pixel is on and valid.
+struct SkinRow {
+  std::vector<double> rx, ry, rz, px, py, pz;
+  std::vector<std::uint8_t> ok;
+  explicit SkinRow(int w) : rx(w), ry(w), rz(w), px(w), py(w), pz(w), ok(w) {}
+};
+
+// Fills one SkinRow (its arrays passed one by one, so the loop vectorizes) from pixel row d
+// (and its mask row, or null), whose rays are base + p0 i.
+__attribute__((target_clones("avx2", "default"))) void skin_row(
+    const float* __restrict d, const std::uint8_t* __restrict mask, int w, const double* base,
+    const double* p0, double* __restrict rx, double* __restrict ry, double* __restrict rz,
+    double* __restrict px, double* __restrict py, double* __restrict pz,
+    std::uint8_t* __restrict ok) {
+  for (int i = 0; i < w; ++i) {
+    const double di = double(i);
+    const double x = base[0] + p0[0] * di, y = base[1] + p0[1] * di, z = base[2] + p0[2] * di;
+    const bool on = d[i] > 0 && (!mask || mask[i]);
+    const double dd = on ? double(d[i]) : 1.0;
+    rx[i] = x, ry[i] = y, rz[i] = z;
+    px[i] = x / dd, py[i] = y / dd, pz[i] = z / dd;
+    ok[i] = on;
+  }
+}
+
+// Thesis §4.7 for the quads of pixel rows j (a) and j + 1 (b), p3 = pixel (i, j): a quad is
+// dropped when an edge from p3 runs along p3's reference ray, (r . v)^2 > T^2 |r|^2 |v|^2.
+// Writes kept[i] (four pixels on and not a skin) for i < w - 1; returns the quads with four
+// pixels on, and adds the skins to `skins`. Branch-free so that it vectorizes; IEEE +, *, /
+// in the same order as glm::dot give the same bits in every clone.
+__attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads(
+    const SkinRow& a, const SkinRow& b, int w, double t2, std::uint8_t* __restrict kept,
+    std::uint64_t& skins) {
+  std::uint64_t four = 0, skin_count = 0;
+  for (int i = 0; i + 1 < w; ++i) {
+    const double rx = a.rx[i], ry = a.ry[i], rz = a.rz[i];
+    const double qx = a.px[i], qy = a.py[i], qz = a.pz[i];
+    const double rr = rx * rx + ry * ry + rz * rz;
+    const double kx[3] = {a.px[i + 1], b.px[i], b.px[i + 1]};
+    const double ky[3] = {a.py[i + 1], b.py[i], b.py[i + 1]};
+    const double kz[3] = {a.pz[i + 1], b.pz[i], b.pz[i + 1]};
+    bool skin = false;
+    for (int k = 0; k < 3; ++k) {
+      const double vx = kx[k] - qx, vy = ky[k] - qy, vz = kz[k] - qz;
+      const double rv = rx * vx + ry * vy + rz * vz;
+      skin |= rv * rv > t2 * rr * (vx * vx + vy * vy + vz * vz);
+    }
+    const bool all = a.ok[i] & a.ok[i + 1] & b.ok[i] & b.ok[i + 1];
+    four += all;
+    skin_count += all & skin;
+    kept[i] = all & !skin;
+  }
+  skins += skin_count;
+  return four;
+}
+
 // Phase 1, bands of quad rows: kept[j * w + i] for the quad of pixels (i..i+1, j..j+1): its four
 // pixels on and valid, and not a skin.
 std::vector<std::uint8_t> kept_quads(const DrawItem& item, double threshold,
@@ -81,48 +139,24 @@ std::vector<std::uint8_t> kept_quads(const DrawItem& item, double threshold,
   const int threads = hardware_threads();
   std::vector<std::uint8_t> kept(std::size_t(w) * h, 0);
   std::vector<std::uint64_t> built(threads, 0), skins(threads, 0);
+  const double p0[3] = {cam.P[0].x, cam.P[0].y, cam.P[0].z};
   for_each_band(std::max(h - 1, 0), threads, [&](int t, int j0, int j1) {
-    // Per row: the reference ray of each pixel and its point relative to the eye
-    // (ray / disparity); valid = on and with depth.
-    std::vector<glm::dvec3> ray0(w), ray1(w), pt0(w), pt1(w);
-    std::vector<std::uint8_t> ok0(w), ok1(w);
-    auto row = [&](int j, std::vector<glm::dvec3>& ray, std::vector<glm::dvec3>& pt,
-                   std::vector<std::uint8_t>& ok) {
-      const glm::dvec3 base = cam.P[2] + cam.P[1] * pixel_center(j) + cam.P[0] * 0.5;
-      const float* d = disp.pixels.data() + std::size_t(j) * w;
-      for (int i = 0; i < w; ++i) {
-        ray[i] = base + cam.P[0] * double(i);
-        ok[i] = on(item, std::size_t(j) * w + i);
-        pt[i] = ok[i] ? ray[i] / double(d[i]) : glm::dvec3(0.0);
-      }
+    SkinRow r0(w), r1(w);
+    auto row = [&](int j, SkinRow& r) {
+      const glm::dvec3 b = cam.P[2] + cam.P[1] * pixel_center(j) + cam.P[0] * 0.5;
+      const double base[3] = {b.x, b.y, b.z};
+      const std::uint8_t* mask = item.mask ? item.mask->data() + std::size_t(j) * w : nullptr;
+      skin_row(disp.pixels.data() + std::size_t(j) * w, mask, w, base, p0, r.rx.data(), r.ry.data(),
+               r.rz.data(), r.px.data(), r.py.data(), r.pz.data(), r.ok.data());
     };
-    if (j0 < j1) row(j0, ray1, pt1, ok1);
+    if (j0 < j1) row(j0, r1);
     for (int j = j0; j < j1; ++j) {
-      std::swap(ray0, ray1), std::swap(pt0, pt1), std::swap(ok0, ok1);
-      row(j + 1, ray1, pt1, ok1);
-      for (int i = 0; i + 1 < w; ++i) {
-        if (!(ok0[i] & ok0[i + 1] & ok1[i] & ok1[i + 1])) continue;
-        built[t] += 2;
-        // Thesis §4.7 with p3 = pixel (i, j): drop the quad when an edge from p3 runs along
-        // p3's reference ray: (r . v)^2 > T^2 |r|^2 |v|^2.
-        const glm::dvec3& r = ray0[i];
-        const glm::dvec3& p3 = pt0[i];
-        const double rr = glm::dot(r, r);
-        bool skin = false;
-        for (const glm::dvec3* pk : {&pt0[i + 1], &pt1[i], &pt1[i + 1]}) {
-          const glm::dvec3 v = *pk - p3;
-          const double rv = glm::dot(r, v);
-          skin |= rv * rv > t2 * rr * glm::dot(v, v);
-        }
-        if (skin) {
-          skins[t] += 2;
-        } else {
-          kept[std::size_t(j) * w + i] = 1;
-        }
-      }
+      std::swap(r0, r1);
+      row(j + 1, r1);
+      built[t] += 2 * skin_quads(r0, r1, w, t2, kept.data() + std::size_t(j) * w, skins[t]);
     }
   });
-  for (int t = 0; t < threads; ++t) built_out += built[t], skins_out += skins[t];
+  for (int t = 0; t < threads; ++t) built_out += built[t], skins_out += 2 * skins[t];
   return kept;
 }
 
