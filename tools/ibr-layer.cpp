@@ -1,8 +1,8 @@
 // ibr-layer: list, activate, combine, delete and rename layers; move and scale them with the
 // hand tool (thesis §3.5, §3.7, §3.12, §5.8, §5.9, §6.1).
 #include <iostream>
-#include <sstream>
 
+#include "common/hand_args.hpp"
 #include "common/report_args.hpp"
 #include "common/state_args.hpp"
 #include "common/tool.hpp"
@@ -11,15 +11,6 @@
 #include "edit/view_ops.hpp"
 #include "raster/selection.hpp"
 #include "state/workspace.hpp"
-
-namespace {
-
-ibr::Result<glm::dvec3> parse_vec3(const std::string& option, const std::string& text) {
-  IBR_TRY(v, ibr::parse_numbers(option, text, 3));
-  return glm::dvec3(v[0], v[1], v[2]);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-layer";
@@ -32,9 +23,8 @@ int main(int argc, char** argv) {
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_output_state_option(app, output, "list");
   ibr::tool::add_view_option(app, view, "whose axes a move is typed in");
-  std::string which, name, translate, rotate, pivot = "centroid", about, onoff;
+  std::string which, name, onoff;
   std::vector<std::string> several;
-  double factor = 1;
   bool as_json = false;
   auto* list = app.add_subcommand("list", "print the layers (to stdout)");
   list->add_flag("--json", as_json, "print the layers as one JSON object (see the man page)");
@@ -47,21 +37,8 @@ int main(int argc, char** argv) {
   auto* ren = app.add_subcommand("rename", "rename layer N");
   ren->add_option("layer", which, "index or name")->required();
   ren->add_option("name", name, "new name")->required();
-  auto* move =
-      app.add_subcommand("move", "hand tool: move the active layer, in the view's camera axes");
-  move->add_option("--translate", translate,
-                   "x,y,z in scene units (+x right, +y down, +z forward)");
-  move->add_option("--rotate", rotate, "AXIS,DEG: x|y|z axis of the view's camera, degrees");
-  move->add_option("--pivot", pivot, "rotation center: centroid | eye | x,y,z (default centroid)");
-  auto* scale = app.add_subcommand("scale", "scale the active layer");
-  scale->add_option("factor", factor, "scale factor")
-      ->required()
-      ->check(ibr::tool::positive_finite());
-  scale->add_option("--pivot", pivot,
-                    "scaling center: centroid | eye (the view looks unchanged) | x,y,z (default "
-                    "centroid)");
-  scale->add_option("--about", about, "deprecated spelling of --pivot (eye | centroid)")
-      ->check(CLI::IsMember({"eye", "centroid"}));
+  ibr::tool::HandArgs hand;
+  hand.add_to(app);
   auto* show = app.add_subcommand("show-only", "render only the active layer: on | off");
   show->add_option("on|off", onoff, "on or off")->required()->check(CLI::IsMember({"on", "off"}));
   auto* dim = app.add_subcommand("dim", "dim inactive layers when rendering: on | off");
@@ -72,36 +49,7 @@ int main(int argc, char** argv) {
 
   const bool listing = list->parsed();
   if (!listing && output.empty()) return ibr::tool::usage_error(tool, "-o/--output is required");
-  if (move->parsed() && translate.empty() && rotate.empty()) {
-    return ibr::tool::usage_error(tool, "move needs --translate and/or --rotate");
-  }
-  if (!about.empty()) {
-    std::cerr << tool << ": warning: --about is deprecated; use --pivot\n";
-    pivot = about;
-  }
-  glm::dvec3 t(0.0), pivot_point(0.0);
-  char axis = 0;
-  double degrees = 0;
-  if (!translate.empty()) {
-    auto v = parse_vec3("--translate", translate);
-    if (!v) return ibr::tool::usage_error(tool, v.error().message);
-    t = *v;
-  }
-  if (!rotate.empty()) {
-    const auto comma = rotate.find(',');
-    auto d = ibr::parse_numbers("--rotate",
-                                comma == std::string::npos ? "" : rotate.substr(comma + 1), 1);
-    if (comma != 1 || (rotate[0] != 'x' && rotate[0] != 'y' && rotate[0] != 'z') || !d) {
-      return ibr::tool::usage_error(tool, "--rotate expects x|y|z,DEG, got \"" + rotate + "\"");
-    }
-    axis = rotate[0];
-    degrees = (*d)[0];
-  }
-  if (pivot != "centroid" && pivot != "eye") {
-    auto v = parse_vec3("--pivot", pivot);
-    if (!v) return ibr::tool::usage_error(tool, "--pivot expects centroid, eye or x,y,z");
-    pivot_point = *v;
-  }
+  if (int rc = hand.check_usage(tool); rc >= 0) return rc;
   if (!output.empty()) {
     if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
   }
@@ -138,22 +86,9 @@ int main(int argc, char** argv) {
   } else {  // move, scale: in the view's camera
     auto v = ibr::find_view_by(state, view);
     if (!v) return fail(v.error());
-    const ibr::Camera& cam = (*v)->camera;
-    const bool need_centroid = (scale->parsed() || axis) && pivot == "centroid";
-    if (need_centroid) {
-      auto c = ibr::layer_centroid(scenes, state, state.active_layer);
-      if (!c) return fail(c.error());
-      pivot_point = *c;
-    }
-    if (pivot == "eye") pivot_point = cam.eyep;
-    glm::dmat4 m(1.0);
-    if (move->parsed()) {
-      if (axis) m = ibr::rotation_in_camera(cam, axis, degrees, pivot_point);
-      m = ibr::translation_in_camera(cam, t) * m;
-    } else {
-      m = ibr::scaling_about(factor, pivot_point);
-    }
-    ibr::transform_layer(state, state.active_layer, m);
+    auto m = hand.transform(scenes, state, (*v)->camera);
+    if (!m) return fail(m.error());
+    ibr::transform_layer(state, state.active_layer, *m);
   }
   if (!done) return fail(done.error());
   report.stage("edit");
