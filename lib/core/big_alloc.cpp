@@ -38,29 +38,30 @@ static_assert(sizeof(Tag) == 16);
 constexpr int kKeepBlocks = 8;
 constexpr std::size_t kKeepBytes = std::size_t(256) << 20;
 
-// Freed big mappings, oldest first (base address and length; base null = an empty slot).
+// Freed big mappings, oldest first: slots [0, count) hold them.
 struct Kept {
   std::mutex mutex;
   void* base[kKeepBlocks] = {};
   std::size_t length[kKeepBlocks] = {};
+  int count = 0;
   std::size_t bytes = 0;
 
+  void remove(int k) {  // slot k, keeping the order of the others
+    bytes -= length[k];
+    for (--count; k < count; ++k) base[k] = base[k + 1], length[k] = length[k + 1];
+  }
   void* take(std::size_t n) {
     std::lock_guard<std::mutex> lock(mutex);
-    for (int k = kKeepBlocks - 1; k >= 0; --k) {  // the newest first: warm in the caches
-      if (base[k] && length[k] == n) {
-        void* b = base[k];
-        base[k] = nullptr;
-        bytes -= n;
-        return b;
-      }
+    for (int k = count - 1; k >= 0; --k) {  // the newest first: warm in the caches
+      if (length[k] != n) continue;
+      void* b = base[k];
+      remove(k);
+      return b;
     }
     // A length none of them has: this is not a frame like the last one, so give them all
     // back first, and the process never holds more than it would without them.
-    for (int k = 0; k < kKeepBlocks; ++k) {
-      if (base[k]) ::munmap(base[k], length[k]), base[k] = nullptr;
-    }
-    bytes = 0;
+    for (int k = 0; k < count; ++k) ::munmap(base[k], length[k]);
+    count = 0, bytes = 0;
     return nullptr;
   }
   // Keeps the mapping, giving back the oldest ones to stay within the limits.
@@ -70,21 +71,11 @@ struct Kept {
       return;
     }
     std::lock_guard<std::mutex> lock(mutex);
-    int used = 0;
-    for (int k = 0; k < kKeepBlocks; ++k) {  // compact, oldest first
-      if (base[k]) base[used] = base[k], length[used] = length[k], ++used;
+    while (count > 0 && (count == kKeepBlocks || bytes + n > kKeepBytes)) {
+      ::munmap(base[0], length[0]);
+      remove(0);
     }
-    for (int k = used; k < kKeepBlocks; ++k) base[k] = nullptr;
-    int drop = 0;
-    while (drop < used && (used - drop >= kKeepBlocks || bytes + n > kKeepBytes)) {
-      ::munmap(base[drop], length[drop]);
-      bytes -= length[drop];
-      ++drop;
-    }
-    for (int k = drop; k < used; ++k) base[k - drop] = base[k], length[k - drop] = length[k];
-    used -= drop;
-    for (int k = used; k < kKeepBlocks; ++k) base[k] = nullptr;
-    base[used] = b, length[used] = n;
+    base[count] = b, length[count] = n, ++count;
     bytes += n;
   }
 };

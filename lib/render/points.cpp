@@ -93,15 +93,16 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
   }
   // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
   // gives the same bytes).
-  auto resolve = [&, sources = sources.data(), last = sources.size() - 1](std::size_t p0,
-                                                                          std::size_t p1) {
+  // (No pixel is filled when there is no item, so last_source is then never read.)
+  auto resolve = [&, last_source = sources.empty() ? nullptr : &sources.back()](std::size_t p0,
+                                                                                std::size_t p1) {
     const std::uint64_t* packed = zb.packed.data();
     float* color = out.color.pixels.data();
     float* z = need_z ? out.z.pixels.data() : nullptr;
     std::uint32_t* ids = s.aovs.ids() ? out.ids.data() : nullptr;
     const bool shade = s.shade_components;
     auto source_of = [&](std::uint32_t id) {  // a handful of items: a backward scan
-      const Source* src = sources + last;
+      const Source* src = last_source;
       while (id < src->base) --src;
       return src;
     };
