@@ -43,12 +43,17 @@ std::vector<Setting> settings() {
     s.keep_meshes = true;
     return s;
   };
+  auto unpruned = [](RenderSettings s) {
+    s.prune = false;
+    return s;
+  };
   const auto Z = BlendMode::kZBuffer, W = BlendMode::kWeighted;
   return {{"point-1", make(RenderMode::kPoint, 1, 1, Z, false)},
           {"point-2", make(RenderMode::kPoint, 2, 1, Z, false)},
           {"point-3", make(RenderMode::kPoint, 3, 1, Z, false)},
           {"line", make(RenderMode::kLine, 1, 1, Z, false)},
           {"triangle", make(RenderMode::kTriangle, 1, 1, Z, false)},
+          {"triangle unpruned", unpruned(make(RenderMode::kTriangle, 1, 1, Z, false))},
           {"triangle+ss2", make(RenderMode::kTriangle, 1, 2, Z, false)},
           {"triangle+weighted", make(RenderMode::kTriangle, 1, 1, W, false)},
           {"triangle+weighted+fill", make(RenderMode::kTriangle, 1, 1, W, true)}};
@@ -73,7 +78,8 @@ int main(int argc, char** argv) {
     argv += 2, argc -= 2;
   }
   if (argc < 4) {
-    std::fprintf(stderr, "usage: bench-accuracy [--only NAME,...] SCENE.json REPEATS CAMERA.json...\n");
+    std::fprintf(stderr,
+                 "usage: bench-accuracy [--only NAME,...] SCENE.json REPEATS CAMERA.json...\n");
     return 2;
   }
   auto scene = load_scene(argv[1]);

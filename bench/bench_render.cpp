@@ -143,11 +143,12 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"mode\": \"%s\", \"repeats\": %d, \"total_ms\": %.1f, \"mesh_ms\": %.1f, "
         "\"raster_ms\": %.1f, \"readback_ms\": %.1f, \"points\": %llu, "
-        "\"triangles_drawn\": %llu, \"triangles_culled\": %llu, \"triangles_skin\": %llu}\n",
+        "\"triangles_drawn\": %llu, \"triangles_pruned\": %llu, \"triangles_culled\": %llu, "
+        "\"triangles_skin\": %llu}\n",
         m.c_str(), repeats, median(t["total"]), median(t["mesh"]), median(t["raster"]),
         median(t["readback"]), (unsigned long long)last.points_drawn,
-        (unsigned long long)last.triangles_drawn, (unsigned long long)last.triangles_culled,
-        (unsigned long long)last.triangles_skin);
+        (unsigned long long)last.triangles_drawn, (unsigned long long)last.triangles_pruned,
+        (unsigned long long)last.triangles_culled, (unsigned long long)last.triangles_skin);
   }
   return 0;
 }

@@ -85,7 +85,7 @@ add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp stat
                             state/bind.cpp state/describe.cpp state/workspace.cpp)
 target_link_libraries(ibr_state PUBLIC ibr_scene)
 
-add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/points.cpp render/post.cpp
+add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/prune.cpp render/points.cpp render/post.cpp
                               render/scene_render.cpp render/draw_list.cpp render/normals.cpp
                               render/select.cpp render/sequence.cpp render/path_render.cpp
                               render/gl_cache.cpp)

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   std::string scene_path, state_path, view, output, mode = "triangle", blend = "zbuffer", aov_list;
   int point_size = 1, supersample = 1;
   double threshold = ibr::kDefaultSkinThreshold;
-  bool fill_holes = false, shade = false, stats = false;
+  bool fill_holes = false, shade = false, stats = false, no_prune = false;
   std::vector<std::string> disabled;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_view_option(app, view, "rendered");
@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 8));
   app.add_option("--blend", blend, "zbuffer | weighted: blend components whose depths agree")
       ->check(CLI::IsMember({"zbuffer", "weighted"}));
+  app.add_flag("--no-prune", no_prune,
+               "triangle mode: draw every reference whole, where otherwise a reference leaves "
+               "out what the one nearest the display draws too");
   app.add_flag("--fill-holes", fill_holes, "fill holes from the nearest background pixels");
   app.add_flag("--shade-components", shade, "color each component with its own hue");
   app.add_option("--disable", disabled, "component names not to draw (not read from disk)")
@@ -62,6 +65,7 @@ int main(int argc, char** argv) {
   s.supersample = supersample;
   s.fill_holes = fill_holes;
   s.shade_components = shade;
+  s.prune = !no_prune;
   if (!(threshold > 0 && threshold <= 1))
     return ibr::tool::usage_error(tool, "--threshold must be in (0, 1]");
   if (int rc = ibr::tool::parse_aovs(tool, aov_list, s.aovs); rc >= 0) return rc;

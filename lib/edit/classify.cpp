@@ -6,8 +6,8 @@
 
 #include "core/parallel.hpp"
 #include "edit/reach.hpp"
-#include "scene/pack.hpp"
 #include "render/scene_render.hpp"
+#include "scene/pack.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"
 
@@ -19,6 +19,9 @@ RenderSettings classify_settings(const State& state) {
   rs.mode = state.render.mode == RenderMode::kPoint ? RenderMode::kPoint : RenderMode::kTriangle;
   rs.skin_threshold = state.render.skin_threshold;
   rs.aovs.z = true;
+  // Every reference's own surface decides what is seen under a selection (render/prune.hpp
+  // changes which reference's sample of a surface wins a pixel; edits keep them all).
+  rs.prune = false;
   return rs;
 }
 

@@ -208,22 +208,29 @@ struct Blocker {
 
 }  // namespace
 
+std::vector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int height,
+                                       std::size_t stride) {
+  const std::size_t s = std::size_t(width) + 1;
+  std::vector<std::uint32_t> sat(s * (std::size_t(height) + 1), 0);
+  for (int j = 0; j < height; ++j) {
+    std::uint32_t run = 0;
+    for (int i = 0; i < width; ++i) {
+      run += values[std::size_t(j) * stride + i] != 0;
+      sat[(std::size_t(j) + 1) * s + i + 1] = sat[std::size_t(j) * s + i + 1] + run;
+    }
+  }
+  return sat;
+}
+
 ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split) {
   const Image& disp = item.data->disparity;
   const int w = disp.width, h = disp.height;
   ItemTopology topo;
   if (w < 1 || h < 1) return topo;
-  const std::vector<std::uint8_t> kept =
-      kept_quads(item, threshold, topo.triangles_built, topo.triangles_skin);
+  topo.kept = kept_quads(item, threshold, topo.triangles_built, topo.triangles_skin);
+  const std::vector<std::uint8_t>& kept = topo.kept;
   const int qw = std::max(w - 1, 0), qh = std::max(h - 1, 0);
-  std::vector<std::uint32_t> sat((std::size_t(qw) + 1) * (std::size_t(qh) + 1), 0);
-  for (int j = 0; j < qh; ++j) {
-    std::uint32_t run = 0;
-    for (int i = 0; i < qw; ++i) {
-      run += kept[std::size_t(j) * w + i];
-      sat[(std::size_t(j) + 1) * (qw + 1) + i + 1] = sat[std::size_t(j) * (qw + 1) + i + 1] + run;
-    }
-  }
+  const std::vector<std::uint32_t> sat = summed_area(kept.data(), qw, qh, std::size_t(w));
   // Phase 2: blocks, tile rows in parallel, concatenated in order.
   const Blocker blocker{disp.pixels.data(), w, qw, sat.data(), merge};
   const int tile_rows = (qh + kMaxBlock - 1) / kMaxBlock;

@@ -44,7 +44,16 @@ struct ItemTopology {
   std::uint64_t triangles_built = 0;  // as RenderStats: quads' triangles considered
   std::uint64_t triangles_skin = 0;   // dropped by the skin test
   std::uint64_t quads_merged = 0;     // quads inside blocks of more than one quad
+  // Per pixel (j * width + i): nonzero where the quad with that top-left pixel is kept (on,
+  // valid, past the skin test), merged or not (render/prune.hpp reads it).
+  std::vector<std::uint8_t> kept;
 };
+
+// The summed-area table of a width x height byte map (nonzero counts 1; row j starts at
+// values + j * stride): (width + 1) x (height + 1) counts, entry (i, j) the nonzero values in
+// columns < i of rows < j.
+std::vector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int height,
+                                       std::size_t stride);
 
 // The topology of `item` (its data, mask and skin threshold; not its transform): quads kept
 // by the skin test (thesis §4.7), merged when `merge`, split in two parts at pixel row `split`

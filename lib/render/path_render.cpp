@@ -30,7 +30,8 @@ Result<FramePattern> parse_frame_pattern(const std::string& pattern) {
     while (j < pattern.size() && pattern[j] >= '0' && pattern[j] <= '9' && width < 100)
       width = width * 10 + (pattern[j++] - '0');
     if (j >= pattern.size() || pattern[j] != 'd' || width > 9 || (zero && width == 0))
-      return fail("-o " + pattern + ": a '%' must begin a frame number, %d or %0Nd (N 1..9), or be %%");
+      return fail("-o " + pattern +
+                  ": a '%' must begin a frame number, %d or %0Nd (N 1..9), or be %%");
     if (p.numbered) return fail("-o " + pattern + ": more than one frame number");
     p.numbered = true;
     p.width = zero ? width : 0;
@@ -72,8 +73,7 @@ Result<std::pair<int, int>> parse_shard_option(const std::string& text) {
   if (slash == std::string::npos || !parse_size(std::string_view(text).substr(0, slash), i) ||
       !parse_size(std::string_view(text).substr(slash + 1), n) || n == 0 || n > 100000)
     return fail("--shard " + text + ": expects I/N, shard I (1-based) of N (1..100000)");
-  if (i < 1 || i > n)
-    return fail("--shard " + text + ": I must be in 1.." + std::to_string(n));
+  if (i < 1 || i > n) return fail("--shard " + text + ": I must be in 1.." + std::to_string(n));
   return std::make_pair(int(i), int(n));
 }
 

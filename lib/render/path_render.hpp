@@ -33,8 +33,9 @@ std::string frame_file(const FramePattern& p, std::size_t frame);
 struct FrameRange {
   std::size_t begin = 0, end = 0;  // [begin, end)
 };
-Result<FrameRange> choose_frames(std::size_t count, std::optional<std::pair<std::size_t,
-                                 std::size_t>> frames, int shard, int shards);
+Result<FrameRange> choose_frames(std::size_t count,
+                                 std::optional<std::pair<std::size_t, std::size_t>> frames,
+                                 int shard, int shards);
 // "A-B" -> (A, B); "I/N" -> (I, N): non-negative decimal integers.
 Result<std::pair<std::size_t, std::size_t>> parse_frames_option(const std::string& text);
 Result<std::pair<int, int>> parse_shard_option(const std::string& text);

@@ -18,6 +18,7 @@
 #include "render/mesh.hpp"
 #include "render/points.hpp"
 #include "render/post.hpp"
+#include "render/prune.hpp"
 #include "render/render_cache.hpp"
 #include "render/shaders.hpp"
 
@@ -41,13 +42,14 @@ struct PartDraw {
   std::vector<LonePoint> points;
 };
 
-// Writes the display's vertices of `part` and its triangles that may cover a display pixel
-// center (ViewCull) into `b`; its points that may cover one too, or with `cpu_points` into
-// the returned PartDraw's points.
-PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
-              const ItemTopology::Part& part, const glm::dmat4& A, const Camera& display,
-              const RenderSettings& s, int threads, bool cpu_points, RenderStats& stats,
-              ItemMesh* keep) {
+// Writes the display's vertices of part `p` of an item and its triangles that may cover a
+// display pixel center (ViewCull) and that no earlier-ranked item covers (`covers`, prune.hpp)
+// into `b`; its points that may cover one too, or with `cpu_points` into the returned
+// PartDraw's points.
+PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int p,
+              const ItemTopology::Part& part, const std::vector<const PairCover*>& covers,
+              const glm::dmat4& A, const Camera& display, const RenderSettings& s, int threads,
+              bool cpu_points, RenderStats& stats, ItemMesh* keep) {
   const Image& disp = item.data->disparity;
   const int w = disp.width;
   std::vector<float> xyz, clip;
@@ -57,15 +59,24 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
   const int ntri = int(part.triangles.size() / 3);
   const int bands = band_threads(threads, ntri, 4096);
   std::vector<std::vector<std::uint32_t>> kept(bands);
+  std::vector<std::uint64_t> pruned(bands, 0);
   for_each_band(ntri, bands, [&](int t, int t0, int t1) {
     for (int q = t0; q < t1; ++q) {
+      bool gone = false;
+      for (const PairCover* c : covers) gone = gone || c->triangles[p][q];
+      if (gone) {
+        ++pruned[t];
+        continue;
+      }
       const std::uint32_t* v = &part.triangles[3 * std::size_t(q)];
       if (!s.cull_empty || cull.may_cover(v[0], v[1], v[2])) kept[t].push_back(std::uint32_t(q));
     }
   });
-  std::size_t drawn = 0;
+  std::size_t drawn = 0, left_out = 0;
   for (const auto& band : kept) drawn += band.size();
-  stats.triangles_culled += std::uint64_t(ntri) - drawn;
+  for (std::uint64_t g : pruned) left_out += g;
+  stats.triangles_pruned += left_out;
+  stats.triangles_culled += std::uint64_t(ntri) - drawn - left_out;
   stats.triangles_drawn += drawn;
 
   // Vertices: x z, y z, z (the clip position) and q (float, shaders.hpp), written straight
@@ -97,12 +108,12 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
   PartDraw d;
   const float e = 1.f / 64, xmax = float(display.width) + e, ymax = float(display.height) + e;
   std::uint32_t* first_point = idx;
-  for (std::uint32_t v : part.points) {
-    const float* p = &xyz[3 * std::size_t(v)];
-    const bool inside = p[2] > 0 && p[0] >= -e && p[0] <= xmax && p[1] >= -e && p[1] <= ymax;
+  for (const std::uint32_t v : part.points) {
+    const float* x = &xyz[3 * std::size_t(v)];
+    const bool inside = x[2] > 0 && x[0] >= -e && x[0] <= xmax && x[1] >= -e && x[1] <= ymax;
     if (!inside && s.cull_empty) continue;
     if (cpu_points) {
-      d.points.push_back({p[0], p[1], p[2], part.vertices[v]});
+      d.points.push_back({x[0], x[1], x[2], part.vertices[v]});
     } else {
       *idx++ = v;
     }
@@ -119,9 +130,9 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
           keep->triangles.push_back(part.vertices[part.triangles[3 * q + c]]);
       }
     }
-    for (const std::uint32_t* p = first_point; p != idx; ++p)
-      keep->points.push_back(part.vertices[*p]);
-    for (const LonePoint& p : d.points) keep->points.push_back(p.pixel);
+    for (const std::uint32_t* x = first_point; x != idx; ++x)
+      keep->points.push_back(part.vertices[*x]);
+    for (const LonePoint& x : d.points) keep->points.push_back(x.pixel);
   }
   return d;
 }
@@ -162,10 +173,14 @@ void splat_lone_points(const std::vector<DrawItem>& items, const std::vector<Par
   }
 }
 
+// Per item, the pair covers of the items that prune it (prune.hpp); empty: none is pruned.
+using Covers = std::vector<std::vector<const PairCover*>>;
+
 Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
                                const std::vector<const ItemTopology*>& topologies,
-                               std::initializer_list<int> parts, const Camera& display,
-                               const RenderSettings& s, bool need_z, gl_cache::Lane& lane) {
+                               const Covers& covers, std::initializer_list<int> parts,
+                               const Camera& display, const RenderSettings& s, bool need_z,
+                               gl_cache::Lane& lane) {
   RenderResult out;
   RenderStats& stats = out.stats;
   const bool weighted = s.blend == BlendMode::kWeighted;
@@ -202,8 +217,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     for (int p : parts) {
       const ItemTopology::Part& part = topologies[k]->parts[p];
       gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity.width);
-      draws.push_back(fill(b, item, k, part, A, display, s, threads, cpu_points, stats,
-                           s.keep_meshes ? &out.meshes[k] : nullptr));
+      static const std::vector<const PairCover*> kNone;
+      draws.push_back(fill(b, item, k, p, part, covers.empty() ? kNone : covers[k], A, display, s,
+                           threads, cpu_points, stats, s.keep_meshes ? &out.meshes[k] : nullptr));
       draws.back().triangle_base = base;
       base += draws.back().triangle_indices / 3;
     }
@@ -305,8 +321,8 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
 // so neither do the bytes.
 Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
                                      const std::vector<const ItemTopology*>& topologies,
-                                     const Camera& display, const RenderSettings& s,
-                                     gl_cache::Lanes& lanes) {
+                                     const Covers& covers, const Camera& display,
+                                     const RenderSettings& s, gl_cache::Lanes& lanes) {
   Result<RenderResult> other = fail("second context did not run");
   if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>();
   lanes.second->start([&](gl_cache::Lane* lane, const Error* e) {
@@ -314,10 +330,11 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
       other = std::unexpected(*e);
       return;
     }
-    other = render_gl(items, topologies, {1}, display, s, true, *lane);
+    other = render_gl(items, topologies, covers, {1}, display, s, true, *lane);
     lane->drop_unused();
   });
-  Result<RenderResult> mine = render_gl(items, topologies, {0}, display, s, true, lanes.first);
+  Result<RenderResult> mine =
+      render_gl(items, topologies, covers, {0}, display, s, true, lanes.first);
   lanes.second->wait();
   if (!mine) return mine;
   if (!other) return other;
@@ -350,6 +367,7 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
   st.points_drawn += o.points_drawn;
   st.triangles_drawn += o.triangles_drawn;
   st.triangles_culled += o.triangles_culled;
+  st.triangles_pruned += o.triangles_pruned;
   st.ms_mesh = std::max(st.ms_mesh, o.ms_mesh), st.ms_raster = std::max(st.ms_raster, o.ms_raster);
   st.ms_readback = std::max(st.ms_readback, o.ms_readback);
   st.aov_readbacks += o.aov_readbacks;
@@ -384,13 +402,35 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     for_each_task(items.size(), 0, [&](std::size_t k) {
       topologies[k] = &c.meshes.get(items[k], s.skin_threshold, merge, -1);
     });
+    // Pruning (prune.hpp): the item nearest the display draws whole, each other one leaves
+    // out what it covers; the covers are built once per pair and kept in the cache.
+    Covers covers;
+    const bool prune = s.prune && s.mode == RenderMode::kTriangle && s.blend == BlendMode::kZBuffer;
+    if (prune && items.size() > 1) {
+      const std::vector<int> rank = prune_order(items, display);
+      std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (a, b): a prunes b
+      for (std::size_t b = 0; b < items.size(); ++b) {
+        for (std::size_t a = 0; a < items.size(); ++a) {
+          if (rank[a] == 0 && rank[b] > 0 && may_prune(items[a], items[b])) pairs.push_back({a, b});
+        }
+      }
+      std::vector<const PairCover*> got(pairs.size());
+      // Pairs side by side, each on one thread (one pair: on every thread).
+      const int each = pairs.size() > 1 ? 1 : 0;
+      for_each_task(pairs.size(), 0, [&](std::size_t k) {
+        const auto [a, b] = pairs[k];
+        got[k] = &c.prunes.get(items[a], *topologies[a], items[b], *topologies[b], each);
+      });
+      covers.resize(items.size());
+      for (std::size_t k = 0; k < pairs.size(); ++k) covers[pairs[k].second].push_back(got[k]);
+    }
     const double ms_topology = ms_since(t0);
     if (!c.lanes) c.lanes = std::make_unique<gl_cache::Lanes>();
     if (s.blend == BlendMode::kZBuffer) {
-      IBR_TRY(r, render_gl_split(items, topologies, display, s, *c.lanes));
+      IBR_TRY(r, render_gl_split(items, topologies, covers, display, s, *c.lanes));
       out = std::move(r);
     } else {
-      IBR_TRY(r, render_gl(items, topologies, {0, 1}, display, s, false, c.lanes->first));
+      IBR_TRY(r, render_gl(items, topologies, covers, {0, 1}, display, s, false, c.lanes->first));
       out = std::move(r);
     }
     c.lanes->first.drop_unused();

@@ -50,6 +50,11 @@ struct RenderSettings {
   // float rounding only (tested); off only to measure what it buys. Line mode never merges
   // (it shows the quads).
   bool merge_planar = true;
+  // Z-buffer triangle mode: a reference's triangles on what a reference nearer the display
+  // draws too are left out (render/prune.hpp). Changes
+  // which reference's sample of a surface shows, not which surface (docs/design.md §6.1,
+  // measured); off to draw every reference whole.
+  bool prune = true;
 };
 
 // One thing to draw: a component's pixels, an optional on/off mask (1 byte per reference
@@ -79,6 +84,7 @@ struct RenderStats {
   std::uint64_t triangles_drawn = 0;   // submitted to the rasterizer
   std::uint64_t triangles_skin = 0;    // dropped by the skin test
   std::uint64_t triangles_culled = 0;  // covering no display pixel center (never drawn)
+  std::uint64_t triangles_pruned = 0;  // on what a nearer reference draws (settings.prune)
   std::uint64_t quads_merged = 0;      // triangle mode: kept quads drawn in merged blocks
   std::uint64_t aov_readbacks = 0;     // GL attachments read back for asked AOVs (Z, ids)
   double ms_mesh = 0, ms_raster = 0, ms_readback = 0, ms_post = 0;

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "render/mesh.hpp"
+#include "render/prune.hpp"
 
 namespace ibr {
 
@@ -28,6 +29,7 @@ class RenderCache {
   RenderCache& operator=(const RenderCache&) = delete;
 
   MeshCache meshes;
+  PruneCache prunes;                       // the items' pair covers (z-buffer triangle mode)
   std::unique_ptr<gl_cache::Lanes> lanes;  // made by the first line or triangle render
 };
 

@@ -124,6 +124,7 @@ Json stats_json(const SceneRenderStats& s) {
               {"triangles_drawn", r.triangles_drawn},
               {"triangles_skin", r.triangles_skin},
               {"triangles_culled", r.triangles_culled},
+              {"triangles_pruned", r.triangles_pruned},
               {"quads_merged", r.quads_merged},
               {"aov_readbacks", r.aov_readbacks},
               {"ms",

@@ -143,7 +143,8 @@ Footprint warp_proxy(const Camera& display, const Grid& g, const SelectCandidate
   for (std::size_t c = 0; c < g.cells(); ++c) {
     if (!count[c]) continue;
     const double a = 1.0 / (1.0 + std::pow(angle[c] / 20.0, 2.0));
-    const double r = std::min(1.0, count[c] * double(kProxyBlock * kProxyBlock) / (g.cell * g.cell));
+    const double r =
+        std::min(1.0, count[c] * double(kProxyBlock * kProxyBlock) / (g.cell * g.cell));
     f.quality[c] = float(a * r);
   }
   return f;

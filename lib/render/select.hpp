@@ -43,7 +43,7 @@
 
 namespace ibr {
 
-constexpr int kSelectCell = 16;     // display pixels per coarse cell side, at most
+constexpr int kSelectCell = 16;  // display pixels per coarse cell side, at most
 // The cell side for a display: width / 40 within [kProxyBlock, kSelectCell] (8 at 320 wide).
 int select_cell(const Camera& display);
 constexpr int kSelectPatience = 3;  // useless candidates in a row that end the fetching

@@ -10,6 +10,7 @@
 #include "camera/framing.hpp"
 #include "render/mesh.hpp"
 #include "render/post.hpp"
+#include "render/prune.hpp"
 #include "render/render.hpp"
 #include "render/render_cache.hpp"
 #include "support/analytic.hpp"
@@ -160,6 +161,81 @@ TEST_F(RenderTest, RendersWithACacheEqualRendersWithout) {
       }
     }
   }
+}
+
+// Pruning (render/prune.hpp): the reference nearest the display draws whole and the other
+// leaves out what it covers. Every pixel keeps its surface (the same coverage, depths within
+// the tolerance) while fewer triangles are drawn; colors stay within sampling differences.
+TEST_F(RenderTest, PruningDrawsEachSurfaceOnceAndKeepsEveryPixel) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 200, 150, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 200, 150, DepthKind::kRange)};
+  for (int size : {120, 200, 320}) {
+    const Camera d = *camera_from_look_at(testdata::view(1), size, size * 3 / 4);
+    RenderSettings s;
+    s.aovs.z = true;
+    RenderResult pruned = run(cs, d, s);
+    s.prune = false;
+    RenderResult whole = run(cs, d, s);
+    EXPECT_GT(pruned.stats.triangles_pruned, whole.stats.triangles_drawn / 4) << size;
+    EXPECT_EQ(whole.stats.triangles_pruned, 0u);
+    EXPECT_LT(pruned.stats.triangles_drawn * 10, whole.stats.triangles_drawn * 8) << size;
+    std::size_t covered = 0, coverage_differs = 0, far = 0;
+    for (std::size_t p = 0; p < pruned.z.pixels.size(); ++p) {
+      const float za = pruned.z.pixels[p], zb = whole.z.pixels[p];
+      coverage_differs +=
+          (pruned.color.pixels[4 * p + 3] > 0) != (whole.color.pixels[4 * p + 3] > 0);
+      if (!(za > 0 && zb > 0)) continue;
+      ++covered;
+      far += std::abs(za - zb) > 1e-3f * zb;
+    }
+    EXPECT_GT(covered, std::size_t(size * size / 2)) << size;
+    EXPECT_EQ(coverage_differs, 0u) << size;
+    EXPECT_EQ(far, 0u) << size;
+    EXPECT_GE(psnr(pruned.color, whole.color, whole.z), 35.0) << size;
+  }
+}
+
+// A reference whose surfaces are not where the nearest one's are (the scene moved by 5 cm up
+// and back for it: the ground, the wall and the spheres all move) is not pruned at all; nor is
+// one drawn at another transform.
+TEST_F(RenderTest, PruningLeavesWhatTheNearestReferenceDoesNotShow) {
+  std::vector<Component> cs = {
+      analytic_component(testdata::view(0), 160, 120, DepthKind::kZ),
+      analytic_component(testdata::view(2), 160, 120, DepthKind::kZ, {0.0, 0.05, -0.05})};
+  const Camera d = *camera_from_look_at(testdata::view(0), 160, 120);
+  RenderSettings s;
+  RenderResult r = run(cs, d, s);
+  EXPECT_EQ(r.stats.triangles_pruned, 0u);
+  std::vector<Component> same = {analytic_component(testdata::view(0), 160, 120, DepthKind::kZ),
+                                 analytic_component(testdata::view(2), 160, 120, DepthKind::kZ)};
+  std::vector<DrawItem> items = items_of(same);
+  auto moved = render(items, d, s, context_.get());
+  items[1].world_from_object = glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 1e-9, 0.0));
+  auto apart = render(items, d, s, context_.get());
+  ASSERT_TRUE(moved && apart);
+  EXPECT_GT(moved->stats.triangles_pruned, 0u);
+  EXPECT_EQ(apart->stats.triangles_pruned, 0u);
+}
+
+// A pair's cover is the same on any thread count, and the nearest reference is the one whose
+// eye is nearest the display's (ties: the first).
+TEST_F(RenderTest, PairCoversAndRanksDoNotDependOnThreads) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
+  const std::vector<DrawItem> items = items_of(cs);
+  const ItemTopology ta = build_topology(items[0], kDefaultSkinThreshold, true, -1);
+  const ItemTopology tb = build_topology(items[1], kDefaultSkinThreshold, true, -1);
+  const std::vector<std::uint8_t> inner = inner_quads(ta, 128, 96);
+  const PairCover one = pair_cover(items[0], inner, items[1], tb, 1);
+  const PairCover all = pair_cover(items[0], inner, items[1], tb, 0);
+  std::size_t n = 0;
+  for (int p = 0; p < 2; ++p) {
+    EXPECT_EQ(one.triangles[p], all.triangles[p]);
+    for (std::uint8_t c : one.triangles[p]) n += c != 0;
+  }
+  EXPECT_GT(n, 100u);
+  EXPECT_EQ(prune_order(items, cs[1].info.camera), (std::vector<int>{1, 0}));
+  EXPECT_EQ(prune_order(items, cs[0].info.camera), (std::vector<int>{0, 1}));
 }
 
 // Two items that share a topology (the same data and mask, other transforms: a component

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <optional>
 
 #include "render/render.hpp"
 #include "render/scene_render.hpp"
@@ -37,25 +39,48 @@ double psnr_vs_truth(const Image& render, const synth::Raster& gt) {
   return 10 * std::log10(1.0 / (se / n));
 }
 
-TEST(SynthRender, DiningNovelViewTriangleModeRegressionGuard) {
-  // scripts/accuracy-vs-time's scene and its first novel view.
-  const fs::path dir = testdata::scratch("synth_render/dining");
-  ASSERT_TRUE(synth::write_scene("dining", dir, 5, 640, 480));
-  auto scene = load_scene(dir / "scene.json");
-  ASSERT_TRUE(scene) << scene.error().message;
-  auto state = load_draw_list(*scene, initial_state(*scene));
-  ASSERT_TRUE(state) << state.error().message;
-  const std::vector<DrawItem>& items = state->items;
-  Camera novel =
-      *camera_from_look_at({{0.499, 1.75, 1.798}, {0, 0.9, -0.55}, {0, 1, 0}, 55.0}, 640, 480);
-  auto context = gl::create_context();
-  ASSERT_TRUE(context);
-  auto synth_scene = synth::make_scene("dining");
-  ASSERT_TRUE(synth_scene);
-  auto gt = synth::rasterize(*synth_scene, novel, **context);
+// scripts/accuracy-vs-time's scene (5 references of 640x480), written once for the suite.
+class DiningRoom : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const fs::path dir = testdata::scratch("synth_render/dining");
+    ASSERT_TRUE(synth::write_scene("dining", dir, 5, 640, 480));
+    auto s = load_scene(dir / "scene.json");
+    ASSERT_TRUE(s) << s.error().message;
+    scene_ = std::move(*s);
+    auto l = load_draw_list(*scene_, initial_state(*scene_));
+    ASSERT_TRUE(l) << l.error().message;
+    list_ = std::move(*l);
+    auto c = gl::create_context();
+    ASSERT_TRUE(c);
+    context_ = std::move(*c);
+    auto m = synth::make_scene("dining");
+    ASSERT_TRUE(m);
+    synth_ = std::move(*m);
+  }
+  static void TearDownTestSuite() { list_.reset(), scene_.reset(), context_.reset(); }
+  static Camera view(const glm::dvec3& eye) {
+    return *camera_from_look_at({eye, {0, 0.9, -0.55}, {0, 1, 0}, 55.0}, 640, 480);
+  }
+  static std::optional<Scene> scene_;
+  static std::optional<DrawList> list_;
+  static std::unique_ptr<gl::Context> context_;
+  static std::optional<synth::Scene> synth_;
+};
+std::optional<Scene> DiningRoom::scene_;
+std::optional<DrawList> DiningRoom::list_;
+std::unique_ptr<gl::Context> DiningRoom::context_;
+std::optional<synth::Scene> DiningRoom::synth_;
+
+TEST_F(DiningRoom, NovelViewTriangleModeRegressionGuard) {
+  // The scene's first novel view (scripts/accuracy-vs-time, novel0).
+  ASSERT_TRUE(list_ && context_ && synth_);
+  const std::vector<DrawItem>& items = list_->items;
+  const Camera novel = view({0.499, 1.75, 1.798});
+  auto gt = synth::rasterize(*synth_, novel, *context_);
   ASSERT_TRUE(gt);
   RenderSettings s;
-  auto r = render(items, novel, s, context->get());
+  auto r = render(items, novel, s, context_.get());
   ASSERT_TRUE(r);
   // Measured 27.56 dB for this view (scripts/accuracy-vs-time, novel0); guard: minus 0.5 dB.
   EXPECT_GE(psnr_vs_truth(r->color, *gt), 27.56 - 0.5);
@@ -64,6 +89,39 @@ TEST(SynthRender, DiningNovelViewTriangleModeRegressionGuard) {
   auto p = render(items, novel, s, nullptr);
   ASSERT_TRUE(p);
   EXPECT_GE(psnr_vs_truth(p->color, *gt), 25.73 - 0.5);
+}
+
+// Pruning (render/prune.hpp), from novel0 and from far round the references' arc (55 degrees
+// along the 60-degree orbit of scripts/bench-path), where the references see the chairs and
+// table edges against holes: the pruned render has the unpruned one's coverage, pixel for
+// pixel, and the same accuracy against the ground truth (within 0.1 dB), from fewer
+// triangles.
+TEST_F(DiningRoom, PruningKeepsEveryPixel) {
+  ASSERT_TRUE(list_ && context_ && synth_);
+  for (const glm::dvec3 eye : {glm::dvec3{0.499, 1.75, 1.798}, glm::dvec3{1.966, 1.75, 0.827}}) {
+    const Camera v = view(eye);
+    RenderSettings s;
+    s.aovs.z = true;
+    auto pruned = render(list_->items, v, s, context_.get());
+    s.prune = false;
+    auto whole = render(list_->items, v, s, context_.get());
+    ASSERT_TRUE(pruned && whole);
+    EXPECT_LT(pruned->stats.triangles_drawn * 10, whole->stats.triangles_drawn * 8);
+    // Which reference's sample wins moves depths at silhouettes and corners by under 1%; over
+    // that only where the unpruned render has a fragment on the display's near plane (1
+    // pixel, measured), which pruning left out.
+    std::size_t coverage_differs = 0, far = 0;
+    for (std::size_t p = 0; p < pruned->z.pixels.size(); ++p) {
+      const float za = pruned->z.pixels[p], zb = whole->z.pixels[p];
+      coverage_differs += (za > 0) != (zb > 0);
+      far += za > 0 && zb > 0 && std::abs(za - zb) > 1e-2f * zb;
+    }
+    EXPECT_EQ(coverage_differs, 0u) << eye.x;
+    EXPECT_LE(far, 2u) << eye.x;
+    auto gt = synth::rasterize(*synth_, v, *context_);
+    ASSERT_TRUE(gt);
+    EXPECT_GE(psnr_vs_truth(pruned->color, *gt), psnr_vs_truth(whole->color, *gt) - 0.1) << eye.x;
+  }
 }
 
 TEST(SynthRender, ReferenceSelfViewMatchesGroundTruth) {

@@ -1,0 +1,80 @@
+// Pruning (docs/design.md §6.1): in a z-buffer triangle render, a reference's triangles that
+// lie on what an earlier-ranked reference already draws are left out. Overlapping references
+// show each surface several times over (five references of a room: every display pixel
+// drawn four times), and llvmpipe's cost follows the pixels drawn; the z-test would keep one
+// of those nearly equal samples, chosen by rounding. This is the pruner of MPEG Immersive
+// Video's test model: a pixel of an additional view is pruned where it reprojects into a
+// basic view with a consistent depth (J. Boyce et al., "MPEG Immersive Video Coding
+// Standard", Proc. IEEE 109(9), 2021, §IV-B; TMIV's pruner), used here per frame on meshes.
+//
+// Coverage of B by A is a function of the two items alone (their references, masks and
+// topologies), so it is computed once per pair and kept (PruneCache); a frame only ranks its
+// items (prune_order) and reads the pairs. A pixel of B is covered by A when it reprojects
+// into a kept quad of A whose disparity, interpolated on the quad's triangle as the mesh is
+// drawn, agrees within kPruneTolerance, a quad away from A's mesh border; a triangle of B is
+// covered when every pixel of its quad or merged block is. So what B leaves out, A draws at
+// the same 3D place (within the tolerance): which reference's sample of a surface wins a pixel
+// changes, rarely whether it has one (measured: docs/design.md §6.1). Lone points are never
+// left out: they fill the pixels a mesh border's triangles miss, on the CPU, at little cost.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <tuple>
+#include <vector>
+
+#include "camera/camera.hpp"
+#include "render/mesh.hpp"
+#include "render/render.hpp"
+
+namespace ibr {
+
+// Relative disparity agreement of a covered pixel: 3e-4 of its depth (0.6 mm at 2 m). Thin
+// layers (a plate on a table) stay apart; captured depth noisier than this is never pruned.
+constexpr double kPruneTolerance = 3e-4;
+
+// What A covers of B, per topology part of B: a byte per triangle (nonzero = covered), in
+// the part's order.
+struct PairCover {
+  std::array<std::vector<std::uint8_t>, 2> triangles;
+};
+
+// Per quad of a topology (its `kept`, width x height pixels): nonzero where the quad and its
+// eight neighbours are kept, the quads a pixel of another reference must land in to count as
+// covered.
+std::vector<std::uint8_t> inner_quads(const ItemTopology& t, int width, int height);
+
+// PairCover of b by a (a's inner_quads, b's topology tb): a and b draw at the same transform.
+// On `threads` threads (0: the hardware's); any count gives the same bytes.
+PairCover pair_cover(const DrawItem& a, const std::vector<std::uint8_t>& inner_a, const DrawItem& b,
+                     const ItemTopology& tb, int threads = 0);
+
+// Whether a may prune b: both at the same transform, in the same layer, with the same dim,
+// drawing all their rows, and not the same reference data.
+bool may_prune(const DrawItem& a, const DrawItem& b);
+
+// The items' ranks for `display` (0 = first): by the distance from the display's eye to the
+// item's reference eye, then by index. An item is pruned only by items of lower rank.
+std::vector<int> prune_order(const std::vector<DrawItem>& items, const Camera& display);
+
+// Pair covers kept across renders (RenderCache), keyed by both items' data and masks (their
+// addresses: they must live, and not change, while the cache is used).
+class PruneCache {
+ public:
+  // The cover of b by a, computed on first use (on `threads` threads). Thread-safe.
+  const PairCover& get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                       const ItemTopology& tb, int threads = 0);
+
+ private:
+  const std::vector<std::uint8_t>& inner(const DrawItem& a, const ItemTopology& ta);
+  using Key =
+      std::tuple<const void*, const void*, const void*, const void*, const void*, const void*>;
+  using InnerKey = std::tuple<const void*, const void*, const void*>;
+  std::mutex mutex_;
+  std::map<Key, PairCover> covers_;
+  std::map<InnerKey, std::vector<std::uint8_t>> inner_;
+};
+
+}  // namespace ibr
