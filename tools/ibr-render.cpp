@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"zbuffer", "weighted"}));
   app.add_flag("--no-prune", no_prune,
                "triangle mode: draw every reference whole, where otherwise a reference leaves "
-               "out what the one nearest the display draws too");
+               "out what one nearer the display draws too");
   app.add_flag("--fill-holes", fill_holes, "fill holes from the nearest background pixels");
   app.add_flag("--shade-components", shade, "color each component with its own hue");
   app.add_option("--disable", disabled, "component names not to draw (not read from disk)")

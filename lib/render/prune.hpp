@@ -12,10 +12,11 @@
 // items (prune_order) and reads the pairs. A pixel of B is covered by A when it reprojects
 // into a kept quad of A whose disparity, interpolated on the quad's triangle as the mesh is
 // drawn, agrees within kPruneTolerance, a quad away from A's mesh border; a triangle of B is
-// covered when every pixel of its quad or merged block is. So what B leaves out, A draws at
-// the same 3D place (within the tolerance): which reference's sample of a surface wins a pixel
-// changes, rarely whether it has one (measured: docs/design.md §6.1). Lone points are never
-// left out: they fill the pixels a mesh border's triangles miss, on the CPU, at little cost.
+// covered when every pixel of its quad or merged block is. So what B leaves out lies on a
+// surface A draws (or, where A left it out, a reference ranked before A): which reference's
+// sample of a surface wins a pixel changes, not whether it has one (measured, docs/design.md
+// §6.1). Lone points are never left out: they fill the pixels a mesh border's triangles miss,
+// on the CPU, at little cost.
 #pragma once
 
 #include <array>
@@ -31,9 +32,9 @@
 
 namespace ibr {
 
-// Relative disparity agreement of a covered pixel: 3e-4 of its depth (0.6 mm at 2 m). Thin
+// Relative disparity agreement of a covered pixel: 1e-4 of its depth (0.2 mm at 2 m). Thin
 // layers (a plate on a table) stay apart; captured depth noisier than this is never pruned.
-constexpr double kPruneTolerance = 3e-4;
+constexpr double kPruneTolerance = 1e-4;
 
 // What A covers of B, per topology part of B: a byte per triangle (nonzero = covered), in
 // the part's order.

@@ -402,8 +402,8 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     for_each_task(items.size(), 0, [&](std::size_t k) {
       topologies[k] = &c.meshes.get(items[k], s.skin_threshold, merge, -1);
     });
-    // Pruning (prune.hpp): the item nearest the display draws whole, each other one leaves
-    // out what it covers; the covers are built once per pair and kept in the cache.
+    // Pruning (prune.hpp): each item leaves out what an item nearer the display covers; the
+    // covers are built once per pair and kept in the cache.
     Covers covers;
     const bool prune = s.prune && s.mode == RenderMode::kTriangle && s.blend == BlendMode::kZBuffer;
     if (prune && items.size() > 1) {
@@ -411,7 +411,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
       std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (a, b): a prunes b
       for (std::size_t b = 0; b < items.size(); ++b) {
         for (std::size_t a = 0; a < items.size(); ++a) {
-          if (rank[a] == 0 && rank[b] > 0 && may_prune(items[a], items[b])) pairs.push_back({a, b});
+          if (rank[a] < rank[b] && may_prune(items[a], items[b])) pairs.push_back({a, b});
         }
       }
       std::vector<const PairCover*> got(pairs.size());

@@ -163,7 +163,7 @@ TEST_F(RenderTest, RendersWithACacheEqualRendersWithout) {
   }
 }
 
-// Pruning (render/prune.hpp): the reference nearest the display draws whole and the other
+// Pruning (render/prune.hpp): the reference nearer the display draws whole and the other
 // leaves out what it covers. Every pixel keeps its surface (the same coverage, depths within
 // the tolerance) while fewer triangles are drawn; colors stay within sampling differences.
 TEST_F(RenderTest, PruningDrawsEachSurfaceOnceAndKeepsEveryPixel) {
@@ -195,7 +195,7 @@ TEST_F(RenderTest, PruningDrawsEachSurfaceOnceAndKeepsEveryPixel) {
   }
 }
 
-// A reference whose surfaces are not where the nearest one's are (the scene moved by 5 cm up
+// A reference whose surfaces are not where the nearer one's are (the scene moved by 5 cm up
 // and back for it: the ground, the wall and the spheres all move) is not pruned at all; nor is
 // one drawn at another transform.
 TEST_F(RenderTest, PruningLeavesWhatTheNearestReferenceDoesNotShow) {
@@ -217,8 +217,8 @@ TEST_F(RenderTest, PruningLeavesWhatTheNearestReferenceDoesNotShow) {
   EXPECT_EQ(apart->stats.triangles_pruned, 0u);
 }
 
-// A pair's cover is the same on any thread count, and the nearest reference is the one whose
-// eye is nearest the display's (ties: the first).
+// A pair's cover is the same on any thread count, and references rank by the distance from
+// their eye to the display's (ties: the first).
 TEST_F(RenderTest, PairCoversAndRanksDoNotDependOnThreads) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
                                analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
