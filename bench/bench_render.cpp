@@ -4,7 +4,8 @@
 // milliseconds and the counters.
 // usage: bench-render SCENE.json CAMERA.json [REPEATS] [MODES...]
 //   modes: point line triangle, triangle-nocull (triangle without ViewCull's culling),
-//   triangle-nomerge (triangle without merging planar quads, render/mesh.hpp), cut
+//   triangle-nomerge (triangle without merging planar quads, render/mesh.hpp),
+//   triangle-noprune (triangle drawing every reference whole, render/prune.hpp), cut
 //   (classify the view's central quarter against a triangle z-buffer and cut it), paint (the
 //   ibr-paint work: render the view with its z-buffer, paint a 40 px stroke across it on the
 //   canvas, classify and commit) and relight (render, normals, the same stroke's footprint,
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
                            : RenderMode::kTriangle;
     s.cull_empty = m != "triangle-nocull";
     s.merge_planar = m != "triangle-nomerge";
+    s.prune = m != "triangle-noprune";
     std::map<std::string, std::vector<double>> t;
     RenderStats last;
     for (int r = 0; r < repeats; ++r) {

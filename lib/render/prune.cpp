@@ -6,62 +6,37 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/parallel.hpp"
 #include "warp/warp.hpp"
 
 namespace ibr {
-namespace {
 
-// Per pixel of b (j * width + i): nonzero where it reprojects into a kept quad of a, away
-// from a's mesh border, with a disparity that agrees within kPruneTolerance (prune.hpp).
-std::vector<std::uint8_t> covered_pixels(const DrawItem& a, const std::vector<std::uint8_t>& inner,
-                                         const DrawItem& b, int threads) {
-  const Image& db = b.data->disparity;
-  const Image& da = a.data->disparity;
-  const int wb = db.width, hb = db.height, wa = da.width, ha = da.height;
-  std::vector<std::uint8_t> out(std::size_t(wb) * hb, 0);
-  if (inner.size() != std::size_t(wa) * ha) return out;
-  // b's pixels into a's image: both at the same transform, so it cancels.
-  const glm::dmat4 M = warp_matrix(b.info->camera, glm::dmat4(1.0), a.info->camera);
-  const float* d = da.pixels.data();
-  for_each_band(hb, band_threads(threads, hb, 16), [&](int, int j0, int j1) {
-    for_each_warped_pixel(M, db, 0, wb, j0, j1, [&](int i, int j, double x, double y, double disp) {
-      // a's quad under (x, y): pixel centers at k + 0.5; its triangle split top-right to
-      // bottom-left (mesh.hpp), on which the mesh interpolates disparity linearly.
-      const double u = x - 0.5, v = y - 0.5;
-      if (!(u >= 0 && v >= 0 && u < wa - 1 && v < ha - 1)) return;
-      const int qi = int(u), qj = int(v);
-      const std::size_t q = std::size_t(qj) * wa + std::size_t(qi);
-      if (!inner[q]) return;
-      const double fx = u - qi, fy = v - qj;
-      const double tl = d[q], tr = d[q + 1], bl = d[q + wa], br = d[q + wa + 1];
-      const double at = fx + fy <= 1 ? tl + fx * (tr - tl) + fy * (bl - tl)
-                                     : br + (1 - fx) * (bl - br) + (1 - fy) * (tr - br);
-      if (std::abs(at - disp) <= kPruneTolerance * disp) out[std::size_t(j) * wb + i] = 1;
-    });
-  });
-  return out;
+InnerQuads inner_quads(const ItemTopology& t, int width, int height) {
+  InnerQuads q;
+  q.width = width;
+  q.map.assign(t.kept.size(), 0);
+  if (t.kept.size() != std::size_t(width) * height || width < 2 || height < 2) return q;
+  // Erosion by one quad, separably: a row's runs of three, then three rows of those.
+  const int qw = width - 1, qh = height - 1;
+  std::vector<std::uint8_t> across(t.kept.size(), 0);
+  for (int j = 0; j < qh; ++j) {
+    const std::uint8_t* k = &t.kept[std::size_t(j) * width];
+    std::uint8_t* o = &across[std::size_t(j) * width];
+    for (int i = 1; i + 1 < qw; ++i) o[i] = std::uint8_t(k[i - 1] & k[i] & k[i + 1]);
+  }
+  for (int j = 1; j + 1 < qh; ++j) {
+    const std::uint8_t *a = &across[std::size_t(j - 1) * width], *b = a + width, *c = b + width;
+    std::uint8_t* o = &q.map[std::size_t(j) * width];
+    for (int i = 0; i < qw; ++i) o[i] = std::uint8_t(a[i] & b[i] & c[i]);
+  }
+  q.sat = summed_area(q.map.data(), qw, qh, std::size_t(width));
+  return q;
 }
 
-}  // namespace
-
-std::vector<std::uint8_t> inner_quads(const ItemTopology& t, int width, int height) {
-  // Kept quads whose eight neighbours are kept too: a pixel of another reference landing in
-  // one lies a quad inside this mesh, so that reference's quads around it do not reach past
-  // this mesh's border (its kept quads make a staircase there, which they may cut across).
-  std::vector<std::uint8_t> inner(t.kept.size(), 0);
-  if (t.kept.size() != std::size_t(width) * height) return inner;
-  for (int j = 1; j < height - 2; ++j) {
-    for (int i = 1; i < width - 2; ++i) {
-      bool all = true;
-      for (int v = -1; v <= 1 && all; ++v) {
-        const std::uint8_t* row = &t.kept[std::size_t(j + v) * width + i - 1];
-        all = row[0] && row[1] && row[2];
-      }
-      inner[std::size_t(j) * width + i] = all;
-    }
-  }
-  return inner;
+bool InnerQuads::all(int i0, int j0, int i1, int j1) const {
+  const std::size_t s = std::size_t(width);  // (width - 1) + 1 entries per row
+  const std::uint32_t n =
+      sat[(j1 + 1) * s + i1 + 1] - sat[j0 * s + i1 + 1] - sat[(j1 + 1) * s + i0] + sat[j0 * s + i0];
+  return n == std::uint32_t(i1 - i0 + 1) * std::uint32_t(j1 - j0 + 1);
 }
 
 bool may_prune(const DrawItem& a, const DrawItem& b) {
@@ -84,51 +59,83 @@ std::vector<int> prune_order(const std::vector<DrawItem>& items, const Camera& d
   return rank;
 }
 
-PairCover pair_cover(const DrawItem& a, const std::vector<std::uint8_t>& inner_a, const DrawItem& b,
-                     const ItemTopology& tb, int threads) {
-  const std::vector<std::uint8_t> px = covered_pixels(a, inner_a, b, threads);
-  const int w = b.data->disparity.width, h = b.data->disparity.height;
-  const std::vector<std::uint32_t> sat = summed_area(px.data(), w, h, std::size_t(w));
-  // Pixels [i0, i1] x [j0, j1] all covered.
-  auto all = [&](int i0, int j0, int i1, int j1) {
-    const std::size_t s = std::size_t(w) + 1;
-    const std::uint32_t n = sat[(j1 + 1) * s + i1 + 1] - sat[j0 * s + i1 + 1] -
-                            sat[(j1 + 1) * s + i0] + sat[j0 * s + i0];
-    return n == std::uint32_t(i1 - i0 + 1) * std::uint32_t(j1 - j0 + 1);
-  };
+PairCover pair_cover(const DrawItem& a, const InnerQuads& inner_a, const DrawItem& b,
+                     const ItemTopology& tb) {
+  const Image& db = b.data->disparity;
+  const Image& da = a.data->disparity;
+  const int wb = db.width, wa = da.width, ha = da.height;
   PairCover c;
+  if (inner_a.map.size() != std::size_t(wa) * ha || inner_a.sat.empty()) return c;
+  // b's pixels into a's image: both at the same transform, so it cancels.
+  const glm::dmat4 M = warp_matrix(b.info->camera, glm::dmat4(1.0), a.info->camera);
+  const float* d = da.pixels.data();
+  // Pixel (i, j) of b lands in front of a, in an inner quad of a, at a disparity that agrees
+  // with a's mesh there (interpolated on the quad's triangle, split top-right to bottom-left as
+  // mesh.hpp draws it) within kPruneTolerance; (u, v): a's quad coordinates of it.
+  auto lands = [&](int i, int j, double& u, double& v) {
+    const double own = db.pixels[std::size_t(j) * wb + i];
+    if (!(own > 0)) return false;
+    const glm::dvec4 h = M * glm::dvec4(i + 0.5, j + 0.5, 1.0, own);
+    const double disp = h.w / h.z;  // 1 / z in a: > 0 in front
+    if (!(disp > 0 && disp < HUGE_VAL)) return false;
+    u = h.x / h.z - 0.5, v = h.y / h.z - 0.5;  // a's pixel centers on integers
+    if (!(u >= 0 && v >= 0 && u < wa - 1 && v < ha - 1)) return false;
+    const int qi = int(u), qj = int(v);
+    const std::size_t q = std::size_t(qj) * wa + std::size_t(qi);
+    if (!inner_a.map[q]) return false;
+    const double fx = u - qi, fy = v - qj;
+    const double tl = d[q], tr = d[q + 1], bl = d[q + wa], br = d[q + wa + 1];
+    const double at = fx + fy <= 1 ? tl + fx * (tr - tl) + fy * (bl - tl)
+                                   : br + (1 - fx) * (bl - br) + (1 - fy) * (tr - br);
+    return std::abs(at - disp) <= kPruneTolerance * disp;
+  };
+  // A quad or merged block of b (pixels [i0, i1] x [j0, j1], planar) is covered when its four
+  // corners land (lands) and every quad of a in the box of where they land is inner: b's block
+  // projects into a's image as the convex quad of its corners, inside that box, and a's mesh
+  // is whole there (no border, so no other surface in front of it within the box).
+  auto covered = [&](const std::array<std::uint16_t, 4>& k) {
+    double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
+    for (const auto& [i, j] : {std::pair{k[0], k[1]}, std::pair{k[2], k[1]}, std::pair{k[0], k[3]},
+                               std::pair{k[2], k[3]}}) {
+      double u = 0, v = 0;
+      if (!lands(i, j, u, v)) return false;
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+    return inner_a.all(int(u0), int(v0), int(u1), int(v1));
+  };
   for (int p = 0; p < 2; ++p) {
     const ItemTopology::Part& part = tb.parts[p];
-    c.triangles[p].resize(part.blocks.size());
+    std::vector<std::uint8_t>& out = c.triangles[p];
+    out.resize(part.blocks.size());
     for (std::size_t t = 0; t < part.blocks.size(); ++t) {
-      const std::array<std::uint16_t, 4>& k = part.blocks[t];  // pixels [i0, i1] x [j0, j1]
-      c.triangles[p][t] = all(k[0], k[1], k[2], k[3]);
+      // A block's triangles are consecutive: one test per block.
+      out[t] = t > 0 && part.blocks[t] == part.blocks[t - 1] ? out[t - 1] : covered(part.blocks[t]);
     }
   }
   return c;
 }
 
-const std::vector<std::uint8_t>& PruneCache::inner(const DrawItem& a, const ItemTopology& ta) {
+const InnerQuads& PruneCache::inner(const DrawItem& a, const ItemTopology& ta) {
   const InnerKey key{a.data, a.mask, &ta};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (auto it = inner_.find(key); it != inner_.end()) return it->second;
   }
   const Image& d = a.data->disparity;
-  std::vector<std::uint8_t> v = inner_quads(ta, d.width, d.height);
+  InnerQuads v = inner_quads(ta, d.width, d.height);
   std::lock_guard<std::mutex> lock(mutex_);
   return inner_.try_emplace(key, std::move(v)).first->second;
 }
 
 const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                                 const ItemTopology& tb, int threads) {
+                                 const ItemTopology& tb) {
   const Key key{a.data, a.mask, &ta, b.data, b.mask, &tb};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (auto it = covers_.find(key); it != covers_.end()) return it->second;
   }
   // Outside the lock: pairs build side by side.
-  PairCover c = pair_cover(a, inner(a, ta), b, tb, threads);
+  PairCover c = pair_cover(a, inner(a, ta), b, tb);
   std::lock_guard<std::mutex> lock(mutex_);
   return covers_.try_emplace(key, std::move(c)).first->second;
 }

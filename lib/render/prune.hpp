@@ -9,10 +9,12 @@
 //
 // Coverage of B by A is a function of the two items alone (their references, masks and
 // topologies), so it is computed once per pair and kept (PruneCache); a frame only ranks its
-// items (prune_order) and reads the pairs. A pixel of B is covered by A when it reprojects
-// into a kept quad of A whose disparity, interpolated on the quad's triangle as the mesh is
-// drawn, agrees within kPruneTolerance, a quad away from A's mesh border; a triangle of B is
-// covered when every pixel of its quad or merged block is. So what B leaves out lies on a
+// items (prune_order) and reads the pairs. A corner pixel of B's quad or merged block is
+// covered by A when it reprojects into a kept quad of A, a quad away from A's mesh border, whose
+// disparity, interpolated on the quad's triangle as the mesh is drawn, agrees within
+// kPruneTolerance; the block is covered (all its triangles) when its four corners are and A's
+// mesh is whole in the box they land in (B's block is planar, so it projects inside that box;
+// no border there, so no other surface of A in front of it). So what B leaves out lies on a
 // surface A draws (or, where A left it out, a reference ranked before A): which reference's
 // sample of a surface wins a pixel changes, not whether it has one (measured, docs/design.md
 // §6.1). Lone points are never left out: they fill the pixels a mesh border's triangles miss,
@@ -42,15 +44,23 @@ struct PairCover {
   std::array<std::vector<std::uint8_t>, 2> triangles;
 };
 
-// Per quad of a topology (its `kept`, width x height pixels): nonzero where the quad and its
-// eight neighbours are kept, the quads a pixel of another reference must land in to count as
-// covered.
-std::vector<std::uint8_t> inner_quads(const ItemTopology& t, int width, int height);
+// The quads of a topology (its `kept`, width x height pixels) that a pixel of another
+// reference must land in to count as covered: kept, with their eight neighbours kept (so the
+// other reference's quads around it do not reach past this mesh's border, where its kept quads
+// make a staircase); and their summed-area table, over quads [0, width - 1) x [0, height - 1).
+struct InnerQuads {
+  int width = 0;
+  std::vector<std::uint8_t> map;   // per quad (j * width + i), nonzero = inner
+  std::vector<std::uint32_t> sat;  // summed_area of map (render/mesh.hpp)
+  // Whether quads [i0, i1] x [j0, j1] (inclusive, inside the grid) are all inner.
+  bool all(int i0, int j0, int i1, int j1) const;
+};
+InnerQuads inner_quads(const ItemTopology& t, int width, int height);
 
 // PairCover of b by a (a's inner_quads, b's topology tb): a and b draw at the same transform.
-// On `threads` threads (0: the hardware's); any count gives the same bytes.
-PairCover pair_cover(const DrawItem& a, const std::vector<std::uint8_t>& inner_a, const DrawItem& b,
-                     const ItemTopology& tb, int threads = 0);
+// Four reprojected corners and a box query per quad or block of b.
+PairCover pair_cover(const DrawItem& a, const InnerQuads& inner_a, const DrawItem& b,
+                     const ItemTopology& tb);
 
 // Whether a may prune b: both at the same transform, in the same layer, with the same dim,
 // drawing all their rows, and not the same reference data.
@@ -64,18 +74,19 @@ std::vector<int> prune_order(const std::vector<DrawItem>& items, const Camera& d
 // addresses: they must live, and not change, while the cache is used).
 class PruneCache {
  public:
-  // The cover of b by a, computed on first use (on `threads` threads). Thread-safe.
+  // The cover of b by a, computed on first use. Thread-safe.
   const PairCover& get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                       const ItemTopology& tb, int threads = 0);
+                       const ItemTopology& tb);
+  // a's inner quads, computed on first use (get() asks for them). Thread-safe.
+  const InnerQuads& inner(const DrawItem& a, const ItemTopology& ta);
 
  private:
-  const std::vector<std::uint8_t>& inner(const DrawItem& a, const ItemTopology& ta);
   using Key =
       std::tuple<const void*, const void*, const void*, const void*, const void*, const void*>;
   using InnerKey = std::tuple<const void*, const void*, const void*>;
   std::mutex mutex_;
   std::map<Key, PairCover> covers_;
-  std::map<InnerKey, std::vector<std::uint8_t>> inner_;
+  std::map<InnerKey, InnerQuads> inner_;
 };
 
 }  // namespace ibr

@@ -414,12 +414,17 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
           if (rank[a] < rank[b] && may_prune(items[a], items[b])) pairs.push_back({a, b});
         }
       }
+      std::vector<std::size_t> pruners;  // each pruning item's inner quads once, then the pairs
+      for (const auto& [a, b] : pairs) {
+        if (std::find(pruners.begin(), pruners.end(), a) == pruners.end()) pruners.push_back(a);
+      }
+      for_each_task(pruners.size(), 0, [&](std::size_t k) {
+        c.prunes.inner(items[pruners[k]], *topologies[pruners[k]]);
+      });
       std::vector<const PairCover*> got(pairs.size());
-      // Pairs side by side, each on one thread (one pair: on every thread).
-      const int each = pairs.size() > 1 ? 1 : 0;
       for_each_task(pairs.size(), 0, [&](std::size_t k) {
         const auto [a, b] = pairs[k];
-        got[k] = &c.prunes.get(items[a], *topologies[a], items[b], *topologies[b], each);
+        got[k] = &c.prunes.get(items[a], *topologies[a], items[b], *topologies[b]);
       });
       covers.resize(items.size());
       for (std::size_t k = 0; k < pairs.size(); ++k) covers[pairs[k].second].push_back(got[k]);

@@ -217,29 +217,28 @@ TEST_F(RenderTest, PruningLeavesWhatTheNearestReferenceDoesNotShow) {
   EXPECT_EQ(apart->stats.triangles_pruned, 0u);
 }
 
-// A pair's cover is the same on any thread count, and references rank by the distance from
-// their eye to the display's (ties: the first).
-TEST_F(RenderTest, PairCoversAndRanksDoNotDependOnThreads) {
+// A reference covers most of a copy of itself (the same pixels at another address), all but
+// what lies at its mesh borders; and references rank by the distance from their eye to the
+// display's (ties: the first).
+TEST_F(RenderTest, PairCoversAndRanks) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
                                analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
+  cs.push_back(cs[0]);
   const std::vector<DrawItem> items = items_of(cs);
   const ItemTopology ta = build_topology(items[0], kDefaultSkinThreshold, true, -1);
-  const ItemTopology tb = build_topology(items[1], kDefaultSkinThreshold, true, -1);
-  const std::vector<std::uint8_t> inner = inner_quads(ta, 128, 96);
-  const PairCover one = pair_cover(items[0], inner, items[1], tb, 1);
-  const PairCover all = pair_cover(items[0], inner, items[1], tb, 0);
-  std::size_t n = 0;
+  const ItemTopology tc = build_topology(items[2], kDefaultSkinThreshold, true, -1);
+  const PairCover self = pair_cover(items[0], inner_quads(ta, 128, 96), items[2], tc);
+  std::size_t covered = 0, total = 0;
   for (int p = 0; p < 2; ++p) {
-    EXPECT_EQ(one.triangles[p], all.triangles[p]);
-    for (std::uint8_t c : one.triangles[p]) n += c != 0;
+    total += self.triangles[p].size();
+    for (std::uint8_t c : self.triangles[p]) covered += c != 0;
   }
-  EXPECT_GT(n, 100u);
-  EXPECT_EQ(prune_order(items, cs[1].info.camera), (std::vector<int>{1, 0}));
-  EXPECT_EQ(prune_order(items, cs[0].info.camera), (std::vector<int>{0, 1}));
+  EXPECT_GT(covered * 2, total);
+  EXPECT_LT(covered, total);  // the quads and blocks at the mesh's border stay
+  EXPECT_EQ(prune_order(items, cs[1].info.camera), (std::vector<int>{1, 0, 2}));
+  EXPECT_EQ(prune_order(items, cs[0].info.camera), (std::vector<int>{0, 2, 1}));
 }
 
-// Two items that share a topology (the same data and mask, other transforms: a component
-// drawn twice) each get their own GL storage: each draws where its own transform puts it.
 TEST_F(RenderTest, ItemsSharingATopologyDrawAtTheirOwnTransforms) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 96, 72, DepthKind::kZ)};
   const Camera display = *camera_from_look_at(testdata::view(0), 192, 72);
