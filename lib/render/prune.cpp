@@ -119,12 +119,17 @@ const InnerQuads& PruneCache::inner(const DrawItem& a, const ItemTopology& ta) {
   const InnerKey key{a.data, a.mask, &ta};
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (auto it = inner_.find(key); it != inner_.end()) return it->second;
+    if (auto it = inner_.find(key); it != inner_.end()) {
+      it->second.used = true;
+      return it->second.value;
+    }
   }
   const Image& d = a.data->disparity;
   InnerQuads v = inner_quads(ta, d.width, d.height);
   std::lock_guard<std::mutex> lock(mutex_);
-  return inner_.try_emplace(key, std::move(v)).first->second;
+  auto& e = inner_.try_emplace(key, Entry<InnerQuads>{std::move(v)}).first->second;
+  e.used = true;
+  return e.value;
 }
 
 const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
@@ -132,12 +137,25 @@ const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, cons
   const Key key{a.data, a.mask, &ta, b.data, b.mask, &tb};
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (auto it = covers_.find(key); it != covers_.end()) return it->second;
+    if (auto it = covers_.find(key); it != covers_.end()) {
+      it->second.used = true;
+      return it->second.value;
+    }
   }
   // Outside the lock: pairs build side by side.
   PairCover c = pair_cover(a, inner(a, ta), b, tb);
   std::lock_guard<std::mutex> lock(mutex_);
-  return covers_.try_emplace(key, std::move(c)).first->second;
+  auto& e = covers_.try_emplace(key, Entry<PairCover>{std::move(c)}).first->second;
+  e.used = true;
+  return e.value;
+}
+
+void PruneCache::drop_unused() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::erase_if(covers_, [](const auto& kv) { return !kv.second.used; });
+  std::erase_if(inner_, [](const auto& kv) { return !kv.second.used; });
+  for (auto& [key, e] : covers_) e.used = false;
+  for (auto& [key, e] : inner_) e.used = false;
 }
 
 }  // namespace ibr

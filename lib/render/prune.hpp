@@ -79,14 +79,23 @@ class PruneCache {
                        const ItemTopology& tb);
   // a's inner quads, computed on first use (get() asks for them). Thread-safe.
   const InnerQuads& inner(const DrawItem& a, const ItemTopology& ta);
+  // Deletes the covers and inner quads not asked for since the last call (a render calls it
+  // once it holds its own), so a long path keeps about one frame's pairs, not every pair its
+  // frames ever ranked. Not concurrently with get() or inner().
+  void drop_unused();
 
  private:
+  template <class V>
+  struct Entry {
+    V value;
+    bool used = true;
+  };
   using Key =
       std::tuple<const void*, const void*, const void*, const void*, const void*, const void*>;
   using InnerKey = std::tuple<const void*, const void*, const void*>;
   std::mutex mutex_;
-  std::map<Key, PairCover> covers_;
-  std::map<InnerKey, InnerQuads> inner_;
+  std::map<Key, Entry<PairCover>> covers_;
+  std::map<InnerKey, Entry<InnerQuads>> inner_;
 };
 
 }  // namespace ibr

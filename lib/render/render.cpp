@@ -426,6 +426,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
         const auto [a, b] = pairs[k];
         got[k] = &c.prunes.get(items[a], *topologies[a], items[b], *topologies[b]);
       });
+      c.prunes.drop_unused();  // what this render holds stays
       covers.resize(items.size());
       for (std::size_t k = 0; k < pairs.size(); ++k) covers[pairs[k].second].push_back(got[k]);
     }
