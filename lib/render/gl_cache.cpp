@@ -28,7 +28,9 @@ void* persistent_buffer(GLenum target, GLuint& name, std::size_t bytes) {
 
 }  // namespace
 
-PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors, int width) {
+PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors,
+                         const Image& disparity) {
+  const int width = disparity.width;
   const std::size_t n = part.vertices.size(), ntri = part.triangles.size() / 3;
   row0 = part.vertices.empty() ? 0 : int(part.vertices.front() / unsigned(width));
   const int row1 = part.vertices.empty() ? 0 : int(part.vertices.back() / unsigned(width)) + 1;
@@ -41,6 +43,16 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors, in
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(12));
+  // q = (i + 0.5, j + 0.5 - row0, 1) / disparity depends on the pixel alone: written once here,
+  // while each render writes the clip positions.
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t px = part.vertices[k];
+    const double inv = 1.0 / double(disparity.pixels[px]);
+    float* o = vertices + 6 * k;
+    o[3] = float((px % unsigned(width) + 0.5) * inv);
+    o[4] = float((int(px / unsigned(width)) - row0 + 0.5) * inv);
+    o[5] = float(inv);
+  }
   indices = static_cast<std::uint32_t*>(persistent_buffer(
       GL_ELEMENT_ARRAY_BUFFER, ibo, (3 * ntri + part.points.size()) * sizeof(std::uint32_t)));
   glBindVertexArray(0);
@@ -98,10 +110,11 @@ Result<gl::Framebuffer*> Lane::target(int slot, int width, int height, bool with
   return &*t;
 }
 
-PartBuffers& Lane::part(const ItemTopology::Part& part, const Image& colors, int width) {
+PartBuffers& Lane::part(const ItemTopology::Part& part, const Image& colors,
+                        const Image& disparity) {
   const int nth = asked_[{&part, &colors}]++;
   Entry& e = parts_[{&part, &colors, nth}];
-  if (!e.buffers) e.buffers = std::make_unique<PartBuffers>(part, colors, width);
+  if (!e.buffers) e.buffers = std::make_unique<PartBuffers>(part, colors, disparity);
   e.used = true;
   return *e.buffers;
 }

@@ -26,7 +26,8 @@ namespace ibr::gl_cache {
 
 // GPU storage of one topology part (render/mesh.hpp) drawn with one color image: made once,
 // with room for all of the part's vertices, triangles and points, persistently mapped. Each
-// render writes its display's vertices (6 floats each, shaders.hpp) and its culled triangles
+// vertex is 6 floats (shaders.hpp): its q, a function of the pixel, written here, and its
+// clip position, which each render writes for its display, with its culled triangles
 // (3 indices each, then the points' indices; a block per triangle) through the maps; render()
 // waits for the GL to finish before it returns, so the next render may write them again.
 struct PartBuffers {
@@ -36,8 +37,9 @@ struct PartBuffers {
   std::array<std::uint16_t, 4>* blocks = nullptr;
   int row0 = 0;  // the first reference row in color_texture (the part's first vertex's)
 
-  // `width`: the reference's pixels per row; `colors` its RGB float image.
-  PartBuffers(const ItemTopology::Part& part, const Image& colors, int width);
+  // `colors`: the reference's RGB float image; `disparity` its disparity (its width: pixels
+  // per row).
+  PartBuffers(const ItemTopology::Part& part, const Image& colors, const Image& disparity);
   PartBuffers(const PartBuffers&) = delete;
   PartBuffers& operator=(const PartBuffers&) = delete;
   ~PartBuffers();
@@ -54,7 +56,7 @@ class Lane {
   // The storage of `part` drawn with `colors`, made on first use (keyed by their addresses
   // and by how many times they were asked for since drop_unused(): two items of one render
   // that share a topology and colors, at other transforms, get storage of their own).
-  PartBuffers& part(const ItemTopology::Part& part, const Image& colors, int width);
+  PartBuffers& part(const ItemTopology::Part& part, const Image& colors, const Image& disparity);
   // Deletes the parts' storage that part() did not hand out since the last call; call it
   // after each render.
   void drop_unused();

@@ -51,7 +51,6 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
               const glm::dmat4& A, const Camera& display, const RenderSettings& s, int threads,
               bool cpu_points, RenderStats& stats, ItemMesh* keep) {
   const Image& disp = item.data->disparity;
-  const int w = disp.width;
   std::vector<float> xyz, clip;
   warp_pixel_list(A, disp, part.vertices, xyz, &clip, threads);
   // The triangles that may cover a display pixel center, in bands, in order.
@@ -79,19 +78,12 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
   stats.triangles_culled += std::uint64_t(ntri) - drawn - left_out;
   stats.triangles_drawn += drawn;
 
-  // Vertices: x z, y z, z (the clip position) and q (float, shaders.hpp), written straight
-  // into the mapped buffer by every thread.
+  // Vertices: x z, y z, z (the clip position; q, the rest, was written with the storage:
+  // gl_cache.hpp), straight into the mapped buffer by every thread.
   const std::size_t n = part.vertices.size();
   for_each_band(int(n), band_threads(threads, int(n), 4096), [&](int, int k0, int k1) {
-    for (int q = k0; q < k1; ++q) {
-      const std::uint32_t px = part.vertices[q];
-      const double inv = 1.0 / double(disp.pixels[px]);
-      float* o = b.vertices + 6 * std::size_t(q);
-      std::memcpy(o, &clip[3 * std::size_t(q)], 12);
-      o[3] = float((px % unsigned(w) + 0.5) * inv);
-      o[4] = float((int(px / unsigned(w)) - b.row0 + 0.5) * inv);
-      o[5] = float(inv);
-    }
+    for (int q = k0; q < k1; ++q)
+      std::memcpy(b.vertices + 6 * std::size_t(q), &clip[3 * std::size_t(q)], 12);
   });
   // Indices: the drawn triangles, then the points that may cover a display pixel center (a
   // 1-pixel point covers the center within half a pixel of its position: the same 1/64 px
@@ -216,7 +208,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     GLint base = 0;
     for (int p : parts) {
       const ItemTopology::Part& part = topologies[k]->parts[p];
-      gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity.width);
+      gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity);
       static const std::vector<const PairCover*> kNone;
       draws.push_back(fill(b, item, k, p, part, covers.empty() ? kNone : covers[k], A, display, s,
                            threads, cpu_points, stats, s.keep_meshes ? &out.meshes[k] : nullptr));
