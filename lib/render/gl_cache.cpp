@@ -61,6 +61,11 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors,
   glGenTextures(1, &block_texture);
   glBindTexture(GL_TEXTURE_BUFFER, block_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, block_buffer);
+  seams = static_cast<float*>(
+      persistent_buffer(GL_TEXTURE_BUFFER, seam_buffer, (ntri - part.first_seam) * 48));
+  glGenTextures(1, &seam_texture);
+  glBindTexture(GL_TEXTURE_BUFFER, seam_texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, seam_buffer);
   // The colors of the rows the part's vertices lie on, clamped to [0, 1] (what the shader
   // interpolates), RGBA: llvmpipe fetches 16-byte texels faster than 12-byte ones. Converted
   // and sent a band of rows at a time, so the staging stays small and warm.
@@ -82,10 +87,10 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors,
 }
 
 PartBuffers::~PartBuffers() {
-  for (GLuint t : {block_texture, color_texture}) {
+  for (GLuint t : {block_texture, seam_texture, color_texture}) {
     if (t) glDeleteTextures(1, &t);
   }
-  for (GLuint b : {block_buffer, ibo, vbo}) {
+  for (GLuint b : {block_buffer, seam_buffer, ibo, vbo}) {
     if (b) glDeleteBuffers(1, &b);  // unmaps it
   }
   if (vao) glDeleteVertexArrays(1, &vao);

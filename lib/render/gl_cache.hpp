@@ -28,13 +28,18 @@ namespace ibr::gl_cache {
 // with room for all of the part's vertices, triangles and points, persistently mapped. Each
 // vertex is 6 floats (shaders.hpp): its q, a function of the pixel, written here, and its
 // clip position, which each render writes for its display, with its culled triangles
-// (3 indices each, then the points' indices; a block per triangle) through the maps; render()
+// (3 indices each, then the points' indices; a block per triangle; the seams' ends) through
+// the maps; render()
 // waits for the GL to finish before it returns, so the next render may write them again.
 struct PartBuffers {
-  GLuint vao = 0, vbo = 0, ibo = 0, block_buffer = 0, block_texture = 0, color_texture = 0;
+  GLuint vao = 0, vbo = 0, ibo = 0, block_buffer = 0, block_texture = 0, color_texture = 0,
+         seam_buffer = 0, seam_texture = 0;
   float* vertices = nullptr;
   std::uint32_t* indices = nullptr;
   std::array<std::uint16_t, 4>* blocks = nullptr;
+  // Per drawn seam (mesh.hpp), 12 floats written by each render: its ends' display x, y (a,
+  // then b), then per end q / z and 1 / z (shaders.hpp, SEAM).
+  float* seams = nullptr;
   int row0 = 0;  // the first reference row in color_texture (the part's first vertex's)
 
   // `colors`: the reference's RGB float image; `disparity` its disparity (its width: pixels

@@ -2,8 +2,8 @@
 // the Threshold lever), planar quads merged in quad-tree blocks (the regular-grid terrain
 // simplification of Lindstrom et al., "Real-time, continuous level of detail rendering of
 // height fields", SIGGRAPH 1996, with an exact planarity test instead of a view-dependent
-// error, and border fans instead of restricted splits against T-junctions). Row bands on every
-// hardware thread, concatenated in band order so nothing depends on the thread count.
+// error, and zero-area seam fans instead of restricted splits against T-junctions). Row bands on
+// every hardware thread, concatenated in band order so nothing depends on the thread count.
 #include "render/mesh.hpp"
 
 #include <algorithm>
@@ -64,6 +64,35 @@ bool ViewCull::may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) c
       }
       if (inside) return true;
     }
+  }
+  return false;
+}
+
+bool ViewCull::seam_may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) const {
+  const float *a = xyz + 3 * std::size_t(ia), *b = xyz + 3 * std::size_t(ib),
+              *c = xyz + 3 * std::size_t(ic);
+  if (!(a[2] > 0 && b[2] > 0 && c[2] > 0)) return true;  // let the GPU clip it
+  // In the frame of the segment's longer axis u (v the other): the centers within r of the
+  // line whose u lies within r of the segment's, a superset of those within r of the segment.
+  const bool along_x = std::abs(c[0] - a[0]) >= std::abs(c[1] - a[1]);
+  const int iu = along_x ? 0 : 1, iv = 1 - iu;
+  const double u0 = a[iu], v0 = a[iv], du = double(c[iu]) - u0, dv = double(c[iv]) - v0;
+  const double len = std::sqrt(du * du + dv * dv);
+  if (!(len > 0)) return true;  // a point: the GPU makes no fragment of it, or decides
+  const double off = std::abs(du * (double(b[iv]) - v0) - dv * (double(b[iu]) - u0)) / len;
+  const double r = 1.0 / 64 + 2 * off;  // the triangle lies within off of the segment
+  const double slope = dv / du, reach = r * len / std::abs(du);  // r / cos at fixed u
+  const int nu = along_x ? width : height, nv = along_x ? height : width;
+  const double lo = std::max(std::min(u0, u0 + du) - r, -1.0);
+  const double hi = std::min(std::max(u0, u0 + du) + r, nu + 1.0);
+  // Centers u = k + 0.5 in [lo, hi]; at each, a center m + 0.5 within reach of the line's v.
+  for (int k = std::max(int(std::ceil(lo - 0.5)), 0),
+           k1 = std::min(int(std::floor(hi - 0.5)), nu - 1);
+       k <= k1; ++k) {
+    const double v = v0 + (k + 0.5 - u0) * slope;
+    const int m0 = std::max(int(std::ceil(v - reach - 0.5)), 0);
+    const int m1 = std::min(int(std::floor(v + reach - 0.5)), nv - 1);
+    if (m0 <= m1) return true;
   }
   return false;
 }
@@ -287,14 +316,9 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
     for (const Block& block : b) blocks[block.y < split ? 0 : 1].push_back(block);
   }
   // Phase 4, per part: its vertices (the pixels its triangles and points use, ascending);
-  // each block's fan from its top-right pixel over its border's corners, clockwise in the
-  // image (right edge down, bottom edge left, left edge up, top edge right). The triangles
-  // along the two edges through the apex have no area in exact arithmetic but are kept: once
-  // warped and rounded, they fill the slivers between those edges' chords and the neighbours'
-  // edges through the same corners.
+  // each block's triangles (below).
   constexpr std::uint32_t kNone = ~0u;
   std::vector<std::uint32_t> index(std::size_t(w) * h, kNone);
-  std::vector<std::uint32_t> ring;
   for (int p = 0; p < 2; ++p) {
     ItemTopology::Part& part = topo.parts[p];
     std::vector<std::uint8_t> used(std::size_t(w) * h, 0);
@@ -314,6 +338,8 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
         if (point) part.points.push_back(index[a]);
       }
     }
+    std::vector<std::uint32_t> seams;  // after every other triangle (Part::first_seam)
+    std::vector<std::array<std::uint16_t, 4>> seam_blocks;
     for (const Block& b : blocks[p]) {
       const int x1 = b.x + b.s, y1 = b.y + b.s;
       const std::array<std::uint16_t, 4> bounds = {std::uint16_t(b.x), std::uint16_t(b.y),
@@ -326,21 +352,39 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
         part.blocks.insert(part.blocks.end(), {bounds, bounds});
         continue;
       }
-      const std::uint32_t apex = index[std::size_t(b.y) * w + x1];
-      ring.clear();
-      auto add = [&](int i, int j) {
-        if (corner[std::size_t(j) * w + i]) ring.push_back(std::uint32_t(j) * w + i);
+      // The block's two triangles over its four corners, as a quad's; then, along each edge
+      // with corners of finer neighbours on it, a fan from the edge's first corner over them
+      // to its last, as seams: those triangles have no area in exact arithmetic (the corners
+      // lie on the edge's chord, the block being planar) but fill, once warped and rounded,
+      // the slivers between the chord and the neighbours' edges, vertex for vertex.
+      auto at = [&](int i, int j) { return index[std::size_t(j) * w + i]; };
+      const std::uint32_t tl = at(b.x, b.y), tr = at(x1, b.y), bl = at(b.x, y1), br = at(x1, y1);
+      part.triangles.insert(part.triangles.end(), {tl, bl, tr, tr, bl, br});
+      part.blocks.insert(part.blocks.end(), {bounds, bounds});
+      auto edge = [&](int i0, int j0, int di, int dj) {  // s steps from corner (i0, j0)
+        std::uint32_t prev = kNone;
+        for (int k = 1; k < b.s; ++k) {
+          const int i = i0 + k * di, j = j0 + k * dj;
+          if (!corner[std::size_t(j) * w + i]) continue;
+          if (prev != kNone) {
+            seams.insert(seams.end(), {at(i0, j0), prev, at(i, j)});
+            seam_blocks.push_back(bounds);
+          }
+          prev = at(i, j);
+        }
+        if (prev != kNone) {
+          seams.insert(seams.end(), {at(i0, j0), prev, at(i0 + b.s * di, j0 + b.s * dj)});
+          seam_blocks.push_back(bounds);
+        }
       };
-      for (int j = b.y + 1; j <= y1; ++j) add(x1, j);
-      for (int i = x1 - 1; i >= b.x; --i) add(i, y1);
-      for (int j = y1 - 1; j >= b.y; --j) add(b.x, j);
-      for (int i = b.x + 1; i < x1; ++i) add(i, b.y);
-      for (std::size_t k = 0; k + 1 < ring.size(); ++k) {
-        const std::uint32_t u = ring[k], v = ring[k + 1];
-        part.triangles.insert(part.triangles.end(), {apex, index[u], index[v]});
-        part.blocks.push_back(bounds);
-      }
+      edge(x1, b.y, 0, 1);   // right, down
+      edge(x1, y1, -1, 0);   // bottom, left
+      edge(b.x, y1, 0, -1);  // left, up
+      edge(b.x, b.y, 1, 0);  // top, right
     }
+    part.first_seam = std::uint32_t(part.blocks.size());
+    part.triangles.insert(part.triangles.end(), seams.begin(), seams.end());
+    part.blocks.insert(part.blocks.end(), seam_blocks.begin(), seam_blocks.end());
     for (std::uint32_t a : part.vertices) index[a] = kNone;
   }
   return topo;

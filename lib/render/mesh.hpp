@@ -24,11 +24,13 @@ constexpr int kMaxBlock = 64;
 
 // What an item draws, for every display (build_topology). Quads are merged into square
 // blocks (quad-tree cells of the kMaxBlock grid) where they are all kept and planar; each
-// block is a fan from its top-right pixel over every block corner on its border, so blocks
-// of different sizes share edges vertex for vertex (no T-junction cracks). A block of one
-// quad is the two triangles of thesis §4.6, split along its top-right to bottom-left
-// diagonal. The colors come from the reference image (render.cpp samples it per fragment,
-// linearly on the quad's triangles), so merging changes no color, only the triangle count.
+// block is the two triangles over its four corners plus, along each edge that neighbours'
+// corners split, a fan of triangles of no area in exact arithmetic from the edge's first
+// corner over those corners, so blocks of different sizes share edges vertex for vertex (no
+// T-junction cracks). A block of one quad is the two triangles of thesis §4.6, split along
+// its top-right to bottom-left diagonal, as are a bigger block's corner triangles. The colors come
+// from the reference image (render.cpp samples it per fragment, linearly on the quad's triangles),
+// so merging changes no color, only the triangle count.
 struct ItemTopology {
   struct Part {
     std::vector<std::uint32_t> vertices;   // reference pixel index (j * width + i), ascending
@@ -36,6 +38,11 @@ struct ItemTopology {
     // Per triangle: its block's first and last pixel column and row (i0, j0, i1, j1).
     std::vector<std::array<std::uint16_t, 4>> blocks;
     std::vector<std::uint32_t> points;  // indices into `vertices`: the lone points
+    // Triangles [first_seam, count) are the blocks' seams: their three corners lie on one
+    // block edge, in order (corner 0 and corner 2 are the ends), so they have no area in
+    // exact arithmetic, and a rasterizer's plane through them is ill-conditioned: render.cpp
+    // draws them with depth and colors interpolated along their ends (shaders.hpp, SEAM).
+    std::uint32_t first_seam = 0;
   };
   int split = 0;
   // Quad rows [0, split) with the lone points of pixel rows [0, split), then the rest: the
@@ -85,6 +92,11 @@ struct ViewCull {
   const float* xyz;  // display x, y, z of each vertex index the triangles use
   int width, height;
   bool may_cover(std::uint32_t a, std::uint32_t b, std::uint32_t c) const;
+  // A seam (ItemTopology::Part::first_seam; a and c its ends, b between them): whether a
+  // display pixel center lies within r = 1/64 px plus twice b's distance from the line ac of
+  // that line, where the segment ac is within r along its longer axis (the triangle lies
+  // within b's distance of the segment).
+  bool seam_may_cover(std::uint32_t a, std::uint32_t b, std::uint32_t c) const;
 };
 
 // The mesh of one item for one view, unmerged, in reference pixel indices (tests, skin

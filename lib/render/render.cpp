@@ -37,6 +37,7 @@ struct LonePoint {
 struct PartDraw {
   const gl_cache::PartBuffers* buffers = nullptr;
   GLsizei triangle_indices = 0, point_indices = 0;
+  GLsizei seams = 0;  // the last `seams` of the triangles (mesh.hpp: Part::first_seam)
   std::size_t item = 0;
   GLint triangle_base = 0;  // the item's triangles in earlier parts of this render_gl
   std::vector<LonePoint> points;
@@ -58,7 +59,8 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
   const int ntri = int(part.triangles.size() / 3);
   const int bands = band_threads(threads, ntri, 4096);
   std::vector<std::vector<std::uint32_t>> kept(bands);
-  std::vector<std::uint64_t> pruned(bands, 0);
+  std::vector<std::uint64_t> pruned(bands, 0), seams(bands, 0);
+  const int first_seam = int(part.first_seam);
   for_each_band(ntri, bands, [&](int t, int t0, int t1) {
     for (int q = t0; q < t1; ++q) {
       bool gone = false;
@@ -68,15 +70,22 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
         continue;
       }
       const std::uint32_t* v = &part.triangles[3 * std::size_t(q)];
-      if (!s.cull_empty || cull.may_cover(v[0], v[1], v[2])) kept[t].push_back(std::uint32_t(q));
+      const bool seam = q >= first_seam;
+      if (s.cull_empty &&
+          !(seam ? cull.seam_may_cover(v[0], v[1], v[2]) : cull.may_cover(v[0], v[1], v[2])))
+        continue;
+      kept[t].push_back(std::uint32_t(q));
+      seams[t] += seam;
     }
   });
-  std::size_t drawn = 0, left_out = 0;
+  std::size_t drawn = 0, left_out = 0, drawn_seams = 0;
   for (const auto& band : kept) drawn += band.size();
+  for (std::uint64_t n : seams) drawn_seams += n;
   for (std::uint64_t g : pruned) left_out += g;
   stats.triangles_pruned += left_out;
   stats.triangles_culled += std::uint64_t(ntri) - drawn - left_out;
   stats.triangles_drawn += drawn;
+  stats.seams_drawn += drawn_seams;
 
   // Vertices: x z, y z, z (the clip position; q, the rest, was written with the storage:
   // gl_cache.hpp), straight into the mapped buffer by every thread.
@@ -97,7 +106,30 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
       *blocks++ = part.blocks[q];
     }
   }
+  // The seams' ends (shaders.hpp, SEAM): display x, y, and q / z, 1 / z, with q as the
+  // vertices' (gl_cache.cpp).
+  float* out = b.seams;
+  const int width = disp.width;
+  for (const auto& band : kept) {
+    for (auto it = std::lower_bound(band.begin(), band.end(), std::uint32_t(first_seam));
+         it != band.end(); ++it) {
+      const std::uint32_t* v = &part.triangles[3 * std::size_t(*it)];
+      for (int e = 0; e < 2; ++e) {
+        const float* x = &xyz[3 * std::size_t(v[2 * e])];
+        out[2 * e] = x[0], out[2 * e + 1] = x[1];
+        const std::uint32_t px = part.vertices[v[2 * e]];
+        const double inv = 1.0 / (double(disp.pixels[px]) * double(x[2]));
+        float* o = out + 4 + 4 * e;
+        o[0] = float((px % unsigned(width) + 0.5) * inv);
+        o[1] = float((int(px / unsigned(width)) - b.row0 + 0.5) * inv);
+        o[2] = float(inv);
+        o[3] = float(1.0 / double(x[2]));
+      }
+      out += 12;
+    }
+  }
   PartDraw d;
+  d.seams = GLsizei(drawn_seams);
   const float e = 1.f / 64, xmax = float(display.width) + e, ymax = float(display.height) + e;
   std::uint32_t* first_point = idx;
   for (const std::uint32_t v : part.points) {
@@ -181,7 +213,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
   const std::string defines = near_z;
   IBR_TRY(target, lane.target(0, display.width, display.height, s.aovs.ids()));
   gl::Framebuffer& fb = *target;
-  IBR_TRY(prog, lane.program(defines + (s.aovs.ids() ? "#define IDS 1\n" : "")));
+  const std::string ids = s.aovs.ids() ? "#define IDS 1\n" : "";
+  IBR_TRY(prog, lane.program(defines + ids));
+  IBR_TRY(seam_prog, lane.program(defines + ids + "#define SEAM 1\n"));
   GLint max_texture = 0;  // the reference colors are a texture (shaders.hpp)
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
   for (const DrawItem& item : items) {
@@ -219,7 +253,8 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
   stats.ms_mesh = ms_since(t0);
 
   const glm::mat3 display_P(display.P);
-  auto draw_all = [&](const gl::Program& p) {
+  // Each part's triangles and points (`seams` false) or its seams (true) with program p.
+  auto draw_parts = [&](const gl::Program& p, bool seams) {
     glUseProgram(p.id());
     glUniform2f(p.uniform("display_size"), float(display.width), float(display.height));
     glUniform1i(p.uniform("shade"), s.shade_components ? 1 : 0);
@@ -227,8 +262,11 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     glUniform1i(p.uniform("zbuffer"), 0);
     glUniform1i(p.uniform("colors"), 1);
     glUniform1i(p.uniform("blocks"), 2);
+    glUniform1i(p.uniform("seams"), 3);
     glUniformMatrix3fv(p.uniform("display_P"), 1, GL_FALSE, &display_P[0][0]);
     for (const PartDraw& d : draws) {
+      const GLsizei others = d.triangle_indices / 3 - d.seams;  // the part's other triangles
+      if (seams && d.seams == 0) continue;
       const gl_cache::PartBuffers& b = *d.buffers;
       const DrawItem& item = items[d.item];
       glm::dvec3 eye =
@@ -237,7 +275,8 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
       glUniform3f(p.uniform("ref_eye"), float(eye.x), float(eye.y), float(eye.z));
       glUniform1i(p.uniform("ref_width"), item.data->disparity.width);
       glUniform1i(p.uniform("row0"), b.row0);
-      glUniform1i(p.uniform("triangle_base"), d.triangle_base);
+      glUniform1i(p.uniform("triangle_base"), d.triangle_base + (seams ? others : 0));
+      glUniform1i(p.uniform("primitive_base"), seams ? others : 0);
       glm::vec3 tint = component_hue(item.component);
       glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
       glUniform2ui(p.uniform("ids"), item.component, item.layer);
@@ -246,27 +285,40 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
       glBindTexture(GL_TEXTURE_2D, b.color_texture);
       glActiveTexture(GL_TEXTURE2);
       glBindTexture(GL_TEXTURE_BUFFER, b.block_texture);
+      glActiveTexture(GL_TEXTURE3);
+      glBindTexture(GL_TEXTURE_BUFFER, b.seam_texture);
       glActiveTexture(GL_TEXTURE0);
       glBindVertexArray(b.vao);
       glUniform1i(p.uniform("lone_points"), 0);
-      glDrawElements(GL_TRIANGLES, d.triangle_indices, GL_UNSIGNED_INT, nullptr);
+      if (seams) {
+        glDrawElements(GL_TRIANGLES, 3 * d.seams, GL_UNSIGNED_INT,
+                       reinterpret_cast<void*>(3 * std::size_t(others) * sizeof(std::uint32_t)));
+        continue;
+      }
+      glDrawElements(GL_TRIANGLES, 3 * others, GL_UNSIGNED_INT, nullptr);
       glUniform1i(p.uniform("lone_points"), 1);
       glDrawElements(
           GL_POINTS, d.point_indices, GL_UNSIGNED_INT,
           reinterpret_cast<void*>(std::size_t(d.triangle_indices) * sizeof(std::uint32_t)));
     }
   };
+  // Every part's triangles and points with `p`, then their seams with `seam_p`.
+  auto draw_all = [&](const gl::Program& p, const gl::Program& seam_p) {
+    draw_parts(p, false);
+    draw_parts(seam_p, true);
+  };
 
   t0 = Clock::now();
   glProvokingVertex(GL_FIRST_VERTEX_CONVENTION);
   glPolygonMode(GL_FRONT_AND_BACK, s.mode == RenderMode::kLine ? GL_LINE : GL_FILL);
   fb.bind_and_clear();
-  draw_all(*prog);
+  draw_all(*prog, *seam_prog);
   if (weighted) {
     // Pass 2: every fragment within kBlendAgreement of the z-buffer adds (w color, w).
     IBR_TRY(sums, lane.target(1, display.width, display.height, false));
     gl::Framebuffer& acc = *sums;
     IBR_TRY(wprog, lane.program(defines + "#define WEIGHTED 1\n"));
+    IBR_TRY(wseam_prog, lane.program(defines + "#define WEIGHTED 1\n#define SEAM 1\n"));
     acc.bind_and_clear();
     glDepthFunc(GL_ALWAYS);
     glDepthMask(GL_FALSE);
@@ -274,7 +326,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     glBlendFunc(GL_ONE, GL_ONE);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, fb.depth_texture());
-    draw_all(*wprog);
+    draw_all(*wprog, *wseam_prog);
     glDisablei(GL_BLEND, 0);
     glFinish();
     stats.ms_raster = ms_since(t0);
@@ -360,6 +412,7 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
   st.triangles_drawn += o.triangles_drawn;
   st.triangles_culled += o.triangles_culled;
   st.triangles_pruned += o.triangles_pruned;
+  st.seams_drawn += o.seams_drawn;
   st.ms_mesh = std::max(st.ms_mesh, o.ms_mesh), st.ms_raster = std::max(st.ms_raster, o.ms_raster);
   st.ms_readback = std::max(st.ms_readback, o.ms_readback);
   st.aov_readbacks += o.aov_readbacks;

@@ -85,6 +85,7 @@ struct RenderStats {
   std::uint64_t triangles_skin = 0;    // dropped by the skin test
   std::uint64_t triangles_culled = 0;  // covering no display pixel center (never drawn)
   std::uint64_t triangles_pruned = 0;  // on what a nearer reference draws (settings.prune)
+  std::uint64_t seams_drawn = 0;       // of triangles_drawn: merged blocks' seams (mesh.hpp)
   std::uint64_t quads_merged = 0;      // triangle mode: kept quads drawn in merged blocks
   std::uint64_t aov_readbacks = 0;     // GL attachments read back for asked AOVs (Z, ids)
   double ms_mesh = 0, ms_raster = 0, ms_readback = 0, ms_post = 0;

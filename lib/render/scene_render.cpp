@@ -125,6 +125,7 @@ Json stats_json(const SceneRenderStats& s) {
               {"triangles_skin", r.triangles_skin},
               {"triangles_culled", r.triangles_culled},
               {"triangles_pruned", r.triangles_pruned},
+              {"seams_drawn", r.seams_drawn},
               {"quads_merged", r.quads_merged},
               {"aov_readbacks", r.aov_readbacks},
               {"ms",

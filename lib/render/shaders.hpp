@@ -60,13 +60,44 @@ uniform sampler2D colors;     // linear reference colors of rows row0.., clamped
 uniform usamplerBuffer blocks;  // per triangle: its block's pixels i0, j0, i1, j1
 uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEAR_Z / z)
 uniform float agree;          // weighted blend: relative depth tolerance
+uniform int primitive_base;   // this draw's first triangle in `blocks` (the seams' draw)
+#ifdef SEAM
+uniform samplerBuffer seams;  // per seam: its ends' x, y; then per end (q / z, 1 / z)
+#ifdef WEIGHTED
+uniform mat3 display_P;
+uniform vec3 ref_eye;
+#endif
+#endif
 layout(location = 0) out vec4 out_color;
 #ifdef IDS
 layout(location = 1) out uvec4 out_ids;
 #endif
 vec3 texel(ivec2 k) { return texelFetch(colors, k, 0).rgb; }
 void main() {
+#ifdef SEAM
+  // A seam (render/mesh.hpp) has no area in exact arithmetic, so the rasterizer's planes
+  // through its corners are ill-conditioned (they gave fragments on the near plane): depth
+  // and q come from its ends instead, at the fragment's nearest point of the segment between
+  // them, where 1 / z and q / z are affine in display position.
+  vec4 ab = texelFetch(seams, 3 * gl_PrimitiveID);
+  vec2 d = ab.zw - ab.xy;
+  float t = clamp(dot(gl_FragCoord.xy - ab.xy, d) / max(dot(d, d), 1e-30), 0.0, 1.0);
+  vec4 m = mix(texelFetch(seams, 3 * gl_PrimitiveID + 1),
+               texelFetch(seams, 3 * gl_PrimitiveID + 2), t);
+  gl_FragDepth = NEAR_Z * m.w;
+  vec2 p = m.xy / m.z - 0.5;
+#ifdef WEIGHTED
+  float z = 1.0 / m.w;
+  vec3 x = display_P * vec3((ab.xy + t * d) * z, z);  // as the vertex shader's
+  float angle_weight =
+      1.0 / (0.01 + acos(clamp(dot(normalize(x - ref_eye), normalize(x)), -1.0, 1.0)));
+#endif
+#else
   vec2 p = v_q.xy / v_q.z - 0.5;  // reference pixel coordinates, centers on integers
+#ifdef WEIGHTED
+  float z = v_z, angle_weight = v_angle_weight;
+#endif
+#endif
   vec3 c;
   ivec2 nearest;
   if (lone_points != 0) {
@@ -75,7 +106,7 @@ void main() {
   } else {
     // The quad of the block under p, and the linear interpolation on its triangle (split
     // top-right to bottom-left, thesis §4.6); p clamped to the block, whose pixels all exist.
-    uvec4 b = texelFetch(blocks, gl_PrimitiveID);
+    uvec4 b = texelFetch(blocks, primitive_base + gl_PrimitiveID);
     vec2 lo = vec2(b.x, float(b.y) - float(row0)), hi = vec2(b.z, float(b.w) - float(row0));
     vec2 pc = clamp(p, lo, hi);
     ivec2 k = min(ivec2(floor(pc)), ivec2(hi) - 1);
@@ -94,8 +125,8 @@ void main() {
   c *= dim;
 #ifdef WEIGHTED
   float zb = NEAR_Z / texelFetch(zbuffer, ivec2(gl_FragCoord.xy), 0).r;
-  if (!(abs(v_z - zb) <= agree * zb)) discard;
-  float w = v_angle_weight;
+  if (!(abs(z - zb) <= agree * zb)) discard;
+  float w = angle_weight;
   // Reference pixels per display pixel: small for stretched (skin-like) triangles. Lone
   // points drawn with the triangles have no derivatives: weight 1.
   float stretch = abs(determinant(mat2(dFdx(p), dFdy(p))));

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <set>
 
 #include "camera/framing.hpp"
 #include "render/mesh.hpp"
@@ -401,6 +402,84 @@ TEST_F(RenderTest, TopologySplitBalancesThePartsAndKeepsEveryPrimitive) {
     std::sort(whole.begin(), whole.end());
     EXPECT_EQ(a, whole) << merge;
   }
+}
+
+// A merged block is its two corner triangles and, along edges that finer neighbours' corners
+// split, seams: triangles of no area in reference pixels (they only fill the rounding
+// slivers), after every other triangle of the part (Part::first_seam), so render() draws them
+// apart. So llvmpipe shades a block's pixels in whole 4x4 groups, not along long thin
+// wedges. The areas of all triangles sum to the kept quads, each once.
+TEST_F(RenderTest, MergedBlocksAreTwoTrianglesAndZeroAreaSeams) {
+  Component c = analytic_component(testdata::view(0), 300, 260, DepthKind::kZ);
+  DrawItem it;
+  it.info = &c.info;
+  it.data = &c.data;
+  const ItemTopology topo = build_topology(it, kDefaultSkinThreshold, true, 260);
+  const ItemTopology::Part& p = topo.parts[0];
+  const int w = c.info.camera.width;
+  std::size_t big = 0, seams = 0;
+  std::set<std::array<std::uint16_t, 4>> wide_blocks;
+  double area = 0;
+  for (std::size_t t = 0; t < p.blocks.size(); ++t) {
+    auto xy = [&](int k) {
+      const std::uint32_t px = p.vertices[p.triangles[3 * t + k]];
+      return std::array<double, 2>{double(px % unsigned(w)), double(px / unsigned(w))};
+    };
+    const auto a = xy(0), b = xy(1), q = xy(2);
+    const double at = std::abs((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])) / 2;
+    area += at;
+    const std::array<std::uint16_t, 4>& bl = p.blocks[t];
+    const int s = bl[2] - bl[0];
+    if (t >= p.first_seam) {
+      EXPECT_EQ(at, 0.0) << t;
+      EXPECT_GT(s, 1) << t;
+      // The ends first and last: the middle corner lies between them.
+      EXPECT_LT(std::abs(b[0] - a[0]) + std::abs(b[1] - a[1]),
+                std::abs(q[0] - a[0]) + std::abs(q[1] - a[1]))
+          << t;
+      ++seams;
+    } else if (s == 1) {
+      EXPECT_EQ(at, 0.5) << t;
+    } else {
+      EXPECT_EQ(at, 0.5 * s * s) << t;
+      wide_blocks.insert(bl);
+      ++big;
+    }
+  }
+  EXPECT_GT(wide_blocks.size(), 20u);
+  EXPECT_EQ(big, 2 * wide_blocks.size());
+  EXPECT_GT(seams, wide_blocks.size());  // the walls' blocks meet finer quads at the sphere
+  EXPECT_EQ(area, double(std::count_if(topo.kept.begin(), topo.kept.end(),
+                                       [](std::uint8_t k) { return k != 0; })));
+}
+
+// Seams cover a display pixel center now and then (where their neighbours' edges leave a
+// sliver); they take their depth from their ends (shaders.hpp, SEAM), as a rasterizer's plane
+// through three nearly collinear corners did not (it put fragments on the near plane). One
+// reference, so nothing ties in depth: over 32 displays a sub-pixel step apart, every pixel
+// has the depth of the unmerged mesh within 0.1%, and the same coverage.
+TEST_F(RenderTest, SeamsKeepTheDepthOfTheirSurface) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 300, 260, DepthKind::kZ)};
+  const Camera base = *camera_from_look_at(testdata::view(1), 200, 150);
+  std::size_t off = 0, coverage = 0, seams = 0;
+  for (int k = 0; k < 32; ++k) {
+    Camera d = base;
+    d.P[2] += (k % 8) / 8.0 * d.P[0] + (k / 8) / 4.0 * d.P[1];
+    RenderSettings s;
+    s.aovs.z = true;
+    RenderResult merged = run(cs, d, s);
+    s.merge_planar = false;
+    RenderResult quads = run(cs, d, s);
+    seams += merged.stats.seams_drawn;
+    for (std::size_t p = 0; p < merged.z.pixels.size(); ++p) {
+      const float a = merged.z.pixels[p], b = quads.z.pixels[p];
+      coverage += (a > 0) != (b > 0);
+      off += a > 0 && b > 0 && !(std::abs(a - b) <= 1e-3f * b);
+    }
+  }
+  EXPECT_GT(seams, 32u * 20);
+  EXPECT_EQ(coverage, 0u);
+  EXPECT_EQ(off, 0u);
 }
 
 // The reference colors are a GL texture in line and triangle modes: a reference wider than

@@ -107,9 +107,9 @@ TEST_F(DiningRoom, PruningKeepsEveryPixel) {
     auto whole = render(list_->items, v, s, context_.get());
     ASSERT_TRUE(pruned && whole);
     EXPECT_LT(pruned->stats.triangles_drawn * 10, whole->stats.triangles_drawn * 8);
-    // Which reference's sample wins moves depths at silhouettes and corners by under 1%; over
-    // that only where the unpruned render has a fragment on the display's near plane (1
-    // pixel, measured), which pruning left out.
+    // Which reference's sample wins moves depths at silhouettes and corners by under 1%, and
+    // no more (a seam's fragment on the display's near plane, which the unpruned render had
+    // before seams took their depth from their ends, showed here as 1 pixel).
     std::size_t coverage_differs = 0, far = 0;
     for (std::size_t p = 0; p < pruned->z.pixels.size(); ++p) {
       const float za = pruned->z.pixels[p], zb = whole->z.pixels[p];
@@ -117,7 +117,7 @@ TEST_F(DiningRoom, PruningKeepsEveryPixel) {
       far += za > 0 && zb > 0 && std::abs(za - zb) > 1e-2f * zb;
     }
     EXPECT_EQ(coverage_differs, 0u) << eye.x;
-    EXPECT_LE(far, 2u) << eye.x;
+    EXPECT_EQ(far, 0u) << eye.x;
     auto gt = synth::rasterize(*synth_, v, *context_);
     ASSERT_TRUE(gt);
     EXPECT_GE(psnr_vs_truth(pruned->color, *gt), psnr_vs_truth(whole->color, *gt) - 0.1) << eye.x;
