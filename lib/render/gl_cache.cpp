@@ -62,7 +62,7 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors,
   glBindTexture(GL_TEXTURE_BUFFER, block_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, block_buffer);
   seams = static_cast<float*>(
-      persistent_buffer(GL_TEXTURE_BUFFER, seam_buffer, (ntri - part.first_seam) * 48));
+      persistent_buffer(GL_TEXTURE_BUFFER, seam_buffer, (ntri - part.first_seam) * 64));
   glGenTextures(1, &seam_texture);
   glBindTexture(GL_TEXTURE_BUFFER, seam_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, seam_buffer);

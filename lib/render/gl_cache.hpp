@@ -37,8 +37,8 @@ struct PartBuffers {
   float* vertices = nullptr;
   std::uint32_t* indices = nullptr;
   std::array<std::uint16_t, 4>* blocks = nullptr;
-  // Per drawn seam (mesh.hpp), 12 floats written by each render: its ends' display x, y (a,
-  // then b), then per end q / z and 1 / z (shaders.hpp, SEAM).
+  // Per drawn seam (mesh.hpp), 16 floats written by each render: its plane (render.cpp
+  // seam_plane; shaders.hpp, SEAM).
   float* seams = nullptr;
   int row0 = 0;  // the first reference row in color_texture (the part's first vertex's)
 

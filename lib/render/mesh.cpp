@@ -340,6 +340,8 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
     }
     std::vector<std::uint32_t> seams;  // after every other triangle (Part::first_seam)
     std::vector<std::array<std::uint16_t, 4>> seam_blocks;
+    std::vector<std::uint32_t> line;  // one edge's corners, in order
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;
     for (const Block& b : blocks[p]) {
       const int x1 = b.x + b.s, y1 = b.y + b.s;
       const std::array<std::uint16_t, 4> bounds = {std::uint16_t(b.x), std::uint16_t(b.y),
@@ -353,28 +355,35 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
         continue;
       }
       // The block's two triangles over its four corners, as a quad's; then, along each edge
-      // with corners of finer neighbours on it, a fan from the edge's first corner over them
-      // to its last, as seams: those triangles have no area in exact arithmetic (the corners
-      // lie on the edge's chord, the block being planar) but fill, once warped and rounded,
-      // the slivers between the chord and the neighbours' edges, vertex for vertex.
+      // with corners of finer neighbours on it, seams over them: triangles of no area in exact
+      // arithmetic (the corners lie on the edge's chord, the block being planar) that fill,
+      // once warped and rounded, the slivers between the chord and the neighbours' edges,
+      // vertex for vertex.
       auto at = [&](int i, int j) { return index[std::size_t(j) * w + i]; };
       const std::uint32_t tl = at(b.x, b.y), tr = at(x1, b.y), bl = at(b.x, y1), br = at(x1, y1);
       part.triangles.insert(part.triangles.end(), {tl, bl, tr, tr, bl, br});
       part.blocks.insert(part.blocks.end(), {bounds, bounds});
       auto edge = [&](int i0, int j0, int di, int dj) {  // s steps from corner (i0, j0)
-        std::uint32_t prev = kNone;
-        for (int k = 1; k < b.s; ++k) {
+        line.clear();
+        for (int k = 0; k <= b.s; ++k) {
           const int i = i0 + k * di, j = j0 + k * dj;
-          if (!corner[std::size_t(j) * w + i]) continue;
-          if (prev != kNone) {
-            seams.insert(seams.end(), {at(i0, j0), prev, at(i, j)});
-            seam_blocks.push_back(bounds);
-          }
-          prev = at(i, j);
+          if (k == 0 || k == b.s || corner[std::size_t(j) * w + i]) line.push_back(at(i, j));
         }
-        if (prev != kNone) {
-          seams.insert(seams.end(), {at(i0, j0), prev, at(i0 + b.s * di, j0 + b.s * dj)});
+        // The polygon of the edge's corners, closed by its chord, split in halves: triangle
+        // (first, middle, last) of each index range, then its two halves. Each level's
+        // triangles together span the edge once, so the seams total O(s log s) in length (a
+        // fan from the first corner would total O(s^2)): less for the culling and the
+        // rasterizer, whose cost follows a triangle's length even when it covers no pixel.
+        ranges.assign(1, {0, line.size() - 1});
+        while (!ranges.empty()) {
+          const auto [lo, hi] = ranges.back();
+          ranges.pop_back();
+          if (hi - lo < 2) continue;
+          const std::size_t mid = (lo + hi) / 2;
+          seams.insert(seams.end(), {line[lo], line[mid], line[hi]});
           seam_blocks.push_back(bounds);
+          ranges.push_back({mid, hi});
+          ranges.push_back({lo, mid});
         }
       };
       edge(x1, b.y, 0, 1);   // right, down

@@ -43,6 +43,63 @@ struct PartDraw {
   std::vector<LonePoint> points;
 };
 
+// The plane a seam (mesh.hpp) is drawn with, 16 floats: a display point (x, y, 0, 0), the
+// attributes there, and their x and y gradients; the attributes (q / z, 1 / z), with q as the
+// vertices' (gl_cache.cpp), are affine in display position on a plane. The plane is the
+// seam's block's, through the seam's ends and a block corner off their edge, where those
+// three are well apart on the display; else (the block seen edge-on) the attributes vary
+// along the ends' segment only.
+void seam_plane(const ItemTopology::Part& part, std::uint32_t q, const std::vector<float>& xyz,
+                const Image& disp, int row0, float* out) {
+  const std::uint32_t* v = &part.triangles[3 * std::size_t(q)];
+  const unsigned w = unsigned(disp.width);
+  const std::array<std::uint16_t, 4>& bl = part.blocks[q];
+  const std::uint32_t pa = part.vertices[v[0]], pb = part.vertices[v[2]];
+  // A corner of the block off the seam's edge (both ends lie on one edge).
+  const unsigned ia = pa % w, ja = pa / w, ib = pb % w, jb = pb / w;
+  unsigned ic = bl[0], jc = bl[1];
+  if (ia == ib && ia == bl[0])
+    ic = bl[2], jc = bl[3];  // left edge: bottom right
+  else if (ja == jb && ja == bl[1])
+    ic = bl[0], jc = bl[3];  // top edge: bottom left
+  const std::uint32_t pc = jc * w + ic;
+  const std::uint32_t vc = std::uint32_t(
+      std::lower_bound(part.vertices.begin(), part.vertices.end(), pc) - part.vertices.begin());
+  struct Point {
+    double x, y;
+    std::array<double, 4> m;
+  };
+  auto point = [&](std::uint32_t vi, std::uint32_t px) {
+    const float* x = &xyz[3 * std::size_t(vi)];
+    const double iz = 1.0 / double(x[2]), inv = iz / double(disp.pixels[px]);
+    return Point{x[0], x[1], {(px % w + 0.5) * inv, (int(px / w) - row0 + 0.5) * inv, inv, iz}};
+  };
+  const Point A = point(v[0], pa), B = point(v[2], pb);
+  const double bx = B.x - A.x, by = B.y - A.y;
+  std::array<double, 4> gx{}, gy{};
+  bool plane = false;
+  if (vc < part.vertices.size() && part.vertices[vc] == pc) {
+    const Point C = point(vc, pc);
+    const double cx = C.x - A.x, cy = C.y - A.y, det = bx * cy - by * cx;
+    // sin of the angle at A above 1e-3: a well-conditioned plane
+    plane = std::abs(det) > 1e-3 * std::hypot(bx, by) * std::hypot(cx, cy);
+    for (int k = 0; plane && k < 4; ++k) {
+      const double db = B.m[k] - A.m[k], dc = C.m[k] - A.m[k];
+      gx[k] = (db * cy - dc * by) / det, gy[k] = (dc * bx - db * cx) / det;
+    }
+  }
+  if (!plane) {
+    const double l2 = std::max(bx * bx + by * by, 1e-300);
+    for (int k = 0; k < 4; ++k) {
+      const double g = (B.m[k] - A.m[k]) / l2;
+      gx[k] = g * bx, gy[k] = g * by;
+    }
+  }
+  out[0] = float(A.x), out[1] = float(A.y), out[2] = 0.f, out[3] = 0.f;
+  for (int k = 0; k < 4; ++k)
+    out[4 + k] = float(A.m[k]), out[8 + k] = float(gx[k]), out[12 + k] = float(gy[k]);
+}
+
 // Writes the display's vertices of part `p` of an item and its triangles that may cover a
 // display pixel center (ViewCull) and that no earlier-ranked item covers (`covers`, prune.hpp)
 // into `b`; its points that may cover one too, or with `cpu_points` into the returned
@@ -106,27 +163,12 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
       *blocks++ = part.blocks[q];
     }
   }
-  // The seams' ends (shaders.hpp, SEAM): display x, y, and q / z, 1 / z, with q as the
-  // vertices' (gl_cache.cpp).
+  // The seams' planes (shaders.hpp, SEAM).
   float* out = b.seams;
-  const int width = disp.width;
   for (const auto& band : kept) {
     for (auto it = std::lower_bound(band.begin(), band.end(), std::uint32_t(first_seam));
-         it != band.end(); ++it) {
-      const std::uint32_t* v = &part.triangles[3 * std::size_t(*it)];
-      for (int e = 0; e < 2; ++e) {
-        const float* x = &xyz[3 * std::size_t(v[2 * e])];
-        out[2 * e] = x[0], out[2 * e + 1] = x[1];
-        const std::uint32_t px = part.vertices[v[2 * e]];
-        const double inv = 1.0 / (double(disp.pixels[px]) * double(x[2]));
-        float* o = out + 4 + 4 * e;
-        o[0] = float((px % unsigned(width) + 0.5) * inv);
-        o[1] = float((int(px / unsigned(width)) - b.row0 + 0.5) * inv);
-        o[2] = float(inv);
-        o[3] = float(1.0 / double(x[2]));
-      }
-      out += 12;
-    }
+         it != band.end(); ++it, out += 16)
+      seam_plane(part, *it, xyz, disp, b.row0, out);
   }
   PartDraw d;
   d.seams = GLsizei(drawn_seams);

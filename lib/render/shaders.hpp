@@ -62,7 +62,7 @@ uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEA
 uniform float agree;          // weighted blend: relative depth tolerance
 uniform int primitive_base;   // this draw's first triangle in `blocks` (the seams' draw)
 #ifdef SEAM
-uniform samplerBuffer seams;  // per seam: its ends' x, y; then per end (q / z, 1 / z)
+uniform samplerBuffer seams;  // per seam: a point, (q / z, 1 / z) there, their gradients
 #ifdef WEIGHTED
 uniform mat3 display_P;
 uniform vec3 ref_eye;
@@ -76,19 +76,17 @@ vec3 texel(ivec2 k) { return texelFetch(colors, k, 0).rgb; }
 void main() {
 #ifdef SEAM
   // A seam (render/mesh.hpp) has no area in exact arithmetic, so the rasterizer's planes
-  // through its corners are ill-conditioned (they gave fragments on the near plane): depth
-  // and q come from its ends instead, at the fragment's nearest point of the segment between
-  // them, where 1 / z and q / z are affine in display position.
-  vec4 ab = texelFetch(seams, 3 * gl_PrimitiveID);
-  vec2 d = ab.zw - ab.xy;
-  float t = clamp(dot(gl_FragCoord.xy - ab.xy, d) / max(dot(d, d), 1e-30), 0.0, 1.0);
-  vec4 m = mix(texelFetch(seams, 3 * gl_PrimitiveID + 1),
-               texelFetch(seams, 3 * gl_PrimitiveID + 2), t);
+  // through its corners are ill-conditioned (they gave fragments on the near plane): its
+  // attributes (q / z, 1 / z) come from its block's plane instead (render.cpp seam_plane).
+  vec2 f = gl_FragCoord.xy - texelFetch(seams, 4 * gl_PrimitiveID).xy;
+  vec4 m = texelFetch(seams, 4 * gl_PrimitiveID + 1) +
+           f.x * texelFetch(seams, 4 * gl_PrimitiveID + 2) +
+           f.y * texelFetch(seams, 4 * gl_PrimitiveID + 3);
   gl_FragDepth = NEAR_Z * m.w;
   vec2 p = m.xy / m.z - 0.5;
 #ifdef WEIGHTED
   float z = 1.0 / m.w;
-  vec3 x = display_P * vec3((ab.xy + t * d) * z, z);  // as the vertex shader's
+  vec3 x = display_P * vec3(gl_FragCoord.xy * z, z);  // as the vertex shader's
   float angle_weight =
       1.0 / (0.01 + acos(clamp(dot(normalize(x - ref_eye), normalize(x)), -1.0, 1.0)));
 #endif

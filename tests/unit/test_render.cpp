@@ -454,14 +454,16 @@ TEST_F(RenderTest, MergedBlocksAreTwoTrianglesAndZeroAreaSeams) {
 }
 
 // Seams cover a display pixel center now and then (where their neighbours' edges leave a
-// sliver); they take their depth from their ends (shaders.hpp, SEAM), as a rasterizer's plane
-// through three nearly collinear corners did not (it put fragments on the near plane). One
-// reference, so nothing ties in depth: over 32 displays a sub-pixel step apart, every pixel
-// has the depth of the unmerged mesh within 0.1%, and the same coverage.
+// sliver); they take depth and colors from their block's plane (shaders.hpp, SEAM), as a
+// rasterizer's plane through three nearly collinear corners did not (it put fragments on the
+// near plane). One reference, so nothing ties in depth: over 32 displays a sub-pixel step
+// apart, the same coverage as the unmerged mesh, and where its pixel is a triangle's (a lone
+// point has its own pixel's depth, not its surface's at the pixel center), its depth within
+// 0.1%; no depth under half the least unmerged one.
 TEST_F(RenderTest, SeamsKeepTheDepthOfTheirSurface) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 300, 260, DepthKind::kZ)};
   const Camera base = *camera_from_look_at(testdata::view(1), 200, 150);
-  std::size_t off = 0, coverage = 0, seams = 0;
+  std::size_t off = 0, coverage = 0, seams = 0, compared = 0;
   for (int k = 0; k < 32; ++k) {
     Camera d = base;
     d.P[2] += (k % 8) / 8.0 * d.P[0] + (k / 8) / 4.0 * d.P[1];
@@ -469,15 +471,22 @@ TEST_F(RenderTest, SeamsKeepTheDepthOfTheirSurface) {
     s.aovs.z = true;
     RenderResult merged = run(cs, d, s);
     s.merge_planar = false;
+    s.aovs.source = true;
     RenderResult quads = run(cs, d, s);
     seams += merged.stats.seams_drawn;
+    float zmin = 1e30f;
+    for (float z : quads.z.pixels) zmin = z > 0 ? std::min(zmin, z) : zmin;
     for (std::size_t p = 0; p < merged.z.pixels.size(); ++p) {
       const float a = merged.z.pixels[p], b = quads.z.pixels[p];
       coverage += (a > 0) != (b > 0);
-      off += a > 0 && b > 0 && !(std::abs(a - b) <= 1e-3f * b);
+      off += a > 0 && a < 0.5f * zmin;
+      if (!(a > 0 && b > 0) || quads.ids[4 * p + 3] == ~0u) continue;
+      ++compared;
+      off += !(std::abs(a - b) <= 1e-3f * b);
     }
   }
   EXPECT_GT(seams, 32u * 20);
+  EXPECT_GT(compared, 32u * 20000);
   EXPECT_EQ(coverage, 0u);
   EXPECT_EQ(off, 0u);
 }
