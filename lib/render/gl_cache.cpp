@@ -2,6 +2,7 @@
 #include "render/gl_cache.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <vector>
 
 #include "gl/context.hpp"
@@ -34,8 +35,9 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors,
   const std::size_t n = part.vertices.size(), ntri = part.triangles.size() / 3;
   row0 = part.vertices.empty() ? 0 : int(part.vertices.front() / unsigned(width));
   const int row1 = part.vertices.empty() ? 0 : int(part.vertices.back() / unsigned(width)) + 1;
-  // Vertices: x z, y z, z (the clip position) and q, 24 bytes (shaders.hpp).
-  constexpr std::size_t kStride = 24;
+  // Vertices: x z, y z, z (the clip position), q, and the block whose bottom-left corner the
+  // pixel is (4 x 16 bits), 32 bytes (shaders.hpp).
+  constexpr std::size_t kStride = 32;
   glGenVertexArrays(1, &vao);
   glBindVertexArray(vao);
   vertices = static_cast<float*>(persistent_buffer(GL_ARRAY_BUFFER, vbo, n * kStride));
@@ -43,26 +45,30 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors,
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(12));
-  // q = (i + 0.5, j + 0.5 - row0, 1) / disparity depends on the pixel alone: written once here,
-  // while each render writes the clip positions.
+  glEnableVertexAttribArray(2);
+  glVertexAttribIPointer(2, 4, GL_UNSIGNED_SHORT, kStride, reinterpret_cast<void*>(24));
+  // q = (i + 0.5, j + 0.5 - row0, 1) / disparity and the block depend on the pixel alone:
+  // written once here, while each render writes the clip positions.
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t px = part.vertices[k];
     const double inv = 1.0 / double(disparity.pixels[px]);
-    float* o = vertices + 6 * k;
+    float* o = vertices + kFloats * k;
     o[3] = float((px % unsigned(width) + 0.5) * inv);
     o[4] = float((int(px / unsigned(width)) - row0 + 0.5) * inv);
     o[5] = float(inv);
+    std::memset(o + 6, 0, 8);
+  }
+  for (std::size_t t = 0; t < part.first_seam; ++t) {         // a triangle's first corner is its
+    const std::array<std::uint16_t, 4>& bl = part.blocks[t];  // block's bottom-left (mesh.hpp)
+    const std::uint16_t r[4] = {bl[0], std::uint16_t(bl[1] - row0), bl[2],
+                                std::uint16_t(bl[3] - row0)};
+    std::memcpy(vertices + kFloats * part.triangles[3 * t] + 6, r, 8);
   }
   indices = static_cast<std::uint32_t*>(persistent_buffer(
       GL_ELEMENT_ARRAY_BUFFER, ibo, (3 * ntri + part.points.size()) * sizeof(std::uint32_t)));
   glBindVertexArray(0);
-  blocks = static_cast<std::array<std::uint16_t, 4>*>(
-      persistent_buffer(GL_TEXTURE_BUFFER, block_buffer, ntri * 8));
-  glGenTextures(1, &block_texture);
-  glBindTexture(GL_TEXTURE_BUFFER, block_texture);
-  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA16UI, block_buffer);
   seams = static_cast<float*>(
-      persistent_buffer(GL_TEXTURE_BUFFER, seam_buffer, (ntri - part.first_seam) * 64));
+      persistent_buffer(GL_TEXTURE_BUFFER, seam_buffer, (ntri - part.first_seam) * 80));
   glGenTextures(1, &seam_texture);
   glBindTexture(GL_TEXTURE_BUFFER, seam_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, seam_buffer);
@@ -87,10 +93,10 @@ PartBuffers::PartBuffers(const ItemTopology::Part& part, const Image& colors,
 }
 
 PartBuffers::~PartBuffers() {
-  for (GLuint t : {block_texture, seam_texture, color_texture}) {
+  for (GLuint t : {seam_texture, color_texture}) {
     if (t) glDeleteTextures(1, &t);
   }
-  for (GLuint b : {block_buffer, seam_buffer, ibo, vbo}) {
+  for (GLuint b : {seam_buffer, ibo, vbo}) {
     if (b) glDeleteBuffers(1, &b);  // unmaps it
   }
   if (vao) glDeleteVertexArrays(1, &vao);

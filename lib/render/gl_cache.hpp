@@ -26,19 +26,18 @@ namespace ibr::gl_cache {
 
 // GPU storage of one topology part (render/mesh.hpp) drawn with one color image: made once,
 // with room for all of the part's vertices, triangles and points, persistently mapped. Each
-// vertex is 6 floats (shaders.hpp): its q, a function of the pixel, written here, and its
-// clip position, which each render writes for its display, with its culled triangles
-// (3 indices each, then the points' indices; a block per triangle; the seams' ends) through
-// the maps; render()
+// vertex is 32 bytes (shaders.hpp): its q and the block whose bottom-left corner it is (the
+// provoking vertex of that block's triangles), functions of the pixel, written here, and its
+// clip position, which each render writes for its display, with its culled triangles (3
+// indices each, then the points' indices) and its seams' planes through the maps; render()
 // waits for the GL to finish before it returns, so the next render may write them again.
 struct PartBuffers {
-  GLuint vao = 0, vbo = 0, ibo = 0, block_buffer = 0, block_texture = 0, color_texture = 0,
-         seam_buffer = 0, seam_texture = 0;
+  static constexpr std::size_t kFloats = 8;  // per vertex: 6 floats, then 4 x 16 bits
+  GLuint vao = 0, vbo = 0, ibo = 0, color_texture = 0, seam_buffer = 0, seam_texture = 0;
   float* vertices = nullptr;
   std::uint32_t* indices = nullptr;
-  std::array<std::uint16_t, 4>* blocks = nullptr;
-  // Per drawn seam (mesh.hpp), 16 floats written by each render: its plane (render.cpp
-  // seam_plane; shaders.hpp, SEAM).
+  // Per drawn seam (mesh.hpp), 20 floats written by each render: its plane and its block
+  // (render.cpp seam_plane; shaders.hpp, SEAM).
   float* seams = nullptr;
   int row0 = 0;  // the first reference row in color_texture (the part's first vertex's)
 

@@ -346,11 +346,14 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
       const int x1 = b.x + b.s, y1 = b.y + b.s;
       const std::array<std::uint16_t, 4> bounds = {std::uint16_t(b.x), std::uint16_t(b.y),
                                                    std::uint16_t(x1), std::uint16_t(y1)};
-      if (b.s == 1) {  // thesis §4.6's two triangles, as (a, c, b) and (b, c, d)
+      // Every block's triangles start at its bottom-left corner: the GL's provoking vertex,
+      // which carries the block to the fragments (gl_cache.hpp).
+      if (b.s ==
+          1) {  // thesis §4.6's two triangles, (a, c, b) and (b, c, d), as (c, b, a), (c, d, b)
         const std::size_t a = std::size_t(b.y) * w + b.x;
         const std::uint32_t ia = index[a], ib = index[a + 1], ic = index[a + w],
                             id = index[a + w + 1];
-        part.triangles.insert(part.triangles.end(), {ia, ic, ib, ib, ic, id});
+        part.triangles.insert(part.triangles.end(), {ic, ib, ia, ic, id, ib});
         part.blocks.insert(part.blocks.end(), {bounds, bounds});
         continue;
       }
@@ -361,7 +364,7 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
       // vertex for vertex.
       auto at = [&](int i, int j) { return index[std::size_t(j) * w + i]; };
       const std::uint32_t tl = at(b.x, b.y), tr = at(x1, b.y), bl = at(b.x, y1), br = at(x1, y1);
-      part.triangles.insert(part.triangles.end(), {tl, bl, tr, tr, bl, br});
+      part.triangles.insert(part.triangles.end(), {bl, tr, tl, bl, br, tr});
       part.blocks.insert(part.blocks.end(), {bounds, bounds});
       auto edge = [&](int i0, int j0, int di, int dj) {  // s steps from corner (i0, j0)
         line.clear();

@@ -43,8 +43,9 @@ struct PartDraw {
   std::vector<LonePoint> points;
 };
 
-// The plane a seam (mesh.hpp) is drawn with, 16 floats: a display point (x, y, 0, 0), the
-// attributes there, and their x and y gradients; the attributes (q / z, 1 / z), with q as the
+// The plane a seam (mesh.hpp) is drawn with, and its block, 20 floats: a display point (x, y,
+// 0, 0), the attributes there, their x and y gradients, and the block's first and last pixel
+// column and row (rows from row0); the attributes (q / z, 1 / z), with q as the
 // vertices' (gl_cache.cpp), are affine in display position on a plane. The plane is the
 // seam's block's, through the seam's ends and a block corner off their edge, where those
 // three are well apart on the display; else (the block seen edge-on) the attributes vary
@@ -98,6 +99,8 @@ void seam_plane(const ItemTopology::Part& part, std::uint32_t q, const std::vect
   out[0] = float(A.x), out[1] = float(A.y), out[2] = 0.f, out[3] = 0.f;
   for (int k = 0; k < 4; ++k)
     out[4 + k] = float(A.m[k]), out[8 + k] = float(gx[k]), out[12 + k] = float(gy[k]);
+  out[16] = bl[0], out[17] = float(int(bl[1]) - row0), out[18] = bl[2];
+  out[19] = float(int(bl[3]) - row0);
 }
 
 // Writes the display's vertices of part `p` of an item and its triangles that may cover a
@@ -149,25 +152,24 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
   const std::size_t n = part.vertices.size();
   for_each_band(int(n), band_threads(threads, int(n), 4096), [&](int, int k0, int k1) {
     for (int q = k0; q < k1; ++q)
-      std::memcpy(b.vertices + 6 * std::size_t(q), &clip[3 * std::size_t(q)], 12);
+      std::memcpy(b.vertices + gl_cache::PartBuffers::kFloats * std::size_t(q),
+                  &clip[3 * std::size_t(q)], 12);
   });
   // Indices: the drawn triangles, then the points that may cover a display pixel center (a
   // 1-pixel point covers the center within half a pixel of its position: the same 1/64 px
-  // margin as ViewCull's); the triangles' blocks.
+  // margin as ViewCull's).
   std::uint32_t* idx = b.indices;
-  std::array<std::uint16_t, 4>* blocks = b.blocks;
   for (const auto& band : kept) {
     for (std::uint32_t q : band) {
       std::memcpy(idx, &part.triangles[3 * std::size_t(q)], 12);
       idx += 3;
-      *blocks++ = part.blocks[q];
     }
   }
   // The seams' planes (shaders.hpp, SEAM).
   float* out = b.seams;
   for (const auto& band : kept) {
     for (auto it = std::lower_bound(band.begin(), band.end(), std::uint32_t(first_seam));
-         it != band.end(); ++it, out += 16)
+         it != band.end(); ++it, out += 20)
       seam_plane(part, *it, xyz, disp, b.row0, out);
   }
   PartDraw d;
@@ -303,7 +305,6 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     glUniform1f(p.uniform("agree"), kBlendAgreement);
     glUniform1i(p.uniform("zbuffer"), 0);
     glUniform1i(p.uniform("colors"), 1);
-    glUniform1i(p.uniform("blocks"), 2);
     glUniform1i(p.uniform("seams"), 3);
     glUniformMatrix3fv(p.uniform("display_P"), 1, GL_FALSE, &display_P[0][0]);
     for (const PartDraw& d : draws) {
@@ -318,15 +319,12 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
       glUniform1i(p.uniform("ref_width"), item.data->disparity.width);
       glUniform1i(p.uniform("row0"), b.row0);
       glUniform1i(p.uniform("triangle_base"), d.triangle_base + (seams ? others : 0));
-      glUniform1i(p.uniform("primitive_base"), seams ? others : 0);
       glm::vec3 tint = component_hue(item.component);
       glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
       glUniform2ui(p.uniform("ids"), item.component, item.layer);
       glUniform1f(p.uniform("dim"), item.dim);
       glActiveTexture(GL_TEXTURE1);
       glBindTexture(GL_TEXTURE_2D, b.color_texture);
-      glActiveTexture(GL_TEXTURE2);
-      glBindTexture(GL_TEXTURE_BUFFER, b.block_texture);
       glActiveTexture(GL_TEXTURE3);
       glBindTexture(GL_TEXTURE_BUFFER, b.seam_texture);
       glActiveTexture(GL_TEXTURE0);

@@ -17,11 +17,15 @@ inline constexpr const char* kWarpVertex = R"(#version 450 core
 // perspective-correct interpolation gives every fragment its reference position q.xy / q.z.
 layout(location = 0) in vec3 xzyzz;
 layout(location = 1) in vec3 q;
+// The block whose bottom-left corner this pixel is: its first and last pixel column and row
+// (rows from row0); the first corner of each of its triangles, so the GL's provoking vertex.
+layout(location = 2) in uvec4 block;
 uniform vec2 display_size;
 uniform mat3 display_P;          // weighted blend: the display's P (eye-relative rays)
 uniform vec3 ref_eye;            // weighted blend: reference eye, display-eye-relative
 // Only the varyings a variant needs: llvmpipe sets up every one for every triangle.
 out vec3 v_q;
+flat out uvec4 v_block;
 #ifdef WEIGHTED
 out float v_z;
 out float v_angle_weight;
@@ -29,6 +33,7 @@ out float v_angle_weight;
 void main() {
   float z = xzyzz.z;
   v_q = q;
+  v_block = block;
   gl_PointSize = 1.0;
 #ifdef WEIGHTED
   v_z = z;
@@ -44,6 +49,7 @@ void main() {
 
 inline constexpr const char* kWarpFragment = R"(#version 450 core
 in vec3 v_q;
+flat in uvec4 v_block;  // the triangle's block (the vertex shader's `block`)
 #ifdef WEIGHTED
 in float v_z;
 in float v_angle_weight;
@@ -57,12 +63,11 @@ uniform int triangle_base;    // the item's triangles drawn before this draw cal
 uniform int ref_width;
 uniform int row0;             // the first reference row in `colors`
 uniform sampler2D colors;     // linear reference colors of rows row0.., clamped to [0, 1]
-uniform usamplerBuffer blocks;  // per triangle: its block's pixels i0, j0, i1, j1
 uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEAR_Z / z)
 uniform float agree;          // weighted blend: relative depth tolerance
-uniform int primitive_base;   // this draw's first triangle in `blocks` (the seams' draw)
 #ifdef SEAM
-uniform samplerBuffer seams;  // per seam: a point, (q / z, 1 / z) there, their gradients
+uniform samplerBuffer seams;  // per seam: a point, (q / z, 1 / z) there, their gradients,
+                              // its block
 #ifdef WEIGHTED
 uniform mat3 display_P;
 uniform vec3 ref_eye;
@@ -78,10 +83,11 @@ void main() {
   // A seam (render/mesh.hpp) has no area in exact arithmetic, so the rasterizer's planes
   // through its corners are ill-conditioned (they gave fragments on the near plane): its
   // attributes (q / z, 1 / z) come from its block's plane instead (render.cpp seam_plane).
-  vec2 f = gl_FragCoord.xy - texelFetch(seams, 4 * gl_PrimitiveID).xy;
-  vec4 m = texelFetch(seams, 4 * gl_PrimitiveID + 1) +
-           f.x * texelFetch(seams, 4 * gl_PrimitiveID + 2) +
-           f.y * texelFetch(seams, 4 * gl_PrimitiveID + 3);
+  vec2 f = gl_FragCoord.xy - texelFetch(seams, 5 * gl_PrimitiveID).xy;
+  vec4 m = texelFetch(seams, 5 * gl_PrimitiveID + 1) +
+           f.x * texelFetch(seams, 5 * gl_PrimitiveID + 2) +
+           f.y * texelFetch(seams, 5 * gl_PrimitiveID + 3);
+  vec4 block = texelFetch(seams, 5 * gl_PrimitiveID + 4);
   gl_FragDepth = NEAR_Z * m.w;
   vec2 p = m.xy / m.z - 0.5;
 #ifdef WEIGHTED
@@ -92,6 +98,7 @@ void main() {
 #endif
 #else
   vec2 p = v_q.xy / v_q.z - 0.5;  // reference pixel coordinates, centers on integers
+  vec4 block = vec4(v_block);
 #ifdef WEIGHTED
   float z = v_z, angle_weight = v_angle_weight;
 #endif
@@ -104,8 +111,7 @@ void main() {
   } else {
     // The quad of the block under p, and the linear interpolation on its triangle (split
     // top-right to bottom-left, thesis §4.6); p clamped to the block, whose pixels all exist.
-    uvec4 b = texelFetch(blocks, primitive_base + gl_PrimitiveID);
-    vec2 lo = vec2(b.x, float(b.y) - float(row0)), hi = vec2(b.z, float(b.w) - float(row0));
+    vec2 lo = block.xy, hi = block.zw;
     vec2 pc = clamp(p, lo, hi);
     ivec2 k = min(ivec2(floor(pc)), ivec2(hi) - 1);
     vec2 f = pc - vec2(k);

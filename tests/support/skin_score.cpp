@@ -15,8 +15,11 @@ SkinScore score_skin_test(const std::vector<DrawItem>& items, const std::vector<
     const Image& obj = objects[k];
     RenderStats st;
     const ItemMesh mesh = build_mesh(item, threshold, st);
-    std::unordered_set<std::uint32_t> kept;  // a kept quad's first triangle starts at its pixel
-    for (std::size_t q = 0; q < mesh.triangles.size(); q += 6) kept.insert(mesh.triangles[q]);
+    // A kept quad's two triangles, its top-left pixel the least of the first one's corners.
+    std::unordered_set<std::uint32_t> kept;
+    for (std::size_t q = 0; q < mesh.triangles.size(); q += 6) {
+      kept.insert(std::min({mesh.triangles[q], mesh.triangles[q + 1], mesh.triangles[q + 2]}));
+    }
     const Image& d = item.data->depth;
     const int w = d.width;
     for (int j = 0; j + 1 < d.height; ++j) {
