@@ -80,19 +80,24 @@ bool ViewCull::seam_may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t 
   const double len = std::sqrt(du * du + dv * dv);
   if (!(len > 0)) return true;  // a point: the GPU makes no fragment of it, or decides
   const double off = std::abs(du * (double(b[iv]) - v0) - dv * (double(b[iu]) - u0)) / len;
-  const double r = 1.0 / 64 + 2 * off;  // the triangle lies within off of the segment
+  // 1/128 px: four times what llvmpipe's 1/256 px snapping moves an edge. The triangle lies
+  // within off of the segment.
+  const double r = 1.0 / 128 + 2 * off;
   const double slope = dv / du, reach = r * len / std::abs(du);  // r / cos at fixed u
+  if (reach >= 0.5) return true;                                 // some center in every column
   const int nu = along_x ? width : height, nv = along_x ? height : width;
   const double lo = std::max(std::min(u0, u0 + du) - r, -1.0);
   const double hi = std::min(std::max(u0, u0 + du) + r, nu + 1.0);
-  // Centers u = k + 0.5 in [lo, hi]; at each, a center m + 0.5 within reach of the line's v.
-  for (int k = std::max(int(std::ceil(lo - 0.5)), 0),
-           k1 = std::min(int(std::floor(hi - 0.5)), nu - 1);
-       k <= k1; ++k) {
-    const double v = v0 + (k + 0.5 - u0) * slope;
-    const int m0 = std::max(int(std::ceil(v - reach - 0.5)), 0);
-    const int m1 = std::min(int(std::floor(v + reach - 0.5)), nv - 1);
-    if (m0 <= m1) return true;
+  // Centers u = k + 0.5 in [lo, hi] (floor without a libm call: truncation of values made
+  // positive); at each, whether the center nearest the line's v, m + 0.5 with m = floor(v),
+  // is within reach of it.
+  const int f0 = int(lo + 1.5) - 2;  // floor(lo - 0.5), lo >= -1
+  const int k0 = std::max(f0 + (f0 < lo - 0.5), 0), k1 = std::min(int(hi + 7.5) - 8, nu - 1);
+  double v = v0 + (k0 + 0.5 - u0) * slope;
+  for (int k = k0; k <= k1; ++k, v += slope) {
+    if (!(v > -1.0 && v < nv + 1.0)) continue;
+    const int m = int(v + 8.0) - 8;
+    if (m >= 0 && m < nv && std::abs(m + 0.5 - v) <= reach) return true;
   }
   return false;
 }

@@ -93,7 +93,7 @@ struct ViewCull {
   int width, height;
   bool may_cover(std::uint32_t a, std::uint32_t b, std::uint32_t c) const;
   // A seam (ItemTopology::Part::first_seam; a and c its ends, b between them): whether a
-  // display pixel center lies within r = 1/64 px plus twice b's distance from the line ac of
+  // display pixel center lies within r = 1/128 px plus twice b's distance from the line ac of
   // that line, where the segment ac is within r along its longer axis (the triangle lies
   // within b's distance of the segment).
   bool seam_may_cover(std::uint32_t a, std::uint32_t b, std::uint32_t c) const;
