@@ -150,12 +150,39 @@ const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, cons
   return e.value;
 }
 
+const std::vector<std::uint32_t>& PruneCache::survivors(
+    const ItemTopology& t, int p, const std::vector<const PairCover*>& covers) {
+  SurvivorKey key{&t.parts[p], std::vector<const void*>(covers.begin(), covers.end())};
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = survivors_.find(key);
+  if (it == survivors_.end()) {
+    std::vector<std::uint32_t> out;
+    const std::size_t n = t.parts[p].triangles.size() / 3;
+    for (std::size_t q = 0; q < n; ++q) {
+      bool gone = false;
+      for (const PairCover* c : covers) gone = gone || c->triangles[p][q];
+      if (!gone) out.push_back(std::uint32_t(q));
+    }
+    it =
+        survivors_.emplace(std::move(key), Entry<std::vector<std::uint32_t>>{std::move(out)}).first;
+  }
+  it->second.used = true;
+  return it->second.value;
+}
+
 void PruneCache::drop_unused() {
   std::lock_guard<std::mutex> lock(mutex_);
+  const std::size_t covers = covers_.size();
   std::erase_if(covers_, [](const auto& kv) { return !kv.second.used; });
   std::erase_if(inner_, [](const auto& kv) { return !kv.second.used; });
+  if (covers_.size() != covers) {
+    survivors_.clear();
+  } else {
+    std::erase_if(survivors_, [](const auto& kv) { return !kv.second.used; });
+  }
   for (auto& [key, e] : covers_) e.used = false;
   for (auto& [key, e] : inner_) e.used = false;
+  for (auto& [key, e] : survivors_) e.used = false;
 }
 
 }  // namespace ibr

@@ -79,9 +79,15 @@ class PruneCache {
                        const ItemTopology& tb);
   // a's inner quads, computed on first use (get() asks for them). Thread-safe.
   const InnerQuads& inner(const DrawItem& a, const ItemTopology& ta);
+  // The triangles of part p of `t` (ascending) that none of `covers` (covers of that
+  // topology's item, from get()) covers, computed on first use: what a frame draws of the
+  // item, before culling, while its ranking stays. Thread-safe.
+  const std::vector<std::uint32_t>& survivors(const ItemTopology& t, int p,
+                                              const std::vector<const PairCover*>& covers);
   // Deletes the covers and inner quads not asked for since the last call (a render calls it
   // once it holds its own), so a long path keeps about one frame's pairs, not every pair its
-  // frames ever ranked. Not concurrently with get() or inner().
+  // frames ever ranked; and the survivors not asked for since, or all of them when a cover
+  // went (they are keyed by the covers' addresses). Not concurrently with the others.
   void drop_unused();
 
  private:
@@ -96,6 +102,8 @@ class PruneCache {
   std::mutex mutex_;
   std::map<Key, Entry<PairCover>> covers_;
   std::map<InnerKey, Entry<InnerQuads>> inner_;
+  using SurvivorKey = std::pair<const void*, std::vector<const void*>>;
+  std::map<SurvivorKey, Entry<std::vector<std::uint32_t>>> survivors_;
 };
 
 }  // namespace ibr

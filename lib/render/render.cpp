@@ -103,12 +103,12 @@ void seam_plane(const ItemTopology::Part& part, std::uint32_t q, const std::vect
   out[19] = float(int(bl[3]) - row0);
 }
 
-// Writes the display's vertices of part `p` of an item and its triangles that may cover a
-// display pixel center (ViewCull) and that no earlier-ranked item covers (`covers`, prune.hpp)
-// into `b`; its points that may cover one too, or with `cpu_points` into the returned
-// PartDraw's points.
-PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int p,
-              const ItemTopology::Part& part, const std::vector<const PairCover*>& covers,
+// Writes the display's vertices of `part` of item k and its triangles that may cover a
+// display pixel center (ViewCull) and that no earlier-ranked item covers (`survivors`, the
+// triangles left by pruning, ascending; null: all, prune.hpp) into `b`; its points that may
+// cover one too, or with `cpu_points` into the returned PartDraw's points.
+PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
+              const ItemTopology::Part& part, const std::vector<std::uint32_t>* survivors,
               const glm::dmat4& A, const Camera& display, const RenderSettings& s, int threads,
               bool cpu_points, RenderStats& stats, ItemMesh* keep) {
   const Image& disp = item.data->disparity;
@@ -117,18 +117,14 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
   // The triangles that may cover a display pixel center, in bands, in order.
   const ViewCull cull{xyz.data(), display.width, display.height};
   const int ntri = int(part.triangles.size() / 3);
-  const int bands = band_threads(threads, ntri, 4096);
+  const int candidates = survivors ? int(survivors->size()) : ntri;
+  const int bands = band_threads(threads, candidates, 4096);
   std::vector<std::vector<std::uint32_t>> kept(bands);
-  std::vector<std::uint64_t> pruned(bands, 0), seams(bands, 0);
+  std::vector<std::uint64_t> seams(bands, 0);
   const int first_seam = int(part.first_seam);
-  for_each_band(ntri, bands, [&](int t, int t0, int t1) {
-    for (int q = t0; q < t1; ++q) {
-      bool gone = false;
-      for (const PairCover* c : covers) gone = gone || c->triangles[p][q];
-      if (gone) {
-        ++pruned[t];
-        continue;
-      }
+  for_each_band(candidates, bands, [&](int t, int t0, int t1) {
+    for (int n = t0; n < t1; ++n) {
+      const int q = survivors ? int((*survivors)[std::size_t(n)]) : n;
       const std::uint32_t* v = &part.triangles[3 * std::size_t(q)];
       const bool seam = q >= first_seam;
       if (s.cull_empty &&
@@ -138,10 +134,10 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k, int
       seams[t] += seam;
     }
   });
-  std::size_t drawn = 0, left_out = 0, drawn_seams = 0;
+  std::size_t drawn = 0, drawn_seams = 0;
+  const std::size_t left_out = std::size_t(ntri - candidates);
   for (const auto& band : kept) drawn += band.size();
   for (std::uint64_t n : seams) drawn_seams += n;
-  for (std::uint64_t g : pruned) left_out += g;
   stats.triangles_pruned += left_out;
   stats.triangles_culled += std::uint64_t(ntri) - drawn - left_out;
   stats.triangles_drawn += drawn;
@@ -241,12 +237,13 @@ void splat_lone_points(const std::vector<DrawItem>& items, const std::vector<Par
   }
 }
 
-// Per item, the pair covers of the items that prune it (prune.hpp); empty: none is pruned.
-using Covers = std::vector<std::vector<const PairCover*>>;
+// Per item and part, the triangles pruning leaves (PruneCache::survivors); empty, or null for
+// an item or part: all.
+using Survivors = std::vector<std::array<const std::vector<std::uint32_t>*, 2>>;
 
 Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
                                const std::vector<const ItemTopology*>& topologies,
-                               const Covers& covers, std::initializer_list<int> parts,
+                               const Survivors& survivors, std::initializer_list<int> parts,
                                const Camera& display, const RenderSettings& s, bool need_z,
                                gl_cache::Lane& lane) {
   RenderResult out;
@@ -287,9 +284,9 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     for (int p : parts) {
       const ItemTopology::Part& part = topologies[k]->parts[p];
       gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity);
-      static const std::vector<const PairCover*> kNone;
-      draws.push_back(fill(b, item, k, p, part, covers.empty() ? kNone : covers[k], A, display, s,
-                           threads, cpu_points, stats, s.keep_meshes ? &out.meshes[k] : nullptr));
+      draws.push_back(fill(b, item, k, part, survivors.empty() ? nullptr : survivors[k][p], A,
+                           display, s, threads, cpu_points, stats,
+                           s.keep_meshes ? &out.meshes[k] : nullptr));
       draws.back().triangle_base = base;
       base += draws.back().triangle_indices / 3;
     }
@@ -405,7 +402,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
 // so neither do the bytes.
 Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
                                      const std::vector<const ItemTopology*>& topologies,
-                                     const Covers& covers, const Camera& display,
+                                     const Survivors& survivors, const Camera& display,
                                      const RenderSettings& s, gl_cache::Lanes& lanes) {
   Result<RenderResult> other = fail("second context did not run");
   if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>();
@@ -414,11 +411,11 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
       other = std::unexpected(*e);
       return;
     }
-    other = render_gl(items, topologies, covers, {1}, display, s, true, *lane);
+    other = render_gl(items, topologies, survivors, {1}, display, s, true, *lane);
     lane->drop_unused();
   });
   Result<RenderResult> mine =
-      render_gl(items, topologies, covers, {0}, display, s, true, lanes.first);
+      render_gl(items, topologies, survivors, {0}, display, s, true, lanes.first);
   lanes.second->wait();
   if (!mine) return mine;
   if (!other) return other;
@@ -489,7 +486,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     });
     // Pruning (prune.hpp): each item leaves out what an item nearer the display covers; the
     // covers are built once per pair and kept in the cache.
-    Covers covers;
+    Survivors survivors;
     const bool prune = s.prune && s.mode == RenderMode::kTriangle && s.blend == BlendMode::kZBuffer;
     if (prune && items.size() > 1) {
       const std::vector<int> rank = prune_order(items, display);
@@ -512,16 +509,23 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
         got[k] = &c.prunes.get(items[a], *topologies[a], items[b], *topologies[b]);
       });
       c.prunes.drop_unused();  // what this render holds stays
-      covers.resize(items.size());
+      std::vector<std::vector<const PairCover*>> covers(items.size());
       for (std::size_t k = 0; k < pairs.size(); ++k) covers[pairs[k].second].push_back(got[k]);
+      survivors.assign(items.size(), {nullptr, nullptr});
+      for_each_task(2 * items.size(), 0, [&](std::size_t t) {
+        const std::size_t k = t / 2;
+        if (!covers[k].empty())
+          survivors[k][t % 2] = &c.prunes.survivors(*topologies[k], int(t % 2), covers[k]);
+      });
     }
     const double ms_topology = ms_since(t0);
     if (!c.lanes) c.lanes = std::make_unique<gl_cache::Lanes>();
     if (s.blend == BlendMode::kZBuffer) {
-      IBR_TRY(r, render_gl_split(items, topologies, covers, display, s, *c.lanes));
+      IBR_TRY(r, render_gl_split(items, topologies, survivors, display, s, *c.lanes));
       out = std::move(r);
     } else {
-      IBR_TRY(r, render_gl(items, topologies, covers, {0, 1}, display, s, false, c.lanes->first));
+      IBR_TRY(r,
+              render_gl(items, topologies, survivors, {0, 1}, display, s, false, c.lanes->first));
       out = std::move(r);
     }
     c.lanes->first.drop_unused();

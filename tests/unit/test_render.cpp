@@ -238,6 +238,30 @@ TEST_F(RenderTest, PairCoversAndRanks) {
   EXPECT_LT(covered, total);  // the quads and blocks at the mesh's border stay
   EXPECT_EQ(prune_order(items, cs[1].info.camera), (std::vector<int>{1, 0, 2}));
   EXPECT_EQ(prune_order(items, cs[0].info.camera), (std::vector<int>{0, 2, 1}));
+
+  // The cache's survivors: the triangles no cover covers, kept while asked for, made again
+  // once a cover they were keyed by is dropped.
+  PruneCache cache;
+  const PairCover* by_a = &cache.get(items[0], ta, items[2], tc);
+  for (int p = 0; p < 2; ++p) {
+    const std::vector<std::uint32_t>& left = cache.survivors(tc, p, {by_a});
+    EXPECT_EQ(left.size(),
+              std::size_t(std::count(self.triangles[p].begin(), self.triangles[p].end(), 0)));
+    for (std::uint32_t q : left) EXPECT_EQ(self.triangles[p][q], 0) << q;
+    EXPECT_EQ(&cache.survivors(tc, p, {by_a}), &left);
+    EXPECT_EQ(cache.survivors(tc, p, {}).size(), tc.parts[p].triangles.size() / 3);
+  }
+  cache.drop_unused();  // all were asked for: all stay
+  EXPECT_EQ(&cache.get(items[0], ta, items[2], tc), by_a);
+  EXPECT_EQ(cache.survivors(tc, 0, {by_a}).size(),
+            std::size_t(std::count(self.triangles[0].begin(), self.triangles[0].end(), 0)));
+  cache.drop_unused();
+  cache.drop_unused();  // not asked for since the last call: the cover goes, its survivors too
+  const ItemTopology tb = build_topology(items[1], kDefaultSkinThreshold, true, -1);
+  const PairCover* by_b = &cache.get(items[1], tb, items[2], tc);
+  const PairCover direct = pair_cover(items[1], inner_quads(tb, 128, 96), items[2], tc);
+  EXPECT_EQ(cache.survivors(tc, 0, {by_b}).size(),
+            std::size_t(std::count(direct.triangles[0].begin(), direct.triangles[0].end(), 0)));
 }
 
 TEST_F(RenderTest, ItemsSharingATopologyDrawAtTheirOwnTransforms) {
