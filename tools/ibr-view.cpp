@@ -104,13 +104,7 @@ int main(int argc, char** argv) {
 
   ibr::Status done;
   if (path.parsed()) {
-    auto p = path.make(scenes, state, view);
-    if (!p) return fail(p.error());
-    report.stage("path");
-    if (auto w = ibr::write_file_atomic(output, ibr::dump_json(ibr::camera_path_json(*p))); !w)
-      return fail(w.error());
-    report.stage("write");
-    report.counters["frames"] = p->frames.size();
+    if (auto w = path.write(scenes, state, view, output, report); !w) return fail(w.error());
     report.print_stats();
     return ibr::tool::kOk;
   }

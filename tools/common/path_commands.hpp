@@ -1,5 +1,5 @@
 // ibr-view path orbit|interpolate|references (edit/view_ops.hpp: camera paths, nerfstudio's
-// camera_path.json): the subcommands, their checks and the path they make.
+// camera_path.json): the subcommands, their checks, the path they make and its writing.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "common/report_args.hpp"
 #include "common/tool.hpp"
+#include "core/file_io.hpp"
 #include "edit/view_ops.hpp"
 #include "raster/selection.hpp"
 
@@ -79,6 +81,18 @@ struct PathCommands {
       return interpolate_views(state, names, frames, fps);
     }
     return references_path(scenes, state, fps);
+  }
+
+  // make(), then the path written to `output` (camera_path.json), with report's stages
+  // ("path", "write") and its frames counted.
+  Status write(std::span<const Scene> scenes, const State& state, const std::string& view,
+               const std::string& output, Report& report) const {
+    IBR_TRY(p, make(scenes, state, view));
+    report.stage("path");
+    IBR_CHECK(write_file_atomic(output, dump_json(camera_path_json(p))));
+    report.stage("write");
+    report.counters["frames"] = p.frames.size();
+    return {};
   }
 };
 
