@@ -7,7 +7,9 @@
 #include <memory>
 #include <optional>
 
+#include "camera/camera_path.hpp"
 #include "render/render.hpp"
+#include "render/render_cache.hpp"
 #include "render/scene_render.hpp"
 #include "scene/scene.hpp"
 #include "support/scratch.hpp"
@@ -143,6 +145,30 @@ TEST(SynthRender, ReferenceSelfViewMatchesGroundTruth) {
   auto gt = synth::rasterize(*synth::make_scene("teapot"), scene->components[1].camera, **context);
   ASSERT_TRUE(gt);
   EXPECT_GE(psnr_vs_truth(r->color, *gt), 45.0);
+}
+
+// No fragment lands on the display's near plane along a camera path: a seam's ill-conditioned
+// plane (render/mesh.hpp) put 11 there, in 9 of the 120 frames of scripts/bench-path's orbit
+// before seams took their depth from their block's plane. Every third frame of a 60-degree
+// orbit about the room's center, drawn as a path draws them (one RenderCache), pruned and not
+// (with the seams drawn as ordinary triangles: 12 and 22 such pixels).
+TEST_F(DiningRoom, NoFragmentOnTheDisplaysNearPlaneAlongAnOrbit) {
+  ASSERT_TRUE(list_ && context_);
+  const std::vector<Camera> path = orbit_path(view({0, 1.75, 1.85}), {0, 0.9, -0.55}, 120, 60, 0);
+  for (const bool prune : {true, false}) {
+    RenderCache cache;
+    RenderSettings s;
+    s.aovs.z = true;
+    s.prune = prune;
+    std::size_t near = 0, covered = 0;
+    for (std::size_t k = 0; k < path.size(); k += 3) {
+      auto r = render(list_->items, path[k], s, context_.get(), &cache);
+      ASSERT_TRUE(r) << r.error().message;
+      for (const float z : r->z.pixels) near += z > 0 && z<1e-3f, covered += z> 0;
+    }
+    EXPECT_GT(covered, 40u * 200000);
+    EXPECT_EQ(near, 0u) << prune;
+  }
 }
 
 }  // namespace
