@@ -2,7 +2,7 @@
 // the Threshold lever), planar quads merged in quad-tree blocks (the regular-grid terrain
 // simplification of Lindstrom et al., "Real-time, continuous level of detail rendering of
 // height fields", SIGGRAPH 1996, with an exact planarity test instead of a view-dependent
-// error, and zero-area seam fans instead of restricted splits against T-junctions). Row bands on
+// error, and zero-area seams instead of restricted splits against T-junctions). Row bands on
 // every hardware thread, concatenated in band order so nothing depends on the thread count.
 #include "render/mesh.hpp"
 
@@ -352,9 +352,9 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
       const std::array<std::uint16_t, 4> bounds = {std::uint16_t(b.x), std::uint16_t(b.y),
                                                    std::uint16_t(x1), std::uint16_t(y1)};
       // Every block's triangles start at its bottom-left corner: the GL's provoking vertex,
-      // which carries the block to the fragments (gl_cache.hpp).
-      if (b.s ==
-          1) {  // thesis §4.6's two triangles, (a, c, b) and (b, c, d), as (c, b, a), (c, d, b)
+      // which carries the block to the fragments (gl_cache.hpp). One quad: thesis §4.6's two
+      // triangles, (a, c, b) and (b, c, d), as (c, b, a) and (c, d, b).
+      if (b.s == 1) {
         const std::size_t a = std::size_t(b.y) * w + b.x;
         const std::uint32_t ia = index[a], ib = index[a + 1], ic = index[a + w],
                             id = index[a + w + 1];

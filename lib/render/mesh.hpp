@@ -25,12 +25,13 @@ constexpr int kMaxBlock = 64;
 // What an item draws, for every display (build_topology). Quads are merged into square
 // blocks (quad-tree cells of the kMaxBlock grid) where they are all kept and planar; each
 // block is the two triangles over its four corners plus, along each edge that neighbours'
-// corners split, a fan of triangles of no area in exact arithmetic from the edge's first
-// corner over those corners, so blocks of different sizes share edges vertex for vertex (no
-// T-junction cracks). A block of one quad is the two triangles of thesis §4.6, split along
-// its top-right to bottom-left diagonal, as are a bigger block's corner triangles. The colors come
-// from the reference image (render.cpp samples it per fragment, linearly on the quad's triangles),
-// so merging changes no color, only the triangle count.
+// corners split, seams over those corners (triangles of no area in exact arithmetic, below),
+// so blocks of different sizes share edges vertex for vertex (no T-junction cracks). A block
+// of one quad is the two triangles of thesis §4.6, split along its top-right to bottom-left
+// diagonal, as are a bigger block's corner triangles; each block's triangles start at its
+// bottom-left corner. The colors come from the reference image (render.cpp samples it per
+// fragment, linearly on the quad's triangles), so merging changes no color, only the
+// triangle count.
 struct ItemTopology {
   struct Part {
     std::vector<std::uint32_t> vertices;   // reference pixel index (j * width + i), ascending
@@ -41,7 +42,7 @@ struct ItemTopology {
     // Triangles [first_seam, count) are the blocks' seams: their three corners lie on one
     // block edge, in order (corner 0 and corner 2 are the ends), so they have no area in
     // exact arithmetic, and a rasterizer's plane through them is ill-conditioned: render.cpp
-    // draws them with depth and colors interpolated along their ends (shaders.hpp, SEAM).
+    // draws them with depth and colors from their block's plane (shaders.hpp, SEAM).
     std::uint32_t first_seam = 0;
   };
   int split = 0;
