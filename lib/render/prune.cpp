@@ -108,7 +108,8 @@ PairCover pair_cover(const DrawItem& a, const InnerQuads& inner_a, const DrawIte
     std::vector<std::uint8_t>& out = c.triangles[p];
     out.resize(part.blocks.size());
     for (std::size_t t = 0; t < part.blocks.size(); ++t) {
-      // A block's triangles are consecutive: one test per block.
+      // A block's two triangles are consecutive, and so are its seams (after every other
+      // triangle, mesh.hpp): one test per run of equal bounds.
       out[t] = t > 0 && part.blocks[t] == part.blocks[t - 1] ? out[t - 1] : covered(part.blocks[t]);
     }
   }

@@ -254,9 +254,6 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
   const std::string defines = near_z;
   IBR_TRY(target, lane.target(0, display.width, display.height, s.aovs.ids()));
   gl::Framebuffer& fb = *target;
-  const std::string ids = s.aovs.ids() ? "#define IDS 1\n" : "";
-  IBR_TRY(prog, lane.program(defines + ids));
-  IBR_TRY(seam_prog, lane.program(defines + ids + "#define SEAM 1\n"));
   GLint max_texture = 0;  // the reference colors are a texture (shaders.hpp)
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture);
   for (const DrawItem& item : items) {
@@ -339,23 +336,28 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
           reinterpret_cast<void*>(std::size_t(d.triangle_indices) * sizeof(std::uint32_t)));
     }
   };
-  // Every part's triangles and points with `p`, then their seams with `seam_p`.
-  auto draw_all = [&](const gl::Program& p, const gl::Program& seam_p) {
-    draw_parts(p, false);
-    draw_parts(seam_p, true);
+  // Every part's triangles and points with the program of these defines, then their seams, if
+  // a part draws any, with its SEAM variant (so line mode never builds it).
+  bool any_seams = false;
+  for (const PartDraw& d : draws) any_seams = any_seams || d.seams > 0;
+  auto draw_all = [&](const std::string& variant) -> Status {
+    IBR_TRY(p, lane.program(defines + variant));
+    draw_parts(*p, false);
+    if (!any_seams) return {};
+    IBR_TRY(seam_p, lane.program(defines + variant + "#define SEAM 1\n"));
+    draw_parts(*seam_p, true);
+    return {};
   };
 
   t0 = Clock::now();
   glProvokingVertex(GL_FIRST_VERTEX_CONVENTION);
   glPolygonMode(GL_FRONT_AND_BACK, s.mode == RenderMode::kLine ? GL_LINE : GL_FILL);
   fb.bind_and_clear();
-  draw_all(*prog, *seam_prog);
+  IBR_CHECK(draw_all(s.aovs.ids() ? "#define IDS 1\n" : ""));
   if (weighted) {
     // Pass 2: every fragment within kBlendAgreement of the z-buffer adds (w color, w).
     IBR_TRY(sums, lane.target(1, display.width, display.height, false));
     gl::Framebuffer& acc = *sums;
-    IBR_TRY(wprog, lane.program(defines + "#define WEIGHTED 1\n"));
-    IBR_TRY(wseam_prog, lane.program(defines + "#define WEIGHTED 1\n#define SEAM 1\n"));
     acc.bind_and_clear();
     glDepthFunc(GL_ALWAYS);
     glDepthMask(GL_FALSE);
@@ -363,7 +365,7 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     glBlendFunc(GL_ONE, GL_ONE);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, fb.depth_texture());
-    draw_all(*wprog, *wseam_prog);
+    IBR_CHECK(draw_all("#define WEIGHTED 1\n"));
     glDisablei(GL_BLEND, 0);
     glFinish();
     stats.ms_raster = ms_since(t0);
