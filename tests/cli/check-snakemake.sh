@@ -4,8 +4,9 @@
 # examples/snakemake/Snakefile under Debian 12's snakemake (7.21), as `snakemake --cores 2`,
 # scaled down (16 frames of 96x72 in 4 shards): it writes the edited state, the orbit, each
 # shard's 4 frames and the sheet; the 16 frames are, byte for byte, what one ibr-render
-# --path process writes; running it again has nothing to do (snakemake -n); nothing is
-# written in examples/snakemake. "skipped: snakemake not installed" without it.
+# --path process writes; running it again has nothing to do (snakemake -n); forced to pack
+# the scene again, it re-runs every later step, to the same frames; nothing is written in
+# examples/snakemake. "skipped: snakemake not installed" without it.
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
 
@@ -40,5 +41,13 @@ run_capture "$scratch" snakemake -s "$snakefile" -d "$w" --cores 2 -n --config "
 expect_rc 0 "$scratch" "snakemake -n"
 grep -q 'Nothing to be done' "$scratch/stdout" "$scratch/stderr" ||
   { show "$scratch" >&2; fail "running again would do something"; }
+# A re-run of the packing step (as after a change to its rule) writes the packed scene's
+# folder again and every later step, to the same frames.
+run_capture "$scratch" snakemake -s "$snakefile" -d "$w" --cores 2 -q --forcerun scene \
+  --config "${config[@]}"
+expect_rc 0 "$scratch" "snakemake --forcerun scene"
+for f in "${sharded[@]}"; do
+  cmp -s -- "$f" "$dir/one/$(basename -- "$f")" || fail "$f differs after the re-run"
+done
 [[ $(listing) == "$before" ]] || fail "something was written in examples/snakemake"
 echo "ok"
