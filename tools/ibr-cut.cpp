@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Cut or copy the pixels a display-space selection hits to the clipboard.", tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
+  ibr::tool::add_threads_option(app);
   std::string scene_path, state_path, output, view, save_path;
   ibr::tool::SelectionArgs select;
   bool copy = false, more = false, allow_empty = false;

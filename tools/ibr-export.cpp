@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
                tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
+  ibr::tool::add_threads_option(app);
   std::string scene_path, state_path, format, output, depth = "png", layers;
   std::vector<std::string> cameras = {"references"};
   bool fill_holes = false, force = false, normals = false, ply_too = false, linear = false;

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Paint on surfaces in a display view; the paint holds from every view.", tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
+  ibr::tool::add_threads_option(app);
   std::string scene_path, state_path, output, view, canvas_path;
   double tolerance = ibr::kDefaultTolerance;
   ibr::tool::PaintArgs paint;

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Add or remove light by painting it on surfaces; it holds from every view.", tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
+  ibr::tool::add_threads_option(app);
   std::string scene_path, state_path, output, view, light_text = "#ffffff", from_text, dir_text,
                                                     normals_path;
   std::vector<std::string> strokes;

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Render an ibr scene from a display camera to PNG or EXR.", tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
+  ibr::tool::add_threads_option(app);
   std::string scene_path, state_path, view, output, mode = "triangle", blend = "zbuffer", aov_list;
   int point_size = 1, supersample = 1;
   double threshold = ibr::kDefaultSkinThreshold;

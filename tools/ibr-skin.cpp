@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Set the skin threshold, or cut skins with the scalpel.", tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
+  ibr::tool::add_threads_option(app);
   std::string scene_path, state_path, output, view, scalpel;
   double threshold = 0, tolerance = ibr::kDefaultTolerance;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Write a procedural scene as an ibr scene, or render its ground truth.", tool};
   ibr::tool::add_version(app);
   ibr::tool::add_gl_option(app);
+  ibr::tool::add_threads_option(app);
   std::string name, output, size = "640x480", camera_path, aov_list, layout = "front";
   int views = 3;
   bool list = false, as_json = false;

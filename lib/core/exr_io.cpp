@@ -42,6 +42,7 @@
 #include <thread>
 
 #include "core/image_detail.hpp"
+#include "core/parallel.hpp"
 
 namespace ibr::detail {
 namespace {
@@ -243,7 +244,10 @@ int exr_threads() {
   static std::once_flag once;
   static int threads = 0;
   std::call_once(once, [] {
-    int n = static_cast<int>(std::thread::hardware_concurrency());
+    // The thread budget's count (core/parallel.hpp; a budget of one: no pool), unless
+    // IBR_EXR_THREADS says otherwise.
+    int n = hardware_threads();
+    if (n == 1) n = 0;
     if (const char* env = std::getenv("IBR_EXR_THREADS")) n = std::atoi(env);
     threads = std::clamp(n, 0, 64);
     try {

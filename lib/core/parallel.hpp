@@ -1,7 +1,8 @@
 // Running independent tasks, or fixed bands of rows, on a few threads: the one thread splitter
 // of the library. Each task or band writes only its own result slot, so the results (and the
 // bytes built from them) do not depend on the thread count or on the order tasks finish in.
-// Everywhere a thread count is asked for, 0 (or less) means hardware_threads().
+// Everywhere a thread count is asked for, 0 (or less) means hardware_threads(): the
+// process's thread budget where one is set (set_thread_budget), else the hardware's count.
 #pragma once
 
 #include <algorithm>
@@ -13,8 +14,21 @@
 
 namespace ibr {
 
-// The hardware's thread count (at least 1).
+// The process's thread budget, as set_thread_budget() left it (0: none set).
+inline std::atomic<int>& thread_budget_slot() {
+  static std::atomic<int> budget{0};
+  return budget;
+}
+
+// Caps every thread count that asks for the default ("the hardware's", below) at n threads
+// for the rest of the process (n <= 0: the hardware's count again); a tool's --threads. Call
+// it before the work starts: a pool already made (OpenEXR's, on the first EXR read) keeps its
+// size. Results do not depend on it (the splitters below), only the time does.
+inline void set_thread_budget(int n) { thread_budget_slot() = std::max(n, 0); }
+
+// The default thread count: set_thread_budget()'s budget, else the hardware's (at least 1).
 inline int hardware_threads() {
+  if (const int b = thread_budget_slot().load(); b > 0) return b;
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 

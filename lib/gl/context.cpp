@@ -1,10 +1,12 @@
-// gl/context.hpp: the backend setting (set_backend, IBR_GL), loading the backend once per
-// process, and the definitions of gl/gl.hpp's entry points, filled from its get-proc-address.
+// gl/context.hpp: the backend setting (set_backend, IBR_GL), the driver's threads, loading
+// the backend once per process, and the definitions of gl/gl.hpp's entry points, filled from
+// its get-proc-address.
 #include "gl/context.hpp"
 
 #include <atomic>
 #include <cstdlib>
 #include <mutex>
+#include <string>
 
 #include "gl/backend.hpp"
 #include "gl/gl.hpp"
@@ -88,6 +90,11 @@ const char* backend_name(Backend b) {
 
 void set_backend(Backend b) {
   g_set = int(b);
+}
+
+void set_driver_threads(int n) {
+  if (n < 1) return;
+  ::setenv("LP_NUM_THREADS", std::to_string(n == 1 ? 0 : n).c_str(), 0);
 }
 
 Result<Backend> requested_backend() {

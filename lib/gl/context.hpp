@@ -30,6 +30,13 @@ const char* backend_name(Backend b);
 
 // Overrides IBR_GL for the rest of the process (a tool's --gl).
 void set_backend(Backend b);
+// The GL driver's own threads for a thread budget of n (core/parallel.hpp): llvmpipe's
+// rasterizer threads (LP_NUM_THREADS, by default the hardware's count) become n for n > 1,
+// and none for n == 1 (it then rasterizes on the drawing thread). The count goes into the
+// environment, unless that already sets LP_NUM_THREADS, so call this before any thread
+// starts and before the first context (a tool's --threads, when parsing). A GPU driver
+// ignores it.
+void set_driver_threads(int n);
 // What create_context() will ask for: set_backend()'s, else IBR_GL's, else kAuto; an error
 // names IBR_GL when it holds something else.
 Result<Backend> requested_backend();

@@ -401,24 +401,33 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
 // triangles up on the submitting thread, so one context keeps one core busy): each draws the
 // top or the bottom half of every item's rows, then the two are merged per pixel by depth,
 // the second winning only where strictly nearer. The split does not depend on the machine,
-// so neither do the bytes.
+// so neither do the bytes. With a thread budget of one (core/parallel.hpp) both halves are
+// drawn on this thread's context, one after the other, each alone into the same target as
+// on its own context, so the bytes are the same.
 Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
                                      const std::vector<const ItemTopology*>& topologies,
                                      const Survivors& survivors, const Camera& display,
                                      const RenderSettings& s, gl_cache::Lanes& lanes) {
   Result<RenderResult> other = fail("second context did not run");
-  if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>();
-  lanes.second->start([&](gl_cache::Lane* lane, const Error* e) {
-    if (!lane) {
-      other = std::unexpected(*e);
-      return;
-    }
-    other = render_gl(items, topologies, survivors, {1}, display, s, true, *lane);
-    lane->drop_unused();
-  });
+  const bool one_thread = hardware_threads() == 1;
+  if (!one_thread) {
+    if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>();
+    lanes.second->start([&](gl_cache::Lane* lane, const Error* e) {
+      if (!lane) {
+        other = std::unexpected(*e);
+        return;
+      }
+      other = render_gl(items, topologies, survivors, {1}, display, s, true, *lane);
+      lane->drop_unused();
+    });
+  }
   Result<RenderResult> mine =
       render_gl(items, topologies, survivors, {0}, display, s, true, lanes.first);
-  lanes.second->wait();
+  if (one_thread) {
+    if (mine) other = render_gl(items, topologies, survivors, {1}, display, s, true, lanes.first);
+  } else {
+    lanes.second->wait();
+  }
   if (!mine) return mine;
   if (!other) return other;
   RenderResult& a = *mine;
@@ -452,8 +461,9 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
   st.triangles_culled += o.triangles_culled;
   st.triangles_pruned += o.triangles_pruned;
   st.seams_drawn += o.seams_drawn;
-  st.ms_mesh = std::max(st.ms_mesh, o.ms_mesh), st.ms_raster = std::max(st.ms_raster, o.ms_raster);
-  st.ms_readback = std::max(st.ms_readback, o.ms_readback);
+  // Side by side the halves take the longer one's time; one after the other, both.
+  auto join = [one_thread](double& to, double t) { to = one_thread ? to + t : std::max(to, t); };
+  join(st.ms_mesh, o.ms_mesh), join(st.ms_raster, o.ms_raster), join(st.ms_readback, o.ms_readback);
   st.aov_readbacks += o.aov_readbacks;
   return mine;
 }

@@ -4,6 +4,7 @@
 #include <future>
 #include <memory>
 
+#include "core/parallel.hpp"
 #include "core/timer.hpp"
 #include "render/render_cache.hpp"
 #include "state/workspace.hpp"
@@ -117,7 +118,10 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
       auto out = std::make_shared<RenderResult>(std::move(r));
       IBR_CHECK(writer.wait());
       if (k > 0) ++stats.frames;
-      writer.pending = std::async(std::launch::async, [&sink, k, out] { return sink(k, *out); });
+      // The frame is written beside the next one's render; on this thread, when the
+      // process's thread budget is one (core/parallel.hpp).
+      const auto policy = hardware_threads() > 1 ? std::launch::async : std::launch::deferred;
+      writer.pending = std::async(policy, [&sink, k, out] { return sink(k, *out); });
     }
     if (with_list) {
       IBR_CHECK(writer.wait());

@@ -1081,6 +1081,9 @@ ibr_cli_error(path.usage.no_frame_number ibr-render 2
 ibr_cli_error(path.usage.shard_out_of_range ibr-render 2 [[--shard 5/4: I must be in 1\.\.4]] -
               -s synth/dining/scene.json --path synth/cam/path.json
               -o @OUT@/f_%05d.png --shard 5/4)
+ibr_cli_error(render.usage.threads_out_of_range ibr-render 2
+              [[--threads: Value 1025 not in range 0 to 1024]] @OUT@/x.png
+              -s synth/dining/scene.json -o @OUT@/x.png --threads 1025)
 ibr_cli_error(path.error.frames_out_of_range ibr-render 1
               [[--frames 1-9: the path has frames 0-1]] -
               -s synth/dining/scene.json --path synth/cam/path.json

@@ -4,7 +4,8 @@
 # ibr-render --path on ibr-synth's dining room (3 views of 64x48), an 8-frame orbit that
 # ibr-view path writes:
 #   shards     one run writes frames 00000..00007; --shard I/4 for I = 1..4 write the same
-#              bytes, each its own block of 2; ibr-info --sheet --frames of them is a 3 x 3
+#              bytes, each its own block of 2 (and in triangle mode, --shard I/2 with
+#              --threads 1 those of a default run); ibr-info --sheet --frames of them is a 3 x 3
 #              sheet; --frames 2-5 writes those 4 only; a frame of the path is the render of
 #              its camera by ibr-render --camera; -q prints nothing
 #   resume     after deleting two frames, --skip-existing renders those two only (--stats:
@@ -45,6 +46,17 @@ case $case in
       [[ $(ls -- "$dir/four" | wc -l) -eq $((2 * i)) ]] || fail "--shard $i/4 did not write its 2 frames"
     done
     diff -r -- "$dir/one" "$dir/four" >/dev/null || fail "4 shards differ from one run"
+    # In triangle mode, 2 shards of one thread each (--threads 1: both halves of a frame on
+    # one GL context, llvmpipe rasterizing on it) give one default run's bytes.
+    mkdir -p "$dir/tri_one" "$dir/tri_two"
+    run_ok "ibr-render --path, triangle mode" "$bin/ibr-render" -s "$src" --path "$dir/orbit.json" \
+      -o "$dir/tri_one/f_%05d.png" -q
+    for i in 1 2; do
+      run_ok "--shard $i/2 --threads 1" "$bin/ibr-render" -s "$src" --path "$dir/orbit.json" \
+        -o "$dir/tri_two/f_%05d.png" --shard "$i/2" --threads 1 -q
+    done
+    diff -r -- "$dir/tri_one" "$dir/tri_two" >/dev/null ||
+      fail "triangle mode: 2 shards with --threads 1 differ from one default run"
     # A sheet of the frames: 3 x 3 cells of 32 px with 4 px gaps.
     run_ok "ibr-info --sheet --frames" "$bin/ibr-info" --sheet "$dir/sheet.png" --thumb 32 \
       --frames "$dir"/one/f_*.png

@@ -18,8 +18,8 @@
 #   economy_point          point mode builds no triangle; triangle mode does
 #   deterministic F M      the same command twice gives the same bytes (format F = png | exr,
 #                          mode M); the EXR runs straddle a second, so a time stamp shows
-#   threads M              LP_NUM_THREADS=1 and the default thread count give the same PNG
-#                          and the same EXR (time stamps masked), mode M
+#   threads M              LP_NUM_THREADS=1, --threads 1, --threads 3 and the default thread
+#                          count give the same PNG and the same EXR (time stamps masked), mode M
 #   size                   --size WxH gives a WxH image, the same bytes as --width W --height H;
 #                          with --magnify, the magnified image's size
 #   from_ref               --from-ref ref0 renders like the state's main view (ref0's camera),
@@ -260,19 +260,26 @@ PY
     ;;
   threads)
     mode=$1
-    for n in 1 default; do
+    # LP_NUM_THREADS=1; --threads 1 (one thread in all: both halves on one GL context);
+    # --threads 3; the default.
+    for n in 1 t1 t3 default; do
       if [[ $n == 1 ]]; then
         export LP_NUM_THREADS=1
       else
         unset LP_NUM_THREADS
       fi
-      render --mode "$mode" -o "$dir/$n.png"
-      render --mode "$mode" -o "$dir/$n.exr" --aov "$all_aovs"
+      extra=()
+      [[ $n == t* ]] && extra=(--threads "${n#t}")
+      render --mode "$mode" -o "$dir/$n.png" "${extra[@]}"
+      render --mode "$mode" -o "$dir/$n.exr" --aov "$all_aovs" "${extra[@]}"
       exr_mask_date "$dir/$n.exr" "$dir/$n.masked"
     done
-    cmp -- "$dir/1.png" "$dir/default.png" >&2 || fail "$mode: LP_NUM_THREADS=1 and the default differ (PNG)"
-    cmp -- "$dir/1.masked" "$dir/default.masked" >&2 ||
-      fail "$mode: LP_NUM_THREADS=1 and the default differ (EXR with AOVs)"
+    for n in 1 t1 t3; do
+      what=$([[ $n == 1 ]] && echo LP_NUM_THREADS=1 || echo "--threads ${n#t}")
+      cmp -- "$dir/$n.png" "$dir/default.png" >&2 || fail "$mode: $what and the default differ (PNG)"
+      cmp -- "$dir/$n.masked" "$dir/default.masked" >&2 ||
+        fail "$mode: $what and the default differ (EXR with AOVs)"
+    done
     ;;
   keeps_output)
     for f in out.png out.exr; do printf 'precious\n' >"$dir/$f"; done

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "camera/framing.hpp"
+#include "core/parallel.hpp"
 #include "render/mesh.hpp"
 #include "render/post.hpp"
 #include "render/prune.hpp"
@@ -131,6 +132,44 @@ TEST_F(RenderTest, RendersAreDeterministic) {
     EXPECT_EQ(a.color.pixels, b.color.pixels);
     EXPECT_EQ(a.z.pixels, b.z.pixels);
     EXPECT_EQ(a.ids, b.ids);
+  }
+}
+
+// A thread budget of one (core/parallel.hpp; a tool's --threads 1) draws the z-buffer's two
+// halves one after the other on the caller's context, and builds topologies and covers on
+// one thread: the same colors, depths, ids and kept meshes as the default budget, in every
+// mode, with a cache (a path) and without.
+TEST_F(RenderTest, AThreadBudgetOfOneGivesTheSameBytes) {
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
+  const Camera displays[] = {*camera_from_look_at(testdata::view(1), 150, 100),
+                             *camera_from_look_at(testdata::view(0), 96, 72)};
+  for (RenderMode m : {RenderMode::kPoint, RenderMode::kLine, RenderMode::kTriangle}) {
+    RenderSettings s;
+    s.mode = m;
+    s.aovs = {true, true, true, true};
+    s.keep_meshes = true;
+    RenderCache one_cache, default_cache;
+    for (int k = 0; k < 4; ++k) {
+      RenderCache* one_c = k < 2 ? &one_cache : nullptr;
+      RenderCache* default_c = k < 2 ? &default_cache : nullptr;
+      set_thread_budget(1);
+      auto one = render(items_of(cs), displays[k % 2], s, context_.get(), one_c);
+      set_thread_budget(0);
+      auto all = render(items_of(cs), displays[k % 2], s, context_.get(), default_c);
+      ASSERT_TRUE(one && all);
+      EXPECT_EQ(one->color.pixels, all->color.pixels) << int(m) << " " << k;
+      EXPECT_EQ(one->z.pixels, all->z.pixels) << int(m) << " " << k;
+      EXPECT_EQ(one->ids, all->ids) << int(m) << " " << k;
+      ASSERT_EQ(one->meshes.size(), all->meshes.size());
+      for (std::size_t i = 0; i < one->meshes.size(); ++i) {
+        EXPECT_EQ(one->meshes[i].triangles, all->meshes[i].triangles) << int(m) << " " << k;
+        EXPECT_EQ(one->meshes[i].points, all->meshes[i].points) << int(m) << " " << k;
+      }
+      if (m != RenderMode::kPoint) {
+        EXPECT_GT(one->stats.triangles_drawn, 0u);
+      }
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "core/file_io.hpp"
 #include "core/image.hpp"
+#include "core/parallel.hpp"
 #include "core/result.hpp"
 #include "gl/context.hpp"
 #include "ibr/version.hpp"
@@ -144,6 +145,23 @@ inline CLI::Option* add_gl_option(CLI::App& app) {
           "auto)")
       ->type_name("BACKEND")
       ->check(gl_backend_check());
+}
+
+// --threads N, on every tool that renders with OpenGL: the process's thread budget
+// (core/parallel.hpp: ibr's own threads, OpenEXR's pool) and the GL driver's threads to match
+// (gl/context.hpp); 0, the default, is the hardware's count. The bytes written do not depend
+// on it. Set while parsing, before any thread starts.
+inline CLI::Option* add_threads_option(CLI::App& app) {
+  return app
+      .add_option_function<int>(
+          "--threads",
+          [](int n) {
+            set_thread_budget(n);
+            gl::set_driver_threads(n);
+          },
+          "threads to use, the GL driver's included; 0: one per hardware thread (default 0)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1024));
 }
 
 }  // namespace ibr::tool
