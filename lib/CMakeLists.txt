@@ -88,7 +88,7 @@ target_link_libraries(ibr_state PUBLIC ibr_scene)
 add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/prune.cpp render/points.cpp render/post.cpp
                               render/scene_render.cpp render/draw_list.cpp render/normals.cpp
                               render/select.cpp render/sequence.cpp render/path_render.cpp
-                              render/gl_cache.cpp)
+                              render/gl_cache.cpp render/disk_cache.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 
 # Edit operations: classification, cut / copy / paste, layers, views, painting, and the

@@ -10,6 +10,7 @@
 #include "core/file_io.hpp"
 #include "core/timer.hpp"
 #include "edit/view_ops.hpp"
+#include "render/disk_cache.hpp"
 #include "render/scene_render.hpp"
 #include "state/workspace.hpp"
 
@@ -53,6 +54,10 @@ int main(int argc, char** argv) {
   app.add_option("--aov", aov_list, "extra EXR channels: any of Z,component,source,layer");
   ibr::tool::PathArgs path;
   path.add_to(app);
+  std::string cache_dir;
+  app.add_option("--cache", cache_dir,
+                 "folder that keeps the references' topologies and pruning covers for later "
+                 "renders and other processes (a path's shards); made if missing");
   app.add_flag("--stats", stats, "print counters and per-stage times as one JSON object on stderr");
   ibr::tool::Report report(tool);
   report.add_to(app, false);  // --stats is the renderer's own (render/scene_render.hpp)
@@ -81,6 +86,13 @@ int main(int argc, char** argv) {
   const auto choice = ibr::tool::parse_references_option(references);
   if (!choice) return ibr::tool::usage_error(tool, choice.error().message);
   if (int rc = path.check_usage(tool, app, output); rc >= 0) return rc;
+  if (!cache_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(cache_dir, ec);
+    if (!std::filesystem::is_directory(cache_dir, ec))
+      return ibr::tool::usage_error(tool, "--cache " + cache_dir + ": not a folder");
+    ibr::set_render_cache_dir(cache_dir);
+  }
   const std::string first_output = path.on() ? ibr::frame_file(path.pattern, 0) : output;
   if (auto w = ibr::check_writable_target(first_output); !w)
     return ibr::tool::report(tool, w.error());

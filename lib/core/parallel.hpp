@@ -24,7 +24,9 @@ inline std::atomic<int>& thread_budget_slot() {
 // for the rest of the process (n <= 0: the hardware's count again); a tool's --threads. Call
 // it before the work starts: a pool already made (OpenEXR's, on the first EXR read) keeps its
 // size. Results do not depend on it (the splitters below), only the time does.
-inline void set_thread_budget(int n) { thread_budget_slot() = std::max(n, 0); }
+inline void set_thread_budget(int n) {
+  thread_budget_slot() = std::max(n, 0);
+}
 
 // The default thread count: set_thread_budget()'s budget, else the hardware's (at least 1).
 inline int hardware_threads() {

@@ -11,6 +11,7 @@
 
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
+#include "render/disk_cache.hpp"
 
 namespace ibr {
 namespace {
@@ -412,7 +413,21 @@ const ItemTopology& MeshCache::get(const DrawItem& item, double threshold, bool 
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = topologies_.find(key);
   if (it == topologies_.end()) {
-    it = topologies_.emplace(key, build_topology(item, threshold, merge, split)).first;
+    ItemTopology t;
+    if (!render_cache_dir().empty()) {
+      const std::uint64_t k = topology_key(item, threshold, merge, split);
+      if (auto stored = load_topology(k)) {
+        t = std::move(*stored);
+        ++loads_;
+      } else {
+        t = build_topology(item, threshold, merge, split);
+        t.content_key = k;
+        store_topology(k, t);
+      }
+    } else {
+      t = build_topology(item, threshold, merge, split);
+    }
+    it = topologies_.emplace(key, std::move(t)).first;
   }
   return it->second;
 }

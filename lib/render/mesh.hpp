@@ -55,6 +55,9 @@ struct ItemTopology {
   // Per pixel (j * width + i): nonzero where the quad with that top-left pixel is kept (on,
   // valid, past the skin test), merged or not (render/prune.hpp reads it).
   std::vector<std::uint8_t> kept;
+  // With a cache folder (render/disk_cache.hpp): its topology_key (the covers' keys use it);
+  // else 0.
+  std::uint64_t content_key = 0;
 };
 
 // The summed-area table of a width x height byte map (nonzero counts 1; row j starts at
@@ -77,10 +80,14 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
 // merging and the split row.
 class MeshCache {
  public:
-  // The topology for these arguments, built on first use. Thread-safe.
+  // The topology for these arguments, made on first use: read from the cache folder where
+  // it holds it (render/disk_cache.hpp), else built (and stored there). Thread-safe.
   const ItemTopology& get(const DrawItem& item, double threshold, bool merge, int split);
+  // Topologies read from the cache folder so far.
+  std::uint64_t loads() const { return loads_; }
 
  private:
+  std::uint64_t loads_ = 0;  // guarded by mutex_
   using Key = std::tuple<const void*, const void*, double, bool, int>;
   std::mutex mutex_;
   std::map<Key, ItemTopology> topologies_;

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
+#include "render/disk_cache.hpp"
 #include "warp/warp.hpp"
 
 namespace ibr {
@@ -133,18 +135,41 @@ const InnerQuads& PruneCache::inner(const DrawItem& a, const ItemTopology& ta) {
   return e.value;
 }
 
-const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                                 const ItemTopology& tb) {
+const PairCover* PruneCache::stored(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                                    const ItemTopology& tb) {
   const Key key{a.data, a.mask, &ta, b.data, b.mask, &tb};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (auto it = covers_.find(key); it != covers_.end()) {
       it->second.used = true;
-      return it->second.value;
+      // a's inner quads stay while its pairs are in use, for the pairs to come.
+      if (auto in = inner_.find(InnerKey{a.data, a.mask, &ta}); in != inner_.end())
+        in->second.used = true;
+      return &it->second.value;
     }
   }
+  if (render_cache_dir().empty() || !ta.content_key || !tb.content_key) return nullptr;
+  std::optional<PairCover> c =
+      load_cover(cover_key(ta.content_key, a.info->camera, tb.content_key, b.info->camera));
+  for (int p = 0; p < 2 && c; ++p) {
+    if (c->triangles[p].size() != tb.parts[p].blocks.size()) c.reset();
+  }
+  if (!c) return nullptr;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++loads_;
+  auto& e = covers_.try_emplace(key, Entry<PairCover>{std::move(*c)}).first->second;
+  e.used = true;
+  return &e.value;
+}
+
+const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                                 const ItemTopology& tb) {
+  if (const PairCover* c = stored(a, ta, b, tb)) return *c;
   // Outside the lock: pairs build side by side.
   PairCover c = pair_cover(a, inner(a, ta), b, tb);
+  if (!render_cache_dir().empty() && ta.content_key && tb.content_key)
+    store_cover(cover_key(ta.content_key, a.info->camera, tb.content_key, b.info->camera), c);
+  const Key key{a.data, a.mask, &ta, b.data, b.mask, &tb};
   std::lock_guard<std::mutex> lock(mutex_);
   auto& e = covers_.try_emplace(key, Entry<PairCover>{std::move(c)}).first->second;
   e.used = true;

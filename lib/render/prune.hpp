@@ -74,9 +74,16 @@ std::vector<int> prune_order(const std::vector<DrawItem>& items, const Camera& d
 // addresses: they must live, and not change, while the cache is used).
 class PruneCache {
  public:
-  // The cover of b by a, computed on first use. Thread-safe.
+  // The cover of b by a if it is made already: kept here, or in the cache folder
+  // (render/disk_cache.hpp; read and kept here then), else null. Thread-safe.
+  const PairCover* stored(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                          const ItemTopology& tb);
+  // The cover of b by a, computed on first use (and stored in the cache folder, if one is
+  // set) where stored() has none. Thread-safe.
   const PairCover& get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
                        const ItemTopology& tb);
+  // Covers read from the cache folder so far.
+  std::uint64_t loads() const { return loads_; }
   // a's inner quads, computed on first use (get() asks for them). Thread-safe.
   const InnerQuads& inner(const DrawItem& a, const ItemTopology& ta);
   // The triangles of part p of `t` (ascending) that none of `covers` (covers of that
@@ -100,6 +107,7 @@ class PruneCache {
       std::tuple<const void*, const void*, const void*, const void*, const void*, const void*>;
   using InnerKey = std::tuple<const void*, const void*, const void*>;
   std::mutex mutex_;
+  std::uint64_t loads_ = 0;  // guarded by mutex_
   std::map<Key, Entry<PairCover>> covers_;
   std::map<InnerKey, Entry<InnerQuads>> inner_;
   using SurvivorKey = std::pair<const void*, std::vector<const void*>>;

@@ -492,6 +492,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     const bool merge = s.merge_planar && s.mode == RenderMode::kTriangle;
     std::optional<RenderCache> local;
     RenderCache& c = cache ? *cache : local.emplace();
+    const std::uint64_t loads = c.meshes.loads() + c.prunes.loads();
     std::vector<const ItemTopology*> topologies(items.size());
     for_each_task(items.size(), 0, [&](std::size_t k) {
       topologies[k] = &c.meshes.get(items[k], s.skin_threshold, merge, -1);
@@ -508,17 +509,25 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
           if (rank[a] < rank[b] && may_prune(items[a], items[b])) pairs.push_back({a, b});
         }
       }
-      std::vector<std::size_t> pruners;  // each pruning item's inner quads once, then the pairs
-      for (const auto& [a, b] : pairs) {
-        if (std::find(pruners.begin(), pruners.end(), a) == pruners.end()) pruners.push_back(a);
+      // The pairs made already (kept, or in the cache folder); then, for the others, each
+      // pruning item's inner quads once, then those pairs.
+      std::vector<const PairCover*> got(pairs.size());
+      for_each_task(pairs.size(), 0, [&](std::size_t k) {
+        const auto [a, b] = pairs[k];
+        got[k] = c.prunes.stored(items[a], *topologies[a], items[b], *topologies[b]);
+      });
+      std::vector<std::size_t> pruners;
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const std::size_t a = pairs[k].first;
+        if (!got[k] && std::find(pruners.begin(), pruners.end(), a) == pruners.end())
+          pruners.push_back(a);
       }
       for_each_task(pruners.size(), 0, [&](std::size_t k) {
         c.prunes.inner(items[pruners[k]], *topologies[pruners[k]]);
       });
-      std::vector<const PairCover*> got(pairs.size());
       for_each_task(pairs.size(), 0, [&](std::size_t k) {
         const auto [a, b] = pairs[k];
-        got[k] = &c.prunes.get(items[a], *topologies[a], items[b], *topologies[b]);
+        if (!got[k]) got[k] = &c.prunes.get(items[a], *topologies[a], items[b], *topologies[b]);
       });
       c.prunes.drop_unused();  // what this render holds stays
       std::vector<std::vector<const PairCover*>> covers(items.size());
@@ -531,6 +540,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
       });
     }
     const double ms_topology = ms_since(t0);
+    const std::uint64_t cache_loads = c.meshes.loads() + c.prunes.loads() - loads;
     if (!c.lanes) c.lanes = std::make_unique<gl_cache::Lanes>();
     if (s.blend == BlendMode::kZBuffer) {
       IBR_TRY(r, render_gl_split(items, topologies, survivors, display, s, *c.lanes));
@@ -542,6 +552,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     }
     c.lanes->first.drop_unused();
     out.stats.ms_mesh += ms_topology;
+    out.stats.cache_loads = cache_loads;
     for (const ItemTopology* t : topologies) {
       out.stats.triangles_built += t->triangles_built;
       out.stats.triangles_skin += t->triangles_skin;

@@ -88,6 +88,7 @@ struct RenderStats {
   std::uint64_t seams_drawn = 0;       // of triangles_drawn: merged blocks' seams (mesh.hpp)
   std::uint64_t quads_merged = 0;      // triangle mode: kept quads drawn in merged blocks
   std::uint64_t aov_readbacks = 0;     // GL attachments read back for asked AOVs (Z, ids)
+  std::uint64_t cache_loads = 0;       // topologies, covers read from --cache (disk_cache.hpp)
   double ms_mesh = 0, ms_raster = 0, ms_readback = 0, ms_post = 0;
 };
 

@@ -128,6 +128,7 @@ Json stats_json(const SceneRenderStats& s) {
               {"seams_drawn", r.seams_drawn},
               {"quads_merged", r.quads_merged},
               {"aov_readbacks", r.aov_readbacks},
+              {"cache_loads", r.cache_loads},
               {"ms",
                {{"context", s.ms_context},
                 {"select", s.ms_select},

@@ -115,6 +115,7 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
       }
       IBR_TRY(r, render(items, displays[k], rs, context.get(), &cache));
       stats.ms_render += ms_since(t0);
+      stats.cache_loads += r.stats.cache_loads;
       auto out = std::make_shared<RenderResult>(std::move(r));
       IBR_CHECK(writer.wait());
       if (k > 0) ++stats.frames;

@@ -21,6 +21,7 @@ struct SequenceStats {
   std::uint64_t frames = 0;  // sunk
   std::uint64_t components_loaded = 0;
   std::uint64_t pixels_warped = 0;    // of the load
+  std::uint64_t cache_loads = 0;      // the renders' RenderStats::cache_loads, summed
   double ms_load = 0, ms_render = 0;  // the sinks' own time is theirs to count
 };
 

@@ -351,7 +351,7 @@ ibr_cli_error(synth.error.output_folder_missing ibr-synth 1
 foreach(mode point line triangle)
   ibr_cli_test(render.mode.${mode} check-render.sh $<TARGET_FILE:ibr-render> mode ${mode})
 endforeach()
-foreach(case aov stats options size from_ref keeps_output)
+foreach(case aov stats options size from_ref keeps_output cache)
   ibr_cli_test(render.${case} check-render.sh $<TARGET_FILE:ibr-render> ${case})
 endforeach()
 foreach(case disable unread aov point)
@@ -1081,6 +1081,9 @@ ibr_cli_error(path.usage.no_frame_number ibr-render 2
 ibr_cli_error(path.usage.shard_out_of_range ibr-render 2 [[--shard 5/4: I must be in 1\.\.4]] -
               -s synth/dining/scene.json --path synth/cam/path.json
               -o @OUT@/f_%05d.png --shard 5/4)
+ibr_cli_error(render.usage.cache_not_a_folder ibr-render 2
+              [[--cache synth/dining/scene\.json: not a folder]] @OUT@/x.png
+              -s synth/dining/scene.json -o @OUT@/x.png --cache synth/dining/scene.json)
 ibr_cli_error(render.usage.threads_out_of_range ibr-render 2
               [[--threads: Value 1025 not in range 0 to 1024]] @OUT@/x.png
               -s synth/dining/scene.json -o @OUT@/x.png --threads 1025)

@@ -18,6 +18,8 @@
 #   economy_point          point mode builds no triangle; triangle mode does
 #   deterministic F M      the same command twice gives the same bytes (format F = png | exr,
 #                          mode M); the EXR runs straddle a second, so a time stamp shows
+#   cache                  --cache DIR: the first render stores there (cache_loads 0), the
+#                          second reads (cache_loads > 0), both the bytes of a render without
 #   threads M              LP_NUM_THREADS=1, --threads 1, --threads 3 and the default thread
 #                          count give the same PNG and the same EXR (time stamps masked), mode M
 #   size                   --size WxH gives a WxH image, the same bytes as --width W --height H;
@@ -257,6 +259,18 @@ PY
     fi
     cmp -- "$dir/a.$format" "$dir/b.$format" >&2 ||
       fail "$mode: two runs gave different .$format bytes$([[ $format == exr ]] && echo ' (only the capDate time stamp differs)')"
+    ;;
+  cache)
+    # --cache DIR: the first render stores the topologies and covers there (cache_loads 0), a
+    # second process reads them (cache_loads > 0); both give the bytes of a render without.
+    render -o "$dir/plain.png"
+    render -o "$dir/first.png" --cache "$dir/cache" --stats
+    [[ $(stat cache_loads) -eq 0 ]] || fail "the first render read $(stat cache_loads) from the cache"
+    [[ -n $(ls -- "$dir/cache") ]] || fail "--cache: nothing stored in $dir/cache"
+    render -o "$dir/second.png" --cache "$dir/cache" --stats
+    [[ $(stat cache_loads) -gt 0 ]] || fail "the second render read nothing from the cache"
+    cmp -- "$dir/first.png" "$dir/plain.png" >&2 || fail "--cache (storing) changed the image"
+    cmp -- "$dir/second.png" "$dir/plain.png" >&2 || fail "--cache (reading) changed the image"
     ;;
   threads)
     mode=$1

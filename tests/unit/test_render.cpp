@@ -1,15 +1,19 @@
 // The renderer against its own references and closed-form scenes: exact point-mode
 // self-views, triangle-mode PSNR, skins, AOVs and economy counters, docs/design.md §8 hard cases.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <set>
 
 #include "camera/framing.hpp"
 #include "core/parallel.hpp"
+#include "render/disk_cache.hpp"
 #include "render/mesh.hpp"
 #include "render/post.hpp"
 #include "render/prune.hpp"
@@ -201,6 +205,158 @@ TEST_F(RenderTest, RendersWithACacheEqualRendersWithout) {
       }
     }
   }
+}
+
+void expect_same_topology(const ItemTopology& a, const ItemTopology& b) {
+  EXPECT_EQ(a.split, b.split);
+  EXPECT_EQ(a.triangles_built, b.triangles_built);
+  EXPECT_EQ(a.triangles_skin, b.triangles_skin);
+  EXPECT_EQ(a.quads_merged, b.quads_merged);
+  EXPECT_EQ(a.kept, b.kept);
+  for (int p = 0; p < 2; ++p) {
+    EXPECT_EQ(a.parts[p].vertices, b.parts[p].vertices) << p;
+    EXPECT_EQ(a.parts[p].triangles, b.parts[p].triangles) << p;
+    EXPECT_EQ(a.parts[p].blocks, b.parts[p].blocks) << p;
+    EXPECT_EQ(a.parts[p].points, b.parts[p].points) << p;
+    EXPECT_EQ(a.parts[p].first_seam, b.parts[p].first_seam) << p;
+  }
+}
+
+// The cache folder's payloads (render/disk_cache.hpp) give back what was encoded; bytes cut
+// short, with a byte more, or with a triangle corner past the vertices are refused.
+TEST(DiskCache, TopologiesAndCoversSurviveTheirEncoding) {
+  const Component c = analytic_component(testdata::view(0), 128, 96, DepthKind::kZ);
+  const std::vector<Component> cs = {c};
+  const DrawItem item = items_of(cs)[0];
+  const ItemTopology t = build_topology(item, kDefaultSkinThreshold, true, -1);
+  ASSERT_GT(t.parts[0].triangles.size() + t.parts[1].triangles.size(), 0u);
+  ASSERT_GT(t.parts[0].first_seam, 0u);
+  const std::string bytes = encode_topology(t);
+  auto back = decode_topology(bytes);
+  ASSERT_TRUE(back);
+  expect_same_topology(t, *back);
+  EXPECT_FALSE(decode_topology(std::string_view(bytes).substr(0, bytes.size() - 1)));
+  EXPECT_FALSE(decode_topology(bytes + '\0'));
+  ItemTopology bad = t;
+  bad.parts[0].triangles[0] = std::uint32_t(bad.parts[0].vertices.size());
+  EXPECT_FALSE(decode_topology(encode_topology(bad)));
+  bad = t;
+  bad.parts[0].vertices.back() = std::uint32_t(t.kept.size());  // past the image
+  EXPECT_FALSE(decode_topology(encode_topology(bad)));
+  PairCover cover;
+  cover.triangles[0] = {1, 0, 0, 1};
+  cover.triangles[1] = {0, 1};
+  auto cover_back = decode_cover(encode_cover(cover));
+  ASSERT_TRUE(cover_back);
+  EXPECT_EQ(cover_back->triangles, cover.triangles);
+  EXPECT_FALSE(decode_cover(encode_cover(cover).substr(1)));
+}
+
+// A content key follows the content, not the addresses: a copy of the data and of the mask
+// has the key; another mask, camera, threshold, merging or split has another.
+TEST(DiskCache, KeysFollowWhatATopologyIsMadeFrom) {
+  const std::vector<Component> cs = {analytic_component(testdata::view(0), 64, 48, DepthKind::kZ),
+                                     analytic_component(testdata::view(0), 64, 48, DepthKind::kZ)};
+  std::vector<DrawItem> items = items_of(cs);
+  const std::uint64_t k = topology_key(items[0], 0.98, true, -1);
+  EXPECT_EQ(topology_key(items[1], 0.98, true, -1), k);  // the same content elsewhere
+  std::vector<std::uint8_t> all(64 * 48, 1), some(64 * 48, 1), some_copy;
+  some[100] = 0;
+  some_copy = some;
+  items[1].mask = &all;
+  EXPECT_NE(topology_key(items[1], 0.98, true, -1), k);  // a mask, even one of every pixel
+  items[0].mask = &some, items[1].mask = &some_copy;
+  EXPECT_EQ(topology_key(items[0], 0.98, true, -1), topology_key(items[1], 0.98, true, -1));
+  items[1].mask = &all;
+  EXPECT_NE(topology_key(items[0], 0.98, true, -1), topology_key(items[1], 0.98, true, -1));
+  EXPECT_NE(topology_key(items[0], 0.9, true, -1), topology_key(items[0], 0.98, true, -1));
+  EXPECT_NE(topology_key(items[0], 0.98, false, -1), topology_key(items[0], 0.98, true, -1));
+  EXPECT_NE(topology_key(items[0], 0.98, true, 0), topology_key(items[0], 0.98, true, -1));
+  ComponentInfo moved = *items[0].info;
+  moved.camera.eyep.x += 1e-9;
+  DrawItem elsewhere = items[0];
+  elsewhere.info = &moved;
+  EXPECT_NE(topology_key(elsewhere, 0.98, true, -1), topology_key(items[0], 0.98, true, -1));
+  EXPECT_NE(cover_key(1, moved.camera, 2, items[0].info->camera),
+            cover_key(1, items[0].info->camera, 2, items[0].info->camera));
+  EXPECT_NE(cover_key(1, moved.camera, 2, moved.camera),
+            cover_key(2, moved.camera, 1, moved.camera));
+}
+
+// A cache folder changes the time, not the bytes: a render with a fresh RenderCache stores the
+// items' topologies and covers there; the next (another process, as far as it knows) reads
+// them and gives the bytes a render without the folder gives. Files whose payload was changed
+// are misses (and written again); another skin threshold is another key.
+TEST_F(RenderTest, ACacheFolderChangesTheTimeNotTheBytes) {
+  namespace fs = std::filesystem;
+  const fs::path dir = ::testing::TempDir() + "ibr_test_disk_cache." + std::to_string(::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
+  const Camera d = *camera_from_look_at(testdata::view(1), 150, 100);
+  RenderSettings s;
+  s.aovs = {true, true, true, true};
+  auto plain = render(items_of(cs), d, s, context_.get());
+  ASSERT_TRUE(plain);
+  ASSERT_GT(plain->stats.triangles_pruned, 0u);  // so covers are stored too
+  EXPECT_EQ(plain->stats.cache_loads, 0u);
+  set_render_cache_dir(dir);
+  auto expect_plain = [&](const RenderResult& r, const char* what) {
+    EXPECT_EQ(r.color.pixels, plain->color.pixels) << what;
+    EXPECT_EQ(r.z.pixels, plain->z.pixels) << what;
+    EXPECT_EQ(r.ids, plain->ids) << what;
+  };
+  auto files = [&](const char* kind) {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir))
+      n += e.path().filename().string().rfind(kind, 0) == 0;
+    return n;
+  };
+  {
+    RenderCache cache;
+    auto first = render(items_of(cs), d, s, context_.get(), &cache);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->stats.cache_loads, 0u);
+    expect_plain(*first, "first");
+  }
+  EXPECT_EQ(files("topology-"), 2);
+  EXPECT_GE(files("cover-"), 1);
+  {
+    RenderCache cache;
+    auto second = render(items_of(cs), d, s, context_.get(), &cache);
+    ASSERT_TRUE(second);
+    EXPECT_EQ(second->stats.cache_loads, std::uint64_t(2 + files("cover-")));
+    expect_plain(*second, "second");
+  }
+  for (const auto& e : fs::directory_iterator(dir)) {  // the last payload byte changed
+    std::fstream f(e.path(), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(-1, std::ios::end);
+    const char last = char(f.get());
+    f.seekp(-1, std::ios::end);
+    f.put(char(last ^ 0x5a));
+  }
+  {
+    RenderCache cache;
+    auto changed = render(items_of(cs), d, s, context_.get(), &cache);
+    ASSERT_TRUE(changed);
+    EXPECT_EQ(changed->stats.cache_loads, 0u);
+    expect_plain(*changed, "changed files");
+  }
+  {
+    RenderCache cache;
+    auto again = render(items_of(cs), d, s, context_.get(), &cache);
+    ASSERT_TRUE(again);
+    EXPECT_GT(again->stats.cache_loads, 0u);  // written again
+    RenderSettings other = s;
+    other.skin_threshold = 0.9;
+    RenderCache cache2;
+    auto t = render(items_of(cs), d, other, context_.get(), &cache2);
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->stats.cache_loads, 0u);
+  }
+  set_render_cache_dir({});
+  fs::remove_all(dir);
 }
 
 // Pruning (render/prune.hpp): the reference nearer the display draws whole and the other

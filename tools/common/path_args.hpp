@@ -102,6 +102,7 @@ struct PathArgs {
                    {"skipped", r->skipped},
                    {"components_loaded", r->sequence.components_loaded},
                    {"pixels_warped", r->sequence.pixels_warped},
+                   {"cache_loads", r->sequence.cache_loads},
                    {"ms",
                     {{"load", r->sequence.ms_load},
                      {"render", r->sequence.ms_render},

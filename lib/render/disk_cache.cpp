@@ -1,0 +1,254 @@
+// render/disk_cache.hpp. A file: the 8 bytes "ibrcache", then in native byte order (the
+// folder is one machine's) u32 format version, u32 kind (1 topology, 2 cover), u64 key,
+// u64 payload length, u64 XXH64 of the payload, then the payload: arrays as a u64 count and
+// their elements. Files are named "<kind>-<16 hex digits of the key>.bin"; a write in progress
+// is "<that name>.tmp<pid>-<n>" beside it.
+#include "render/disk_cache.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <type_traits>
+
+#include "core/file_io.hpp"
+#include "scene/fingerprint.hpp"
+
+namespace ibr {
+namespace {
+
+constexpr char kMagic[8] = {'i', 'b', 'r', 'c', 'a', 'c', 'h', 'e'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kTopology = 1, kCover = 2;
+constexpr std::size_t kHeader = 8 + 4 + 4 + 8 + 8 + 8;
+
+std::filesystem::path& dir_slot() {
+  static std::filesystem::path dir;
+  return dir;
+}
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void array(const std::vector<T>& v) {
+    put(std::uint64_t(v.size()));
+    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  std::string out;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string_view b) : bytes(b) {}
+  template <class T>
+  bool get(T& v) {
+    if (bytes.size() - at < sizeof(T)) return false;
+    std::memcpy(&v, bytes.data() + at, sizeof(T));
+    at += sizeof(T);
+    return true;
+  }
+  template <class T>
+  bool array(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    if (!get(n) || n > (bytes.size() - at) / sizeof(T)) return false;
+    v.resize(std::size_t(n));
+    std::memcpy(v.data(), bytes.data() + at, std::size_t(n) * sizeof(T));
+    at += std::size_t(n) * sizeof(T);
+    return true;
+  }
+  bool done() const { return at == bytes.size(); }
+
+ private:
+  std::string_view bytes;
+  std::size_t at = 0;
+};
+
+void hash_camera(Xxh64& h, const Camera& c) {
+  const double v[12] = {c.eyep.x,  c.eyep.y,  c.eyep.z,  c.P[0][0], c.P[0][1], c.P[0][2],
+                        c.P[1][0], c.P[1][1], c.P[1][2], c.P[2][0], c.P[2][1], c.P[2][2]};
+  const std::int32_t size[2] = {c.width, c.height};
+  h.update(v, sizeof v);
+  h.update(size, sizeof size);
+}
+
+std::filesystem::path file_of(std::uint32_t kind, std::uint64_t key) {
+  char name[40];
+  std::snprintf(name, sizeof name, "%s-%016llx.bin", kind == kTopology ? "topology" : "cover",
+                static_cast<unsigned long long>(key));
+  return dir_slot() / name;
+}
+
+std::optional<std::string> load(std::uint32_t kind, std::uint64_t key) {
+  if (dir_slot().empty()) return std::nullopt;
+  auto bytes = read_text_file(file_of(kind, key), std::size_t(1) << 32);
+  if (!bytes || bytes->size() < kHeader) return std::nullopt;
+  Reader r(std::string_view(*bytes).substr(8));
+  std::uint32_t version = 0, k = 0;
+  std::uint64_t stored_key = 0, length = 0, hash = 0;
+  if (std::memcmp(bytes->data(), kMagic, 8) != 0 || !r.get(version) || !r.get(k) ||
+      !r.get(stored_key) || !r.get(length) || !r.get(hash))
+    return std::nullopt;
+  const std::string_view payload = std::string_view(*bytes).substr(kHeader);
+  if (version != kVersion || k != kind || stored_key != key || length != payload.size() ||
+      xxh64(payload) != hash)
+    return std::nullopt;
+  return std::string(payload);
+}
+
+void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
+  if (dir_slot().empty()) return;
+  Writer w;
+  w.out.append(kMagic, 8);
+  w.put(kVersion), w.put(kind), w.put(key), w.put(std::uint64_t(payload.size()));
+  w.put(xxh64(payload));
+  w.out += payload;
+  // Written beside, then renamed over the name: readers see all of a file or none of it. Not
+  // flushed to the disk (a file a crash truncates fails its checks: a miss); a failed write
+  // is a miss later too.
+  static std::atomic<unsigned> serial{0};
+  const std::filesystem::path path = file_of(kind, key);
+  std::filesystem::path temp = path;
+  temp += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
+  {
+    std::ofstream f(temp, std::ios::binary);
+    f.write(w.out.data(), std::streamsize(w.out.size()));
+    if (!f.flush()) {
+      f.close();
+      std::error_code ec;
+      std::filesystem::remove(temp, ec);
+      return;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec) std::filesystem::remove(temp, ec);
+}
+
+}  // namespace
+
+void set_render_cache_dir(const std::filesystem::path& dir) {
+  dir_slot() = dir;
+}
+const std::filesystem::path& render_cache_dir() {
+  return dir_slot();
+}
+
+std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, int split) {
+  Xxh64 h;
+  const char tag[] = "ibr topology 1";
+  h.update(tag, sizeof tag);
+  const Image& d = item.data->disparity;
+  const std::int32_t size[2] = {d.width, d.height};
+  h.update(size, sizeof size);
+  h.update(d.pixels.data(), d.pixels.size() * sizeof(float));
+  const std::uint8_t has_mask = item.mask ? 1 : 0;
+  h.update(&has_mask, 1);
+  if (item.mask) h.update(item.mask->data(), item.mask->size());
+  hash_camera(h, item.info->camera);
+  const std::int32_t args[2] = {merge ? 1 : 0, split};
+  h.update(&threshold, sizeof threshold);
+  h.update(args, sizeof args);
+  return h.digest();
+}
+
+std::uint64_t cover_key(std::uint64_t topology_a, const Camera& a, std::uint64_t topology_b,
+                        const Camera& b) {
+  Xxh64 h;
+  const char tag[] = "ibr cover 1";
+  h.update(tag, sizeof tag);
+  h.update(&topology_a, sizeof topology_a);
+  hash_camera(h, a);
+  h.update(&topology_b, sizeof topology_b);
+  hash_camera(h, b);
+  return h.digest();
+}
+
+std::string encode_topology(const ItemTopology& t) {
+  Writer w;
+  w.put(std::int32_t(t.split));
+  w.put(t.triangles_built), w.put(t.triangles_skin), w.put(t.quads_merged);
+  w.array(t.kept);
+  for (const ItemTopology::Part& p : t.parts) {
+    w.put(p.first_seam);
+    w.array(p.vertices), w.array(p.triangles), w.array(p.blocks), w.array(p.points);
+  }
+  return std::move(w.out);
+}
+
+std::optional<ItemTopology> decode_topology(std::string_view bytes) {
+  Reader r(bytes);
+  ItemTopology t;
+  std::int32_t split = 0;
+  if (!r.get(split) || !r.get(t.triangles_built) || !r.get(t.triangles_skin) ||
+      !r.get(t.quads_merged) || !r.array(t.kept))
+    return std::nullopt;
+  t.split = split;
+  for (ItemTopology::Part& p : t.parts) {
+    if (!r.get(p.first_seam) || !r.array(p.vertices) || !r.array(p.triangles) ||
+        !r.array(p.blocks) || !r.array(p.points))
+      return std::nullopt;
+    // What render() indexes with these must stay in range.
+    const std::size_t n = p.vertices.size(), ntri = p.triangles.size() / 3;
+    if (p.triangles.size() % 3 != 0 || p.blocks.size() != ntri || p.first_seam > ntri)
+      return std::nullopt;
+    for (std::uint32_t v : p.triangles) {
+      if (v >= n) return std::nullopt;
+    }
+    for (std::uint32_t v : p.points) {
+      if (v >= n) return std::nullopt;
+    }
+    for (std::size_t k = 1; k < n; ++k) {
+      if (p.vertices[k] <= p.vertices[k - 1]) return std::nullopt;
+    }
+    if (n > 0 && p.vertices.back() >= t.kept.size()) return std::nullopt;  // kept: per pixel
+  }
+  if (!r.done()) return std::nullopt;
+  return t;
+}
+
+std::string encode_cover(const PairCover& c) {
+  Writer w;
+  for (const auto& part : c.triangles) w.array(part);
+  return std::move(w.out);
+}
+
+std::optional<PairCover> decode_cover(std::string_view bytes) {
+  Reader r(bytes);
+  PairCover c;
+  for (auto& part : c.triangles) {
+    if (!r.array(part)) return std::nullopt;
+  }
+  if (!r.done()) return std::nullopt;
+  return c;
+}
+
+std::optional<ItemTopology> load_topology(std::uint64_t key) {
+  auto payload = load(kTopology, key);
+  if (!payload) return std::nullopt;
+  auto t = decode_topology(*payload);
+  if (t) t->content_key = key;
+  return t;
+}
+
+std::optional<PairCover> load_cover(std::uint64_t key) {
+  auto payload = load(kCover, key);
+  if (!payload) return std::nullopt;
+  return decode_cover(*payload);
+}
+
+void store_topology(std::uint64_t key, const ItemTopology& t) {
+  if (!dir_slot().empty()) store(kTopology, key, encode_topology(t));
+}
+
+void store_cover(std::uint64_t key, const PairCover& c) {
+  if (!dir_slot().empty()) store(kCover, key, encode_cover(c));
+}
+
+}  // namespace ibr
