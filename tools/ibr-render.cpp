@@ -86,10 +86,9 @@ int main(int argc, char** argv) {
   const auto choice = ibr::tool::parse_references_option(references);
   if (!choice) return ibr::tool::usage_error(tool, choice.error().message);
   if (int rc = path.check_usage(tool, app, output); rc >= 0) return rc;
-  if (!cache_dir.empty()) {
+  if (!cache_dir.empty()) {  // made when first stored to, so a failed command makes nothing
     std::error_code ec;
-    std::filesystem::create_directories(cache_dir, ec);
-    if (!std::filesystem::is_directory(cache_dir, ec))
+    if (std::filesystem::exists(cache_dir, ec) && !std::filesystem::is_directory(cache_dir, ec))
       return ibr::tool::usage_error(tool, "--cache " + cache_dir + ": not a folder");
     ibr::set_render_cache_dir(cache_dir);
   }

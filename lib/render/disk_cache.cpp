@@ -113,6 +113,8 @@ void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
   // flushed to the disk (a file a crash truncates fails its checks: a miss); a failed write
   // is a miss later too.
   static std::atomic<unsigned> serial{0};
+  std::error_code ec;
+  std::filesystem::create_directories(dir_slot(), ec);  // made on first use
   const std::filesystem::path path = file_of(kind, key);
   std::filesystem::path temp = path;
   temp += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
@@ -121,12 +123,10 @@ void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
     f.write(w.out.data(), std::streamsize(w.out.size()));
     if (!f.flush()) {
       f.close();
-      std::error_code ec;
       std::filesystem::remove(temp, ec);
       return;
     }
   }
-  std::error_code ec;
   std::filesystem::rename(temp, path, ec);
   if (ec) std::filesystem::remove(temp, ec);
 }

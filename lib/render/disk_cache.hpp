@@ -22,7 +22,7 @@
 namespace ibr {
 
 // The folder for the rest of the process (empty, the default: none); a tool's --cache, set
-// while parsing, before any render. The folder must exist.
+// while parsing, before any render. Made (with its parents) when first stored to.
 void set_render_cache_dir(const std::filesystem::path& dir);
 const std::filesystem::path& render_cache_dir();
 

@@ -19,7 +19,8 @@
 #   deterministic F M      the same command twice gives the same bytes (format F = png | exr,
 #                          mode M); the EXR runs straddle a second, so a time stamp shows
 #   cache                  --cache DIR: the first render stores there (cache_loads 0), the
-#                          second reads (cache_loads > 0), both the bytes of a render without
+#                          second reads (cache_loads > 0), both the bytes of a render without;
+#                          a failed render makes no folder
 #   threads M              LP_NUM_THREADS=1, --threads 1, --threads 3 and the default thread
 #                          count give the same PNG and the same EXR (time stamps masked), mode M
 #   size                   --size WxH gives a WxH image, the same bytes as --width W --height H;
@@ -271,6 +272,11 @@ PY
     [[ $(stat cache_loads) -gt 0 ]] || fail "the second render read nothing from the cache"
     cmp -- "$dir/first.png" "$dir/plain.png" >&2 || fail "--cache (storing) changed the image"
     cmp -- "$dir/second.png" "$dir/plain.png" >&2 || fail "--cache (reading) changed the image"
+    # A command that fails makes no cache folder.
+    run_capture "$scratch" "$ibr_render" -s "$dir/no-such-scene.json" -o "$dir/x.png" \
+      --cache "$dir/never"
+    expect_rc 1 "$scratch" "ibr-render of a missing scene"
+    [[ ! -e $dir/never ]] || fail "a failed ibr-render made its --cache folder"
     ;;
   threads)
     mode=$1
