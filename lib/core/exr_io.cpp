@@ -39,7 +39,6 @@
 #include <exception>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include "core/image_detail.hpp"
 #include "core/parallel.hpp"

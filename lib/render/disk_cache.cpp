@@ -85,6 +85,7 @@ std::filesystem::path file_of(std::uint32_t kind, std::uint64_t key) {
   return dir_slot() / name;
 }
 
+// The whole file, when its header checks against the key and its payload (from kHeader on).
 std::optional<std::string> load(std::uint32_t kind, std::uint64_t key) {
   if (dir_slot().empty()) return std::nullopt;
   auto bytes = read_text_file(file_of(kind, key), std::size_t(1) << 32);
@@ -99,16 +100,19 @@ std::optional<std::string> load(std::uint32_t kind, std::uint64_t key) {
   if (version != kVersion || k != kind || stored_key != key || length != payload.size() ||
       xxh64(payload) != hash)
     return std::nullopt;
-  return std::string(payload);
+  return std::move(*bytes);
+}
+
+std::string_view payload_of(const std::string& file) {
+  return std::string_view(file).substr(kHeader);
 }
 
 void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
   if (dir_slot().empty()) return;
-  Writer w;
-  w.out.append(kMagic, 8);
-  w.put(kVersion), w.put(kind), w.put(key), w.put(std::uint64_t(payload.size()));
-  w.put(xxh64(payload));
-  w.out += payload;
+  Writer header;
+  header.out.append(kMagic, 8);
+  header.put(kVersion), header.put(kind), header.put(key);
+  header.put(std::uint64_t(payload.size())), header.put(xxh64(payload));
   // Written beside, then renamed over the name: readers see all of a file or none of it. Not
   // flushed to the disk (a file a crash truncates fails its checks: a miss); a failed write
   // is a miss later too.
@@ -120,7 +124,8 @@ void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
   temp += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
   {
     std::ofstream f(temp, std::ios::binary);
-    f.write(w.out.data(), std::streamsize(w.out.size()));
+    f.write(header.out.data(), std::streamsize(header.out.size()));
+    f.write(payload.data(), std::streamsize(payload.size()));
     if (!f.flush()) {
       f.close();
       std::filesystem::remove(temp, ec);
@@ -230,17 +235,17 @@ std::optional<PairCover> decode_cover(std::string_view bytes) {
 }
 
 std::optional<ItemTopology> load_topology(std::uint64_t key) {
-  auto payload = load(kTopology, key);
-  if (!payload) return std::nullopt;
-  auto t = decode_topology(*payload);
+  auto file = load(kTopology, key);
+  if (!file) return std::nullopt;
+  auto t = decode_topology(payload_of(*file));
   if (t) t->content_key = key;
   return t;
 }
 
 std::optional<PairCover> load_cover(std::uint64_t key) {
-  auto payload = load(kCover, key);
-  if (!payload) return std::nullopt;
-  return decode_cover(*payload);
+  auto file = load(kCover, key);
+  if (!file) return std::nullopt;
+  return decode_cover(payload_of(*file));
 }
 
 void store_topology(std::uint64_t key, const ItemTopology& t) {
