@@ -11,7 +11,6 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <sstream>
 
 namespace ibr {
@@ -152,8 +151,20 @@ Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes) 
   if (!ec && size > max_bytes) {
     return fail(path.string() + ": larger than " + std::to_string(max_bytes) + " bytes");
   }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The size read at once, then whatever follows (a file that grew, or one with no size) in
+  // growing blocks; a byte at a time through the stream buffer was 2% of a camera path shard.
+  std::string text(ec ? 0 : std::size_t(size), '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  std::size_t got = std::size_t(in.gcount());
+  while (in && got == text.size() && got <= max_bytes) {
+    text.resize(std::max<std::size_t>(2 * text.size(), 65536));
+    in.read(text.data() + got, std::streamsize(text.size() - got));
+    got += std::size_t(in.gcount());
+  }
   if (in.bad()) return fail(path.string() + ": read error");
+  if (got > max_bytes)
+    return fail(path.string() + ": larger than " + std::to_string(max_bytes) + " bytes");
+  text.resize(got);
   return text;
 }
 

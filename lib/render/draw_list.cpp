@@ -164,7 +164,7 @@ Status check_component_names(const State& state, const std::vector<std::string>&
 
 Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled,
-                                const DrawSelection* select) {
+                                const DrawSelection* select, PaintedColors painted) {
   IBR_CHECK(check_component_names(state, disabled));
   std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
   off.insert(disabled.begin(), disabled.end());
@@ -236,6 +236,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
   }
   list.masks.reserve(groups.size());
   list.colors.reserve(groups.size());
+  std::vector<const DrawGroup*> group_of;  // each item's group
   for (const DrawGroup& g : groups) {
     if (!drawn[g.component]) continue;
     const ComponentInfo& info = component_info(scenes, state, g.component);
@@ -258,27 +259,72 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       list.masks.push_back(std::move(u));
       it.mask = &list.masks.back();
     }
-    // Painted pixels draw with their paint color (thesis §6.2.3).
-    for (std::size_t q = 0; q < g.subs.size(); ++q) {
-      auto painted = g.subs[q]->paint.find(std::uint32_t(g.component));
-      if (painted == g.subs[q]->paint.end()) continue;
-      const int w = info.camera.width, h = info.camera.height;
-      if (!it.color) {
-        list.colors.push_back(it.data->color);
-        it.color = &list.colors.back();
-      }
-      IBR_TRY(paint, decode_paint(painted->second, w, h));
-      IBR_TRY(on, decode_mask(*g.masks[q], w, h));
-      Image& color = list.colors.back();
-      for (std::size_t p = 0; p < n; ++p) {
-        if (!paint.painted[p] || !on[p]) continue;
-        for (int c = 0; c < 3; ++c) color.pixels[p * color.channels + c] = paint.color[p][c];
-      }
-    }
     for (std::size_t p = 0; p < n; ++p) {
       list.pixels_warped += it.data->disparity.pixels[p] > 0 && (!it.mask || (*it.mask)[p]);
     }
     list.items.push_back(it);
+    group_of.push_back(&g);
+  }
+  // Painted pixels draw with their paint color (thesis §6.2.3): each item's paints, in its
+  // sublayers' order, over a copy of its component's color. In place, the component's own color
+  // takes them instead when that draws the same: no painted pixel is drawn by two of its items
+  // (a copied object drawn twice, unpainted, beside a painted wall is).
+  struct Painting {
+    std::size_t item;
+    PackedPaint paint;
+    Mask on;
+  };
+  std::vector<Painting> paintings;
+  for (std::size_t k = 0; k < list.items.size(); ++k) {
+    const DrawGroup& g = *group_of[k];
+    const int w = list.items[k].info->camera.width, h = list.items[k].info->camera.height;
+    for (std::size_t q = 0; q < g.subs.size(); ++q) {
+      auto paint_of = g.subs[q]->paint.find(std::uint32_t(g.component));
+      if (paint_of == g.subs[q]->paint.end()) continue;
+      IBR_TRY(paint, decode_packed_paint(paint_of->second, w, h));
+      IBR_TRY(on, decode_mask(*g.masks[q], w, h));
+      paintings.push_back({k, std::move(paint), std::move(on)});
+    }
+  }
+  const auto data_of = [&](std::size_t k) {
+    return std::size_t(list.items[k].data - list.data.data());
+  };
+  std::vector<std::uint8_t> in_place(list.data.size(), painted == PaintedColors::kInPlace);
+  if (painted == PaintedColors::kInPlace && !paintings.empty()) {
+    std::vector<Mask> drawers(list.data.size());  // per pixel: how many items draw it (to 2)
+    for (const Painting& pt : paintings) {
+      const std::size_t d = data_of(pt.item);
+      if (!drawers[d].empty()) continue;
+      drawers[d].assign(list.data[d].disparity.pixels.size(), 0);
+      for (const DrawItem& it : list.items) {
+        if (it.data != &list.data[d]) continue;
+        for (std::size_t p = 0; p < drawers[d].size(); ++p)
+          drawers[d][p] = std::uint8_t(std::min(2, drawers[d][p] + (!it.mask || (*it.mask)[p])));
+      }
+    }
+    for (const Painting& pt : paintings) {
+      const std::size_t d = data_of(pt.item);
+      for (std::size_t p = 0; p < pt.on.size() && in_place[d]; ++p)
+        in_place[d] = !(pt.paint.painted[p] && pt.on[p] && drawers[d][p] > 1);
+    }
+  }
+  std::vector<Image*> color_of(list.items.size(), nullptr);
+  for (const Painting& pt : paintings) {
+    const std::size_t d = data_of(pt.item);
+    Image*& color = color_of[pt.item];
+    if (!color && in_place[d]) {
+      color = &list.data[d].color;
+    } else if (!color) {
+      list.colors.push_back(list.data[d].color);
+      color = &list.colors.back();
+      list.items[pt.item].color = color;
+    }
+    for (std::size_t p = 0, at = 0; p < pt.on.size(); ++p) {
+      if (!pt.paint.painted[p]) continue;
+      const glm::vec3& c = pt.paint.colors[at++];
+      if (!pt.on[p]) continue;
+      for (int ch = 0; ch < 3; ++ch) color->pixels[p * color->channels + ch] = c[ch];
+    }
   }
   return list;
 }

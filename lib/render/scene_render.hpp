@@ -75,13 +75,20 @@ Status check_component_names(const State& state, const std::vector<std::string>&
 // forms are for states without imports. Items' `component` is the state component index.
 // Unknown names in `disabled` are check_component_names' error.
 // With `select`, only the components it chooses (null: every drawn one).
+// `painted`: where painted items' colors go. kBeside keeps every ComponentData::color the
+// reference's own (relighting reads it) and paints copies in DrawList::colors; kInPlace paints
+// a component's own color when one item alone draws it, so no copy of the image is made (what
+// a render does: it draws the painted colors only).
+enum class PaintedColors { kBeside, kInPlace };
 Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled = {},
-                                const DrawSelection* select = nullptr);
+                                const DrawSelection* select = nullptr,
+                                PaintedColors painted = PaintedColors::kBeside);
 inline Result<DrawList> load_draw_list(const Scene& scene, const State& state,
                                        const std::vector<std::string>& disabled = {},
-                                       const DrawSelection* select = nullptr) {
-  return load_draw_list(std::span<const Scene>(&scene, 1), state, disabled, select);
+                                       const DrawSelection* select = nullptr,
+                                       PaintedColors painted = PaintedColors::kBeside) {
+  return load_draw_list(std::span<const Scene>(&scene, 1), state, disabled, select, painted);
 }
 
 // Renders the draw list of `state` (unknown names in `disabled` are an error) with the

@@ -100,7 +100,8 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
     IBR_TRY(list, load_draw_list(scenes, state, options.disabled,
                                  !plan.empty()      ? &names
                                  : displays.empty() ? nullptr
-                                                    : &selection));
+                                                    : &selection,
+                                 PaintedColors::kInPlace));
     stats.ms_load += ms_since(t0);
     stats.pixels_warped += list.pixels_warped;
     stats.components_loaded += list.data.size();

@@ -6,8 +6,6 @@
 // exception is caught in the function that called OpenEXR; errors are one line naming the file.
 #include "scene/pack.hpp"
 
-#include "core/exr_memory.hpp"
-
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
@@ -30,6 +28,7 @@
 #include <set>
 
 #include "core/exr_io.hpp"
+#include "core/exr_memory.hpp"
 #include "core/file_io.hpp"
 #include "core/parallel.hpp"
 #include "scene/fingerprint.hpp"
@@ -53,7 +52,6 @@ std::string unreadable(const fs::path& path, const std::string& what) {
   std::replace(w.begin(), w.end(), '\n', ' ');
   return path.string() + ": unreadable packed component: " + w;
 }
-
 
 // OpenEXRCore's messages: kept per thread for the error (Core would print them otherwise).
 thread_local std::string core_message;
@@ -348,29 +346,35 @@ Status read_packed_pixels(const ComponentInfo& info, bool color, const TileSet* 
       }
     }
     if (chunks.empty()) return {};
-    // The chunks' span of the file, read at once when it is mostly wanted (every tile, or
-    // the chunks lie close), else chunk by chunk.
-    std::uint64_t lo = chunks.front().data_offset, hi = 0, sum = 0;
-    for (const auto& ci : chunks) {
-      lo = std::min(lo, ci.data_offset);
-      hi = std::max(hi, ci.data_offset + ci.packed_size);
-      sum += ci.packed_size;
-    }
+    // A row of tiles at a time: its chunks' span of the file read at once when it is mostly
+    // wanted (every tile, or the chunks lie close), else chunk by chunk; one buffer of a row's
+    // size serves every row, so a load touches the file's bytes in a few hundred KB instead of
+    // a buffer of the whole file's size (its pages were faulted in for each component).
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(nullptr, std::fclose);
     std::vector<unsigned char> bytes;
-    if (hi - lo <= 2 * sum) {
-      bytes.resize(hi - lo);
-      std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rbe"),
-                                                        std::fclose);
-      if (!f || ::fseeko(f.get(), off_t(lo), SEEK_SET) != 0 ||
-          std::fread(bytes.data(), 1, bytes.size(), f.get()) != bytes.size())
-        throw CoreError{"Unexpected end of file."};
-      for (const auto& ci : chunks)
-        scatter_chunk(bytes.data() + (ci.data_offset - lo), ci, kBoundsTile, dest, off, 4);
-    } else {
-      bytes.resize(std::size_t(kBoundsTile) * kBoundsTile * 16);
-      for (const auto& ci : chunks) {
-        check(exr_read_chunk(p.ctx, p.image, &ci, bytes.data()));
-        scatter_chunk(bytes.data(), ci, kBoundsTile, dest, off, 4);
+    for (std::size_t r0 = 0, r1 = 0; r0 < chunks.size(); r0 = r1) {
+      std::uint64_t lo = chunks[r0].data_offset, hi = 0, sum = 0;
+      for (r1 = r0; r1 < chunks.size() && chunks[r1].start_y == chunks[r0].start_y; ++r1) {
+        lo = std::min(lo, chunks[r1].data_offset);
+        hi = std::max(hi, chunks[r1].data_offset + chunks[r1].packed_size);
+        sum += chunks[r1].packed_size;
+      }
+      if (hi - lo <= 2 * sum) {
+        if (!f) f.reset(std::fopen(path.c_str(), "rbe"));
+        bytes.resize(std::max<std::size_t>(bytes.size(), hi - lo));
+        if (!f || ::fseeko(f.get(), off_t(lo), SEEK_SET) != 0 ||
+            std::fread(bytes.data(), 1, hi - lo, f.get()) != hi - lo)
+          throw CoreError{"Unexpected end of file."};
+        for (std::size_t k = r0; k < r1; ++k)
+          scatter_chunk(bytes.data() + (chunks[k].data_offset - lo), chunks[k], kBoundsTile, dest,
+                        off, 4);
+      } else {
+        bytes.resize(
+            std::max<std::size_t>(bytes.size(), std::size_t(kBoundsTile) * kBoundsTile * 16));
+        for (std::size_t k = r0; k < r1; ++k) {
+          check(exr_read_chunk(p.ctx, p.image, &chunks[k], bytes.data()));
+          scatter_chunk(bytes.data(), chunks[k], kBoundsTile, dest, off, 4);
+        }
       }
     }
     return {};

@@ -49,7 +49,7 @@ Status check_sublayers(const State& s, const std::vector<Sublayer>& subs, const 
       if (c >= s.components.size())
         return fail(where + ".paint: no component " + std::to_string(c));
       const ComponentRef& comp = s.components[c];
-      if (auto p = decode_paint(text, comp.width, comp.height); !p)
+      if (auto p = decode_packed_paint(text, comp.width, comp.height); !p)
         return fail_with(where + ".paint." + comp.name, p.error());
     }
   }

@@ -22,10 +22,8 @@ Json describe_sublayers(const std::vector<Sublayer>& subs, const State& s) {
     Json painted = Json::object();
     for (const auto& [c, text] : sub.paint) {
       const ComponentRef& cr = s.components[c];
-      std::uint64_t n = 0;
-      const Paint paint = *decode_paint(text, cr.width, cr.height);  // valid: checked on read
-      for (std::uint8_t v : paint.painted) n += v != 0;
-      painted[cr.name] = n;
+      // valid: checked on read
+      painted[cr.name] = decode_packed_paint(text, cr.width, cr.height)->colors.size();
     }
     const glm::dmat4& m = sub.world_from_object;
     out.push_back({{"on_pixels", on},

@@ -23,7 +23,7 @@ std::string encode_paint(const Paint& p) {
   return encode_mask(p.painted) + ";" + to_base64(bytes);
 }
 
-Result<Paint> decode_paint(const std::string& text, int width, int height) {
+Result<PackedPaint> decode_packed_paint(const std::string& text, int width, int height) {
   const std::size_t semi = text.find(';');
   if (semi == std::string::npos) return fail("paint: expected \"<mask>;<base64 colors>\"");
   IBR_TRY(painted, decode_mask(text.substr(0, semi), width, height));
@@ -34,17 +34,25 @@ Result<Paint> decode_paint(const std::string& text, int width, int height) {
     return fail("paint: " + std::to_string(bytes.size() / 12.0) + " colors for " +
                 std::to_string(n) + " painted pixels");
   }
-  Paint p{std::move(painted), std::vector<glm::vec3>(std::size_t(width) * height, glm::vec3(0.f))};
-  std::size_t at = 0;
-  for (std::size_t k = 0; k < p.painted.size(); ++k) {
-    if (!p.painted[k]) continue;
+  PackedPaint p{std::move(painted), std::vector<glm::vec3>(n)};
+  for (std::size_t k = 0, at = 0; k < n; ++k) {
     for (int c = 0; c < 3; ++c) {
       std::uint32_t u = 0;
       for (int b = 0; b < 4; ++b) u |= std::uint32_t((unsigned char)bytes[at++]) << (8 * b);
       const float v = std::bit_cast<float>(u);
       if (!std::isfinite(v)) return fail("paint: a color is not finite");
-      p.color[k][c] = v;
+      p.colors[k][c] = v;
     }
+  }
+  return p;
+}
+
+Result<Paint> decode_paint(const std::string& text, int width, int height) {
+  IBR_TRY(packed, decode_packed_paint(text, width, height));
+  Paint p{std::move(packed.painted),
+          std::vector<glm::vec3>(std::size_t(width) * height, glm::vec3(0.f))};
+  for (std::size_t k = 0, at = 0; k < p.painted.size(); ++k) {
+    if (p.painted[k]) p.color[k] = packed.colors[at++];
   }
   return p;
 }

@@ -1,7 +1,7 @@
-// Atomic writes under faults: a failed write keeps the previous file and leaves no temporary
-// file; SIGTERM during a write removes its temporary file; a leftover of a killed writer is
-// removed by the next write of the same target; the file-size limit is an error, not a
-// truncated file.
+// Whole-file reads of any size. Atomic writes under faults: a failed write keeps the previous file
+// and leaves no temporary file; SIGTERM during a write removes its temporary file; a leftover of a
+// killed writer is removed by the next write of the same target; the file-size limit is an error,
+// not a truncated file.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -69,6 +69,26 @@ int in_child(F body) {
   return status;
 }
 
+// Whole files of any size, a file whose size says nothing (/proc's are 0 bytes long), and the
+// limit: one byte over it is refused.
+TEST(FileIo, ReadTextFileReadsWholeFilesAndKeepsItsLimit) {
+  const fs::path dir = scratch("read");
+  for (std::size_t n : {0u, 1u, 65535u, 65536u, 65537u, 300001u}) {
+    std::string bytes(n, '\0');
+    for (std::size_t k = 0; k < n; ++k) bytes[k] = char((k * 2654435761u) >> 24);
+    put(dir / "f", bytes);
+    auto got = read_text_file(dir / "f", 1 << 20);
+    ASSERT_TRUE(got) << got.error().message;
+    EXPECT_EQ(*got, bytes) << n;
+    auto over = read_text_file(dir / "f", n == 0 ? 0 : n - 1);
+    EXPECT_EQ(bool(over), n == 0) << n;
+  }
+  auto status = read_text_file("/proc/self/status", 1 << 20);
+  ASSERT_TRUE(status) << status.error().message;
+  EXPECT_NE(status->find("Name:"), std::string::npos);
+  EXPECT_EQ(status->find('\0'), std::string::npos);
+}
+
 TEST(FileIo, FailedWriteKeepsThePreviousFileAndLeavesNoTemporary) {
   const fs::path dir = scratch("failed");
   const fs::path out = dir / "out.json";
@@ -94,9 +114,12 @@ TEST(FileIo, NextWriteRemovesTheLeftoverOfAKilledWriter) {
   const std::string alive = std::to_string(::getppid());
   // The leftover of a dead writer of out.json goes; a live writer's temporary file, another
   // target's (other stem or extension) and files that only look alike stay.
-  const std::set<std::string> kept = {".out.tmp" + alive + ".json",    ".other.tmp" + dead + ".json",
-                                      ".out.tmp" + dead + ".png",      ".out.tmp" + dead + "x.json",
-                                      ".out.tmp.json",                 "out.tmp" + dead + ".json",
+  const std::set<std::string> kept = {".out.tmp" + alive + ".json",
+                                      ".other.tmp" + dead + ".json",
+                                      ".out.tmp" + dead + ".png",
+                                      ".out.tmp" + dead + "x.json",
+                                      ".out.tmp.json",
+                                      "out.tmp" + dead + ".json",
                                       ".out.json.tmp" + dead + ".json"};
   put(dir / (".out.tmp" + dead + ".json"), "killed mid-write");
   for (const auto& n : kept) put(dir / n, "x");

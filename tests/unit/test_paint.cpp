@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
@@ -56,6 +57,12 @@ class PaintTest : public ::testing::Test {
     if (display) *display = make_canvas(shown.color).color;
     Selection sel{view.camera.width, view.camera.height, region};
     return *classify_against(w.state, list, view, sel, kDefaultTolerance, shown.z, true);
+  }
+  // Paints `region` of `view` (its hits) blue.
+  static void paint_blue(Workspace& w, const DisplayView& view, const Mask& region) {
+    std::vector<glm::vec3> display;
+    const Hits hits = hits_of(w, view, region, &display);
+    commit_paint(w.state, hits, std::vector<glm::vec3>(display.size(), glm::vec3(0, 0, 1)));
   }
   static inline fs::path* dir_ = nullptr;
   static inline synth::Scene* synth_ = nullptr;
@@ -130,9 +137,7 @@ TEST_F(PaintTest, PaintTravelsThroughCutPasteAndImport) {
   const DisplayView a = w.state.views[0];
   const Camera b = w.scenes[0].components[1].camera;
   const Mask region = spout_mask(a.camera);
-  std::vector<glm::vec3> display;
-  const Hits hits = hits_of(w, a, region, &display);
-  commit_paint(w.state, hits, std::vector<glm::vec3>(display.size(), glm::vec3(0, 0, 1)));
+  paint_blue(w, a, region);
   const RenderResult painted = draw(w, b);
   // Cut the spout (its paint goes to the clipboard), paste it back: nothing changes.
   Workspace c = w;
@@ -149,6 +154,56 @@ TEST_F(PaintTest, PaintTravelsThroughCutPasteAndImport) {
   opt.place = Placement::kWorld;
   ASSERT_TRUE(apply_import(base, c, base.state.views[0], opt));
   EXPECT_EQ(draw(base, b).color.pixels, painted.color.pixels);
+}
+
+// What a render loads (PaintedColors::kInPlace) draws what painted copies (kBeside) draw. A
+// painted spout cut, pasted and moved: each of its pixels is drawn by one item, so the
+// reference's own colors take the paint and no copy is made. A copy of it pasted, moved and
+// unpainted beside the painted original: its pixels are drawn by two items, painted in one,
+// so copies are made and the loaded colors keep the reference's.
+TEST_F(PaintTest, PaintInPlaceDrawsWhatPaintedCopiesDraw) {
+  Workspace w = teapot();
+  const DisplayView a = w.state.views[0];
+  const Camera b = w.scenes[0].components[1].camera;
+  const Mask region = spout_mask(a.camera);
+  paint_blue(w, a, region);
+  for (bool copy : {false, true}) {
+    SCOPED_TRACE(copy ? "copy" : "cut");
+    Workspace c = w;
+    CutOptions cut;
+    cut.copy = copy;
+    apply_cut(c.state, hits_of(c, a, region), cut);
+    ASSERT_TRUE(apply_paste(c.state, "spout"));
+    Sublayer& pasted = c.state.layers.back().sublayers[0];
+    pasted.world_from_object = glm::translate(glm::dmat4(1.0), glm::dvec3(0.05, 0, 0));
+    if (copy) pasted.paint.clear();
+    const DrawList beside = *load_draw_list(c.scenes, c.state, {}, nullptr, PaintedColors::kBeside);
+    const DrawList in_place =
+        *load_draw_list(c.scenes, c.state, {}, nullptr, PaintedColors::kInPlace);
+    EXPECT_FALSE(beside.colors.empty());
+    EXPECT_EQ(in_place.colors.empty(), !copy);
+    ASSERT_EQ(in_place.items.size(), beside.items.size());
+    ASSERT_GT(in_place.items.size(), c.scenes[0].components.size());  // the moved items too
+    std::size_t painted = 0;
+    for (std::size_t k = 0; k < in_place.items.size(); ++k) {
+      const DrawItem& x = in_place.items[k];
+      const DrawItem& y = beside.items[k];
+      const std::vector<float>& ref = y.data->color.pixels;
+      for (std::size_t p = 0; p < x.data->disparity.pixels.size(); ++p) {
+        if (!(x.data->disparity.pixels[p] > 0) || (x.mask && !(*x.mask)[p])) continue;
+        for (int ch = 0; ch < 3; ++ch) {
+          ASSERT_EQ(x.colors().pixels[3 * p + ch], y.colors().pixels[3 * p + ch]) << k << " " << p;
+        }
+        painted += y.colors().pixels[3 * p + 2] == 1.f && ref[3 * p + 2] != 1.f;
+      }
+      if (copy) {
+        EXPECT_EQ(x.data->color.pixels, ref);  // left as loaded
+      }
+    }
+    EXPECT_GT(painted, 100u);
+    EXPECT_EQ(render_view(c.state, in_place, b)->color.pixels,
+              render_view(c.state, beside, b)->color.pixels);
+  }
 }
 
 // A one-reference analytic scene seen from its own camera in point mode: each display pixel

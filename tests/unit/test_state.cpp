@@ -1,4 +1,4 @@
-// The edit state: mask run-length coding, deterministic bytes, size, refusals, and what a
+// The edit state: mask and paint coding, deterministic bytes, size, refusals, and what a
 // state draws (sublayers with equal transforms render as one mesh; what is off is not read).
 #include <gtest/gtest.h>
 
@@ -9,6 +9,7 @@
 #include "render/scene_render.hpp"
 #include "state/check.hpp"
 #include "state/mask.hpp"
+#include "state/paint.hpp"
 #include "state/state.hpp"
 #include "support/analytic.hpp"
 #include "support/scratch.hpp"
@@ -68,6 +69,39 @@ TEST(Mask, RefusesCorruptData) {
   EXPECT_NE(decode_mask("rle:gQACAQ", 2, 2).error().message.find("shortest form"),
             std::string::npos);
   EXPECT_TRUE(decode_mask("rle:AQIB", 2, 2));  // runs 1, 2, 1
+}
+
+// Paint's text form round-trips; the packed decoding holds the painted pixels' colors alone,
+// in row-major order; both refuse a wrong color count and a color that is not finite.
+TEST(Paint, RoundTripsAndPacksThePaintedColorsInRowOrder) {
+  const int w = 7, h = 5;
+  Paint p = no_paint(w, h);
+  std::vector<glm::vec3> in_order;
+  for (int k = 0; k < w * h; ++k) {
+    if (k % 3 != 1) continue;
+    p.painted[k] = 1;
+    p.color[k] = glm::vec3(0.1f * k, -2.5f, 1e-7f * k);
+    in_order.push_back(p.color[k]);
+  }
+  const std::string text = encode_paint(p);
+  auto full = decode_paint(text, w, h);
+  ASSERT_TRUE(full) << full.error().message;
+  EXPECT_EQ(full->painted, p.painted);
+  EXPECT_EQ(full->color, p.color);
+  auto packed = decode_packed_paint(text, w, h);
+  ASSERT_TRUE(packed) << packed.error().message;
+  EXPECT_EQ(packed->painted, p.painted);
+  EXPECT_EQ(packed->colors, in_order);
+  const std::string mask = text.substr(0, text.find(';'));
+  Paint one = no_paint(w, h);
+  one.painted[0] = 1;
+  const std::string one_color = encode_paint(one);
+  const std::string wrong_count = mask + one_color.substr(one_color.find(';'));
+  EXPECT_NE(decode_packed_paint(wrong_count, w, h).error().message.find("colors for 12 painted"),
+            std::string::npos);
+  one.color[0].g = std::nanf("");
+  EXPECT_NE(decode_paint(encode_paint(one), w, h).error().message.find("not finite"),
+            std::string::npos);
 }
 
 class StateTest : public ::testing::Test {
