@@ -37,9 +37,10 @@ Result<DepthProxy> proxy_of(const ComponentInfo& info, std::optional<ComponentDa
 }
 
 // load_components, where `fetched[k]`, when set, is component k's depth already loaded (by
-// proxy_of): only its color is read.
+// proxy_of): only its color is read. Without `keep_depth`, no ComponentData keeps its depth.
 std::vector<Result<ComponentData>> load_with(std::span<const ComponentInfo* const> infos,
-                                             std::vector<std::optional<ComponentData>> fetched) {
+                                             std::vector<std::optional<ComponentData>> fetched,
+                                             bool keep_depth) {
   std::vector<const ComponentInfo*> rest;
   std::vector<std::size_t> rest_at, color_at;
   for (std::size_t k = 0; k < infos.size(); ++k) {
@@ -47,7 +48,7 @@ std::vector<Result<ComponentData>> load_with(std::span<const ComponentInfo* cons
     if (!fetched[k]) rest.push_back(infos[k]);
   }
   std::vector<Result<ComponentData>> out(infos.size(), fail(""));
-  std::vector<Result<ComponentData>> loaded = load_components(rest);
+  std::vector<Result<ComponentData>> loaded = load_components(rest, 0, keep_depth);
   for (std::size_t r = 0; r < rest_at.size(); ++r) out[rest_at[r]] = std::move(loaded[r]);
   for_each_task(color_at.size(), 0, [&](std::size_t t) {
     const std::size_t k = color_at[t];
@@ -61,6 +62,7 @@ std::vector<Result<ComponentData>> load_with(std::span<const ComponentInfo* cons
                     std::to_string(d.depth.width) + "x" + std::to_string(d.depth.height) + ")");
     } else {
       d.color = std::move(*color);
+      if (!keep_depth) d.depth = Image();
       out[k] = std::move(d);
     }
   });
@@ -164,7 +166,7 @@ Status check_component_names(const State& state, const std::vector<std::string>&
 
 Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled,
-                                const DrawSelection* select, PaintedColors painted) {
+                                const DrawSelection* select, const DrawListNeeds& needs) {
   IBR_CHECK(check_component_names(state, disabled));
   std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
   off.insert(disabled.begin(), disabled.end());
@@ -228,7 +230,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
   std::vector<std::optional<ComponentData>> kept(to_load.size());
   for (std::size_t k = 0; k < kept.size(); ++k) kept[k] = std::move(fetched[load_index[k]]);
   fetched.clear();  // what the selection read and did not choose
-  std::vector<Result<ComponentData>> data = load_with(to_load, std::move(kept));
+  std::vector<Result<ComponentData>> data = load_with(to_load, std::move(kept), needs.depth);
   list.data.reserve(data.size());  // items point into data, masks and colors: no reallocation
   for (std::size_t k = 0; k < data.size(); ++k) {
     if (!data[k]) return fail_with(state.components[load_index[k]].name, data[k].error());
@@ -289,8 +291,8 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
   const auto data_of = [&](std::size_t k) {
     return std::size_t(list.items[k].data - list.data.data());
   };
-  std::vector<std::uint8_t> in_place(list.data.size(), painted == PaintedColors::kInPlace);
-  if (painted == PaintedColors::kInPlace && !paintings.empty()) {
+  std::vector<std::uint8_t> in_place(list.data.size(), !needs.reference_colors);
+  if (!needs.reference_colors && !paintings.empty()) {
     std::vector<Mask> drawers(list.data.size());  // per pixel: how many items draw it (to 2)
     for (const Painting& pt : paintings) {
       const std::size_t d = data_of(pt.item);

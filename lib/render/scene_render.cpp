@@ -25,7 +25,7 @@ Result<SceneRender> render_scene(std::span<const Scene> scenes, const State& sta
   if (settings.mode != RenderMode::kPoint)
     gl_loader = std::thread([] { (void)gl::load_backend(); });
   const DrawSelection select{display, references};
-  auto listed = load_draw_list(scenes, state, disabled, &select, PaintedColors::kInPlace);
+  auto listed = load_draw_list(scenes, state, disabled, &select, kDrawOnly);
   if (gl_loader.joinable()) gl_loader.join();
   IBR_TRY(list, std::move(listed));
   out.stats.pixels_warped = list.pixels_warped;

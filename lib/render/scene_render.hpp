@@ -75,20 +75,27 @@ Status check_component_names(const State& state, const std::vector<std::string>&
 // forms are for states without imports. Items' `component` is the state component index.
 // Unknown names in `disabled` are check_component_names' error.
 // With `select`, only the components it chooses (null: every drawn one).
-// `painted`: where painted items' colors go. kBeside keeps every ComponentData::color the
-// reference's own (relighting reads it) and paints copies in DrawList::colors; kInPlace paints
-// a component's own color when one item alone draws it, so no copy of the image is made (what
-// a render does: it draws the painted colors only).
-enum class PaintedColors { kBeside, kInPlace };
+// `needs`: what the caller reads beyond what drawing does (the defaults keep everything).
+struct DrawListNeeds {
+  // Every ComponentData::color the reference's own (relighting reads it), painted items'
+  // colors in DrawList::colors. Without it a component's own color takes the paint when one
+  // item alone draws each painted pixel, and no copy of the image is made.
+  bool reference_colors = true;
+  // ComponentData::depth (exporting a dataset writes it). Without it the depth is read, turned
+  // into disparity in its own buffer, and left empty.
+  bool depth = true;
+};
+// What a render needs: the colors it draws and the disparity.
+inline constexpr DrawListNeeds kDrawOnly{false, false};
 Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled = {},
                                 const DrawSelection* select = nullptr,
-                                PaintedColors painted = PaintedColors::kBeside);
+                                const DrawListNeeds& needs = {});
 inline Result<DrawList> load_draw_list(const Scene& scene, const State& state,
                                        const std::vector<std::string>& disabled = {},
                                        const DrawSelection* select = nullptr,
-                                       PaintedColors painted = PaintedColors::kBeside) {
-  return load_draw_list(std::span<const Scene>(&scene, 1), state, disabled, select, painted);
+                                       const DrawListNeeds& needs = {}) {
+  return load_draw_list(std::span<const Scene>(&scene, 1), state, disabled, select, needs);
 }
 
 // Renders the draw list of `state` (unknown names in `disabled` are an error) with the

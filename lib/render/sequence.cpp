@@ -101,7 +101,7 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
                                  !plan.empty()      ? &names
                                  : displays.empty() ? nullptr
                                                     : &selection,
-                                 PaintedColors::kInPlace));
+                                 kDrawOnly));
     stats.ms_load += ms_since(t0);
     stats.pixels_warped += list.pixels_warped;
     stats.components_loaded += list.data.size();

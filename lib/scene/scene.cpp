@@ -287,7 +287,7 @@ Result<Image> read_depth_file(const fs::path& path, const std::string& channel) 
 namespace detail {
 
 Result<ComponentData> finish_component(const ComponentInfo& info, Image color, Image depth,
-                                       bool whole) {
+                                       bool whole, bool keep_depth) {
   ComponentData d;
   const bool no_color = color.pixels.empty() && color.width == 0;
   if (depth.width != info.camera.width || depth.height != info.camera.height ||
@@ -296,15 +296,24 @@ Result<ComponentData> finish_component(const ComponentInfo& info, Image color, I
                 std::to_string(color.height) + " vs " + std::to_string(depth.width) + "x" +
                 std::to_string(depth.height) + ")");
   }
-  d.disparity =
-      disparity_map(info.camera, depth, info.depth_kind, info.depth_scale, info.depth_max);
+  // disparity_map's values, into their own image or over the depth they are computed from.
+  if (keep_depth) d.disparity = Image(depth.width, depth.height, 1);
+  float* disparity = keep_depth ? d.disparity.pixels.data() : depth.pixels.data();
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
-  for (std::size_t k = 0; k < depth.pixels.size(); ++k) {
-    depth.pixels[k] = static_cast<float>(depth.pixels[k] * info.depth_scale);
-    if (d.disparity.pixels[k] > 0) {
-      ++d.valid_pixels;
-      lo = std::min(lo, double(depth.pixels[k]));
-      hi = std::max(hi, double(depth.pixels[k]));
+  for (int j = 0; j < depth.height; ++j) {
+    for (int i = 0; i < depth.width; ++i) {
+      const std::size_t k = std::size_t(j) * depth.width + i;
+      const double stored = depth.pixels[k];
+      const float scaled = static_cast<float>(stored * info.depth_scale);
+      const float disp = stored_disparity(info.camera, i, j, stored, info.depth_kind,
+                                          info.depth_scale, info.depth_max);
+      if (disp > 0) {
+        ++d.valid_pixels;
+        lo = std::min(lo, double(scaled));
+        hi = std::max(hi, double(scaled));
+      }
+      if (keep_depth) depth.pixels[k] = scaled;
+      disparity[k] = disp;
     }
   }
   if (whole && d.valid_pixels == 0) {
@@ -313,7 +322,11 @@ Result<ComponentData> finish_component(const ComponentInfo& info, Image color, I
   }
   if (d.valid_pixels > 0) d.depth_min = lo, d.depth_max = hi;
   d.color = std::move(color);
-  d.depth = std::move(depth);
+  if (keep_depth) {
+    d.depth = std::move(depth);
+  } else {
+    d.disparity = std::move(depth);
+  }
   return d;
 }
 
@@ -332,7 +345,7 @@ Result<ComponentData> load_component(const ComponentInfo& info) {
 }
 
 std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo* const> infos,
-                                                   int threads) {
+                                                   int threads, bool keep_depth) {
   // Task 2k decodes component k's color, 2k + 1 its depth (a packed component: task 2k reads
   // both, its tiles in OpenEXR's pool); then each component is finished.
   const std::size_t n = infos.size();
@@ -365,7 +378,7 @@ std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo
       out[k] = std::unexpected(files[2 * k + 1].error());
     } else {
       out[k] = detail::finish_component(info, std::move(*files[2 * k]),
-                                        std::move(*files[2 * k + 1]), true);
+                                        std::move(*files[2 * k + 1]), true, keep_depth);
     }
   });
   return out;

@@ -83,8 +83,9 @@ Result<ComponentData> load_component(const ComponentInfo& info);
 // load_component for several components at once: their color and depth files are decoded in
 // parallel on up to `threads` threads (0: the hardware's), since decoding dominates a load.
 // Entry k is what load_component(*infos[k]) returns; the same data whatever the thread count.
+// Without `keep_depth`, ComponentData::depth is left empty (its disparity is computed over it).
 std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo* const> infos,
-                                                   int threads = 0);
+                                                   int threads = 0, bool keep_depth = true);
 
 // Reads a depth file: any image OpenImageIO reads (channel by name or the first), or a COLMAP
 // dense depth map (*.bin: "W&H&C&" header then float32 rows). Raw stored values. Without a

@@ -12,9 +12,10 @@ namespace ibr::detail {
 
 // A component from its decoded pixels (raw stored depth): sizes checked, depth scaled,
 // disparity computed. `color` may be empty (0 x 0: not loaded). With `whole`, a depth with no
-// valid pixel is refused.
+// valid pixel is refused. Without `keep_depth`, the disparity is written over the depth (one
+// image fewer) and ComponentData::depth is left empty; the rest is the same.
 Result<ComponentData> finish_component(const ComponentInfo& info, Image color, Image depth,
-                                       bool whole);
+                                       bool whole, bool keep_depth = true);
 
 // The size of a packed file's "image" part, from its headers alone, after checking its layout
 // (the three parts, their tiling, channels and sizes).

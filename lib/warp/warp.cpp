@@ -14,15 +14,19 @@ double disparity_of(const Camera& cam, double x, double y, double depth, DepthKi
   return glm::length(cam.ray(x, y)) / depth;
 }
 
+float stored_disparity(const Camera& cam, int i, int j, double stored, DepthKind kind,
+                       double depth_scale, double depth_max) {
+  if (depth_max > 0 && stored >= depth_max) return 0.f;
+  return static_cast<float>(
+      disparity_of(cam, pixel_center(i), pixel_center(j), stored * depth_scale, kind));
+}
+
 Image disparity_map(const Camera& cam, const Image& depth, DepthKind kind, double depth_scale,
                     double depth_max) {
   Image out(depth.width, depth.height, 1);
   for (int j = 0; j < depth.height; ++j) {
     for (int i = 0; i < depth.width; ++i) {
-      double stored = depth.at(i, j, 0);
-      if (depth_max > 0 && stored >= depth_max) continue;
-      out.at(i, j) = static_cast<float>(
-          disparity_of(cam, pixel_center(i), pixel_center(j), stored * depth_scale, kind));
+      out.at(i, j) = stored_disparity(cam, i, j, depth.at(i, j, 0), kind, depth_scale, depth_max);
     }
   }
   return out;

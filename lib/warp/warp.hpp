@@ -29,8 +29,12 @@ enum class DepthKind { kRange, kZ };
 // a positive finite number.
 double disparity_of(const Camera& cam, double x, double y, double depth, DepthKind kind);
 
-// Per-pixel disparity map (1 channel, float) of a depth image; stored values are multiplied
-// by depth_scale first; values >= depth_max (when > 0) and invalid values give 0 (no data).
+// The disparity of pixel (i, j) (its center) with stored depth `stored`: multiplied by
+// depth_scale first; values >= depth_max (when > 0) and invalid values give 0 (no data).
+float stored_disparity(const Camera& cam, int i, int j, double stored, DepthKind kind,
+                       double depth_scale, double depth_max);
+
+// Per-pixel disparity map (1 channel, float) of a depth image: stored_disparity of each pixel.
 Image disparity_map(const Camera& cam, const Image& depth, DepthKind kind, double depth_scale,
                     double depth_max = 0.0);
 

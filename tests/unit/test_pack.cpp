@@ -118,6 +118,21 @@ TEST_F(PackTest, PackedLoadsBitIdenticalToItsSource) {
     ASSERT_TRUE(all[k]);
     expect_same(*all[k], *load_component(a.components[k]));
   }
+  // Without the depth (what a render loads), packed or not: the same disparity, colors and
+  // statistics, the depth left empty.
+  std::vector<const ComponentInfo*> sources;
+  for (const ComponentInfo& c : a.components) sources.push_back(&c);
+  for (const auto& set : {infos, sources}) {
+    auto bare = load_components(set, 2, false);
+    for (std::size_t k = 0; k < bare.size(); ++k) {
+      ASSERT_TRUE(bare[k]) << bare[k].error().message;
+      EXPECT_TRUE(bare[k]->depth.pixels.empty());
+      ComponentData full = *load_component(*set[k]);
+      EXPECT_FALSE(full.depth.pixels.empty());
+      full.depth = Image();
+      expect_same(*bare[k], full);
+    }
+  }
 }
 
 TEST_F(PackTest, PackingIsDeterministicAndKeepsTheSource) {

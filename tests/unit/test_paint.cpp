@@ -156,7 +156,7 @@ TEST_F(PaintTest, PaintTravelsThroughCutPasteAndImport) {
   EXPECT_EQ(draw(base, b).color.pixels, painted.color.pixels);
 }
 
-// What a render loads (PaintedColors::kInPlace) draws what painted copies (kBeside) draw. A
+// What a render loads (kDrawOnly: paint in place) draws what painted copies draw. A
 // painted spout cut, pasted and moved: each of its pixels is drawn by one item, so the
 // reference's own colors take the paint and no copy is made. A copy of it pasted, moved and
 // unpainted beside the painted original: its pixels are drawn by two items, painted in one,
@@ -177,9 +177,8 @@ TEST_F(PaintTest, PaintInPlaceDrawsWhatPaintedCopiesDraw) {
     Sublayer& pasted = c.state.layers.back().sublayers[0];
     pasted.world_from_object = glm::translate(glm::dmat4(1.0), glm::dvec3(0.05, 0, 0));
     if (copy) pasted.paint.clear();
-    const DrawList beside = *load_draw_list(c.scenes, c.state, {}, nullptr, PaintedColors::kBeside);
-    const DrawList in_place =
-        *load_draw_list(c.scenes, c.state, {}, nullptr, PaintedColors::kInPlace);
+    const DrawList beside = *load_draw_list(c.scenes, c.state);
+    const DrawList in_place = *load_draw_list(c.scenes, c.state, {}, nullptr, kDrawOnly);
     EXPECT_FALSE(beside.colors.empty());
     EXPECT_EQ(in_place.colors.empty(), !copy);
     ASSERT_EQ(in_place.items.size(), beside.items.size());
