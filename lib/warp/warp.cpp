@@ -14,13 +14,6 @@ double disparity_of(const Camera& cam, double x, double y, double depth, DepthKi
   return glm::length(cam.ray(x, y)) / depth;
 }
 
-float stored_disparity(const Camera& cam, int i, int j, double stored, DepthKind kind,
-                       double depth_scale, double depth_max) {
-  if (depth_max > 0 && stored >= depth_max) return 0.f;
-  return static_cast<float>(
-      disparity_of(cam, pixel_center(i), pixel_center(j), stored * depth_scale, kind));
-}
-
 Image disparity_map(const Camera& cam, const Image& depth, DepthKind kind, double depth_scale,
                     double depth_max) {
   Image out(depth.width, depth.height, 1);

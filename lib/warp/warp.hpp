@@ -31,8 +31,12 @@ double disparity_of(const Camera& cam, double x, double y, double depth, DepthKi
 
 // The disparity of pixel (i, j) (its center) with stored depth `stored`: multiplied by
 // depth_scale first; values >= depth_max (when > 0) and invalid values give 0 (no data).
-float stored_disparity(const Camera& cam, int i, int j, double stored, DepthKind kind,
-                       double depth_scale, double depth_max);
+inline float stored_disparity(const Camera& cam, int i, int j, double stored, DepthKind kind,
+                              double depth_scale, double depth_max) {
+  if (depth_max > 0 && stored >= depth_max) return 0.f;
+  return static_cast<float>(
+      disparity_of(cam, pixel_center(i), pixel_center(j), stored * depth_scale, kind));
+}
 
 // Per-pixel disparity map (1 channel, float) of a depth image: stored_disparity of each pixel.
 Image disparity_map(const Camera& cam, const Image& depth, DepthKind kind, double depth_scale,
