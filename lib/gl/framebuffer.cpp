@@ -108,11 +108,16 @@ Image Framebuffer::read_color() const {
   return img;
 }
 
-Image Framebuffer::read_depth() const {
+Image Framebuffer::read_depth_values() const {
   Image img(width_, height_, 1);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, img.pixels.data());
+  return img;
+}
+
+Image Framebuffer::read_depth() const {
+  Image img = read_depth_values();
   for (float& d : img.pixels) d = d > 0 ? kNearZ / d : 0.f;
   return img;
 }

@@ -38,6 +38,8 @@ class Framebuffer {
   void bind_and_clear();
   Image read_color() const;  // 4 channels, top-down
   Image read_depth() const;  // 1 channel: display z (kNearZ / depth), 0 = hole
+  // 1 channel: the stored depth itself (kNearZ / z, 0 = hole), which the depth test compares.
+  Image read_depth_values() const;
   // 4 values per pixel (component, source, layer, object), top-down; the framebuffer must be
   // created with_ids.
   std::vector<std::uint32_t> read_ids() const;

@@ -241,11 +241,16 @@ void splat_lone_points(const std::vector<DrawItem>& items, const std::vector<Par
 // an item or part: all.
 using Survivors = std::vector<std::array<const std::vector<std::uint32_t>*, 2>>;
 
+// Draws `parts` of every item into one target. In the z-buffer modes part by part (every
+// item's parts[0], then every item's parts[1]: triangles, then seams), which is the order
+// render_gl_split's merge reproduces; the weighted blend item by item. With `merge_draws`
+// (one context's half of render_gl_split), out.z holds the stored depth values (kNearZ / z)
+// and the lone points are not splatted: the draws go to merge_draws, for after the merge.
 Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
                                const std::vector<const ItemTopology*>& topologies,
                                const Survivors& survivors, std::initializer_list<int> parts,
-                               const Camera& display, const RenderSettings& s, bool need_z,
-                               gl_cache::Lane& lane) {
+                               const Camera& display, const RenderSettings& s,
+                               std::vector<PartDraw>* merge_draws, gl_cache::Lane& lane) {
   RenderResult out;
   RenderStats& stats = out.stats;
   const bool weighted = s.blend == BlendMode::kWeighted;
@@ -274,25 +279,37 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
   // blend sums them with the triangles in GL.
   const bool cpu_points = !weighted;
   if (s.keep_meshes) out.meshes.resize(items.size());
-  for (std::size_t k = 0; k < items.size(); ++k) {
+  std::vector<GLint> base(items.size(), 0);  // each item's triangles in its earlier parts
+  auto add = [&](std::size_t k, int p) {
     const DrawItem& item = items[k];
     const glm::dmat4 A = warp_matrix(item.info->camera, item.world_from_object, display);
-    GLint base = 0;
+    const ItemTopology::Part& part = topologies[k]->parts[p];
+    gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity);
+    draws.push_back(fill(b, item, k, part, survivors.empty() ? nullptr : survivors[k][p], A,
+                         display, s, threads, cpu_points, stats,
+                         s.keep_meshes ? &out.meshes[k] : nullptr));
+    draws.back().triangle_base = base[k];
+    base[k] += draws.back().triangle_indices / 3;
+  };
+  // The draws in groups [begin, end), each its triangles, then its seams.
+  std::vector<std::pair<std::size_t, std::size_t>> groups;
+  if (weighted) {
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      for (int p : parts) add(k, p);
+    }
+    groups.push_back({0, draws.size()});
+  } else {
     for (int p : parts) {
-      const ItemTopology::Part& part = topologies[k]->parts[p];
-      gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity);
-      draws.push_back(fill(b, item, k, part, survivors.empty() ? nullptr : survivors[k][p], A,
-                           display, s, threads, cpu_points, stats,
-                           s.keep_meshes ? &out.meshes[k] : nullptr));
-      draws.back().triangle_base = base;
-      base += draws.back().triangle_indices / 3;
+      const std::size_t begin = draws.size();
+      for (std::size_t k = 0; k < items.size(); ++k) add(k, p);
+      groups.push_back({begin, draws.size()});
     }
   }
   stats.ms_mesh = ms_since(t0);
 
   const glm::mat3 display_P(display.P);
-  // Each part's triangles and points (`seams` false) or its seams (true) with program p.
-  auto draw_parts = [&](const gl::Program& p, bool seams) {
+  // The group's triangles and points (`seams` false) or its seams (true) with program p.
+  auto draw_parts = [&](const gl::Program& p, bool seams, std::pair<std::size_t, std::size_t> g) {
     glUseProgram(p.id());
     glUniform2f(p.uniform("display_size"), float(display.width), float(display.height));
     glUniform1i(p.uniform("shade"), s.shade_components ? 1 : 0);
@@ -301,7 +318,8 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     glUniform1i(p.uniform("colors"), 1);
     glUniform1i(p.uniform("seams"), 3);
     glUniformMatrix3fv(p.uniform("display_P"), 1, GL_FALSE, &display_P[0][0]);
-    for (const PartDraw& d : draws) {
+    for (std::size_t n = g.first; n < g.second; ++n) {
+      const PartDraw& d = draws[n];
       const GLsizei others = d.triangle_indices / 3 - d.seams;  // the part's other triangles
       if (seams && d.seams == 0) continue;
       const gl_cache::PartBuffers& b = *d.buffers;
@@ -336,16 +354,18 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
           reinterpret_cast<void*>(std::size_t(d.triangle_indices) * sizeof(std::uint32_t)));
     }
   };
-  // Every part's triangles and points with the program of these defines, then their seams, if
-  // a part draws any, with its SEAM variant (so line mode never builds it).
-  bool any_seams = false;
-  for (const PartDraw& d : draws) any_seams = any_seams || d.seams > 0;
+  // Group by group, its triangles and points with the program of these defines, then its
+  // seams, if it draws any, with the SEAM variant (so line mode never builds it).
   auto draw_all = [&](const std::string& variant) -> Status {
     IBR_TRY(p, lane.program(defines + variant));
-    draw_parts(*p, false);
-    if (!any_seams) return {};
-    IBR_TRY(seam_p, lane.program(defines + variant + "#define SEAM 1\n"));
-    draw_parts(*seam_p, true);
+    for (const auto& g : groups) {
+      bool any_seams = false;
+      for (std::size_t n = g.first; n < g.second; ++n) any_seams = any_seams || draws[n].seams > 0;
+      draw_parts(*p, false, g);
+      if (!any_seams) continue;
+      IBR_TRY(seam_p, lane.program(defines + variant + "#define SEAM 1\n"));
+      draw_parts(*seam_p, true, g);
+    }
     return {};
   };
 
@@ -383,15 +403,22 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
     t0 = Clock::now();
     out.color = fb.read_color();
   }
-  if (need_z || cpu_points || s.aovs.z || s.fill_holes || s.supersample > 1) {
-    out.z = fb.read_depth();  // for the Z AOV, or needed inside (merge, fill, downsample)
+  if (merge_draws) {
+    out.z = fb.read_depth_values();  // for the merge
+    stats.aov_readbacks += s.aovs.z;
+  } else if (cpu_points || s.aovs.z || s.fill_holes || s.supersample > 1) {
+    out.z = fb.read_depth();  // for the Z AOV, or needed inside (points, fill, downsample)
     stats.aov_readbacks += s.aovs.z;
   }
   if (s.aovs.ids()) {
     out.ids = fb.read_ids();
     ++stats.aov_readbacks;
   }
-  if (cpu_points) splat_lone_points(items, draws, s, out);
+  if (merge_draws) {
+    *merge_draws = std::move(draws);
+  } else if (cpu_points) {
+    splat_lone_points(items, draws, s, out);
+  }
   stats.ms_readback = ms_since(t0);
   glBindVertexArray(0);
   return out;
@@ -399,35 +426,35 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
 
 // Line and triangle modes with the z-buffer on two GL contexts on two threads (llvmpipe sets
 // triangles up on the submitting thread, so one context keeps one core busy): each draws the
-// top or the bottom half of every item's rows, then the two are merged per pixel by depth,
-// the second winning only where strictly nearer. The split does not depend on the machine,
-// so neither do the bytes. With a thread budget of one (core/parallel.hpp) both halves are
-// drawn on this thread's context, one after the other, each alone into the same target as
-// on its own context, so the bytes are the same.
+// top or the bottom half of every item's rows, then the two are merged per pixel by their
+// stored depths, the second winning only where strictly nearer (the depth test's GL_GREATER),
+// and then the lone points of both are splatted, the first's before the second's. That is
+// what one z-buffer holds after every item's first half and then every item's second half
+// (render_gl's order), so with a thread budget of one (core/parallel.hpp) both halves are
+// drawn that way into one target on this thread's context, and the bytes are the same. The
+// split does not depend on the machine, so neither do the bytes. (Triangle ids, ids[3], of
+// the second half are shifted past the first half's triangles of the item whose component the
+// pixel shows: the same as one target's when no two items draw one component.)
 Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
                                      const std::vector<const ItemTopology*>& topologies,
                                      const Survivors& survivors, const Camera& display,
                                      const RenderSettings& s, gl_cache::Lanes& lanes) {
+  if (hardware_threads() == 1)
+    return render_gl(items, topologies, survivors, {0, 1}, display, s, nullptr, lanes.first);
   Result<RenderResult> other = fail("second context did not run");
-  const bool one_thread = hardware_threads() == 1;
-  if (!one_thread) {
-    if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>();
-    lanes.second->start([&](gl_cache::Lane* lane, const Error* e) {
-      if (!lane) {
-        other = std::unexpected(*e);
-        return;
-      }
-      other = render_gl(items, topologies, survivors, {1}, display, s, true, *lane);
-      lane->drop_unused();
-    });
-  }
+  std::vector<PartDraw> first_draws, second_draws;
+  if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>();
+  lanes.second->start([&](gl_cache::Lane* lane, const Error* e) {
+    if (!lane) {
+      other = std::unexpected(*e);
+      return;
+    }
+    other = render_gl(items, topologies, survivors, {1}, display, s, &second_draws, *lane);
+    lane->drop_unused();
+  });
   Result<RenderResult> mine =
-      render_gl(items, topologies, survivors, {0}, display, s, true, lanes.first);
-  if (one_thread) {
-    if (mine) other = render_gl(items, topologies, survivors, {1}, display, s, true, lanes.first);
-  } else {
-    lanes.second->wait();
-  }
+      render_gl(items, topologies, survivors, {0}, display, s, &first_draws, lanes.first);
+  lanes.second->wait();
   if (!mine) return mine;
   if (!other) return other;
   RenderResult& a = *mine;
@@ -435,25 +462,33 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
   const std::size_t n = a.z.pixels.size();
   std::vector<std::uint8_t> from_second(a.ids.empty() ? 0 : n, 0);
   for (std::size_t p = 0; p < n; ++p) {
-    const float zb = b.z.pixels[p], za = a.z.pixels[p];
-    if (!(zb > 0 && (za == 0 || zb < za))) continue;
-    a.z.pixels[p] = zb;
+    const float db = b.z.pixels[p], da = a.z.pixels[p];
+    if (!(db > da)) continue;
+    a.z.pixels[p] = db;
     std::copy_n(&b.color.pixels[4 * p], 4, &a.color.pixels[4 * p]);
     if (!a.ids.empty()) std::copy_n(&b.ids[4 * p], 4, &a.ids[4 * p]), from_second[p] = 1;
   }
-  for (std::size_t k = 0; k < b.meshes.size() && k < a.meshes.size(); ++k) {
-    // One mesh per item: the second half's triangles after the first's. Triangle ids (ids[3])
-    // of second-half pixels index into the second half; shift them.
-    const std::uint32_t shift = std::uint32_t(a.meshes[k].triangles.size() / 3);
-    for (std::size_t p = 0; p < n && !a.ids.empty(); ++p) {
-      if (a.ids[4 * p] == items[k].component && from_second[p] && a.ids[4 * p + 3] != ~0u)
-        a.ids[4 * p + 3] += shift;
+  for (float& d : a.z.pixels) d = d > 0 ? gl::kNearZ / d : 0.f;  // as read_depth
+  if (!a.ids.empty()) {
+    std::vector<std::uint32_t> shift(items.size(), 0);  // each item's first-half triangles
+    for (const PartDraw& d : first_draws) shift[d.item] += std::uint32_t(d.triangle_indices / 3);
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      for (std::size_t p = 0; p < n && shift[k] > 0; ++p) {
+        if (a.ids[4 * p] == items[k].component && from_second[p] && a.ids[4 * p + 3] != ~0u)
+          a.ids[4 * p + 3] += shift[k];
+      }
     }
+  }
+  for (std::size_t k = 0; k < b.meshes.size() && k < a.meshes.size(); ++k) {
+    // One mesh per item: the second half's triangles after the first's.
     a.meshes[k].triangles.insert(a.meshes[k].triangles.end(), b.meshes[k].triangles.begin(),
                                  b.meshes[k].triangles.end());
     a.meshes[k].points.insert(a.meshes[k].points.end(), b.meshes[k].points.begin(),
                               b.meshes[k].points.end());
   }
+  first_draws.insert(first_draws.end(), std::make_move_iterator(second_draws.begin()),
+                     std::make_move_iterator(second_draws.end()));
+  splat_lone_points(items, first_draws, s, a);
   RenderStats& st = a.stats;
   const RenderStats& o = b.stats;
   st.points_drawn += o.points_drawn;
@@ -461,9 +496,9 @@ Result<RenderResult> render_gl_split(const std::vector<DrawItem>& items,
   st.triangles_culled += o.triangles_culled;
   st.triangles_pruned += o.triangles_pruned;
   st.seams_drawn += o.seams_drawn;
-  // Side by side the halves take the longer one's time; one after the other, both.
-  auto join = [one_thread](double& to, double t) { to = one_thread ? to + t : std::max(to, t); };
-  join(st.ms_mesh, o.ms_mesh), join(st.ms_raster, o.ms_raster), join(st.ms_readback, o.ms_readback);
+  // Side by side the halves take the longer one's time.
+  st.ms_mesh = std::max(st.ms_mesh, o.ms_mesh), st.ms_raster = std::max(st.ms_raster, o.ms_raster);
+  st.ms_readback = std::max(st.ms_readback, o.ms_readback);
   st.aov_readbacks += o.aov_readbacks;
   return mine;
 }
@@ -547,7 +582,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
       out = std::move(r);
     } else {
       IBR_TRY(r,
-              render_gl(items, topologies, survivors, {0, 1}, display, s, false, c.lanes->first));
+              render_gl(items, topologies, survivors, {0, 1}, display, s, nullptr, c.lanes->first));
       out = std::move(r);
     }
     c.lanes->first.drop_unused();

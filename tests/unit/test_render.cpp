@@ -177,6 +177,37 @@ TEST_F(RenderTest, AThreadBudgetOfOneGivesTheSameBytes) {
   }
 }
 
+// Exact depth ties: a component and its copy (another component number) drawn at the same
+// place, without pruning, tie at every pixel both cover. One target (a thread budget of one)
+// and two merged contexts resolve them alike, to the first item, for its triangles, seams and
+// lone points alike: the same colors, depths and ids, in line and triangle mode.
+TEST_F(RenderTest, ExactDepthTiesGoToTheFirstItemOnOneContextAndOnTwo) {
+  const Component c = analytic_component(testdata::view(0), 128, 96, DepthKind::kZ);
+  const std::vector<Component> cs = {c, c};
+  const Camera display = *camera_from_look_at(testdata::view(1), 150, 100);
+  for (RenderMode m : {RenderMode::kLine, RenderMode::kTriangle}) {
+    RenderSettings s;
+    s.mode = m;
+    s.prune = false;
+    s.aovs = {true, true, true, true};
+    set_thread_budget(1);
+    auto one = render(items_of(cs), display, s, context_.get());
+    set_thread_budget(0);
+    auto two = render(items_of(cs), display, s, context_.get());
+    ASSERT_TRUE(one && two);
+    EXPECT_EQ(one->color.pixels, two->color.pixels) << int(m);
+    EXPECT_EQ(one->z.pixels, two->z.pixels) << int(m);
+    EXPECT_EQ(one->ids, two->ids) << int(m);
+    std::size_t covered = 0, first = 0;
+    for (std::size_t p = 0; p < one->ids.size(); p += 4) {
+      covered += one->ids[p] != ~0u;
+      first += one->ids[p] == 0;
+    }
+    EXPECT_GT(covered, 5000u) << int(m);
+    EXPECT_EQ(first, covered) << int(m);
+  }
+}
+
 // A RenderCache (a path's frames) changes the work, not the bytes: displays of other sizes and
 // positions, and renders that draw only some of the items (its GL objects for the others are
 // dropped, then made again), give what renders without one give, in every mode and blend.
