@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <new>
 #include <vector>
@@ -308,11 +309,13 @@ inline unsigned quantize(float v, bool srgb, unsigned max) {
 // quantize being monotonic), so the code of v is the number of thresholds <= v — the same
 // byte as quantize gives, for every float (NaN gives 0, as lround's result cast did). The
 // code of the smallest float of v's bucket (its bit pattern's top 16 bits: 1/128 of an
-// octave, at most one code wide on this curve) starts a scan that takes at most two steps.
+// octave, at most one code wide on this curve) starts a scan that takes at most two steps,
+// taken without branches (threshold_[256] is infinite, so a step past 255 is never taken).
 class Srgb8Encoder {
  public:
   Srgb8Encoder() {
     threshold_[0] = 0.f;
+    threshold_[256] = std::numeric_limits<float>::infinity();
     for (unsigned k = 1; k < 256; ++k) {
       std::uint32_t lo = 0, hi = std::bit_cast<std::uint32_t>(1.f);  // f(lo) < k <= f(hi)
       while (hi - lo > 1) {
@@ -329,22 +332,47 @@ class Srgb8Encoder {
     }
   }
   unsigned operator()(float v) const {
-    if (!(v > 0.f)) return 0;  // also NaN
-    if (v >= threshold_[255]) return 255;
+    v = v > 0.f ? v : 0.f;                            // also NaN: 0
+    v = v < threshold_[255] ? v : threshold_[255];    // 255 and above: 255 (threshold < 1)
     unsigned k = bucket_[std::bit_cast<std::uint32_t>(v) >> 16];  // v < 1: in the table
-    while (threshold_[k + 1] <= v) ++k;  // k + 1 <= 255, as v < threshold_[255]
+    k += threshold_[k + 1] <= v;
+    k += threshold_[k + 1] <= v;
     return k;
   }
 
  private:
   static constexpr std::uint32_t kBuckets = (0x3F800000u >> 16) + 1;  // floats in [0, 1]
-  float threshold_[256];
+  float threshold_[257];
   std::uint8_t bucket_[kBuckets];
 };
 
 const Srgb8Encoder& srgb8() {
   static const Srgb8Encoder encoder;  // thread-safe initialization
   return encoder;
+}
+
+// encode_png's 8-bit pixels of an NC-channel image into `out` (rows packed): color by `enc`,
+// alpha (the last of 2 or 4) linear, color divided by alpha as there.
+template <int NC>
+void quantize8(const Image& image, const Srgb8Encoder& enc, unsigned char* out) {
+  constexpr int alpha = (NC == 2 || NC == 4) ? NC - 1 : -1;
+  const float* v = image.pixels.data();
+  const std::size_t n = std::size_t(image.width) * image.height;
+  for (std::size_t p = 0; p < n; ++p, v += NC, out += NC) {
+    if constexpr (alpha < 0) {
+      for (int c = 0; c < NC; ++c) out[c] = static_cast<unsigned char>(enc(v[c]));
+    } else {
+      // Alpha is mostly exactly 0 or 1: no rounding call for those.
+      const float av = v[alpha];
+      const unsigned a = av == 1.f ? 255u : av == 0.f ? 0u : quantize(av, false, 255);
+      for (int c = 0; c < alpha; ++c) {
+        unsigned k = enc(v[c]);
+        if (a != 0 && a != 255) k = std::min(255u, k * 255 / a);  // OpenImageIO 2.4's
+        out[c] = static_cast<unsigned char>(k);
+      }
+      out[alpha] = static_cast<unsigned char>(a);
+    }
+  }
 }
 
 }  // namespace
@@ -367,17 +395,26 @@ Result<std::string> encode_png(const Image& image, int bits, int zlib_level, int
     const std::size_t rowbytes = w * nc * (bits / 8);
     std::vector<unsigned char> buf(rowbytes * h);
     std::vector<png_bytep> rows(h);
+    for (std::size_t y = 0; y < h; ++y) rows[y] = buf.data() + y * rowbytes;
+    if (bits == 8) {
+      const Srgb8Encoder& enc = srgb8();
+      switch (nc) {
+        case 1: quantize8<1>(image, enc, buf.data()); break;
+        case 2: quantize8<2>(image, enc, buf.data()); break;
+        case 3: quantize8<3>(image, enc, buf.data()); break;
+        default: quantize8<4>(image, enc, buf.data()); break;
+      }
+    }
     unsigned px[4];
-    const Srgb8Encoder& enc = srgb8();
-    for (std::size_t y = 0; y < h; ++y) {
-      unsigned char* row = rows[y] = buf.data() + y * rowbytes;
+    for (std::size_t y = 0; y < h && bits == 16; ++y) {  // 16 bits: big-endian values
+      unsigned char* row = rows[y];
       for (std::size_t x = 0; x < w; ++x) {
         const float* v = image.pixels.data() + (y * w + x) * nc;
         for (int c = 0; c < nc; ++c) {
           if (c == alpha) {  // alpha is mostly exactly 0 or 1: no rounding call for those
             px[c] = v[c] == 1.f ? max : v[c] == 0.f ? 0 : quantize(v[c], false, max);
           } else {
-            px[c] = bits == 8 ? enc(v[c]) : quantize(v[c], !data16, max);
+            px[c] = quantize(v[c], !data16, max);
           }
         }
         if (alpha >= 0 && px[alpha] != 0 && px[alpha] != max) {
@@ -386,12 +423,8 @@ Result<std::string> encode_png(const Image& image, int bits, int zlib_level, int
           for (int c = 0; c < alpha; ++c) px[c] = std::min(max, px[c] * max / px[alpha]);
         }
         for (int c = 0; c < nc; ++c) {
-          if (bits == 16) {
-            *row++ = static_cast<unsigned char>(px[c] >> 8);  // PNG is big-endian
-            *row++ = static_cast<unsigned char>(px[c] & 0xff);
-          } else {
-            *row++ = static_cast<unsigned char>(px[c]);
-          }
+          *row++ = static_cast<unsigned char>(px[c] >> 8);
+          *row++ = static_cast<unsigned char>(px[c] & 0xff);
         }
       }
     }

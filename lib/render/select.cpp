@@ -113,12 +113,19 @@ Footprint warp_proxy(const Camera& display, const Grid& g, const SelectCandidate
   f.z.assign(g.cells(), kNone);
   f.quality.assign(g.cells(), 0.f);
   std::vector<std::uint16_t> count(g.cells(), 0);
-  std::vector<float> angle(g.cells(), 0.f);
+  // The nearest point of each cell (its display position and z) and its placement: the angle
+  // there is computed once per cell, at the end, from the same values.
+  struct Nearest {
+    double x, y, z;
+    std::size_t placement;
+  };
+  std::vector<Nearest> nearest(g.cells());
+  std::vector<glm::dvec3> eyes;
   const int bw = proxy.coarse.width, bh = proxy.coarse.height;
   for (const SelectCandidate::Placement& pl : cand.placements) {
     const std::vector<std::uint8_t>& on = pl.blocks;
     const glm::dmat4 A = warp_matrix(*cand.camera, pl.world_from_object, display);
-    const glm::dvec3 eye = glm::dvec3(pl.world_from_object * glm::dvec4(cand.camera->eyep, 1.0));
+    eyes.push_back(glm::dvec3(pl.world_from_object * glm::dvec4(cand.camera->eyep, 1.0)));
     for (int bj = 0; bj < bh; ++bj) {
       for (int bi = 0; bi < bw; ++bi) {
         const std::size_t b = std::size_t(bj) * bw + bi;
@@ -135,14 +142,16 @@ Footprint warp_proxy(const Camera& display, const Grid& g, const SelectCandidate
         ++count[c];
         if (p.z >= f.z[c]) continue;
         f.z[c] = float(p.z);
-        const glm::dvec3 point = display.eyep + display.ray(p.x, p.y) * p.z;
-        angle[c] = float(angle_deg(point - display.eyep, point - eye));
+        nearest[c] = {p.x, p.y, p.z, eyes.size() - 1};
       }
     }
   }
   for (std::size_t c = 0; c < g.cells(); ++c) {
     if (!count[c]) continue;
-    const double a = 1.0 / (1.0 + std::pow(angle[c] / 20.0, 2.0));
+    const Nearest& n = nearest[c];
+    const glm::dvec3 point = display.eyep + display.ray(n.x, n.y) * n.z;
+    const float angle = float(angle_deg(point - display.eyep, point - eyes[n.placement]));
+    const double a = 1.0 / (1.0 + std::pow(angle / 20.0, 2.0));
     const double r =
         std::min(1.0, count[c] * double(kProxyBlock * kProxyBlock) / (g.cell * g.cell));
     f.quality[c] = float(a * r);

@@ -437,6 +437,40 @@ TEST(ImageCodecs, Png8SrgbEncodingIsExact) {
   }
 }
 
+// 8-bit color with alpha, 2 and 4 channels: alpha stored linearly, color sRGB-encoded and then
+// divided by the stored alpha as OpenImageIO 2.4 writes it (c * 255 / a, integer, clamped;
+// alpha 0 and 255 leave it), out-of-range and infinite values clamped; read back raw, color is
+// multiplied by alpha again (c * a / 255, integer: read_png).
+TEST(ImageCodecs, Png8StoresColorOverAlphaAsOpenImageIO) {
+  const float values[] = {0.f, 0.003f, 0.2f, 0.5f, 0.9f, 1.f, 1.5f, -0.2f, INFINITY};
+  const float alphas[] = {0.f, 1.f / 255, 0.1f, 0.5f, 0.73f, 0.999f, 1.f, 2.f, -1.f};
+  for (int c : {2, 4}) {
+    Image img(9, 9, c);
+    for (int j = 0; j < 9; ++j) {
+      for (int i = 0; i < 9; ++i) {
+        for (int k = 0; k + 1 < c; ++k) img.at(i, j, k) = values[(i + 2 * k) % 9];
+        img.at(i, j, c - 1) = alphas[j];
+      }
+    }
+    ASSERT_TRUE(write_image(scratch("ca.png"), img));
+    auto raw = read_image_raw(scratch("ca.png"));
+    ASSERT_TRUE(raw);
+    for (int j = 0; j < 9; ++j) {
+      for (int i = 0; i < 9; ++i) {
+        const long a = std::lround(std::clamp(alphas[j], 0.f, 1.f) * 255.f);
+        const std::size_t p = (std::size_t(j) * 9 + i) * c;
+        EXPECT_EQ(raw->pixels[p + c - 1], float(a)) << c << " " << i << "," << j;
+        for (int k = 0; k + 1 < c; ++k) {
+          long v = std::lround(linear_to_srgb(img.at(i, j, k)) * 255.f);
+          if (a != 0 && a != 255) v = std::min(255L, v * 255 / a);
+          v = v * a / 255;
+          EXPECT_EQ(raw->pixels[p + k], float(v)) << c << " " << i << "," << j << " " << k;
+        }
+      }
+    }
+  }
+}
+
 TEST(ImageCodecs, Png16StoresOneChannelLinearlyAndColorAsSrgb) {
   Image depth(5, 2, 1);
   for (std::size_t k = 0; k < depth.pixels.size(); ++k)
