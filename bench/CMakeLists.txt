@@ -13,5 +13,7 @@ add_executable(bench-normals EXCLUDE_FROM_ALL bench_normals.cpp)
 target_link_libraries(bench-normals PRIVATE ibr_render)
 add_executable(bench-pack EXCLUDE_FROM_ALL bench_pack.cpp)
 target_link_libraries(bench-pack PRIVATE ibr_scene)
+add_executable(bench-png EXCLUDE_FROM_ALL bench_png.cpp)
+target_link_libraries(bench-png PRIVATE ibr_core)
 add_custom_target(ibr-benchmarks DEPENDS bench-warp bench-render bench-accuracy bench-skins
-                                         bench-normals bench-pack)
+                                         bench-normals bench-pack bench-png)
