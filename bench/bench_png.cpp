@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
     }
     bytes = png->size(), bytes0 = raw->size();
   }
-  std::printf("{\"width\":%d,\"height\":%d,\"channels\":%d,\"ms\":%.3f,\"bytes\":%zu,"
-              "\"ms_level0\":%.3f,\"bytes_level0\":%zu}\n",
-              image->width, image->height, image->channels, median(ms), bytes, median(ms0),
-              bytes0);
+  std::printf(
+      "{\"width\":%d,\"height\":%d,\"channels\":%d,\"ms\":%.3f,\"bytes\":%zu,"
+      "\"ms_level0\":%.3f,\"bytes_level0\":%zu}\n",
+      image->width, image->height, image->channels, median(ms), bytes, median(ms0), bytes0);
 }

@@ -332,8 +332,8 @@ class Srgb8Encoder {
     }
   }
   unsigned operator()(float v) const {
-    v = v > 0.f ? v : 0.f;                            // also NaN: 0
-    v = v < threshold_[255] ? v : threshold_[255];    // 255 and above: 255 (threshold < 1)
+    v = v > 0.f ? v : 0.f;                          // also NaN: 0
+    v = v < threshold_[255] ? v : threshold_[255];  // 255 and above: 255 (threshold < 1)
     unsigned k = bucket_[std::bit_cast<std::uint32_t>(v) >> 16];  // v < 1: in the table
     k += threshold_[k + 1] <= v;
     k += threshold_[k + 1] <= v;
@@ -397,13 +397,10 @@ Result<std::string> encode_png(const Image& image, int bits, int zlib_level, int
     std::vector<png_bytep> rows(h);
     for (std::size_t y = 0; y < h; ++y) rows[y] = buf.data() + y * rowbytes;
     if (bits == 8) {
-      const Srgb8Encoder& enc = srgb8();
-      switch (nc) {
-        case 1: quantize8<1>(image, enc, buf.data()); break;
-        case 2: quantize8<2>(image, enc, buf.data()); break;
-        case 3: quantize8<3>(image, enc, buf.data()); break;
-        default: quantize8<4>(image, enc, buf.data()); break;
-      }
+      using Quantize8 = void (*)(const Image&, const Srgb8Encoder&, unsigned char*);
+      static constexpr Quantize8 by_channels[4] = {quantize8<1>, quantize8<2>, quantize8<3>,
+                                                   quantize8<4>};
+      by_channels[nc - 1](image, srgb8(), buf.data());
     }
     unsigned px[4];
     for (std::size_t y = 0; y < h && bits == 16; ++y) {  // 16 bits: big-endian values
