@@ -204,9 +204,10 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
 // Thesis §4.6's lone points drawn on the CPU into a read-back z-buffer render (llvmpipe
 // costs about as much per 1-pixel point as per triangle, and they were a sixth of a frame's
 // raster): each covers the display pixel it falls in, as a GL point of size 1 does (and point
-// mode's splat), where its z is strictly less than what is there, items in order. Against
-// drawing them in GL after each item's triangles, only exact depth ties between a point and
-// a later item's triangle can go the other way. Colors as the fragment shader's for points:
+// mode's splat), where its z is strictly less than what is there, in the order of `draws`
+// (render_gl's), after every triangle. Against drawing them in GL after each item's
+// triangles, only exact depth ties between a point and a triangle drawn after it there can go
+// the other way: the triangle keeps the pixel. Colors as the fragment shader's for points:
 // the reference pixel's, clamped, shaded, dimmed; ids (component, pixel, layer, ~0).
 void splat_lone_points(const std::vector<DrawItem>& items, const std::vector<PartDraw>& draws,
                        const RenderSettings& s, RenderResult& out) {
