@@ -4,21 +4,18 @@
 // quantization and libpng's rows alone). Prints one JSON object.
 // usage: bench-png IMAGE [REPEATS]
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
 #include "core/image.hpp"
 #include "core/png_io.hpp"
+#include "core/timer.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using ibr::Clock;
+using ibr::ms_since;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
