@@ -2,12 +2,15 @@
 // folder is one machine's) u32 format version, u32 kind (1 topology, 2 cover), u64 key,
 // u64 payload length, u64 XXH64 of the payload, then the payload: arrays as a u64 count and
 // their elements. Files are named "<kind>-<16 hex digits of the key>.bin"; a write in progress
-// is "<that name>.tmp<pid>-<n>" beside it.
+// is "<that name>.tmp<pid>-<n>" beside it, and a claim on making it "<that name>.lock".
 #include "render/disk_cache.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -136,7 +139,68 @@ void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
   if (ec) std::filesystem::remove(temp, ec);
 }
 
+// The lock file of a claim on (kind, key), opened (made when missing, with the folder), or
+// -1 where it cannot be.
+int open_lock(std::uint32_t kind, std::uint64_t key, std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_slot(), ec);
+  path = file_of(kind, key);
+  path += ".lock";
+  int fd = -1;
+  do {
+    fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  } while (fd < 0 && errno == EINTR);
+  return fd;
+}
+
 }  // namespace
+
+CacheClaim::CacheClaim(CacheClaim&& o) noexcept : fd_(o.fd_), path_(std::move(o.path_)) {
+  o.fd_ = -1;
+}
+
+CacheClaim& CacheClaim::operator=(CacheClaim&& o) noexcept {
+  if (this != &o) {
+    CacheClaim gone(std::move(*this));
+    fd_ = o.fd_, path_ = std::move(o.path_);
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+CacheClaim::~CacheClaim() {
+  if (fd_ < 0) return;
+  // Removed while held: a process that opened it before waits on this file, then finds the
+  // value stored; one that opens the name after makes a new file, and finds the value too.
+  std::error_code ec;
+  std::filesystem::remove(path_, ec);
+  ::close(fd_);
+}
+
+std::optional<CacheClaim> CacheClaim::take(CacheKind kind, std::uint64_t key, bool wait) {
+  CacheClaim c;
+  if (dir_slot().empty()) return c;
+  c.fd_ = open_lock(std::uint32_t(kind), key, c.path_);
+  if (c.fd_ < 0) return c;  // no lock to be had: granted
+  int r = 0;
+  do {
+    r = ::flock(c.fd_, wait ? LOCK_EX : LOCK_EX | LOCK_NB);
+  } while (r != 0 && errno == EINTR);
+  if (r == 0) return c;
+  const bool held = errno == EWOULDBLOCK;
+  ::close(c.fd_);
+  c.fd_ = -1;  // another process holds it (not this one's file to remove), or no locks here
+  if (held) return std::nullopt;
+  return c;  // a file system without locks: granted, nothing to release
+}
+
+std::optional<CacheClaim> try_claim(CacheKind kind, std::uint64_t key) {
+  return CacheClaim::take(kind, key, false);
+}
+
+CacheClaim claim(CacheKind kind, std::uint64_t key) {
+  return std::move(*CacheClaim::take(kind, key, true));
+}
 
 void set_render_cache_dir(const std::filesystem::path& dir) {
   dir_slot() = dir;

@@ -43,6 +43,39 @@ std::optional<PairCover> load_cover(std::uint64_t key);
 void store_topology(std::uint64_t key, const ItemTopology& t);
 void store_cover(std::uint64_t key, const PairCover& c);
 
+// Claims, so that processes sharing the folder make each value once (the shards of a path
+// that start together, on one machine or on a cluster's shared disk, used to each make every
+// value the first frames need): a process about to make a value claims its key, an advisory
+// lock (flock) on "<the value's file name>.lock" in the folder, which the kernel drops when
+// the process ends, however it ends. One that finds the key claimed does its other work
+// first, then waits for the claim and reads the value (or makes it, when the holder ended
+// without storing it). A claim is granted at once without a folder, or where the folder
+// cannot be locked (then each process makes what it needs, as without claims). Values do not
+// depend on who made them, so claims change the time, never the bytes. A process must not
+// wait for a claim while it holds one.
+enum class CacheKind { kTopology = 1, kCover = 2 };
+class CacheClaim {
+ public:
+  CacheClaim() = default;  // holds nothing
+  CacheClaim(CacheClaim&& o) noexcept;
+  CacheClaim& operator=(CacheClaim&& o) noexcept;
+  CacheClaim(const CacheClaim&) = delete;
+  CacheClaim& operator=(const CacheClaim&) = delete;
+  // Removes the lock file, then releases the lock (store the value first).
+  ~CacheClaim();
+
+ private:
+  friend std::optional<CacheClaim> try_claim(CacheKind, std::uint64_t);
+  friend CacheClaim claim(CacheKind, std::uint64_t);
+  static std::optional<CacheClaim> take(CacheKind kind, std::uint64_t key, bool wait);
+  int fd_ = -1;
+  std::filesystem::path path_;
+};
+// The claim on making the value of `key`, or nothing while another process holds it.
+std::optional<CacheClaim> try_claim(CacheKind kind, std::uint64_t key);
+// The claim on making the value of `key`, once no other process holds it (blocks till then).
+CacheClaim claim(CacheKind kind, std::uint64_t key);
+
 // The payloads, exposed for tests: decode(encode(x)) == x; decoding refuses (nothing) bytes
 // whose sizes or indices do not fit.
 std::string encode_topology(const ItemTopology& t);

@@ -409,27 +409,42 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
 }
 
 const ItemTopology& MeshCache::get(const DrawItem& item, double threshold, bool merge, int split) {
+  return *obtain(item, threshold, merge, split, true);
+}
+
+const ItemTopology* MeshCache::try_get(const DrawItem& item, double threshold, bool merge,
+                                       int split) {
+  return obtain(item, threshold, merge, split, false);
+}
+
+const ItemTopology* MeshCache::obtain(const DrawItem& item, double threshold, bool merge, int split,
+                                      bool wait) {
   const Key key{item.data, item.mask, threshold, merge, split};
   std::lock_guard<std::mutex> lock(mutex_);
-  auto it = topologies_.find(key);
-  if (it == topologies_.end()) {
-    ItemTopology t;
-    if (!render_cache_dir().empty()) {
-      const std::uint64_t k = topology_key(item, threshold, merge, split);
-      if (auto stored = load_topology(k)) {
-        t = std::move(*stored);
-        ++loads_;
-      } else {
-        t = build_topology(item, threshold, merge, split);
-        t.content_key = k;
-        store_topology(k, t);
-      }
+  if (auto it = topologies_.find(key); it != topologies_.end()) return &it->second;
+  ItemTopology t;
+  if (!render_cache_dir().empty()) {
+    const std::uint64_t k = topology_key(item, threshold, merge, split);
+    std::optional<ItemTopology> stored = load_topology(k);
+    std::optional<CacheClaim> claimed;
+    if (!stored) {
+      claimed =
+          wait ? std::optional(claim(CacheKind::kTopology, k)) : try_claim(CacheKind::kTopology, k);
+      if (!claimed) return nullptr;
+      stored = load_topology(k);  // stored by a process that held the claim before
+    }
+    if (stored) {
+      t = std::move(*stored);
+      ++loads_;
     } else {
       t = build_topology(item, threshold, merge, split);
+      t.content_key = k;
+      store_topology(k, t);
     }
-    it = topologies_.emplace(key, std::move(t)).first;
+  } else {
+    t = build_topology(item, threshold, merge, split);
   }
-  return it->second;
+  return &topologies_.emplace(key, std::move(t)).first->second;
 }
 
 ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,

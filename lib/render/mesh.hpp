@@ -81,12 +81,18 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
 class MeshCache {
  public:
   // The topology for these arguments, made on first use: read from the cache folder where
-  // it holds it (render/disk_cache.hpp), else built (and stored there). Thread-safe.
+  // it holds it (render/disk_cache.hpp), else built (and stored there), once another process
+  // that claimed it is done. Thread-safe.
   const ItemTopology& get(const DrawItem& item, double threshold, bool merge, int split);
+  // The same, or null while another process has it claimed (render/disk_cache.hpp: build what
+  // no other process is building first, then get() the rest).
+  const ItemTopology* try_get(const DrawItem& item, double threshold, bool merge, int split);
   // Topologies read from the cache folder so far.
   std::uint64_t loads() const { return loads_; }
 
  private:
+  const ItemTopology* obtain(const DrawItem& item, double threshold, bool merge, int split,
+                             bool wait);
   std::uint64_t loads_ = 0;  // guarded by mutex_
   using Key = std::tuple<const void*, const void*, double, bool, int>;
   std::mutex mutex_;

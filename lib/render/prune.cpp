@@ -164,16 +164,35 @@ const PairCover* PruneCache::stored(const DrawItem& a, const ItemTopology& ta, c
 
 const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
                                  const ItemTopology& tb) {
-  if (const PairCover* c = stored(a, ta, b, tb)) return *c;
+  return *obtain(a, ta, b, tb, true);
+}
+
+const PairCover* PruneCache::try_get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                                     const ItemTopology& tb) {
+  return obtain(a, ta, b, tb, false);
+}
+
+const PairCover* PruneCache::obtain(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                                    const ItemTopology& tb, bool wait) {
+  if (const PairCover* c = stored(a, ta, b, tb)) return c;
+  std::optional<CacheClaim> claimed;
+  std::uint64_t ck = 0;
+  const bool folder = !render_cache_dir().empty() && ta.content_key && tb.content_key;
+  if (folder) {
+    ck = cover_key(ta.content_key, a.info->camera, tb.content_key, b.info->camera);
+    claimed = wait ? std::optional(claim(CacheKind::kCover, ck)) : try_claim(CacheKind::kCover, ck);
+    if (!claimed) return nullptr;
+    // Stored by a process that held the claim before.
+    if (const PairCover* c = stored(a, ta, b, tb)) return c;
+  }
   // Outside the lock: pairs build side by side.
   PairCover c = pair_cover(a, inner(a, ta), b, tb);
-  if (!render_cache_dir().empty() && ta.content_key && tb.content_key)
-    store_cover(cover_key(ta.content_key, a.info->camera, tb.content_key, b.info->camera), c);
+  if (folder) store_cover(ck, c);
   const Key key{a.data, a.mask, &ta, b.data, b.mask, &tb};
   std::lock_guard<std::mutex> lock(mutex_);
   auto& e = covers_.try_emplace(key, Entry<PairCover>{std::move(c)}).first->second;
   e.used = true;
-  return e.value;
+  return &e.value;
 }
 
 const std::vector<std::uint32_t>& PruneCache::survivors(

@@ -79,9 +79,14 @@ class PruneCache {
   const PairCover* stored(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
                           const ItemTopology& tb);
   // The cover of b by a, computed on first use (and stored in the cache folder, if one is
-  // set) where stored() has none. Thread-safe.
+  // set) where stored() has none, once another process that claimed it is done
+  // (render/disk_cache.hpp). Thread-safe.
   const PairCover& get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
                        const ItemTopology& tb);
+  // The same, or null while another process has it claimed (make what no other process is
+  // making first, then get() the rest).
+  const PairCover* try_get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                           const ItemTopology& tb);
   // Covers read from the cache folder so far.
   std::uint64_t loads() const { return loads_; }
   // a's inner quads, computed on first use (get() asks for them). Thread-safe.
@@ -98,6 +103,8 @@ class PruneCache {
   void drop_unused();
 
  private:
+  const PairCover* obtain(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
+                          const ItemTopology& tb, bool wait);
   template <class V>
   struct Entry {
     V value;

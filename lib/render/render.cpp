@@ -14,6 +14,7 @@
 #include "gl/framebuffer.hpp"
 #include "gl/gl.hpp"
 #include "gl/program.hpp"
+#include "render/disk_cache.hpp"
 #include "render/gl_cache.hpp"
 #include "render/mesh.hpp"
 #include "render/points.hpp"
@@ -529,9 +530,16 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     std::optional<RenderCache> local;
     RenderCache& c = cache ? *cache : local.emplace();
     const std::uint64_t loads = c.meshes.loads() + c.prunes.loads();
+    // With a cache folder, the ones no other process is making first (claims,
+    // render/disk_cache.hpp), then the others, made meanwhile.
     std::vector<const ItemTopology*> topologies(items.size());
+    const bool folder = !render_cache_dir().empty();
     for_each_task(items.size(), 0, [&](std::size_t k) {
-      topologies[k] = &c.meshes.get(items[k], s.skin_threshold, merge, -1);
+      topologies[k] = folder ? c.meshes.try_get(items[k], s.skin_threshold, merge, -1)
+                             : &c.meshes.get(items[k], s.skin_threshold, merge, -1);
+    });
+    for_each_task(items.size(), 0, [&](std::size_t k) {
+      if (!topologies[k]) topologies[k] = &c.meshes.get(items[k], s.skin_threshold, merge, -1);
     });
     // Pruning (prune.hpp): each item leaves out what an item nearer the display covers; the
     // covers are built once per pair and kept in the cache.
@@ -545,20 +553,29 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
           if (rank[a] < rank[b] && may_prune(items[a], items[b])) pairs.push_back({a, b});
         }
       }
-      // The pairs made already (kept, or in the cache folder); then, for the others, each
-      // pruning item's inner quads once, then those pairs.
+      // The pairs made already (kept, or in the cache folder); with a cache folder, the pairs
+      // no other process is making; then, for the others, each pruning item's inner quads
+      // once (none where a process is making them: they come from the folder), then those
+      // pairs.
       std::vector<const PairCover*> got(pairs.size());
       for_each_task(pairs.size(), 0, [&](std::size_t k) {
         const auto [a, b] = pairs[k];
         got[k] = c.prunes.stored(items[a], *topologies[a], items[b], *topologies[b]);
       });
+      if (folder) {
+        for_each_task(pairs.size(), 0, [&](std::size_t k) {
+          const auto [a, b] = pairs[k];
+          if (!got[k])
+            got[k] = c.prunes.try_get(items[a], *topologies[a], items[b], *topologies[b]);
+        });
+      }
       std::vector<std::size_t> pruners;
       for (std::size_t k = 0; k < pairs.size(); ++k) {
         const std::size_t a = pairs[k].first;
         if (!got[k] && std::find(pruners.begin(), pruners.end(), a) == pruners.end())
           pruners.push_back(a);
       }
-      for_each_task(pruners.size(), 0, [&](std::size_t k) {
+      for_each_task(folder ? 0 : pruners.size(), 0, [&](std::size_t k) {
         c.prunes.inner(items[pruners[k]], *topologies[pruners[k]]);
       });
       for_each_task(pairs.size(), 0, [&](std::size_t k) {

@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
+#include <optional>
 #include <set>
+#include <thread>
 
 #include "camera/framing.hpp"
 #include "core/parallel.hpp"
@@ -385,6 +387,65 @@ TEST_F(RenderTest, ACacheFolderChangesTheTimeNotTheBytes) {
     auto t = render(items_of(cs), d, other, context_.get(), &cache2);
     ASSERT_TRUE(t);
     EXPECT_EQ(t->stats.cache_loads, 0u);
+  }
+  set_render_cache_dir({});
+  fs::remove_all(dir);
+}
+
+// Claims (render/disk_cache.hpp): a topology another process has claimed is not built again
+// but waited for and read from the folder (the value stored here carries a marker in its
+// counts, so the render shows which it drew); one whose claimer ends without storing it is
+// built by the waiter, the bytes those of a render without the folder. No lock file stays.
+TEST_F(RenderTest, ATopologyAnotherProcessClaimedIsWaitedForThenRead) {
+  namespace fs = std::filesystem;
+  const fs::path dir = ::testing::TempDir() + "ibr_test_claims." + std::to_string(::getpid());
+  fs::remove_all(dir);
+  std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
+                               analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
+  const Camera d = *camera_from_look_at(testdata::view(1), 150, 100);
+  RenderSettings s;
+  auto plain = render(items_of(cs), d, s, context_.get());
+  ASSERT_TRUE(plain);
+  const std::vector<DrawItem> items = items_of(cs);
+  set_render_cache_dir(dir);
+  const std::uint64_t key = topology_key(items[0], s.skin_threshold, true, -1);
+  // A process waits on the claim: /proc/locks lists its blocked flock ("->").
+  auto someone_waits = [] {
+    for (int tries = 0; tries < 4000; ++tries) {
+      std::ifstream f("/proc/locks");
+      std::string line;
+      while (std::getline(f, line)) {
+        if (line.find("->") != std::string::npos && line.find("FLOCK") != std::string::npos)
+          return true;
+      }
+      ::usleep(2000);
+    }
+    return false;
+  };
+  for (const bool stores : {true, false}) {
+    fs::remove_all(dir);
+    std::optional<CacheClaim> held = try_claim(CacheKind::kTopology, key);
+    ASSERT_TRUE(held);
+    EXPECT_FALSE(try_claim(CacheKind::kTopology, key)) << "held: not granted again";
+    ItemTopology marked = build_topology(items[0], s.skin_threshold, true, -1);
+    marked.triangles_built += 1000000;
+    bool waited = false;
+    std::thread claimer([&] {
+      waited = someone_waits();
+      if (stores) store_topology(key, marked);
+      held.reset();  // released: the waiter goes on
+    });
+    RenderCache cache;
+    auto r = render(items, d, s, context_.get(), &cache);
+    claimer.join();
+    ASSERT_TRUE(r);
+    EXPECT_TRUE(waited) << stores;
+    EXPECT_EQ(r->color.pixels, plain->color.pixels) << stores;
+    EXPECT_EQ(r->stats.triangles_built, plain->stats.triangles_built + (stores ? 1000000 : 0))
+        << stores;
+    EXPECT_EQ(r->stats.cache_loads, stores ? 1u : 0u);
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_NE(e.path().extension(), ".lock") << e.path();
   }
   set_render_cache_dir({});
   fs::remove_all(dir);
