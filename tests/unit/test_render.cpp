@@ -398,6 +398,7 @@ TEST_F(RenderTest, ACacheFolderChangesTheTimeNotTheBytes) {
 // built by the waiter, the bytes those of a render without the folder. No lock file stays.
 TEST_F(RenderTest, ATopologyAnotherProcessClaimedIsWaitedForThenRead) {
   namespace fs = std::filesystem;
+  if (!std::ifstream("/proc/locks")) GTEST_SKIP() << "skipped: needs /proc/locks (Linux)";
   const fs::path dir = ::testing::TempDir() + "ibr_test_claims." + std::to_string(::getpid());
   fs::remove_all(dir);
   std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
