@@ -69,6 +69,14 @@ std::vector<Result<ComponentData>> load_with(std::span<const ComponentInfo* cons
   return out;
 }
 
+// u |= m, pixel by pixel (their sizes equal). Through raw pointers: a byte store may alias
+// anything, so through the vectors each pixel would reload them.
+void or_into(Mask& u, const Mask& m) {
+  std::uint8_t* out = u.data();
+  const std::uint8_t* in = m.data();
+  for (std::size_t p = 0, n = u.size(); p < n; ++p) out[p] |= in[p];
+}
+
 // Which of the `drawn` components `select` keeps for each of its displays (1 = drawn).
 Result<std::vector<std::vector<std::uint8_t>>> choose_components(
     std::span<const Scene> scenes, const State& state, const std::vector<DrawGroup>& groups,
@@ -123,7 +131,7 @@ Result<std::vector<std::vector<std::uint8_t>>> choose_components(
         Mask u(std::size_t(w) * h, 0);
         for (const std::string* m : g.masks) {
           IBR_TRY(mask, decode_mask(*m, w, h));
-          for (std::size_t p = 0; p < u.size(); ++p) u[p] |= mask[p];
+          or_into(u, mask);
         }
         pl.blocks = block_mask(u, w, h);
       }
@@ -256,14 +264,20 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       Mask u(n, 0);
       for (const std::string* m : g.masks) {
         IBR_TRY(mask, decode_mask(*m, info.camera.width, info.camera.height));
-        for (std::size_t p = 0; p < n; ++p) u[p] |= mask[p];
+        or_into(u, mask);
       }
       list.masks.push_back(std::move(u));
       it.mask = &list.masks.back();
     }
-    for (std::size_t p = 0; p < n; ++p) {
-      list.pixels_warped += it.data->disparity.pixels[p] > 0 && (!it.mask || (*it.mask)[p]);
+    const float* disparity = it.data->disparity.pixels.data();
+    std::uint64_t warped = 0;
+    if (it.mask) {
+      const std::uint8_t* on = it.mask->data();
+      for (std::size_t p = 0; p < n; ++p) warped += (disparity[p] > 0) & (on[p] != 0);
+    } else {
+      for (std::size_t p = 0; p < n; ++p) warped += disparity[p] > 0;
     }
+    list.pixels_warped += warped;
     list.items.push_back(it);
     group_of.push_back(&g);
   }
@@ -298,16 +312,26 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       const std::size_t d = data_of(pt.item);
       if (!drawers[d].empty()) continue;
       drawers[d].assign(list.data[d].disparity.pixels.size(), 0);
+      std::uint8_t* count = drawers[d].data();
+      const std::size_t n = drawers[d].size();
       for (const DrawItem& it : list.items) {
         if (it.data != &list.data[d]) continue;
-        for (std::size_t p = 0; p < drawers[d].size(); ++p)
-          drawers[d][p] = std::uint8_t(std::min(2, drawers[d][p] + (!it.mask || (*it.mask)[p])));
+        const std::uint8_t* on = it.mask ? it.mask->data() : nullptr;
+        for (std::size_t p = 0; p < n; ++p) {
+          const int c = count[p] + (!on || on[p] != 0);
+          count[p] = std::uint8_t(c < 2 ? c : 2);
+        }
       }
     }
     for (const Painting& pt : paintings) {
       const std::size_t d = data_of(pt.item);
-      for (std::size_t p = 0; p < pt.on.size() && in_place[d]; ++p)
-        in_place[d] = !(pt.paint.painted[p] && pt.on[p] && drawers[d][p] > 1);
+      if (!in_place[d]) continue;
+      const std::uint8_t *painted = pt.paint.painted.data(), *on = pt.on.data(),
+                         *count = drawers[d].data();
+      std::uint8_t twice = 0;  // a painted pixel this painting draws, drawn by two items
+      for (std::size_t p = 0, n = pt.on.size(); p < n; ++p)
+        twice |= (painted[p] != 0) & (on[p] != 0) & (count[p] > 1);
+      in_place[d] = !twice;
     }
   }
   std::vector<Image*> color_of(list.items.size(), nullptr);
