@@ -166,27 +166,36 @@ ended_first() {
 case $fault in
   kill)
     step=$(awk -v t="$run_s" 'BEGIN { s = t / 10; printf "%.3f", s < 0.002 ? 0.002 : s }')
-    kills=0 leftovers=0 delay=0
-    while :; do
-      "${cmd[@]}" >/dev/null 2>"$scratch/stderr" </dev/null &
-      pid=$!
-      sleep "$delay"
-      kill -KILL "$pid" 2>/dev/null
-      wait "$pid"
-      rc=$?
-      if ((rc == 0)); then
-        settled "run to the end after killed runs (delay $delay s)"
-        break
-      fi
-      ((rc == 137)) || { cat "$scratch/stderr" >&2; fail "killed after $delay s: exit status $rc, expected 137"; }
-      after_fault "$pid" "killed after $delay s"
-      [[ -e $dir/.out.tmp$pid.$ext ]] && ((leftovers++))
-      ((kills++))
-      delay=$(awk -v d="$delay" -v s="$step" 'BEGIN { printf "%.3f", d + s }')
-      awk -v d="$delay" -v t="$run_s" 'BEGIN { exit !(d > 20 * t + 5) }' &&
-        fail "the command never completed within $delay s"
+    kills=0 leftovers=0
+    # Sweeps of kills at growing delays, each until a run completes. Under load a run can
+    # take less time than the undisturbed run measured (or the sleeps more), so a sweep may
+    # land fewer than three kills: then another sweep, with half the step (down to 1 ms).
+    for sweep in 1 2 3 4; do
+      cp -- "$prev" "$out"  # a sweep's kills must leave the previous output
+      delay=0
+      while :; do
+        "${cmd[@]}" >/dev/null 2>"$scratch/stderr" </dev/null &
+        pid=$!
+        sleep "$delay"
+        kill -KILL "$pid" 2>/dev/null
+        wait "$pid"
+        rc=$?
+        if ((rc == 0)); then
+          settled "run to the end after killed runs (delay $delay s)"
+          break
+        fi
+        ((rc == 137)) || { cat "$scratch/stderr" >&2; fail "killed after $delay s: exit status $rc, expected 137"; }
+        after_fault "$pid" "killed after $delay s"
+        [[ -e $dir/.out.tmp$pid.$ext ]] && ((leftovers++))
+        ((kills++))
+        delay=$(awk -v d="$delay" -v s="$step" 'BEGIN { printf "%.3f", d + s }')
+        awk -v d="$delay" -v t="$run_s" 'BEGIN { exit !(d > 20 * t + 5) }' &&
+          fail "the command never completed within $delay s"
+      done
+      ((kills >= 3)) && break
+      step=$(awk -v s="$step" 'BEGIN { s = s / 2; printf "%.3f", s < 0.001 ? 0.001 : s }')
     done
-    ((kills >= 3)) || fail "only $kills runs were killed (a run takes $run_s s)"
+    ((kills >= 3)) || fail "only $kills runs were killed in four sweeps (a run takes $run_s s)"
     # Kills while the temporary file is being written: at least four tries (0, 10, 30, 60 ms
     # after it appears), and more, up to 24, until one lands in the write (under load the
     # poller can be descheduled for the whole write of a slow_write target).
