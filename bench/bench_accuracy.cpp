@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "render/render.hpp"
 #include "render/scene_render.hpp"
 #include "scene/scene.hpp"
@@ -59,10 +60,7 @@ std::vector<Setting> settings() {
           {"triangle+weighted+fill", make(RenderMode::kTriangle, 1, 1, W, true)}};
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using ibr::bench::median;
 
 }  // namespace
 

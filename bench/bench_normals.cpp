@@ -13,6 +13,7 @@
 #include <ctime>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "core/conventions.hpp"
 #include "render/normals.hpp"
 
@@ -27,10 +28,7 @@ double cpu_ms() {
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using ibr::bench::median;
 
 }  // namespace
 

@@ -4,26 +4,21 @@
 // in four, and of load_component (all measured in one process, page-cached).
 // usage: bench-pack SCENE.json [REPEATS]
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
 
+#include "bench_stats.hpp"
+#include "core/timer.hpp"
 #include "scene/pack.hpp"
 #include "scene/scene.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using ibr::Clock;
+using ibr::ms_since;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using ibr::bench::median;
 
 }  // namespace
 

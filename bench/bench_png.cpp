@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "core/image.hpp"
 #include "core/png_io.hpp"
 #include "core/timer.hpp"
@@ -17,10 +18,7 @@ namespace {
 using ibr::Clock;
 using ibr::ms_since;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using ibr::bench::median;
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/paint.hpp"
@@ -27,10 +28,7 @@
 #include "render/scene_render.hpp"
 
 namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
+using ibr::bench::median;
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -14,6 +14,7 @@
 #include <functional>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "support/analytic.hpp"
 #include "warp/warp.hpp"
 
@@ -21,10 +22,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using ibr::bench::median;
 
 }  // namespace
 

@@ -534,12 +534,21 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     // render/disk_cache.hpp), then the others, made meanwhile.
     std::vector<const ItemTopology*> topologies(items.size());
     const bool folder = !render_cache_dir().empty();
+    const auto missing = [](const auto& got) {  // the indices of the entries still null
+      std::vector<std::size_t> m;
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        if (!got[k]) m.push_back(k);
+      }
+      return m;
+    };
     for_each_task(items.size(), 0, [&](std::size_t k) {
       topologies[k] = folder ? c.meshes.try_get(items[k], s.skin_threshold, merge, -1)
                              : &c.meshes.get(items[k], s.skin_threshold, merge, -1);
     });
-    for_each_task(items.size(), 0, [&](std::size_t k) {
-      if (!topologies[k]) topologies[k] = &c.meshes.get(items[k], s.skin_threshold, merge, -1);
+    const std::vector<std::size_t> claimed = missing(topologies);  // by other processes
+    for_each_task(claimed.size(), 0, [&](std::size_t t) {
+      const std::size_t k = claimed[t];
+      topologies[k] = &c.meshes.get(items[k], s.skin_threshold, merge, -1);
     });
     // Pruning (prune.hpp): each item leaves out what an item nearer the display covers; the
     // covers are built once per pair and kept in the cache.
@@ -563,10 +572,10 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
         got[k] = c.prunes.stored(items[a], *topologies[a], items[b], *topologies[b]);
       });
       if (folder) {
-        for_each_task(pairs.size(), 0, [&](std::size_t k) {
-          const auto [a, b] = pairs[k];
-          if (!got[k])
-            got[k] = c.prunes.try_get(items[a], *topologies[a], items[b], *topologies[b]);
+        const std::vector<std::size_t> unmade = missing(got);
+        for_each_task(unmade.size(), 0, [&](std::size_t t) {
+          const auto [a, b] = pairs[unmade[t]];
+          got[unmade[t]] = c.prunes.try_get(items[a], *topologies[a], items[b], *topologies[b]);
         });
       }
       std::vector<std::size_t> pruners;
