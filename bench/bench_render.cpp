@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
         } else {
           Light light;
           light.direction = {0, 1, 0};
-          apply_light(st, *h, *state_list, normals.n, light);
+          if (!apply_light(st, *h, *state_list, normals.n, light)) return 1;
         }
         ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)

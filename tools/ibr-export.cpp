@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
     return ibr::tool::report(tool, ibr::fail_with("--references", c.error()).error());
   report.stage("open");
   ibr::Result<ibr::ExportStats> r;
+  // The state file is an input the output folder must not hold (the scenes' files are known).
+  std::vector<std::filesystem::path> inputs;
+  if (!state_path.empty() && state_path != "-") inputs.push_back(state_path);
   ibr::tool::Progress progress(report, 4, progress_mode == "json");
   if (ply) {
     ibr::PlyOptions o;
@@ -108,7 +111,7 @@ int main(int argc, char** argv) {
     o.voxel = voxel;
     r = ibr::export_ply(work->scenes, work->state, output, o);
   } else if (scene) {
-    r = ibr::export_scene(work->scenes, work->state, output, force);
+    r = ibr::export_scene(work->scenes, work->state, output, force, inputs);
   } else {
     ibr::NerfstudioOptions o;
     o.cameras = which;
@@ -122,6 +125,7 @@ int main(int argc, char** argv) {
     o.fill_holes = fill_holes;
     o.references = *choice;
     o.force = force;
+    o.inputs = inputs;
     o.progress = [&](std::size_t k, std::size_t n, const std::string& name) {
       progress.frame(k, n, name);
     };

@@ -32,6 +32,9 @@ struct FrameOptions {
   std::vector<std::filesystem::path> camera_files;
   bool fill_holes = false;  // colors of holes filled (render/post.hpp); their depth stays 0
   bool force = false;       // replace an existing non-empty output folder
+  // Files besides the scenes' own and the camera files that the output folder must not hold
+  // (the state file): start_folder refuses such a folder.
+  std::vector<std::filesystem::path> inputs;
   // Which of the loaded references draw each frame (render/select.hpp, chosen per frame from
   // proxies of the loaded depth): auto, as ibr-render draws a view, by default.
   ReferenceChoice references;
@@ -123,9 +126,10 @@ Result<ExportStats> export_colmap(std::span<const Scene> scenes, const State& st
 // ones are "LAYER.NAME" (made unique with _2, _3 ...); files are images/component<k>.exr and
 // depth/component<k>.exr. Written through a temporary folder
 // as the frame exports are; refused: an output folder that exists and is not empty (unless
-// force), a state that draws nothing.
+// force) or that holds an input (the scenes' files, `inputs`), a state that draws nothing.
 Result<ExportStats> export_scene(std::span<const Scene> scenes, const State& state,
-                                 const std::filesystem::path& out_dir, bool force);
+                                 const std::filesystem::path& out_dir, bool force,
+                                 std::span<const std::filesystem::path> inputs = {});
 
 // Writes a binary little-endian PLY file (atomically): vertex x y z (float, world
 // coordinates: each sublayer's world_from_object applied), red green blue (uchar, sRGB of the

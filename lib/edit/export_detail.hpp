@@ -29,15 +29,26 @@ Result<std::vector<Frame>> frames_of(std::span<const Scene> scenes, const State&
 // by finish_folder; removed on destruction if never finished.
 struct TempFolder {
   std::filesystem::path target, temp;
+  bool force = false;
   TempFolder() = default;
   TempFolder(TempFolder&& o) noexcept;
   TempFolder& operator=(TempFolder&&) = delete;
   ~TempFolder();
 };
-// Refuses `dir` when it exists and is not an empty folder (unless `force`: it is replaced at
-// the end), or when its parent is missing or not writable; creates `subfolders` in the temp.
+// Every file the scenes are read from (manifests, color, depth and packed files), and `also`.
+std::vector<std::filesystem::path> input_files(std::span<const Scene> scenes,
+                                               std::span<const std::filesystem::path> also);
+// Refuses `dir` when it is the root, the working folder or a folder above it, or holds one of
+// `inputs` (the folder --force would replace must hold nothing of the user's); when it exists
+// and is not an empty folder (unless `force`: it is replaced at the end); or when its parent
+// is missing or not writable. The temporary folder is a sibling unique to this process
+// (".NAME.tmp-export-PID-N"), with `subfolders` created in it.
 Result<TempFolder> start_folder(const std::filesystem::path& dir, bool force,
-                                const std::vector<std::string>& subfolders);
+                                const std::vector<std::string>& subfolders,
+                                std::span<const std::filesystem::path> inputs);
+// Moves the temporary folder into place: rename(2) onto a missing or empty target, else
+// (force) an atomic exchange with the old folder, which is then removed. The target is always
+// one export whole. Without force, a target that filled meanwhile is an error.
 Status finish_folder(TempFolder& folder);
 
 // What a frame export starts with: its frames (frames_of), the pinhole form of each frame's

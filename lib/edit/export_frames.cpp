@@ -1,7 +1,14 @@
 // The frame exports' shared parts (edit/export_detail.hpp): cameras, output folder, renders.
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <set>
@@ -82,7 +89,7 @@ Result<std::vector<Frame>> frames_of(std::span<const Scene> scenes, const State&
 }
 
 TempFolder::TempFolder(TempFolder&& o) noexcept
-    : target(std::move(o.target)), temp(std::move(o.temp)) {
+    : target(std::move(o.target)), temp(std::move(o.temp)), force(o.force) {
   o.temp.clear();
 }
 
@@ -91,46 +98,125 @@ TempFolder::~TempFolder() {
   if (!temp.empty()) fs::remove_all(temp, ec);
 }
 
+std::vector<fs::path> input_files(std::span<const Scene> scenes, std::span<const fs::path> also) {
+  std::vector<fs::path> files(also.begin(), also.end());
+  for (const Scene& s : scenes) {
+    files.push_back(s.manifest_path);
+    for (const ComponentInfo& c : s.components) {
+      for (const fs::path* p : {&c.color_path, &c.depth_path, &c.packed_path})
+        if (!p->empty()) files.push_back(*p);
+    }
+  }
+  return files;
+}
+
+namespace {
+
+// Whether `inner` is `outer` or lies under it (both absolute and normal).
+bool is_within(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty()) continue;  // a trailing separator
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+// Removes the temporary folders "<prefix>PID-N" in `dir` of processes that no longer run
+// (killed exports: SIGKILL runs no cleanup), as write_atomically does for files.
+void remove_dead_temps(const fs::path& dir, const std::string& prefix) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!name.starts_with(prefix)) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::size_t dash = rest.find('-');
+    if (dash == 0 || dash == std::string::npos || dash > 9 ||
+        rest.find_first_not_of("0123456789-") != std::string::npos)
+      continue;
+    const long pid = std::stol(rest.substr(0, dash));
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive
+    std::error_code rm;
+    fs::remove_all(it->path(), rm);
+  }
+}
+
+fs::path absolute_normal(const fs::path& p) {
+  std::error_code ec;
+  fs::path a = fs::weakly_canonical(fs::absolute(p, ec), ec);
+  if (ec) a = fs::absolute(p, ec).lexically_normal();
+  if (a.filename().empty() && a.has_relative_path()) a = a.parent_path();
+  return a;
+}
+
+}  // namespace
+
 Result<TempFolder> start_folder(const fs::path& dir, bool force,
-                                const std::vector<std::string>& subfolders) {
+                                const std::vector<std::string>& subfolders,
+                                std::span<const fs::path> inputs) {
   std::error_code ec;
   TempFolder t;
   t.target = dir.lexically_normal();
   if (t.target.filename().empty()) t.target = t.target.parent_path();
+  t.force = force;
   if (fs::exists(t.target, ec)) {
     if (!fs::is_directory(t.target, ec))
       return fail(dir.string() + ": exists and is not a folder");
     if (!force && !fs::is_empty(t.target, ec))
       return fail(dir.string() + ": exists and is not empty (--force replaces it)");
   }
-  std::string temp_name = t.target.filename().string();  // as pack_scene names its folder
-  temp_name.insert(temp_name.begin(), '.');
-  temp_name.append(".tmp-export");
-  const fs::path temp = t.target.parent_path() / temp_name;
-  fs::remove_all(temp, ec);
-  if (auto w = check_writable_target(temp); !w)
+  // The folder a finished export replaces must hold nothing of the user's but an earlier
+  // export: never the root, the working folder or one above it, nor a folder holding an input.
+  const fs::path where = absolute_normal(dir);
+  if (where == where.root_path())
+    return fail(dir.string() + ": is the root folder; give a new folder");
+  if (is_within(absolute_normal(fs::current_path(ec)), where))
+    return fail(dir.string() + ": is the current folder or holds it; give a new folder");
+  for (const fs::path& input : inputs) {
+    if (is_within(absolute_normal(input), where))
+      return fail(dir.string() + ": holds the input " + input.string() + "; give a new folder");
+  }
+  // A sibling of the target, unique to this process, so exports at once never share one.
+  const fs::path parent = t.target.parent_path().empty() ? fs::path(".") : t.target.parent_path();
+  if (auto w = check_writable_target(parent / ".probe"); !w)
     return fail(dir.string() + ": cannot write: folder does not exist or is not writable");
-  if (!fs::create_directories(temp, ec) || ec)
-    return fail(temp.string() + ": cannot create folder (" + ec.message() + ")");
-  t.temp = temp;
+  std::string prefix(".");  // (appended: GCC 12 warns wrongly of "." + string)
+  prefix.append(t.target.filename().string()).append(".tmp-export-");
+  remove_dead_temps(parent, prefix);
+  const std::string stem = prefix + std::to_string(::getpid()) + "-";
+  for (int n = 0; t.temp.empty(); ++n) {
+    const fs::path temp = parent / (stem + std::to_string(n));
+    if (fs::create_directory(temp, ec))
+      t.temp = temp;
+    else if (ec && ec != std::errc::file_exists)
+      return fail(temp.string() + ": cannot create folder (" + ec.message() + ")");
+  }
   for (const std::string& sub : subfolders) {
-    if (!fs::create_directories(temp / sub, ec) || ec)
-      return fail((temp / sub).string() + ": cannot create folder (" + ec.message() + ")");
+    if (!fs::create_directories(t.temp / sub, ec) || ec)
+      return fail((t.temp / sub).string() + ": cannot create folder (" + ec.message() + ")");
   }
   return t;
 }
 
 Status finish_folder(TempFolder& t) {
-  std::error_code ec;
-  if (fs::exists(t.target, ec)) {
-    fs::remove_all(t.target, ec);
-    if (ec) return fail(t.target.string() + ": cannot replace (" + ec.message() + ")");
+  // A missing or empty target: rename(2) puts the export in its place. One that is not empty
+  // (--force, or an export that finished meanwhile): renameat2's RENAME_EXCHANGE swaps the two
+  // folders in one step, so the target is always one export whole, never a mix; the old one,
+  // now at the temporary name, goes with the TempFolder.
+  if (::rename(t.temp.c_str(), t.target.c_str()) == 0) {
+    t.temp.clear();
+    return {};
   }
-  fs::rename(t.temp, t.target, ec);
-  if (ec)
-    return fail(t.target.string() + ": cannot rename the export into place (" + ec.message() +
+  const int err = errno;
+  if (err != ENOTEMPTY && err != EEXIST)
+    return fail(t.target.string() + ": cannot rename the export into place (" + std::strerror(err) +
                 ")");
-  t.temp.clear();
+  if (!t.force)
+    return fail(t.target.string() +
+                ": another export finished there meanwhile (--force replaces it)");
+  if (::renameat2(AT_FDCWD, t.temp.c_str(), AT_FDCWD, t.target.c_str(), RENAME_EXCHANGE) != 0)
+    return fail(t.target.string() + ": cannot replace (" + std::strerror(errno) + ")");
   return {};
 }
 
@@ -146,7 +232,9 @@ Result<FrameExport> start_frame_export(std::span<const Scene> scenes, const Stat
     pinholes.push_back(*ph);
   }
   IBR_CHECK(check_component_names(state, options.references.names));
-  IBR_TRY(folder, start_folder(out_dir, options.force, subfolders));
+  std::vector<fs::path> kept = options.inputs;
+  kept.insert(kept.end(), options.camera_files.begin(), options.camera_files.end());
+  IBR_TRY(folder, start_folder(out_dir, options.force, subfolders, input_files(scenes, kept)));
   return FrameExport{std::move(frames), std::move(pinholes), std::move(folder)};
 }
 

@@ -8,6 +8,9 @@
 
 #include <cmath>
 
+#include "scene/pack.hpp"
+#include "state/workspace.hpp"
+
 namespace ibr {
 namespace {
 
@@ -60,25 +63,36 @@ void erase_paint(State& state, const Hits& hits) {
       });
 }
 
-void apply_light(State& state, const Hits& hits, const DrawList& list,
-                 const std::vector<glm::vec3>& normals, const Light& light) {
+Status apply_light(State& state, const Hits& hits, const DrawList& list,
+                   const std::vector<glm::vec3>& normals, const Light& light) {
+  // Each hit component's reference color: the draw list's, else read here (a component the
+  // view's reference selection left out is still hit: classify tests every drawn component).
+  // Read before anything changes, so an unreadable file leaves the state as it was.
+  std::vector<const Image*> reference(state.components.size(), nullptr);
+  for (const DrawItem& it : list.items) reference[it.component] = &it.data->color;
+  std::vector<Image> read(state.components.size());
+  for (const auto& per_sublayer : hits.masks) {
+    for (std::size_t c = 0; c < per_sublayer.size(); ++c) {
+      if (per_sublayer[c].empty() || reference[c]) continue;
+      auto color = load_component_color(component_info(list.scenes, state, c));
+      if (!color) return fail_with(state.components[c].name, color.error());
+      read[c] = std::move(*color);
+      reference[c] = &read[c];
+    }
+  }
   const bool diffuse = light.color == glm::vec3(0.f);
   const double sign = light.subtract ? -1.0 : 1.0;
   for_each_hit_paint(
       state, hits,
       [&](Paint& p, std::size_t c, const Mask& hit, const std::vector<std::uint32_t>& at) {
-        const Image* reference = nullptr;
-        for (const DrawItem& it : list.items)
-          reference = it.component == c ? &it.data->color : reference;
+        const Image& ref = *reference[c];
         for (std::size_t k = 0; k < hit.size(); ++k) {
           if (!hit[k]) continue;
           const glm::dvec3 n(normals[at[k]]);
           const double nd = glm::dot(n, light.direction);
           const double f = nd > 0 ? std::pow(nd, light.exponent) : 0.0;
-          glm::vec3 col = p.painted[k] ? p.color[k]
-                                       : glm::vec3(reference->pixels[k * reference->channels],
-                                                   reference->pixels[k * reference->channels + 1],
-                                                   reference->pixels[k * reference->channels + 2]);
+          const float* rgb = &ref.pixels[k * ref.channels];
+          glm::vec3 col = p.painted[k] ? p.color[k] : glm::vec3(rgb[0], rgb[1], rgb[2]);
           const glm::vec3 l = diffuse ? col : light.color;
           for (int ch = 0; ch < 3; ++ch)
             col[ch] = float(double(col[ch]) + sign * light.brightness * f * double(l[ch]));
@@ -86,6 +100,7 @@ void apply_light(State& state, const Hits& hits, const DrawList& list,
           p.color[k] = col;
         }
       });
+  return {};
 }
 
 }  // namespace ibr

@@ -32,8 +32,10 @@ struct Light {
 // `list`) becomes c ± w · f · l (or · c for a black l), f = (n·d)^e where n·d > 0 and 0
 // elsewhere, n the display normal where it landed (`normals`: width * height world unit
 // normals, 0 where none). The result is stored as paint, unclamped: adding then subtracting
-// a colored light restores c to float rounding.
-void apply_light(State& state, const Hits& hits, const DrawList& list,
-                 const std::vector<glm::vec3>& normals, const Light& light);
+// a colored light restores c to float rounding. A hit component the list does not hold (the
+// view's reference selection left it out) has its color read from its files; an error there
+// names the component and leaves `state` unchanged.
+Status apply_light(State& state, const Hits& hits, const DrawList& list,
+                   const std::vector<glm::vec3>& normals, const Light& light);
 
 }  // namespace ibr

@@ -59,7 +59,8 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
     hits.push_back(std::move(h));
   }
   for (std::size_t k = 0; k < regions.size(); ++k) {
-    apply_light(state, hits[k], list, out.normals.n, light);
+    if (auto lit = apply_light(state, hits[k], list, out.normals.n, light); !lit)
+      return std::unexpected(lit.error());
     out.touched_pixels += regions[k].count(), out.hits += hits[k].count;
   }
   out.ms_light = ms_since(t0);

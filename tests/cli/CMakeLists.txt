@@ -1013,7 +1013,7 @@ ibr_cli_error(render.error.ibr_gl_bogus ibr-render 1
 set_tests_properties(cli.render.error.ibr_gl_bogus PROPERTIES ENVIRONMENT IBR_GL=bogus)
 
 # --- --references: reference selection (docs/design.md §7.2) -------------------------------------
-foreach(case render cut)
+foreach(case render cut edits)
   ibr_cli_test(references.${case} check-references.sh $<TARGET_FILE_DIR:ibr-render> ${case})
 endforeach()
 ibr_cli_render_error(usage.references_zero 2 [[--references 0: expects auto, all, a count]]
@@ -1104,6 +1104,16 @@ foreach(case nerfstudio ply colmap scene progress)
   ibr_cli_test(export.${case} check-export.sh $<TARGET_FILE_DIR:ibr-render>
                $<TARGET_FILE_DIR:image-psnr> ${case})
 endforeach()
+# Refused targets (nothing of the user's deleted) and exports at once (one whole wins).
+foreach(case targets concurrent)
+  ibr_cli_test(export.safety.${case} check-export-safety.sh $<TARGET_FILE_DIR:ibr-render> ${case})
+endforeach()
+ibr_cli_error(export.error.output_is_current_folder ibr-export 1
+              [[\.: is the current folder or holds it. give a new folder]] -
+              -s synth/dining/scene.json --format nerfstudio --force -o .)
+ibr_cli_error(export.error.output_holds_input ibr-export 1
+              [[synth: holds the input synth/dining/scene\.json. give a new folder]] -
+              -s synth/dining/scene.json --format scene --force -o synth)
 ibr_cli_error(export.usage.format_bogus ibr-export 2
               [[--format: obj not in \{nerfstudio,colmap,ply,scene\}]]
               @OUT@/ns -s synth/dining/scene.json --format obj -o @OUT@/ns)

@@ -9,6 +9,11 @@
 #   cut      ibr-cut with --references auto and all writes the same state bytes (edits classify
 #            every reference, whatever the display draws); its --stats counts the references
 #            tested (64) and reached; the packed copy's cut state has the same layers
+#   edits    every editing tool on the 64 views and on the packed copy, each of ibr-cut
+#            (--copy too), ibr-paint and ibr-relight (light that reaches references the view
+#            does not draw) with --references auto, all, 2 and ref7,ref3: exit 0 and the same
+#            state bytes for all four (their man pages: the state written is the same whatever
+#            --references); then ibr-paste, ibr-layer, ibr-skin and ibr-import on the results
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
 
@@ -73,6 +78,33 @@ case $case in
     strip() { sed '/^  "scenes": \[$/,/^  \],\{0,1\}$/d' "$1"; }
     [[ $(strip "$dir/auto.json") == "$(strip "$dir/packed.json")" ]] ||
       fail "the packed copy's cut differs (but for its scene)"
+    ;;
+  edits)
+    for scene in "$src" "$packed"; do
+      for tool in "cut --box 30,25,70,55" "cut --copy --box 30,25,70,55" \
+        "paint --color #00ff00 --box 0,0,96,72" \
+        "relight --add --direction 0,1,0 --box 0,0,96,72" \
+        "relight --subtract --light-color #000000 --direction-from 48,60 --stroke 10,60;90,60"; do
+        read -r -a args <<<"$tool"
+        name=${args[0]}
+        for choice in auto all 2 ref7,ref3; do
+          run_ok "ibr-$tool --references $choice" "$bin/ibr-$name" -s "$scene" "${args[@]:1}" \
+            --references "$choice" -o "$dir/$name-$choice.json"
+          cmp -s "$dir/$name-auto.json" "$dir/$name-$choice.json" ||
+            fail "ibr-$tool: --references $choice wrote another state than auto"
+        done
+      done
+      run_ok "ibr-cut --copy" "$bin/ibr-cut" -s "$scene" --copy --box 30,25,70,55 -o "$dir/copied.json"
+      run_ok "ibr-paste" "$bin/ibr-paste" -s "$scene" -i "$dir/copied.json" -o "$dir/pasted.json"
+      run_ok "ibr-layer move" "$bin/ibr-layer" -s "$scene" -i "$dir/pasted.json" \
+        -o "$dir/moved.json" move --translate 0.1,0,0
+      run_ok "ibr-skin" "$bin/ibr-skin" -s "$scene" -i "$dir/moved.json" -o "$dir/skin.json" \
+        --threshold 0.95
+      run_ok "ibr-import" "$bin/ibr-import" -s "$scene" -i "$dir/skin.json" --from "$scene" \
+        --from-state "$dir/copied.json" -o "$dir/imported.json"
+      run_ok "ibr-relight imported" "$bin/ibr-relight" -s "$scene" -i "$dir/imported.json" --add \
+        --direction 0,1,0 --box 0,0,96,72 --references all -o "$dir/imported-lit.json"
+    done
     ;;
   *)
     fail "unknown case $case"

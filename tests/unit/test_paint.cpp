@@ -225,7 +225,7 @@ TEST(Relight, PlanesChangeByExactlyTheFormula) {
   for (bool diffuse : {false, true}) {
     light.color = diffuse ? glm::vec3(0.f) : glm::vec3(0.9f, 0.5f, 0.2f);
     Workspace lit = w;
-    apply_light(lit.state, hits, list, normals.n, light);
+    ASSERT_TRUE(apply_light(lit.state, hits, list, normals.n, light));
     RenderSettings point;
     point.mode = RenderMode::kPoint;
     const Image after = render_scene(lit.scenes, lit.state, cam, point, {})->result.color;
@@ -265,7 +265,7 @@ TEST(Relight, PlanesChangeByExactlyTheFormula) {
     Light minus = light;
     minus.subtract = true;
     if (!diffuse) {
-      apply_light(lit.state, hits, list, normals.n, minus);
+      ASSERT_TRUE(apply_light(lit.state, hits, list, normals.n, minus));
       const Image back = render_scene(lit.scenes, lit.state, cam, point, {})->result.color;
       double err = 0;
       for (std::size_t k = 0; k < back.pixels.size(); ++k)
