@@ -132,10 +132,25 @@ Result<Camera> camera_from_pinhole(const Pinhole& ph, int width, int height) {
   K_inv[1][1] = 1.0 / ph.fy;
   K_inv[2][0] = -ph.cx / ph.fx;
   K_inv[2][1] = -ph.cy / ph.fy;
-  return camera_from_eyep_P(glm::dvec3(m[3]), R * K_inv, width, height);
+  IBR_TRY(cam, camera_from_eyep_P(glm::dvec3(m[3]), R * K_inv, width, height));
+  cam.read_as = ph;
+  return cam;
 }
 
 Result<Pinhole> pinhole_of(const Camera& camera, CameraAxes axes) {
+  if (camera.read_as) {
+    // Still the camera it was read as (nothing moved or rescaled it since)?
+    auto again = camera_from_pinhole(*camera.read_as, camera.width, camera.height);
+    if (again && again->eyep == camera.eyep && again->P == camera.P) {
+      Pinhole ph = *camera.read_as;
+      for (int r = 0; r < 3 && ph.axes != axes; ++r) {
+        ph.world_from_camera[1][r] = -ph.world_from_camera[1][r];
+        ph.world_from_camera[2][r] = -ph.world_from_camera[2][r];
+      }
+      ph.axes = axes;
+      return ph;
+    }
+  }
   const glm::dvec3 du = camera.P[0], dv = camera.P[1], vp = camera.P[2];
   const glm::dvec3 n = camera.axis();
   Pinhole ph;

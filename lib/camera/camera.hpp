@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
 
 #include "core/json_io.hpp"
@@ -12,10 +13,20 @@
 
 namespace ibr {
 
+enum class CameraAxes { kOpenCV, kOpenGL };  // +x right,+y down,+z fwd | +x right,+y up,-z fwd
+struct Pinhole {
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels; (cx, cy) in the corner convention
+  glm::dmat4 world_from_camera{1.0};      // rigid: orthonormal rotation, det +1
+  CameraAxes axes = CameraAxes::kOpenCV;
+};
 struct Camera {
   glm::dvec3 eyep{0.0};       // center of projection, world units
   glm::dmat3 P{1.0};          // columns du, dv, vp; canonical scale (axis() . vp == 1)
   int width = 0, height = 0;  // image size in pixels
+  // The pinhole this camera was made from (camera_from_pinhole), as read: pinhole_of gives it
+  // back exactly while eyep and P are still what it makes (a float32-precision rotation read
+  // from a file, orthonormal to 1e-7 only, would otherwise change fx in the 8th digit).
+  std::optional<Pinhole> read_as;
 
   // Unit optical axis n_hat: normal of the image plane, pointing away from the eye.
   glm::dvec3 axis() const;
@@ -39,12 +50,6 @@ struct LookAt {
 // thesis §4.5 / docs/design.md §4: du = normalize(dir x up), dv = normalize(dir x du), n = du x dv.
 Result<Camera> camera_from_look_at(const LookAt& la, int width, int height);
 
-enum class CameraAxes { kOpenCV, kOpenGL };  // +x right,+y down,+z fwd | +x right,+y up,-z fwd
-struct Pinhole {
-  double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels; (cx, cy) in the corner convention
-  glm::dmat4 world_from_camera{1.0};      // rigid: orthonormal rotation, det +1
-  CameraAxes axes = CameraAxes::kOpenCV;
-};
 // eyep = t, P = R_cv * K^-1 with R_cv = R (opencv) or R * diag(1,-1,-1) (opengl).
 Result<Camera> camera_from_pinhole(const Pinhole& ph, int width, int height);
 // The inverse: the pinhole form of a camera (cx, cy in the corner convention;

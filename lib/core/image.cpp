@@ -473,6 +473,25 @@ Status write_image(const std::filesystem::path& path, const Image& image,
   }
 }
 
+std::int64_t render_target_mb(int width, int height, bool with_ids) {
+  const std::int64_t bytes = std::int64_t(width) * height * (16 + 4 + (with_ids ? 16 : 0));
+  return (bytes + (1 << 20) - 1) >> 20;
+}
+
+Status check_render_targets(int width, int height, bool with_ids) {
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  if (width <= 0 || height <= 0) return fail("render size " + size + " is empty");
+  const std::int64_t bytes = std::int64_t(width) * height * (16 + 4 + (with_ids ? 16 : 0));
+  const std::int64_t mb = render_target_mb(width, height, with_ids);
+  const std::int64_t limit = g_max_image_mb.load();
+  if (bytes > (limit << 20)) {
+    return fail("a " + size + " render needs " + std::to_string(mb) +
+                " MB of render targets, over the limit of " + std::to_string(limit) +
+                " MB (raise it with --max-image-mb)");
+  }
+  return {};
+}
+
 void set_max_image_mb(std::int64_t mb) {
   g_max_image_mb = mb;
 }

@@ -56,6 +56,14 @@ constexpr std::int64_t kDefaultMaxImageMB = 4096;
 void set_max_image_mb(std::int64_t mb);
 std::int64_t max_image_mb();
 
+// The one check of every render's targets, on the GPU (gl/framebuffer) or the CPU (point
+// mode), made before they are allocated: width x height pixels (supersampled) of RGBA32F
+// color and a 32-bit depth, plus 16 bytes of ids per pixel `with_ids`, within max_image_mb().
+// "a WxH render needs N MB of render targets, over the limit of L MB (...)".
+Status check_render_targets(int width, int height, bool with_ids);
+// Those targets' size in MB, rounded up.
+std::int64_t render_target_mb(int width, int height, bool with_ids);
+
 Result<ImageInfo> read_image_info(const std::filesystem::path& path);
 
 // Reads channel `channel` (or all channels when channel < 0) as stored: float data as is,

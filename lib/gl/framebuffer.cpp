@@ -24,15 +24,8 @@ Result<Framebuffer> Framebuffer::create(int width, int height, bool with_ids) {
   if (width <= 0 || height <= 0 || width > max_size || height > max_size) {
     return fail("render size " + size + " is outside 1.." + std::to_string(max_size));
   }
-  // The same bound as for images read (core/image.hpp, --max-image-mb), checked before
-  // anything is allocated: RGBA32F color and D32F depth, and RGBA32UI ids when asked.
-  const std::int64_t bytes = std::int64_t(width) * height * (16 + 4 + (with_ids ? 16 : 0));
-  const std::int64_t mb = (bytes + (1 << 20) - 1) >> 20;
-  if (bytes > (max_image_mb() << 20)) {
-    return fail("a " + size + " render needs " + std::to_string(mb) +
-                " MB of render targets, over the limit of " + std::to_string(max_image_mb()) +
-                " MB (raise it with --max-image-mb)");
-  }
+  IBR_CHECK(check_render_targets(width, height, with_ids));  // before anything is allocated
+  const std::int64_t mb = render_target_mb(width, height, with_ids);
   for (int k = 0; k < 16 && glGetError() != GL_NO_ERROR; ++k) {
   }  // older errors, so the check below sees the allocations' own
   Framebuffer f;

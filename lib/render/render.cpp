@@ -522,6 +522,7 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
   display.P[1] /= ss;
   RenderResult out;
   if (points) {
+    IBR_CHECK(check_render_targets(display.width, display.height, s.aovs.ids()));
     out = render_points(items, display, s);
   } else {
     // The items' topologies (split where it balances the two contexts), cached or not.
@@ -622,8 +623,10 @@ Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& di
     }
   }
   auto t0 = Clock::now();
-  if (ss > 1) downsample(ss, out.color, out.z, out.ids);
+  // Holes are filled per sample, before the box filter, so every pixel's samples are all
+  // covered: filled pixels end with alpha 1, supersampled or not.
   if (s.fill_holes) fill_holes(out.color, out.z);
+  if (ss > 1) downsample(ss, out.color, out.z, out.ids);
   out.stats.ms_post = ms_since(t0);
   if (!s.aovs.z) out.z = Image();
   return out;

@@ -424,6 +424,10 @@ ibr_cli_render_error(error.camera_no_form 1 [[synth/cam/no_form\.json: no camera
 ibr_cli_render_error(error.render_over_limit 1
                      [[a 300x300 render needs 2 MB of render targets, over the limit of 1 MB \(raise it with --max-image-mb\)]]
                      @OUT@/out.png --width 300 --height 300 --max-image-mb 1 -o @OUT@/out.png)
+ibr_cli_render_error(error.render_over_limit_points 1
+                     [[a 600x600 render needs 7 MB of render targets, over the limit of 4 MB \(raise it with --max-image-mb\)]]
+                     @OUT@/out.png --mode point --width 300 --height 300 --supersample 2
+                     --max-image-mb 4 -o @OUT@/out.png)
 ibr_cli_render_error(error.camera_truncated 1
                      [[synth/cam/truncated\.json:[0-9]+:[0-9]+: syntax error .*unexpected end of input]]
                      @OUT@/out.png --camera synth/cam/truncated.json -o @OUT@/out.png)

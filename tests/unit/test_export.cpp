@@ -68,6 +68,48 @@ TEST_F(ExportTest, PinholeOfInvertsCameraFromPinhole) {
   EXPECT_FALSE(pinhole_of(skewed, CameraAxes::kOpenGL));
 }
 
+// What a capture's file gives, a float32-precision rotation (orthonormal to ~1e-7 only) and
+// fx = 800/3, comes back from pinhole_of exactly as read, in either axes; a camera moved
+// since gets its own pinhole instead.
+TEST(PinholeOf, GivesBackThePinholeAsRead) {
+  Pinhole read;
+  read.fx = 800.0 / 3.0, read.fy = 266.6666666666667, read.cx = 80.0, read.cy = 59.5;
+  const double a = 0.7, b = 0.3;
+  const glm::dmat3 R = glm::dmat3(glm::rotate(glm::dmat4(1.0), a, glm::dvec3(0, 1, 0)) *
+                                  glm::rotate(glm::dmat4(1.0), b, glm::dvec3(1, 0, 0)));
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) read.world_from_camera[c][r] = double(float(R[c][r]));
+  }
+  read.world_from_camera[3] = glm::dvec4(0.1, 1.7, 2.3, 1.0);
+  for (CameraAxes from : {CameraAxes::kOpenGL, CameraAxes::kOpenCV}) {
+    read.axes = from;
+    auto cam = camera_from_pinhole(read, 160, 120);
+    ASSERT_TRUE(cam) << cam.error().message;
+    // Without the record, the float32 rotation's norms change fx in the 8th digit.
+    Camera plain = *cam;
+    plain.read_as.reset();
+    EXPECT_NE(pinhole_of(plain, from)->fx, read.fx);
+    for (CameraAxes to : {CameraAxes::kOpenGL, CameraAxes::kOpenCV}) {
+      auto ph = pinhole_of(*cam, to);
+      ASSERT_TRUE(ph);
+      EXPECT_EQ(ph->fx, read.fx);
+      EXPECT_EQ(ph->fy, read.fy);
+      EXPECT_EQ(ph->cx, read.cx);
+      EXPECT_EQ(ph->cy, read.cy);
+      const double flip = to == from ? 1.0 : -1.0;
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_EQ(ph->world_from_camera[0][r], read.world_from_camera[0][r]);
+        EXPECT_EQ(ph->world_from_camera[1][r], flip * read.world_from_camera[1][r]);
+        EXPECT_EQ(ph->world_from_camera[2][r], flip * read.world_from_camera[2][r]);
+        EXPECT_EQ(ph->world_from_camera[3][r], read.world_from_camera[3][r]);
+      }
+    }
+    Camera moved = *cam;
+    moved.eyep.x += 1.0;
+    EXPECT_NEAR(pinhole_of(moved, from)->world_from_camera[3][0], 1.1, 1e-12);
+  }
+}
+
 TEST_F(ExportTest, NerfstudioReadsBackAndReproducesTheFrames) {
   const fs::path out = *dir_ / "ns";
   State state = initial_state(*scene_);

@@ -927,6 +927,28 @@ TEST_F(RenderTest, DepthRangeWithoutZFighting) {
   }
 }
 
+// --fill-holes fills every pixel, supersampled or not: a novel view of the analytic scene has
+// holes and partly covered edge pixels, and with the fill every alpha is 1 in both modes.
+TEST_F(RenderTest, FilledHolesHaveAlphaOneAtEverySupersampling) {
+  std::vector<Component> cs = {analytic_component(testdata::view(1), 160, 120, DepthKind::kRange)};
+  const Camera display = *camera_from_look_at(testdata::view(0), 96, 72);
+  for (RenderMode mode : {RenderMode::kPoint, RenderMode::kTriangle}) {
+    for (int ss : {1, 2, 3}) {
+      RenderSettings s;
+      s.mode = mode, s.supersample = ss;
+      std::size_t partial = 0;
+      const Image plain = run(cs, display, s).color;
+      for (std::size_t p = 0; p < plain.pixels.size(); p += 4) partial += plain.pixels[p + 3] < 1.f;
+      EXPECT_GT(partial, 0u) << "no hole to fill: the case tests nothing";
+      s.fill_holes = true;
+      const Image filled = run(cs, display, s).color;
+      std::size_t left = 0;
+      for (std::size_t p = 0; p < filled.pixels.size(); p += 4) left += filled.pixels[p + 3] != 1.f;
+      EXPECT_EQ(left, 0u) << "mode " << int(mode) << ", supersample " << ss;
+    }
+  }
+}
+
 TEST_F(RenderTest, MagnifyCentersTheRegion) {
   Camera d = *camera_from_look_at(testdata::view(0), 200, 100);
   auto m = magnified(d, 50, 30, 4.0, 80, 60);
