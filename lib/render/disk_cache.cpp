@@ -251,7 +251,7 @@ std::string encode_topology(const ItemTopology& t) {
   return std::move(w.out);
 }
 
-std::optional<ItemTopology> decode_topology(std::string_view bytes) {
+std::optional<ItemTopology> decode_topology(std::string_view bytes, int width, int height) {
   Reader r(bytes);
   ItemTopology t;
   std::int32_t split = 0;
@@ -259,6 +259,11 @@ std::optional<ItemTopology> decode_topology(std::string_view bytes) {
       !r.get(t.quads_merged) || !r.array(t.kept))
     return std::nullopt;
   t.split = split;
+  // Of this reference: a payload of another (a forged or mixed-up file with a valid header)
+  // would index past its pixels.
+  const std::size_t pixels = std::size_t(width) * std::size_t(height);
+  if (width <= 0 || height <= 0 || split < 0 || split > height || t.kept.size() != pixels)
+    return std::nullopt;
   for (ItemTopology::Part& p : t.parts) {
     if (!r.get(p.first_seam) || !r.array(p.vertices) || !r.array(p.triangles) ||
         !r.array(p.blocks) || !r.array(p.points))
@@ -277,6 +282,9 @@ std::optional<ItemTopology> decode_topology(std::string_view bytes) {
       if (p.vertices[k] <= p.vertices[k - 1]) return std::nullopt;
     }
     if (n > 0 && p.vertices.back() >= t.kept.size()) return std::nullopt;  // kept: per pixel
+    for (const auto& b : p.blocks) {  // i0, j0, i1, j1: pixel columns and rows
+      if (b[0] > b[2] || b[1] > b[3] || b[2] >= width || b[3] >= height) return std::nullopt;
+    }
   }
   if (!r.done()) return std::nullopt;
   return t;
@@ -298,10 +306,10 @@ std::optional<PairCover> decode_cover(std::string_view bytes) {
   return c;
 }
 
-std::optional<ItemTopology> load_topology(std::uint64_t key) {
+std::optional<ItemTopology> load_topology(std::uint64_t key, int width, int height) {
   auto file = load(kTopology, key);
   if (!file) return std::nullopt;
-  auto t = decode_topology(payload_of(*file));
+  auto t = decode_topology(payload_of(*file), width, height);
   if (t) t->content_key = key;
   return t;
 }

@@ -35,8 +35,9 @@ std::uint64_t cover_key(std::uint64_t topology_a, const Camera& a, std::uint64_t
                         const Camera& b);
 
 // The stored value of a key in render_cache_dir(), or nothing (no folder, no file, or one
-// that fails its checks). Thread-safe.
-std::optional<ItemTopology> load_topology(std::uint64_t key);
+// that fails its checks: a topology's sizes and indices must fit its reference's width x
+// height pixels). Thread-safe.
+std::optional<ItemTopology> load_topology(std::uint64_t key, int width, int height);
 std::optional<PairCover> load_cover(std::uint64_t key);
 // Stores a value under its key in render_cache_dir() (nothing without one; errors ignored).
 // Thread-safe.
@@ -77,9 +78,9 @@ std::optional<CacheClaim> try_claim(CacheKind kind, std::uint64_t key);
 CacheClaim claim(CacheKind kind, std::uint64_t key);
 
 // The payloads, exposed for tests: decode(encode(x)) == x; decoding refuses (nothing) bytes
-// whose sizes or indices do not fit.
+// whose sizes or indices do not fit (a topology: those of a width x height reference).
 std::string encode_topology(const ItemTopology& t);
-std::optional<ItemTopology> decode_topology(std::string_view bytes);
+std::optional<ItemTopology> decode_topology(std::string_view bytes, int width, int height);
 std::string encode_cover(const PairCover& c);
 std::optional<PairCover> decode_cover(std::string_view bytes);
 

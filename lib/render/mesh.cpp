@@ -20,12 +20,20 @@ bool on(const DrawItem& item, std::size_t k) {
   return item.data->disparity.pixels[k] > 0 && (!item.mask || (*item.mask)[k]);
 }
 
+// Whether the display x, y of three vertices are finite, as the culling's integer casts need
+// (a display camera 1e20 units away makes them inf or NaN in float): one sum, since an
+// infinity or NaN anywhere makes it non-finite (as does an overflow, which is conservative).
+bool finite_xy(const float* a, const float* b, const float* c) {
+  return std::isfinite(double(a[0]) + a[1] + b[0] + b[1] + c[0] + c[1]);
+}
+
 }  // namespace
 
 bool ViewCull::may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t ic) const {
   const float *a = xyz + 3 * std::size_t(ia), *b = xyz + 3 * std::size_t(ib),
               *c = xyz + 3 * std::size_t(ic);
   if (!(a[2] > 0 && b[2] > 0 && c[2] > 0)) return true;  // let the GPU clip it
+  if (!finite_xy(a, b, c)) return true;  // (a far display camera) nothing to cull on
   // llvmpipe snaps vertices to 1/256 px; a margin of 1/64 px stays clear of any snapping.
   const float e = 1.f / 64;
   // The box, clamped to the display plus a margin; floor without a libm call (generic x86-64
@@ -73,6 +81,7 @@ bool ViewCull::seam_may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t 
   const float *a = xyz + 3 * std::size_t(ia), *b = xyz + 3 * std::size_t(ib),
               *c = xyz + 3 * std::size_t(ic);
   if (!(a[2] > 0 && b[2] > 0 && c[2] > 0)) return true;  // let the GPU clip it
+  if (!finite_xy(a, b, c)) return true;
   // In the frame of the segment's longer axis u (v the other): the centers within r of the
   // line whose u lies within r of the segment's, a superset of those within r of the segment.
   const bool along_x = std::abs(c[0] - a[0]) >= std::abs(c[1] - a[1]);
@@ -425,13 +434,14 @@ const ItemTopology* MeshCache::obtain(const DrawItem& item, double threshold, bo
   ItemTopology t;
   if (!render_cache_dir().empty()) {
     const std::uint64_t k = topology_key(item, threshold, merge, split);
-    std::optional<ItemTopology> stored = load_topology(k);
+    const int w = item.data->disparity.width, h = item.data->disparity.height;
+    std::optional<ItemTopology> stored = load_topology(k, w, h);
     std::optional<CacheClaim> claimed;
     if (!stored) {
       claimed =
           wait ? std::optional(claim(CacheKind::kTopology, k)) : try_claim(CacheKind::kTopology, k);
       if (!claimed) return nullptr;
-      stored = load_topology(k);  // stored by a process that held the claim before
+      stored = load_topology(k, w, h);  // stored by a process that held the claim before
     }
     if (stored) {
       t = std::move(*stored);

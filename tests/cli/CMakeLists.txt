@@ -351,7 +351,7 @@ ibr_cli_error(synth.error.output_folder_missing ibr-synth 1
 foreach(mode point line triangle)
   ibr_cli_test(render.mode.${mode} check-render.sh $<TARGET_FILE:ibr-render> mode ${mode})
 endforeach()
-foreach(case aov stats options size from_ref keeps_output cache)
+foreach(case aov stats options size from_ref keeps_output cache far_camera)
   ibr_cli_test(render.${case} check-render.sh $<TARGET_FILE:ibr-render> ${case})
 endforeach()
 foreach(case disable unread aov point)
@@ -1130,6 +1130,16 @@ ibr_cli_error(export.usage.force_for_ply ibr-export 2 [[--force is for the folde
 ibr_cli_error(export.error.scene_output_not_empty ibr-export 1
               [[synth/dining: exists and is not empty \(--force replaces it\)]] -
               -s synth/dining/scene.json --format scene -o synth/dining)
+ibr_cli_error(view.usage.path_degrees_nan ibr-view 2 [[--degrees: nan is not a finite number]]
+              @OUT@/p.json -s synth/dining/scene.json -o @OUT@/p.json path orbit --frames 4
+              --degrees nan)
+ibr_cli_error(view.usage.path_elevation_inf ibr-view 2 [[--elevation: inf is not a finite number]]
+              @OUT@/p.json -s synth/dining/scene.json -o @OUT@/p.json path orbit --frames 4
+              --elevation inf)
+ibr_cli_error(relight.usage.brightness_overflow ibr-relight 2
+              [[--brightness: 1e999 is not a finite number]] @OUT@/o.json
+              -s synth/dining/scene.json --add --direction 0,1,0 --box 0,0,10,10
+              --brightness 1e999 -o @OUT@/o.json)
 ibr_cli_error(view.usage.path_frames_zero ibr-view 2 [[--frames: Value 0 not in range]]
               @OUT@/p.json -s synth/dining/scene.json -o @OUT@/p.json path orbit --frames 0)
 ibr_cli_error(view.usage.path_pivot_bad ibr-view 2 [[--pivot: "1,2" is not 3 comma-separated numbers or centroid]]

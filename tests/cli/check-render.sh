@@ -30,6 +30,9 @@
 #                          self-view of ref1 alone has ref1's own color bytes at every pixel it
 #                          covers (alpha 255), and covers most of the image
 #   keeps_output           failed renders leave an existing output file as it was
+#   far_camera             display cameras 1e20 .. 1e308 units away (float positions inf or
+#                          NaN) render in every mode, exit 0 and a PNG of their size (the
+#                          sanitizer suite: no undefined behaviour on the way)
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
 
@@ -299,6 +302,16 @@ PY
       cmp -- "$dir/$n.png" "$dir/default.png" >&2 || fail "$mode: $what and the default differ (PNG)"
       cmp -- "$dir/$n.masked" "$dir/default.masked" >&2 ||
         fail "$mode: $what and the default differ (EXR with AOVs)"
+    done
+    ;;
+  far_camera)
+    for e in 1e20 1e39 1e308 -1e308; do
+      printf '{"eyep": [%s, 1.5, 2], "P": [[0.0125, 0, -0.5], [0, -0.0125, 0.375], [0, 0, -1]], "width": 80, "height": 60}\n' \
+        "$e" >"$dir/far.json"
+      for mode in point line triangle; do
+        cam=$dir/far.json render --mode "$mode" -o "$dir/far-$mode.png"
+        expect_png "$dir/far-$mode.png" 80 60
+      done
     done
     ;;
   keeps_output)

@@ -256,7 +256,8 @@ void expect_same_topology(const ItemTopology& a, const ItemTopology& b) {
 }
 
 // The cache folder's payloads (render/disk_cache.hpp) give back what was encoded; bytes cut
-// short, with a byte more, or with a triangle corner past the vertices are refused.
+// short, with a byte more, with a triangle corner past the vertices, or of another reference
+// (another size: a forged file with a valid header) are refused.
 TEST(DiskCache, TopologiesAndCoversSurviveTheirEncoding) {
   const Component c = analytic_component(testdata::view(0), 128, 96, DepthKind::kZ);
   const std::vector<Component> cs = {c};
@@ -265,17 +266,25 @@ TEST(DiskCache, TopologiesAndCoversSurviveTheirEncoding) {
   ASSERT_GT(t.parts[0].triangles.size() + t.parts[1].triangles.size(), 0u);
   ASSERT_GT(t.parts[0].first_seam, 0u);
   const std::string bytes = encode_topology(t);
-  auto back = decode_topology(bytes);
+  auto back = decode_topology(bytes, 128, 96);
   ASSERT_TRUE(back);
   expect_same_topology(t, *back);
-  EXPECT_FALSE(decode_topology(std::string_view(bytes).substr(0, bytes.size() - 1)));
-  EXPECT_FALSE(decode_topology(bytes + '\0'));
+  EXPECT_FALSE(decode_topology(std::string_view(bytes).substr(0, bytes.size() - 1), 128, 96));
+  EXPECT_FALSE(decode_topology(bytes + '\0', 128, 96));
+  for (auto [w, h] : {std::pair{64, 48}, {96, 128}, {128, 95}, {256, 96}})
+    EXPECT_FALSE(decode_topology(bytes, w, h)) << w << "x" << h;
   ItemTopology bad = t;
   bad.parts[0].triangles[0] = std::uint32_t(bad.parts[0].vertices.size());
-  EXPECT_FALSE(decode_topology(encode_topology(bad)));
+  EXPECT_FALSE(decode_topology(encode_topology(bad), 128, 96));
   bad = t;
   bad.parts[0].vertices.back() = std::uint32_t(t.kept.size());  // past the image
-  EXPECT_FALSE(decode_topology(encode_topology(bad)));
+  EXPECT_FALSE(decode_topology(encode_topology(bad), 128, 96));
+  bad = t;
+  bad.parts[0].blocks[0][2] = 128;  // a block column past the image
+  EXPECT_FALSE(decode_topology(encode_topology(bad), 128, 96));
+  bad = t;
+  bad.split = 97;
+  EXPECT_FALSE(decode_topology(encode_topology(bad), 128, 96));
   PairCover cover;
   cover.triangles[0] = {1, 0, 0, 1};
   cover.triangles[1] = {0, 1};
@@ -283,6 +292,26 @@ TEST(DiskCache, TopologiesAndCoversSurviveTheirEncoding) {
   ASSERT_TRUE(cover_back);
   EXPECT_EQ(cover_back->triangles, cover.triangles);
   EXPECT_FALSE(decode_cover(encode_cover(cover).substr(1)));
+}
+
+// A forged cache file (a valid header and hash under B's key, A's payload: another size) is a
+// miss: the renderer builds B's topology instead of indexing past B's pixels.
+TEST(DiskCache, AnotherReferencesTopologyIsAMiss) {
+  const std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
+                                     analytic_component(testdata::view(1), 64, 48, DepthKind::kZ)};
+  const std::vector<DrawItem> items = items_of(cs);
+  const std::filesystem::path dir =
+      ::testing::TempDir() + "ibr_test_forged_cache." + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  set_render_cache_dir(dir);
+  const ItemTopology a = build_topology(items[0], kDefaultSkinThreshold, true, -1);
+  store_topology(topology_key(items[1], kDefaultSkinThreshold, true, -1), a);
+  MeshCache cache;
+  const ItemTopology& b = cache.get(items[1], kDefaultSkinThreshold, true, -1);
+  EXPECT_EQ(cache.loads(), 0u);
+  expect_same_topology(b, build_topology(items[1], kDefaultSkinThreshold, true, -1));
+  set_render_cache_dir({});
+  std::filesystem::remove_all(dir);
 }
 
 // A content key follows the content, not the addresses: a copy of the data and of the mask

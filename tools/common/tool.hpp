@@ -83,6 +83,25 @@ inline void use_malloc_tunables(char** argv) {
 
 // Parses argv (after setup_process()); returns -1 to continue, else the exit code (0 after
 // --help/--version).
+// The first value given to a FLOAT option of `app` or of a subcommand it ran that is not a
+// finite number (CLI11 reads "nan", "inf" and 1e999 as doubles): "--degrees: nan is not a
+// finite number"; empty when there is none.
+inline std::string non_finite_value(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->get_type_name().rfind("FLOAT", 0) != 0) continue;
+    for (const std::string& v : o->results()) {
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      if (end != v.c_str() && *end == 0 && !std::isfinite(d))
+        return o->get_name() + ": " + v + " is not a finite number";
+    }
+  }
+  for (const CLI::App* sub : app.get_subcommands()) {
+    if (std::string bad = non_finite_value(*sub); !bad.empty()) return bad;
+  }
+  return {};
+}
+
 inline int parse(CLI::App& app, int argc, char** argv) {
   use_malloc_tunables(argv);
   setup_process();
@@ -98,6 +117,8 @@ inline int parse(CLI::App& app, int argc, char** argv) {
     std::string what = e.what();
     return usage_error(app.get_name(), what);
   }
+  if (std::string bad = non_finite_value(app); !bad.empty())
+    return usage_error(app.get_name(), bad);
   set_max_image_mb(max_image_mb_option());
   return -1;
 }
