@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   auto sel = select.build(*o.view, o.shown.color);
   if (!sel) return ibr::tool::report(tool, sel.error());
   if (sel->count() == 0 && !allow_empty)
-    return ibr::tool::report(tool, ibr::Error{"selection is empty"});
+    return ibr::tool::report(tool, ibr::Error{select.empty_message()});
 
   auto hits = ibr::classify_against(state, o.list, *o.view, *sel, tolerance, o.shown.z, false);
   if (!hits) return ibr::tool::report(tool, hits.error());

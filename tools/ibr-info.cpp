@@ -8,6 +8,7 @@
 #include "core/image.hpp"
 #include "edit/extent.hpp"
 #include "gl/context.hpp"
+#include "render/path_render.hpp"
 #include "render/scene_render.hpp"
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
@@ -26,14 +27,15 @@ int main(int argc, char** argv) {
   app.add_option("-i,--state", state_path, "also describe this edit state ('-' = stdin)");
   app.add_flag("--json", as_json,
                "print a machine-readable JSON summary instead of text, with the bounding box "
-               "and centroid of each component and layer (reads every pixel)");
+               "and centroid of each component and layer (text: of the scene and each layer)");
   app.add_option("--sheet", sheet,
                  "write a contact sheet of the reference images (.png or .exr); with -i, the "
                  "state's masks over them, a row per layer");
   std::vector<std::string> frame_files;
   app.add_option("--frames", frame_files,
                  "with --sheet: a sheet of these images (rendered frames, in order) instead; "
-                 "no scene needed")
+                 "no scene needed; a %05d name or a glob pattern (quoted) gives every file it "
+                 "matches")
       ->expected(1, -1);
   app.add_option("--thumb", thumb, "contact sheet cell size in pixels (default 256)")
       ->check(CLI::Range(16, 4096));
@@ -66,8 +68,9 @@ int main(int argc, char** argv) {
     if (sheet.empty()) return ibr::tool::usage_error(tool, "--frames goes with --sheet");
     if (!scene_path.empty() || !state_path.empty() || as_json)
       return ibr::tool::usage_error(tool, "--frames makes a sheet of images only (no -s, -i, --json)");
-    std::vector<std::filesystem::path> files(frame_files.begin(), frame_files.end());
-    auto img = ibr::images_sheet(files, thumb);
+    auto files = ibr::expand_frame_files(frame_files);
+    if (!files) return ibr::tool::report(tool, files.error());
+    auto img = ibr::images_sheet(*files, thumb);
     if (!img) return ibr::tool::report(tool, img.error());
     if (auto w = ibr::write_image(sheet, *img); !w) return ibr::tool::report(tool, w.error());
     report.stage("sheet");
@@ -94,23 +97,24 @@ int main(int argc, char** argv) {
     report.stage("sheet");
   }
   ibr::Json d = ibr::describe_scene(*scene);
-  if (as_json) {  // where the surfaces lie: reads every pixel the state uses
-    if (!work) {
-      auto w = ibr::open_workspace(scene_path, "");
-      if (!w) return ibr::tool::report(tool, w.error());
-      work = std::move(*w);
-    }
-    auto e = ibr::scene_extents(work->scenes, work->state);
-    if (!e) return ibr::tool::report(tool, e.error());
-    d["extent"] = ibr::extents_json(*e, work->state);
-    report.stage("extent");
+  // Where the surfaces lie: reads every pixel the state uses.
+  if (!work) {
+    auto w = ibr::open_workspace(scene_path, "");
+    if (!w) return ibr::tool::report(tool, w.error());
+    work = std::move(*w);
   }
+  auto e = ibr::scene_extents(work->scenes, work->state);
+  if (!e) return ibr::tool::report(tool, e.error());
+  d["extent"] = ibr::extents_json(*e, work->state);
+  report.stage("extent");
   std::string state_text;
-  if (work && !state_path.empty()) {
+  if (!state_path.empty()) {
     ibr::Json sd = ibr::describe_state(work->state);
     state_text = ibr::format_state(sd);
     d["state"] = sd;
   }
-  std::cout << (as_json ? ibr::dump_json(d) : ibr::format_description(d) + state_text);
+  std::cout << (as_json ? ibr::dump_json(d)
+                        : ibr::format_description(d) + ibr::format_extents(*e, work->state) +
+                              state_text);
   return ibr::tool::kOk;
 }

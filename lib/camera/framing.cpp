@@ -2,6 +2,7 @@
 // magnifying scales du, dv by 1 / zoom about a display pixel.
 #include "camera/framing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -14,6 +15,13 @@ Result<Camera> resized(const Camera& c, int width, int height) {
   glm::dmat3 P(c.P[0] * s, c.P[1] * s,
                center - (width / 2.0) * s * c.P[0] - (height / 2.0) * s * c.P[1]);
   return camera_from_eyep_P(c.eyep, P, width, height);
+}
+
+Result<Camera> resized_keeping_aspect(const Camera& c, int width, int height) {
+  if (width == 0 && height == 0) return c;
+  const int w = width ? width : int(std::lround(double(c.width) * height / c.height));
+  const int h = height ? height : int(std::lround(double(c.height) * width / c.width));
+  return resized(c, std::max(w, 1), std::max(h, 1));
 }
 
 Result<Camera> magnified(const Camera& display, double x, double y, double zoom, int width,

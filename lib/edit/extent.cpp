@@ -4,6 +4,7 @@
 #include "edit/extent.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 #include "core/conventions.hpp"
 #include "state/mask.hpp"
@@ -41,6 +42,18 @@ Json extent_json(const std::string& name, const Extent& e) {
   j["max"] = e.points ? vec(e.max) : Json();
   j["centroid"] = e.points ? vec(e.centroid) : Json();
   return j;
+}
+
+std::string text(const glm::dvec3& v) {
+  std::ostringstream o;
+  o << "(" << v.x << ", " << v.y << ", " << v.z << ")";
+  return o.str();
+}
+
+std::string extent_text(const Extent& e) {
+  if (!e.points) return "no point\n";
+  return std::to_string(e.points) + " points, min " + text(e.min) + ", max " + text(e.max) +
+         ", centroid " + text(e.centroid) + "\n";
 }
 
 }  // namespace
@@ -88,6 +101,23 @@ Json extents_json(const SceneExtents& e, const State& state) {
   for (std::size_t k = 0; k < e.layers.size(); ++k)
     layers.push_back(extent_json(state.layers[k].name, e.layers[k]));
   return Json{{"components", comps}, {"layers", layers}};
+}
+
+std::string format_extents(const SceneExtents& e, const State& state) {
+  Extent all;
+  glm::dvec3 sum(0.0);
+  for (const Extent& l : e.layers) {
+    if (!l.points) continue;
+    all.min = all.points ? glm::min(all.min, l.min) : l.min;
+    all.max = all.points ? glm::max(all.max, l.max) : l.max;
+    all.points += l.points;
+    sum += l.centroid * double(l.points);
+  }
+  if (all.points) all.centroid = sum / double(all.points);
+  std::string out = "extent: " + extent_text(all);
+  for (std::size_t k = 0; k < e.layers.size() && e.layers.size() > 1; ++k)
+    out += "  layer " + state.layers[k].name + ": " + extent_text(e.layers[k]);
+  return out;
 }
 
 }  // namespace ibr

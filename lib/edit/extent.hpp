@@ -37,4 +37,8 @@ Result<SceneExtents> scene_extents(std::span<const Scene> scenes, const State& s
 // where points is 0.
 Json extents_json(const SceneExtents& e, const State& state);
 
+// ibr-info's text lines: "extent: N points, min (x, y, z), max (...), centroid (...)" over
+// every layer, then one "  layer NAME: ..." per layer when there are several.
+std::string format_extents(const SceneExtents& e, const State& state);
+
 }  // namespace ibr

@@ -1,6 +1,9 @@
 // Rendering a camera path in one process (render/path_render.hpp).
 #include "render/path_render.hpp"
 
+#include <glob.h>
+
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 
@@ -29,7 +32,9 @@ Result<FramePattern> parse_frame_pattern(const std::string& pattern) {
     int width = 0;
     while (j < pattern.size() && pattern[j] >= '0' && pattern[j] <= '9' && width < 100)
       width = width * 10 + (pattern[j++] - '0');
-    if (j >= pattern.size() || pattern[j] != 'd' || width > 9 || (zero && width == 0))
+    // A width without its 0 (%5d: printf pads with spaces) is not a frame number here.
+    if (j >= pattern.size() || pattern[j] != 'd' || width > 9 || (zero && width == 0) ||
+        (!zero && width > 0))
       return fail("-o " + pattern +
                   ": a '%' must begin a frame number, %d or %0Nd (N 1..9), or be %%");
     if (p.numbered) return fail("-o " + pattern + ": more than one frame number");
@@ -46,6 +51,48 @@ std::string frame_file(const FramePattern& p, std::size_t frame) {
   std::string digits = std::to_string(frame);
   if (int(digits.size()) < p.width) digits.insert(0, std::size_t(p.width) - digits.size(), '0');
   return p.prefix + digits + p.suffix;
+}
+
+Result<std::vector<std::filesystem::path>> expand_frame_files(
+    const std::vector<std::string>& args) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  for (const std::string& a : args) {
+    std::error_code ec;
+    if (a.find('%') != std::string::npos) {
+      IBR_TRY(p, parse_frame_pattern(a));
+      // Every file of the pattern's folder named prefix + digits + suffix, by number.
+      const fs::path folder = fs::path(p.prefix).parent_path();
+      const std::string head = fs::path(p.prefix).filename().string();
+      std::vector<std::pair<std::size_t, fs::path>> found;
+      for (fs::directory_iterator it(folder.empty() ? "." : folder, ec), end; !ec && it != end;
+           it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.size() <= head.size() + p.suffix.size() || !name.starts_with(head) ||
+            !name.ends_with(p.suffix))
+          continue;
+        const std::string_view digits =
+            std::string_view(name).substr(head.size(), name.size() - head.size() - p.suffix.size());
+        std::size_t k = 0;
+        auto r = std::from_chars(digits.data(), digits.data() + digits.size(), k);
+        if (r.ec != std::errc() || r.ptr != digits.data() + digits.size()) continue;
+        if (frame_file(p, k) == (folder / name).string() || frame_file(p, k) == name)
+          found.emplace_back(k, folder / name);
+      }
+      if (found.empty()) return fail("--frames " + a + ": no file matches");
+      std::sort(found.begin(), found.end());
+      for (auto& [k, f] : found) files.push_back(std::move(f));
+    } else if (a.find_first_of("*?[") != std::string::npos && !fs::exists(a, ec)) {
+      glob_t g{};
+      const int rc = ::glob(a.c_str(), GLOB_ERR, nullptr, &g);
+      for (std::size_t k = 0; rc == 0 && k < g.gl_pathc; ++k) files.emplace_back(g.gl_pathv[k]);
+      globfree(&g);
+      if (rc != 0) return fail("--frames " + a + ": no file matches");
+    } else {
+      files.emplace_back(a);
+    }
+  }
+  return files;
 }
 
 namespace {
@@ -115,8 +162,8 @@ Result<PathRenderStats> render_path(std::span<const Scene> scenes, const State& 
     auto cam = path_camera(path, k);
     if (!cam) return fail_with("camera_path[" + std::to_string(k) + "]", cam.error());
     Camera c = *cam;
-    if (options.width > 0 && options.height > 0) {
-      IBR_TRY(r, resized(c, options.width, options.height));
+    if (options.width > 0 || options.height > 0) {
+      IBR_TRY(r, resized_keeping_aspect(c, options.width, options.height));
       c = r;
     }
     todo.push_back(k);

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "camera/camera_path.hpp"
 #include "render/sequence.hpp"
@@ -25,6 +27,12 @@ struct FramePattern {
 // Refuses a '%' that is neither "%%" nor a frame number, and a second frame number.
 Result<FramePattern> parse_frame_pattern(const std::string& pattern);
 std::string frame_file(const FramePattern& p, std::size_t frame);
+
+// The files an argument names, in order: a numbered pattern (%05d, as -o of a path) gives
+// every existing file it matches, by frame number; one with glob characters (* ? [) and no
+// file of that very name, the files glob(3) matches, sorted; else the name itself. A pattern
+// that matches nothing is an error naming it.
+Result<std::vector<std::filesystem::path>> expand_frame_files(const std::vector<std::string>& args);
 
 // The frames [first, last] (0-based, inclusive) of a path of `count`, then shard `shard` of
 // `shards` (1-based): the contiguous block [first + floor((shard-1) m / shards),
@@ -45,7 +53,9 @@ struct PathRenderOptions {
   FramePattern output;       // must be numbered when more than one frame is rendered
   FrameRange range;
   bool skip_existing = false;  // a frame whose file exists is not rendered again
-  int width = 0, height = 0;   // > 0: every frame resized (camera/framing.hpp's resized)
+  // > 0: every frame resized (camera/framing.hpp's resized_keeping_aspect: one of them alone
+  // keeps each frame's aspect)
+  int width = 0, height = 0;
   // Before the i-th of the n frames to render (path frame k), on the rendering thread.
   std::function<void(std::size_t i, std::size_t n, std::size_t k)> starting;
   // After frame k's file is written (k the path's index; on the writer thread): its file and

@@ -514,7 +514,10 @@ ibr_cli_cut_error(error.box_outside 1 [[--box lies outside the 160x120 display v
                   --box 1000,1000,2000,2000)
 ibr_cli_cut_error(error.ellipse_outside 1 [[--ellipse lies outside the 160x120 display view "main"]]
                   --ellipse -50,60,20,20)
-ibr_cli_cut_error(error.empty_selection 1 [[selection is empty]] --box 10.1,10.1,10.2,10.2)
+ibr_cli_cut_error(error.empty_selection 1 [[selection is empty: --box 10\.1,10\.1,10\.2,10\.2 selects no pixel]]
+                  --box 10.1,10.1,10.2,10.2)
+ibr_cli_cut_error(error.empty_mask 1 [[selection is empty: --mask edit/zero\.png selects no pixel]]
+                  --mask edit/zero.png)
 ibr_cli_cut_error(error.no_hit 1 [[the selection hits no pixel of the active layer "plates"]]
                   -i edit/paste.json --box 120,95,150,115)
 ibr_cli_cut_error(error.no_such_state 1 [[edit/nope\.json: no such file]]
@@ -1098,6 +1101,9 @@ ibr_cli_error(path.error.frames_out_of_range ibr-render 1
 ibr_cli_error(path.usage.bad_pattern ibr-render 2 [[a '%' must begin a frame number]] -
               -s synth/dining/scene.json --path synth/cam/path.json
               -o @OUT@/f_%s.png)
+ibr_cli_error(path.usage.pattern_space_padded ibr-render 2
+              [[-o @OUT@/f_%5d\.png: a '%' must begin a frame number, %d or %0Nd]] -
+              -s synth/dining/scene.json --path synth/cam/path.json -o @OUT@/f_%5d.png)
 ibr_cli_error(path.usage.camera_with_path ibr-render 2 [[--camera: --path renders its own cameras]] -
               -s synth/dining/scene.json --path synth/cam/path.json
               --camera x.json -o @OUT@/f_%05d.png)

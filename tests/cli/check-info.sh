@@ -3,14 +3,15 @@
 # state_text | state_json | state_sheet)
 #
 # ibr-info on the analytic native scene (native/scene.json, 3 components of 160x120):
-#   text   the summary: a scene line and one line per component;
+#   text   the summary: a scene line, one line per component and the extent (points, min,
+#          max, centroid; the analytic scene lies within 10 units of the origin);
 #   json   --json: a JSON object with the expected keys (checked by grep; by jq or python3
 #          too when one is installed);
 #   sheet  --sheet: a PNG (and an EXR) contact sheet of the expected size, written
 #          atomically (no temporary file left), the summary still printed.
 # ibr-info -i on edit states of synth/dining (2 components of 160x120; after
 # make-synth-fixtures.sh and make-edit-fixtures.sh):
-#   state_text   the scene summary, then the state's: a "state:" line, the layers (layer0,
+#   state_text   the scene summary and extent (of each layer too), then the state's: a "state:" line, the layers (layer0,
 #                plates) with their sublayers' on-pixels, the clipboard; -i - the same
 #   state_json   --json: the summary with a "state" member (layers, on_pixels, clipboard)
 #   state_sheet  --sheet --thumb 32: the mask sheet, a column per component and a row per
@@ -28,7 +29,7 @@ new_scratch
 
 check_text() {
   mapfile -t lines <"$scratch/stdout"
-  [[ ${#lines[@]} -eq 4 ]] || { show "$scratch"; fail "expected 4 lines, got ${#lines[@]}"; }
+  [[ ${#lines[@]} -ge 5 ]] || { show "$scratch"; fail "expected 5 lines, got ${#lines[@]}"; }
   [[ ${lines[0]} == "scene \"analytic\" ($scene), units m, 3 components" ]] ||
     { show "$scratch"; fail "unexpected first line: ${lines[0]}"; }
   local k
@@ -36,6 +37,10 @@ check_text() {
     [[ ${lines[$((k + 1))]} =~ ^\ \ $k\ ref$k\ \ 160x120\ \ depth\ (z|range)\ x\ 1\ \ eye\ \(.*\)\ \ axis\ \(.*\)\ \ fov\ 55\.00\ deg\ \ ref$k\.png\ \+\ ref$k\.exr$ ]] ||
       { show "$scratch"; fail "unexpected component line: ${lines[$((k + 1))]}"; }
   done
+  local n='-?[0-9]\.?[0-9]*(e-?[0-9]+)?' v
+  v="\($n, $n, $n\)"
+  [[ ${lines[4]} =~ ^extent:\ [1-9][0-9]*\ points,\ min\ $v,\ max\ $v,\ centroid\ $v$ ]] ||
+    { show "$scratch"; fail "unexpected extent line: ${lines[4]}"; }
   [[ ! -s $scratch/stderr ]] || { show "$scratch"; fail "printed on stderr"; }
 }
 
@@ -103,12 +108,14 @@ case $mode in
     expect_rc 0 "$scratch" "ibr-info -i edit/paste.json"
     [[ ! -s $scratch/stderr ]] || { show "$scratch"; fail "printed on stderr"; }
     mapfile -t lines <"$scratch/stdout"
-    [[ ${#lines[@]} -eq 10 ]] || { show "$scratch"; fail "-i: ${#lines[@]} lines, expected 3 of the scene and 7 of the state"; }
+    [[ ${#lines[@]} -eq 13 ]] || { show "$scratch"; fail "-i: ${#lines[@]} lines, expected 3 of the scene, 3 of the extent and 7 of the state"; }
     [[ ${lines[0]} == "scene \"dining\" ($dscene), units m, 2 components" ]] || { show "$scratch"; fail "-i: first line ${lines[0]}"; }
-    [[ ${lines[3]} == 'state: 2 layers, active 1; view "main" of 1' ]] || { show "$scratch"; fail "-i: no state: line"; }
-    [[ ${lines[4]} == "  0 layer0" && ${lines[6]} == "  1 plates" && ${lines[8]} == "  clipboard (from layer 0):" ]] ||
+    [[ ${lines[3]} == "extent: "* && ${lines[4]} == "  layer layer0: "* && ${lines[5]} == "  layer plates: "* ]] ||
+      { show "$scratch"; fail "-i: not the extent of the scene and of each layer"; }
+    [[ ${lines[6]} == 'state: 2 layers, active 1; view "main" of 1' ]] || { show "$scratch"; fail "-i: no state: line"; }
+    [[ ${lines[7]} == "  0 layer0" && ${lines[9]} == "  1 plates" && ${lines[11]} == "  clipboard (from layer 0):" ]] ||
       { show "$scratch"; fail "-i: not the layers layer0, plates and the clipboard"; }
-    for k in 5 7 9; do
+    for k in 8 10 12; do
       [[ ${lines[k]} =~ ^\ \ \ \ sublayer\ 0:\ ref0\ [0-9]+\ ref1\ [0-9]+$ ]] || { show "$scratch"; fail "-i: not a sublayer line: ${lines[k]}"; }
     done
     cp -- "$scratch/stdout" "$scratch/file.txt"

@@ -6,7 +6,9 @@
 #   shards     one run writes frames 00000..00007; --shard I/4 for I = 1..4 write the same
 #              bytes, each its own block of 2 (and in triangle mode, --shard I/2 with
 #              --threads 1 those of a default run); ibr-info --sheet --frames of them is a 3 x 3
-#              sheet; --frames 2-5 writes those 4 only; a frame of the path is the render of
+#              sheet, as are --frames 'f_%05d.png' and the quoted glob 'f_*.png' (and a
+#              pattern that matches nothing is an error); --width 32 alone renders every
+#              frame at 32x24 (the aspect kept); --frames 2-5 writes those 4 only; a frame of the path is the render of
 #              its camera by ibr-render --camera; -q prints nothing
 #   resume     after deleting two frames, --skip-existing renders those two only (--stats:
 #              frames 2, skipped 6) and leaves the others' files untouched (same inode and
@@ -61,6 +63,19 @@ case $case in
     run_ok "ibr-info --sheet --frames" "$bin/ibr-info" --sheet "$dir/sheet.png" --thumb 32 \
       --frames "$dir"/one/f_*.png
     [[ $(png_info "$dir/sheet.png") == "112 112 8 2" ]] || fail "the frames' sheet: $(png_info "$dir/sheet.png")"
+    for pattern in "$dir/one/f_%05d.png" "$dir/one/f_*.png"; do
+      run_ok "ibr-info --frames $pattern" "$bin/ibr-info" --sheet "$dir/sheet2.png" --thumb 32 \
+        --frames "$pattern"
+      cmp -s "$dir/sheet.png" "$dir/sheet2.png" || fail "--frames '$pattern' made another sheet"
+    done
+    run_capture "$scratch" "$bin/ibr-info" --sheet "$dir/sheet3.png" --frames "$dir/one/g_*.png"
+    expect_rc 1 "$scratch" "--frames matching nothing"
+    grep -q 'g_\*\.png: no file matches' "$scratch/stderr" || { show "$scratch" >&2; fail "--frames g_*.png: message"; }
+    mkdir -p "$dir/narrow"
+    run_ok "--width 32 alone" "$bin/ibr-render" -s "$src" --path "$dir/orbit.json" \
+      -o "$dir/narrow/f_%05d.png" --mode point --frames 0-1 --width 32 -q
+    [[ $(png_info "$dir/narrow/f_00001.png") == "32 24 8 6" ]] ||
+      fail "--width 32 alone: $(png_info "$dir/narrow/f_00001.png"), expected 32x24"
     run_ok "--frames 2-5" "$bin/ibr-render" -s "$src" --path "$dir/orbit.json" \
       -o "$dir/part/f_%05d.png" --mode point --frames 2-5 -q
     [[ $(frames_of "$dir/part") == "f_00002.png f_00003.png f_00004.png f_00005.png " ]] ||

@@ -18,6 +18,7 @@
 #   truncated.json           the first half of cut.json's bytes
 #   version_2.json           cut.json with "ibr_state": 2
 #   small.png                an 80x60 render, a --mask of the wrong size
+#   zero.png                 a --mask of the view's size that selects no pixel (all zero)
 #   initial.png              ibr-render of the initial state (its main view); cut + paste
 #                            without a move renders the same (cli.paste.render)
 # Needs bash, coreutils and sed only.
@@ -52,6 +53,8 @@ run "ibr-paste" "$ibr_paste" -s "$scene" -i "$dir/cut.json" --name plates -o "$d
 run "ibr-cut teapot" "$ibr_cut" -s synth/teapot/scene.json --box "$box" --copy -o "$dir/teapot.json"
 run "ibr-cut native" "$ibr_cut" -s native/scene.json --box "$box" --copy -o "$dir/native.json"
 run "ibr-render --width 80" "$ibr_render" -s "$scene" --width 80 -o "$dir/small.png"
+run "ibr-cut --allow-empty" "$ibr_cut" -s "$scene" --box 10.1,10.1,10.2,10.2 --allow-empty \
+  --save-selection "$dir/zero.png" -o "$dir/empty.json"
 run "ibr-render" "$ibr_render" -s "$scene" -o "$dir/initial.png"
 
 cd -- "$dir" || fail "cannot enter $dir"

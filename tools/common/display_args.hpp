@@ -79,9 +79,7 @@ struct DisplayArgs {
       display = *cam;
     }
     if (width || height) {
-      int w = width ? width : int(std::lround(double(display.width) * height / display.height));
-      int h = height ? height : int(std::lround(double(display.height) * width / display.width));
-      auto r = resized(display, std::max(w, 1), std::max(h, 1));
+      auto r = resized_keeping_aspect(display, width, height);
       if (!r) return report(tool, r.error());
       display = *r;
     }

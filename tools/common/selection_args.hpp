@@ -32,6 +32,19 @@ struct SelectionArgs {
     return !boxes.empty() || !ellipses.empty() || !polygons.empty() || !mask.empty() ||
            !scissors.empty();
   }
+  // The refusal of a selection that selects no pixel, naming what was given: "selection is
+  // empty: --mask m.png selects no pixel" (a mask of zeros, a box between pixel centers).
+  std::string empty_message() const {
+    std::string given;
+    auto add = [&](const std::string& option, const std::vector<std::string>& values) {
+      for (const std::string& v : values) given += (given.empty() ? "" : ", ") + option + " " + v;
+    };
+    add("--box", boxes), add("--ellipse", ellipses), add("--polygon", polygons);
+    if (!mask.empty()) add("--mask", {mask});
+    add("--scissors", scissors);
+    return "selection is empty: " + given +
+           (given.find(", ") == std::string::npos ? " selects" : " select") + " no pixel";
+  }
   // Parses the shapes; an error message (a usage error) or "".
   std::string parse() {
     for (const auto& t : boxes) {
