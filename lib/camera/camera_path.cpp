@@ -4,6 +4,7 @@
 // rotation with quaternion curves", SIGGRAPH 1985).
 #include "camera/camera_path.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 
@@ -119,13 +120,18 @@ Result<PathFrame> path_frame_of(const Camera& camera) {
   return f;
 }
 
-std::vector<Camera> orbit_path(const Camera& start, const glm::dvec3& pivot, int frames,
-                               double degrees, double elevation) {
-  const Camera tilted = orbited(start, 0.0, elevation, pivot);
+std::vector<Camera> orbit_path(const Camera& start, const glm::dvec3& pivot, const glm::dvec3& up,
+                               int frames, const OrbitTurn& turn, double elevation) {
+  glm::dvec3 tilt_axis = glm::cross(start.eyep - pivot, up);
+  if (!(glm::length(tilt_axis) > 1e-9 * glm::length(start.eyep - pivot)))
+    tilt_axis = camera_axes(start)[0];
+  const Camera tilted =
+      elevation == 0 ? start : moved_camera(start, rotation_about(tilt_axis, elevation, pivot));
+  const int steps = turn.ends ? std::max(frames - 1, 1) : frames;
   std::vector<Camera> out;
   for (int k = 0; k < frames; ++k) {
-    const double turn = degrees * k / frames;
-    out.push_back(moved_camera(tilted, rotation_in_camera(start, 'y', turn, pivot)));
+    const double deg = turn.from + (turn.to - turn.from) * k / steps;
+    out.push_back(moved_camera(tilted, rotation_about(up, deg, pivot)));
   }
   return out;
 }

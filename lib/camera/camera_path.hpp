@@ -53,12 +53,19 @@ Result<Camera> path_camera(const CameraPath& path, std::size_t k);
 // more).
 Result<PathFrame> path_frame_of(const Camera& camera);
 
-// `frames` cameras rotating `start` rigidly about `pivot`: frame k turned by degrees * k /
-// frames about the camera's own vertical (y) axis through the pivot, after a turn of
-// `elevation` degrees about its horizontal (x) axis (camera/motion.hpp's orbited). A full turn
-// (360) does not repeat its first frame at the end.
-std::vector<Camera> orbit_path(const Camera& start, const glm::dvec3& pivot, int frames,
-                               double degrees, double elevation);
+// `frames` cameras rotating `start` rigidly about the line through `pivot` along `up` (a unit
+// world vector: the scene's up), after a tilt of `elevation` degrees that raises the eye
+// towards `up` (positive: the camera rises and looks down at the pivot; about the horizontal
+// axis up x (eye - pivot), or the camera's x axis where the eye lies on the up line). Frame k
+// is turned by from + (to - from) k / frames degrees, right-handed about up (counterclockwise
+// seen from above); with `ends`, by from + (to - from) k / (frames - 1), so that a sweep
+// reaches both ends (frames >= 2). A full turn without ends does not repeat its first frame.
+struct OrbitTurn {
+  double from = 0, to = 360;
+  bool ends = false;
+};
+std::vector<Camera> orbit_path(const Camera& start, const glm::dvec3& pivot, const glm::dvec3& up,
+                               int frames, const OrbitTurn& turn, double elevation);
 
 // `frames` (>= 2) cameras through `keys` (>= 2, all the size of the first), from the first to
 // the last, evenly in the keys' parameter: positions on a Catmull-Rom spline through the

@@ -18,9 +18,8 @@ glm::dmat4 translation_in_camera(const Camera& c, const glm::dvec3& t) {
   return m;
 }
 
-glm::dmat4 rotation_in_camera(const Camera& c, char axis, double degrees, const glm::dvec3& pivot) {
-  const glm::dmat3 ax = camera_axes(c);
-  const glm::dvec3 u = ax[axis == 'x' ? 0 : axis == 'y' ? 1 : 2];
+glm::dmat4 rotation_about(const glm::dvec3& axis, double degrees, const glm::dvec3& pivot) {
+  const glm::dvec3 u = glm::normalize(axis);
   const double a = degrees * 3.14159265358979323846 / 180.0, cs = std::cos(a), sn = std::sin(a);
   // Rodrigues: R = cos I + sin [u]x + (1 - cos) u u^T (right-handed about u).
   glm::dmat3 R(0.0);
@@ -33,6 +32,31 @@ glm::dmat4 rotation_in_camera(const Camera& c, char axis, double degrees, const 
   glm::dmat4 m(R);
   m[3] = glm::dvec4(pivot - R * pivot, 1.0);
   return m;
+}
+
+glm::dmat4 rotation_in_camera(const Camera& c, char axis, double degrees, const glm::dvec3& pivot) {
+  const glm::dmat3 ax = camera_axes(c);
+  return rotation_about(ax[axis == 'x' ? 0 : axis == 'y' ? 1 : 2], degrees, pivot);
+}
+
+glm::dvec3 up_of_cameras(std::span<const Camera> cameras) {
+  // Cameras held upright have horizontal x axes, however they pitch: up is the direction
+  // least along them, the eigenvector of M = sum x x^T of the smallest eigenvalue, found by
+  // power iteration on tr(M) I - M from the mean image-up (where the x axes are all alike, that
+  // eigenvector is not determined, and the iteration stays near the mean image-up's part
+  // across them).
+  glm::dmat3 M(0.0);
+  glm::dvec3 mean_up(0.0);
+  for (const Camera& c : cameras) {
+    const glm::dmat3 ax = camera_axes(c);
+    M += glm::outerProduct(ax[0], ax[0]);
+    mean_up -= ax[1];  // y is down in the image
+  }
+  if (!(glm::length(mean_up) > 0.5 * double(cameras.size()))) return glm::dvec3(0.0);
+  const double trace = M[0][0] + M[1][1] + M[2][2];
+  glm::dvec3 u = glm::normalize(mean_up);
+  for (int k = 0; k < 500; ++k) u = glm::normalize(trace * u - M * u);
+  return glm::dot(u, mean_up) < 0 ? -u : u;
 }
 
 glm::dmat4 scaling_about(double f, const glm::dvec3& pivot) {

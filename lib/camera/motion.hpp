@@ -4,6 +4,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <span>
 
 #include "camera/camera.hpp"
 #include "core/result.hpp"
@@ -17,8 +18,17 @@ glm::dmat3 camera_axes(const Camera& camera);
 // rotate: about the camera's x, y or z axis through `pivot`, degrees. scale: uniformly about
 // `pivot` (thesis §3.12 scales about the display eye, so that view looks unchanged).
 glm::dmat4 translation_in_camera(const Camera& camera, const glm::dvec3& t);
+// The rotation by `degrees` (right-handed) about the line through `pivot` along `axis`
+// (any length but 0).
+glm::dmat4 rotation_about(const glm::dvec3& axis, double degrees, const glm::dvec3& pivot);
 glm::dmat4 rotation_in_camera(const Camera& camera, char axis, double degrees,
                               const glm::dvec3& pivot);
+// A capture's up (unit): the direction most perpendicular to its cameras' x axes (upright
+// cameras have horizontal x axes, pitched or not), on the side of their image-up (-y of
+// camera_axes); the zero vector when their image-ups disagree too much for a mean to mean
+// anything (its length under half the count). Cameras that all share one x axis give their
+// mean image-up across it.
+glm::dvec3 up_of_cameras(std::span<const Camera> cameras);
 glm::dmat4 scaling_about(double factor, const glm::dvec3& pivot);
 
 // Applies a rigid world motion to a camera: eye' = M eye, P' = R P (R the rotation of M).

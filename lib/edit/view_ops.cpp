@@ -271,8 +271,25 @@ Result<CameraPath> orbit_of_view(std::span<const Scene> scenes, const State& sta
     IBR_TRY(c, view_centroid(scenes, state, cam));
     pivot = c;
   }
-  const std::vector<Camera> cams = orbit_path(cam, pivot, spec.frames, spec.degrees, spec.elevation);
+  glm::dvec3 up;
+  if (spec.up) {
+    if (!(glm::length(*spec.up) > 0)) return fail("--up must be a nonzero vector");
+    up = glm::normalize(*spec.up);
+  } else {
+    IBR_TRY(u, scene_up(scenes, state, cam));
+    up = u;
+  }
+  const std::vector<Camera> cams = orbit_path(cam, pivot, up, spec.frames, spec.turn, spec.elevation);
   return path_of(cams, cam.width, cam.height, spec.fps);
+}
+
+Result<glm::dvec3> scene_up(std::span<const Scene> scenes, const State& state, const Camera& view) {
+  IBR_TRY(refs, reference_cameras(scenes, state));
+  std::vector<Camera> cams;
+  for (const NamedCamera& r : refs) cams.push_back(r.camera);
+  const glm::dvec3 up = up_of_cameras(cams);
+  if (glm::length(up) > 0) return up;
+  return -camera_axes(view)[1];  // the references disagree: the view's own image-up
 }
 
 Result<CameraPath> interpolate_views(const State& state, const std::vector<std::string>& views,

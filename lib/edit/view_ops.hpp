@@ -70,17 +70,22 @@ Result<std::vector<NamedCamera>> reference_cameras(std::span<const Scene> scenes
                                                    const State& state);
 
 // ibr-view path (camera/camera_path.hpp), at `fps` frames a second.
-// An orbit of view `which` ("" = the active one): `frames` frames turning `degrees` about the
-// view's vertical axis through the pivot, after an `elevation` tilt; the pivot is given, or
-// the centroid of what the view shows (the mean world point of a point-mode render's covered
-// pixels; a view that shows nothing is an error).
+// An orbit of view `which` ("" = the active one): `frames` frames turning about the scene's
+// up through the pivot, after an `elevation` tilt (camera/camera_path.hpp's orbit_path). Up is
+// given, or the references' (up_of_cameras of the state's components' cameras), else the
+// view's own image-up; the pivot is given, or the centroid of what the view shows (the mean
+// world point of a point-mode render's covered pixels; a view that shows nothing is an
+// error).
 struct OrbitSpec {
   int frames = 0;
-  double degrees = 360, elevation = 0, fps = 24;
-  std::optional<glm::dvec3> pivot;
+  OrbitTurn turn;  // degrees: 0 .. 360 by default
+  double elevation = 0, fps = 24;
+  std::optional<glm::dvec3> pivot, up;
 };
 Result<CameraPath> orbit_of_view(std::span<const Scene> scenes, const State& state,
                                  const std::string& which, const OrbitSpec& spec);
+// The up orbit_of_view turns about without a given one (unit, world).
+Result<glm::dvec3> scene_up(std::span<const Scene> scenes, const State& state, const Camera& view);
 // `frames` frames through the display views `views` (names or indices, at least 2), at the
 // size of the first (interpolate_path).
 Result<CameraPath> interpolate_views(const State& state, const std::vector<std::string>& views,

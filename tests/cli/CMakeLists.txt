@@ -1146,6 +1146,12 @@ ibr_cli_error(relight.usage.brightness_overflow ibr-relight 2
               [[--brightness: 1e999 is not a finite number]] @OUT@/o.json
               -s synth/dining/scene.json --add --direction 0,1,0 --box 0,0,10,10
               --brightness 1e999 -o @OUT@/o.json)
+ibr_cli_error(view.usage.path_sweep_with_degrees ibr-view 2
+              [[--sweep goes without --degrees and --start]] @OUT@/p.json
+              -s synth/dining/scene.json -o @OUT@/p.json path orbit --frames 4 --sweep -10,10
+              --degrees 90)
+ibr_cli_error(view.usage.path_up_zero ibr-view 2 [[--up must be a nonzero vector]] @OUT@/p.json
+              -s synth/dining/scene.json -o @OUT@/p.json path orbit --frames 4 --up 0,0,0)
 ibr_cli_error(view.usage.path_frames_zero ibr-view 2 [[--frames: Value 0 not in range]]
               @OUT@/p.json -s synth/dining/scene.json -o @OUT@/p.json path orbit --frames 0)
 ibr_cli_error(view.usage.path_pivot_bad ibr-view 2 [[--pivot: "1,2" is not 3 comma-separated numbers or centroid]]

@@ -21,7 +21,10 @@
 #            numbers, fov, aspect, render_width 160, fps, seconds), the first frame main's
 #            pose; --degrees 90 --elevation 10 --pivot gives other poses; interpolate
 #            main,side --frames 5 starts at main and ends at side; references has one frame
-#            per reference; path with --fps 30 writes fps 30; the state file is not written
+#            per reference; path with --fps 30 writes fps 30; the state file is not written;
+#            the orbit keeps every eye at main's height (it turns about the scene's up, the
+#            direction across the references' x axes: y in dining), --elevation 15 raises every eye above it,
+#            --up 0,0,1 turns about z instead, --sweep -20,20 --frames 5 has main in its middle
 #   render   ibr-render --view side of a copy of main renders like main; after orbiting
 #            side, --view side differs and main (the active view) still renders as before;
 #            with side active, ibr-render without --view renders side
@@ -194,6 +197,26 @@ m = p[0]["camera_to_world"]
 assert abs(m[3]) < 1e-9 and abs(m[7] - 1.75) < 1e-9 and abs(m[11] - 1.85) < 1e-9, m
 assert abs(m[0] - 1) < 1e-9, m
 assert len({tuple(round(v, 9) for v in f["camera_to_world"]) for f in p}) == 8
+# about the scene's up: every eye at main's height (dining's references are upright: their
+# x axes are horizontal, so up is +y)
+assert all(abs(f["camera_to_world"][7] - 1.75) < 1e-6 for f in p), [f["camera_to_world"][7] for f in p]
+PY
+    run_ok "path orbit --up 0,1,0 --elevation 15" "$ibr_view" -s "$scene" -o "$out/up.json" \
+      path orbit --frames 8 --up 0,1,0 --elevation 15
+    run_ok "path orbit --up 0,0,1" "$ibr_view" -s "$scene" -o "$out/z.json" \
+      path orbit --frames 8 --up 0,0,1
+    run_ok "path orbit --sweep" "$ibr_view" -s "$scene" -o "$out/sweep.json" \
+      path orbit --frames 5 --sweep -20,20
+    python3 - "$out/up.json" "$out/z.json" "$out/sweep.json" "$out/orbit.json" <<'PY' || fail "path orbit --up/--elevation/--sweep"
+import json, sys
+up, z, sw, o = (json.load(open(a))["camera_path"] for a in sys.argv[1:])
+ys = [f["camera_to_world"][7] for f in up]
+assert all(abs(y - ys[0]) < 1e-9 for y in ys) and ys[0] > 1.75 + 0.1, ys  # raised, level
+zs = [f["camera_to_world"][11] for f in z]
+assert all(abs(v - 1.85) < 1e-9 for v in zs), zs  # about z: z stays
+close = lambda a, b: all(abs(x - y) < 1e-9 for x, y in zip(a, b))
+assert len(sw) == 5 and close(sw[2]["camera_to_world"], o[0]["camera_to_world"])
+assert not close(sw[0]["camera_to_world"], sw[4]["camera_to_world"])
 PY
     run_ok "path orbit --degrees --elevation --pivot" "$ibr_view" -s "$scene" \
       -o "$out/orbit2.json" path orbit --frames 8 --degrees 90 --elevation 10 --pivot 0,0.8,0

@@ -73,20 +73,59 @@ TEST(CameraPath, ErrorsNameTheFieldAndFrame) {
 
 TEST(CameraPath, OrbitTurnsEvenlyAboutThePivot) {
   const Camera start = look({0, 1.5, 3}, {0, 0.5, 0});
-  const glm::dvec3 pivot(0, 0.5, 0);
-  const std::vector<Camera> orbit = orbit_path(start, pivot, 8, 360, 0);
+  const glm::dvec3 pivot(0, 0.5, 0), up(0, 1, 0);
+  const std::vector<Camera> orbit = orbit_path(start, pivot, up, 8, {0, 360, false}, 0);
   ASSERT_EQ(orbit.size(), 8u);
   expect_same(orbit[0], start, 1e-12);
   const double r = glm::length(start.eyep - pivot);
   for (std::size_t k = 0; k < orbit.size(); ++k) {
     EXPECT_NEAR(glm::length(orbit[k].eyep - pivot), r, 1e-9) << k;
+    EXPECT_NEAR(orbit[k].eyep.y, 1.5, 1e-9) << k;  // about the scene's up: the height stays
     const std::size_t next = (k + 1) % orbit.size();
-    EXPECT_NEAR(glm::length(orbit[next].eyep - orbit[k].eyep), 2 * r * std::sin(M_PI / 8), 1e-9);
+    const double rh = std::hypot(start.eyep.x - pivot.x, start.eyep.z - pivot.z);  // from the axis
+    EXPECT_NEAR(glm::length(orbit[next].eyep - orbit[k].eyep), 2 * rh * std::sin(M_PI / 8), 1e-9);
   }
-  // Elevation tilts the first frame as orbited does; the turn keeps the tilted distance.
-  const std::vector<Camera> up = orbit_path(start, pivot, 4, 90, 20);
-  expect_same(up[0], orbited(start, 0, 20, pivot), 1e-12);
-  EXPECT_NEAR(glm::length(up[3].eyep - pivot), r, 1e-9);
+  // Counterclockwise seen from above (right-handed about +y): +z turns towards +x.
+  EXPECT_GT(orbit[2].eyep.x, 2.9);
+  // A positive elevation raises the eye, at the same distance, and every frame keeps the
+  // raised height; the pivot stays where the start saw it.
+  const std::vector<Camera> raised = orbit_path(start, pivot, up, 4, {0, 90, false}, 20);
+  EXPECT_GT(raised[0].eyep.y, 1.5 + 0.1);
+  EXPECT_NEAR(glm::length(raised[3].eyep - pivot), r, 1e-9);
+  EXPECT_NEAR(raised[3].eyep.y, raised[0].eyep.y, 1e-9);
+  const auto seen = [&](const Camera& c) {  // the pivot's direction in the camera's axes
+    return glm::transpose(camera_axes(c)) * glm::normalize(pivot - c.eyep);
+  };
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(seen(raised[2])[a], seen(start)[a], 1e-9);
+  // A sweep reaches both ends, centred on the start.
+  const std::vector<Camera> sweep = orbit_path(start, pivot, up, 5, {-30, 30, true}, 0);
+  expect_same(sweep[2], start, 1e-12);
+  EXPECT_NEAR(glm::degrees(std::atan2(sweep[4].eyep.x, sweep[4].eyep.z)), 30, 1e-9);
+  EXPECT_NEAR(glm::degrees(std::atan2(sweep[0].eyep.x, sweep[0].eyep.z)), -30, 1e-9);
+}
+
+// A z-up capture whose camera looks down steeply: the orbit turns about the scene's up, so no
+// frame goes below the start's height (about the camera's own vertical axis, frames dove under
+// the floor); the capture's up comes from its cameras' image-up.
+TEST(CameraPath, OrbitAboutTheScenesUpNotTheViews) {
+  LookAt la{{0, -1, 2}, {0, 0, 0}, {0, 0, 1}, 60};
+  const Camera down = *camera_from_look_at(la, 64, 48);
+  la.eye = {1, 1, 2.2};
+  const Camera other = *camera_from_look_at(la, 64, 48);
+  la.eye = {-1.5, 0.5, 1.8};
+  const Camera third = *camera_from_look_at(la, 64, 48);
+  const Camera cams[] = {down, other, third};
+  const glm::dvec3 up = up_of_cameras(cams);
+  EXPECT_NEAR(up.z, 1.0, 1e-9);  // upright cameras: their x axes are horizontal
+  double lowest = 1e9, lowest_own = 1e9;
+  for (const Camera& c : orbit_path(down, {0, 0, 0}, up, 12, {0, 360, false}, 0))
+    lowest = std::min(lowest, c.eyep.z);
+  for (const Camera& c : orbit_path(down, {0, 0, 0}, -camera_axes(down)[1], 12, {0, 360, false}, 0))
+    lowest_own = std::min(lowest_own, c.eyep.z);
+  EXPECT_NEAR(lowest, 2.0, 1e-9);  // the start's height
+  EXPECT_LT(lowest_own, 0.0);  // the old orbit: under the floor
+  const Camera opposite[] = {down, twisted(down, 180)};
+  EXPECT_EQ(up_of_cameras(opposite), glm::dvec3(0.0));  // upright and upside down: no mean
 }
 
 TEST(CameraPath, InterpolationPassesThroughTheKeys) {

@@ -154,7 +154,8 @@ TEST(SynthRender, ReferenceSelfViewMatchesGroundTruth) {
 // (with the seams drawn as ordinary triangles: 12 and 22 such pixels).
 TEST_F(DiningRoom, NoFragmentOnTheDisplaysNearPlaneAlongAnOrbit) {
   ASSERT_TRUE(list_ && context_);
-  const std::vector<Camera> path = orbit_path(view({0, 1.75, 1.85}), {0, 0.9, -0.55}, 120, 60, 0);
+  const std::vector<Camera> path = orbit_path(view({0, 1.75, 1.85}), {0, 0.9, -0.55}, {0, 1, 0}, 120,
+                                                 {0, 60, false}, 0);
   for (const bool prune : {true, false}) {
     RenderCache cache;
     RenderSettings s;

@@ -20,9 +20,10 @@ struct PathCommands {
   CLI::App* path = nullptr;
   CLI::App *orbit = nullptr, *interpolate = nullptr, *references = nullptr;
   int frames = 0;
-  double degrees = 360, elevation = 0, fps = 24;
-  std::string pivot_text = "centroid", key_views;
-  std::optional<glm::dvec3> pivot;  // check_usage: orbit's --pivot x,y,z
+  double degrees = 360, start = 0, elevation = 0, fps = 24;
+  std::string pivot_text = "centroid", key_views, sweep_text, up_text;
+  std::optional<glm::dvec3> pivot, up;      // check_usage: orbit's --pivot x,y,z, --up x,y,z
+  std::optional<std::pair<double, double>> sweep;  // check_usage: --sweep A,B
 
   bool parsed() const { return path && path->parsed(); }
 
@@ -32,14 +33,24 @@ struct PathCommands {
     path->fallthrough();
     path->add_option("--fps", fps, "frames per second of the path (default 24)")
         ->check(positive_finite());
-    orbit = path->add_subcommand("orbit",
-                                 "turn the view (--view) about its vertical axis through a pivot");
+    orbit = path->add_subcommand(
+        "orbit", "turn the view (--view) about the scene's up through a pivot");
     orbit->add_option("--frames", frames, "number of frames (1..100000)")
         ->required()
         ->check(CLI::Range(1, 100000));
-    orbit->add_option("--degrees", degrees, "turn in degrees over the path (default 360)");
+    orbit->add_option("--degrees", degrees,
+                      "turn in degrees over the path, counterclockwise seen from above (default "
+                      "360)");
+    orbit->add_option("--start", start, "the first frame's turn from the view, degrees (default 0)");
+    orbit->add_option("--sweep", sweep_text,
+                      "A,B: turn from A to B degrees, both ends included (-30,30: centred on the "
+                      "view); instead of --degrees and --start");
     orbit->add_option("--elevation", elevation,
-                      "tilt about the view's horizontal axis first, degrees (default 0)");
+                      "raise the eye first by this many degrees towards up, looking down at the "
+                      "pivot (negative: lower it; default 0)");
+    orbit->add_option("--up", up_text,
+                      "x,y,z: the scene's up (default: the mean image-up of the references' "
+                      "cameras)");
     orbit->add_option("--pivot", pivot_text,
                       "x,y,z | centroid: what the view shows, its mean point (default)");
     interpolate = path->add_subcommand(
@@ -55,10 +66,26 @@ struct PathCommands {
 
   // Returns -1 when all is well, else the exit status (the line printed).
   int check_usage(const std::string& tool) {
-    if (!parsed() || !orbit->parsed() || pivot_text == "centroid") return -1;
-    auto v = parse_numbers("--pivot", pivot_text, 3);
-    if (!v) return usage_error(tool, v.error().message + " or centroid");
-    pivot = glm::dvec3((*v)[0], (*v)[1], (*v)[2]);
+    if (!parsed() || !orbit->parsed()) return -1;
+    if (pivot_text != "centroid") {
+      auto v = parse_numbers("--pivot", pivot_text, 3);
+      if (!v) return usage_error(tool, v.error().message + " or centroid");
+      pivot = glm::dvec3((*v)[0], (*v)[1], (*v)[2]);
+    }
+    if (!up_text.empty()) {
+      auto v = parse_numbers("--up", up_text, 3);
+      if (!v) return usage_error(tool, v.error().message);
+      up = glm::dvec3((*v)[0], (*v)[1], (*v)[2]);
+      if (*up == glm::dvec3(0.0)) return usage_error(tool, "--up must be a nonzero vector");
+    }
+    if (!sweep_text.empty()) {
+      if (orbit->count("--degrees") || orbit->count("--start"))
+        return usage_error(tool, "--sweep goes without --degrees and --start");
+      auto v = parse_numbers("--sweep", sweep_text, 2);
+      if (!v) return usage_error(tool, v.error().message);
+      if (frames < 2) return usage_error(tool, "--sweep needs --frames 2 or more");
+      sweep = std::pair((*v)[0], (*v)[1]);
+    }
     return -1;
   }
 
@@ -68,10 +95,12 @@ struct PathCommands {
     if (orbit->parsed()) {
       OrbitSpec spec;
       spec.frames = frames;
-      spec.degrees = degrees;
+      spec.turn = sweep ? OrbitTurn{sweep->first, sweep->second, true}
+                        : OrbitTurn{start, start + degrees, false};
       spec.elevation = elevation;
       spec.fps = fps;
       spec.pivot = pivot;
+      spec.up = up;
       return orbit_of_view(scenes, state, view, spec);
     }
     if (interpolate->parsed()) {
