@@ -141,8 +141,14 @@ int main(int argc, char** argv) {
   report.record("load", r->ms_load);
   report.record("render", r->ms_render);
   report.record("write", r->ms_write);
-  report.counters = {{"frames", r->frames}, {"points", r->points},
-                     {"components", r->components}, {"pixels_warped", r->pixels_warped}};
+  if (r->sky_pixels)
+    report.info(std::to_string(r->sky_pixels) +
+                " frame pixels of sky written with depth 0 (no depth)");
+  report.counters = {{"frames", r->frames},
+                     {"points", r->points},
+                     {"components", r->components},
+                     {"pixels_warped", r->pixels_warped},
+                     {"sky_pixels", r->sky_pixels}};
   report.print_stats();
   return ibr::tool::kOk;
 }

@@ -9,6 +9,7 @@
 #include "scene/importers.hpp"
 #include "scene/pack.hpp"
 #include "scene/scene.hpp"
+#include "scene/sky.hpp"
 
 int main(int argc, char** argv) {
   const std::string tool = "ibr-scene";
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
       tool};
   ibr::tool::add_version(app);
   std::string transforms, colmap, list, check, pack, output, depth_dir, image_dir;
-  double depth_scale = 1.0;
+  double depth_scale = 1.0, depth_max = 0;
   bool as_json = false;
   auto* m1 = app.add_option("--from-transforms", transforms,
                             "nerfstudio / instant-ngp transforms.json to convert");
@@ -43,6 +44,10 @@ int main(int argc, char** argv) {
                  "with --from-colmap: stored depth x scale = scene units (default 1)")
       ->needs(m2)
       ->check(ibr::tool::positive_finite());
+  auto* dmax = app.add_option("--depth-max", depth_max,
+                              "conversions: stored depth at or beyond this is sky (no ray hit; "
+                              "default: found in the depth, with a warning)")
+                   ->check(ibr::tool::positive_finite());
   app.add_option("-o,--output", output,
                  "output manifest (conversions; '-' = stdout), or folder (--pack)");
   app.add_flag("--json", as_json,
@@ -66,6 +71,8 @@ int main(int argc, char** argv) {
     return ibr::tool::kOk;
   }
   if (as_json) return ibr::tool::usage_error(tool, "--json goes with --check");
+  if (dmax->count() && (!check.empty() || !pack.empty()))
+    return ibr::tool::usage_error(tool, "--depth-max goes with a conversion (--from-...)");
   if (!pack.empty()) {
     if (output.empty() || output == "-")
       return ibr::tool::usage_error(tool, "--pack needs -o/--output FOLDER");
@@ -113,6 +120,13 @@ int main(int argc, char** argv) {
           ? ibr::manifest_from_colmap({colmap, depth_dir, image_dir, depth_scale}, out_path)
           : ibr::manifest_from_list(list, out_path);
   if (!manifest) return ibr::tool::report(tool, manifest.error());
+  report.stage("convert");
+  auto sky = ibr::declare_sky(*manifest, out_path,
+                              dmax->count() ? std::optional(depth_max) : std::nullopt);
+  if (!sky) return ibr::tool::report(tool, sky.error());
+  report.stage("sky");
+  if (!dmax->count() && sky->components > 0)
+    std::cerr << tool << ": warning: " << ibr::sky_warning(*sky) << "\n";
   if (auto w = ibr::write_manifest(output, *manifest); !w)
     return ibr::tool::report(tool, w.error());
   report.stage("write");

@@ -28,6 +28,14 @@
 // values times depth_scale are scene units. Depth <= 0, NaN or +-Inf means "no data": the
 // pixel never warps.
 //
+// SKY (no ray hit: Blender writes 1e10, others +Inf, 65504 or a far value they declare). A
+// component that declares depth_max (stored units, before depth_scale) has sky where its
+// stored depth is at or beyond it, +Inf included: those pixels get disparity kSkyDisparity
+// (1e-10: a surface 1e10 scene units along the axis, where Blender puts its background), so
+// renders draw them as background at infinity, behind every surface, while nothing that needs
+// a surface takes them (extents, point clouds, exported depth, classification): is_sky()
+// tests a disparity. Rendered, sky lies at display z >= kSkyZ (1e9 scene units).
+//
 // DISPARITY. A reference pixel with continuous center x_hat = (x, y, 1) has generalized
 // disparity delta = |P x_hat| / range = (n_hat . P x_hat) / z = 1 / z (canonical P).
 // Its homogeneous world point is world_from_image * (x, y, 1, delta)^T.
@@ -43,6 +51,13 @@
 #pragma once
 
 namespace ibr {
+
+// See SKY above.
+constexpr float kSkyDisparity = 1e-10f;
+constexpr double kSkyZ = 1e9;
+constexpr bool is_sky(float disparity) {
+  return disparity > 0 && disparity <= kSkyDisparity;
+}
 
 // Continuous coordinate of the center of pixel index i (see PIXELS above).
 constexpr double pixel_center(int i) {

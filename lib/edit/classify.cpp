@@ -60,7 +60,8 @@ Result<Hits> classify_against(const State& state, const DrawList& list, const Di
   for (int j = 0; j < H; ++j) {
     for (int i = 0; i < W; ++i) {
       const float z = zb.at(i, j);
-      if (!(z > 0) || !sel.selected[std::size_t(j) * W + i]) continue;
+      // Where the view shows the sky (core/conventions.hpp) nothing is hit: it is no surface.
+      if (!(z > 0) || z >= kSkyZ || !sel.selected[std::size_t(j) * W + i]) continue;
       // Per axis, the smaller of the two one-sided z steps: on a grazing surface both are
       // the surface's step; at a silhouette one of them is the jump to the background, which
       // would let the background behind the outline pass (a one-pixel ghost in other views).
@@ -179,7 +180,7 @@ Result<Hits> classify_against(const State& state, const DrawList& list, const Di
               tj * kBoundsTile, std::min(h, (tj + 1) * kBoundsTile),
               [&](int i, int j, double x, double y, double disp) {
                 const std::size_t p = std::size_t(j) * w + i;
-                if (!(*mask)[p]) return;
+                if (!(*mask)[p] || is_sky(float(disp))) return;  // the sky is no surface
                 ++o.tested;
                 if (!(x >= 0 && x < W && y >= 0 && y < H)) return;
                 const std::size_t kk = std::size_t(int(y)) * W + std::size_t(int(x));

@@ -36,8 +36,12 @@ Result<ExportStats> export_nerfstudio(std::span<const Scene> scenes, const State
     double zmin = 0, zmax = 0;
     for (std::size_t p = 0; p < depth.pixels.size(); ++p) {
       const float z = depth.pixels[p];
-      if (!(z > 0)) continue;
-      mask.pixels[p] = 1.f;
+      if (z == 0) continue;
+      mask.pixels[p] = 1.f;  // the sky's colors are trained on too; its depth is 0 (none)
+      if (z < 0) {
+        depth.pixels[p] = 0.f;
+        continue;
+      }
       zmin = zmin == 0 ? z : std::min(zmin, double(z));
       zmax = std::max(zmax, double(z));
     }

@@ -72,6 +72,7 @@ struct ExportStats {
   std::uint64_t points = 0;  // PLY vertices; COLMAP points3D
   std::uint64_t components = 0;  // scene export
   std::uint64_t pixels_warped = 0;
+  std::uint64_t sky_pixels = 0;  // frame pixels of sky, written with depth 0 (no depth)
   double ms_load = 0, ms_render = 0, ms_write = 0;
 };
 

@@ -25,12 +25,16 @@ namespace {
 namespace fs = std::filesystem;
 using namespace export_detail;
 
-// COLMAP's mvs/mat.h layout: "W&H&C&" then float32 little-endian, row-major per channel.
+// COLMAP's mvs/mat.h layout: "W&H&C&" then float32 little-endian, row-major per channel;
+// no depth (0) where the frame has none or sees the sky (z < 0).
 std::string depth_map_bytes(const Image& z) {
   std::string out = std::to_string(z.width) + "&" + std::to_string(z.height) + "&1&";
   const std::size_t head = out.size();
   out.resize(head + z.pixels.size() * sizeof(float));
-  std::memcpy(out.data() + head, z.pixels.data(), z.pixels.size() * sizeof(float));
+  for (std::size_t p = 0; p < z.pixels.size(); ++p) {
+    const float v = std::max(z.pixels[p], 0.f);
+    std::memcpy(out.data() + head + p * sizeof(float), &v, sizeof(float));
+  }
   return out;
 }
 

@@ -68,7 +68,7 @@ Result<FrameExport> start_frame_export(std::span<const Scene> scenes, const Stat
 struct FrameImages {
   Image color;  // RGB linear; holes black, or filled with FrameOptions::fill_holes
   Image z;      // z-depth in scene units along the frame camera's axis; 0 where no reference
-                // pixel landed
+                // pixel landed, -1 where the sky did (core/conventions.hpp: no depth)
 };
 // The frames through render_sequence (render/sequence.hpp: every drawn reference loaded
 // once), each in the state's mode with the references options.references chooses for it (as

@@ -261,10 +261,14 @@ Status render_frames(std::span<const Scene> scenes, const State& state,
     const std::size_t n = std::size_t(r.color.width) * r.color.height;
     // (fill_holes fills r.z too, and the frame's depth keeps its holes: a copy then.)
     Image z = options.fill_holes ? r.z : std::move(r.z);
+    std::uint64_t sky = 0;
     for (std::size_t p = 0; p < n; ++p) {
       if (!(r.color.pixels[4 * p + 3] > 0 && z.pixels[p] > 0 && std::isfinite(z.pixels[p])))
         z.pixels[p] = 0.f;
+      else if (z.pixels[p] >= kSkyZ)  // the sky (core/conventions.hpp): drawn, no depth
+        z.pixels[p] = -1.f, ++sky;
     }
+    stats.sky_pixels += sky;
     if (options.fill_holes) fill_holes(r.color, r.z);
     Image& color = r.color;
     for (std::size_t p = 0; p < n; ++p) {

@@ -60,7 +60,7 @@ Result<PlyBytes> ply_bytes(const DrawList& list, const PlyOptions& options) {
       for (int i = 0; i < w; ++i) {
         const std::size_t p = std::size_t(j) * w + i;
         const float d = disp.pixels[p];
-        if (!(d > 0) || (it.mask && !(*it.mask)[p])) continue;
+        if (!(d > 0) || is_sky(d) || (it.mask && !(*it.mask)[p])) continue;
         const glm::dvec4 q = m * glm::dvec4(pixel_center(i), pixel_center(j), 1.0, d);
         Point pt;
         pt.x = glm::dvec3(q) / q.w;

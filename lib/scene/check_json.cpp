@@ -11,6 +11,7 @@ Json check_lines_json(const std::vector<ComponentCheck>& checks, const std::stri
                    {"height", c.height},
                    {"depth_kind", depth_kind_name(c.depth_kind)},
                    {"valid_fraction", c.valid_fraction},
+                   {"sky_fraction", c.sky_fraction},
                    {"depth_min", c.depth_min},
                    {"depth_max", c.depth_max},
                    {"units", units}});

@@ -40,7 +40,8 @@ Result<std::vector<ComponentCheck>> check_scene(const Scene& scene) {
     c.width = info.camera.width;
     c.height = info.camera.height;
     c.depth_kind = info.depth_kind;
-    c.valid_fraction = double(data->valid_pixels) / (double(c.width) * c.height);
+    c.valid_fraction = double(data->valid_pixels - data->sky_pixels) / (double(c.width) * c.height);
+    c.sky_fraction = double(data->sky_pixels) / (double(c.width) * c.height);
     c.depth_min = data->depth_min;
     c.depth_max = data->depth_max;
     out.push_back(c);
@@ -49,10 +50,11 @@ Result<std::vector<ComponentCheck>> check_scene(const Scene& scene) {
 }
 
 std::string format_check_line(const ComponentCheck& c, const std::string& units) {
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "%s  %dx%d  %s  valid %.2f%%  depth %.6g .. %.6g %s",
+  char buf[512], sky[32] = "";
+  if (c.sky_fraction > 0) std::snprintf(sky, sizeof sky, "  sky %.2f%%", 100.0 * c.sky_fraction);
+  std::snprintf(buf, sizeof buf, "%s  %dx%d  %s  valid %.2f%%%s  depth %.6g .. %.6g %s",
                 c.name.c_str(), c.width, c.height, depth_kind_name(c.depth_kind),
-                100.0 * c.valid_fraction, c.depth_min, c.depth_max, units.c_str());
+                100.0 * c.valid_fraction, sky, c.depth_min, c.depth_max, units.c_str());
   return buf;
 }
 

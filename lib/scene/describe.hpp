@@ -18,15 +18,17 @@ struct ComponentCheck {
   std::string name;
   int width = 0, height = 0;
   DepthKind depth_kind = DepthKind::kZ;
-  double valid_fraction = 0;            // valid depth pixels / all pixels
-  double depth_min = 0, depth_max = 0;  // scene units, over valid pixels
+  double valid_fraction = 0;            // valid depth pixels but sky / all pixels
+  double sky_fraction = 0;              // sky pixels (core/conventions.hpp) / all pixels
+  double depth_min = 0, depth_max = 0;  // scene units, over valid pixels but sky
 };
 
 // Loads every component's pixels (color, depth) and validates them; the first failure is
 // returned as the error.
 Result<std::vector<ComponentCheck>> check_scene(const Scene& scene);
 
-// One line per component: "NAME  WxH  z  valid 97.31%  depth 1.2 .. 8.5 m".
+// One line per component: "NAME  WxH  z  valid 97.31%  depth 1.2 .. 8.5 m", with
+// "  sky 9.30%" after the valid part where the component has sky.
 std::string format_check_line(const ComponentCheck& c, const std::string& units);
 
 // Header-level summary (no pixels read): scene name, units, per component files, size,

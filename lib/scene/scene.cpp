@@ -307,7 +307,9 @@ Result<ComponentData> finish_component(const ComponentInfo& info, Image color, I
       const float scaled = static_cast<float>(stored * info.depth_scale);
       const float disp = stored_disparity(info.camera, i, j, stored, info.depth_kind,
                                           info.depth_scale, info.depth_max);
-      if (disp > 0) {
+      if (is_sky(disp)) {
+        ++d.valid_pixels, ++d.sky_pixels;
+      } else if (disp > 0) {
         ++d.valid_pixels;
         lo = std::min(lo, double(scaled));
         hi = std::max(hi, double(scaled));
@@ -320,7 +322,7 @@ Result<ComponentData> finish_component(const ComponentInfo& info, Image color, I
     return fail(info.depth_path.string() + ": depth has no valid pixel (all <= 0, NaN, Inf" +
                 std::string(info.depth_max > 0 ? " or >= depth_max" : "") + ")");
   }
-  if (d.valid_pixels > 0) d.depth_min = lo, d.depth_max = hi;
+  if (d.valid_pixels > d.sky_pixels) d.depth_min = lo, d.depth_max = hi;
   d.color = std::move(color);
   if (keep_depth) {
     d.depth = std::move(depth);

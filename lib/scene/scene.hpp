@@ -31,7 +31,9 @@ struct ComponentInfo {
   DepthKind depth_kind = DepthKind::kZ;
   double depth_scale = 1.0;   // stored value * depth_scale = scene units
   std::string depth_channel;  // empty: the single or first channel
-  double depth_max = 0.0;     // > 0: stored values >= depth_max are no data (Blender 1e10)
+  // > 0: stored values >= depth_max, and +Inf, are sky: no ray hit, drawn as background at
+  // infinity, never a surface (core/conventions.hpp, SKY); Blender's background is 1e10
+  double depth_max = 0.0;
   Camera camera;              // sized from the color image's header
   bool skipped = false;       // loaded with `skip`: no file opened, camera unsized
   // A packed component (scene/pack.hpp): its OpenEXR file, and the identity --pack recorded
@@ -71,8 +73,9 @@ struct ComponentData {
   Image depth;      // 1 channel, scene units as stored * depth_scale; no-data pixels keep
                     // their stored value (use disparity to test validity)
   Image disparity;  // 1 channel; 0 = no data (warp/warp.hpp)
-  std::size_t valid_pixels = 0;
-  double depth_min = 0, depth_max = 0;  // over valid pixels, scene units
+  std::size_t valid_pixels = 0;         // disparity > 0: drawn (sky included)
+  std::size_t sky_pixels = 0;           // of those, sky (is_sky)
+  double depth_min = 0, depth_max = 0;  // over valid pixels but sky, scene units
 };
 
 // Reads color and depth (or the packed file: the same data, bit for bit), checks sizes against

@@ -30,10 +30,11 @@ enum class DepthKind { kRange, kZ };
 double disparity_of(const Camera& cam, double x, double y, double depth, DepthKind kind);
 
 // The disparity of pixel (i, j) (its center) with stored depth `stored`: multiplied by
-// depth_scale first; values >= depth_max (when > 0) and invalid values give 0 (no data).
+// depth_scale first; values >= depth_max (when > 0; +Inf too) are sky, kSkyDisparity
+// (core/conventions.hpp); invalid values give 0 (no data).
 inline float stored_disparity(const Camera& cam, int i, int j, double stored, DepthKind kind,
                               double depth_scale, double depth_max) {
-  if (depth_max > 0 && stored >= depth_max) return 0.f;
+  if (depth_max > 0 && stored >= depth_max) return kSkyDisparity;
   return static_cast<float>(
       disparity_of(cam, pixel_center(i), pixel_center(j), stored * depth_scale, kind));
 }

@@ -1108,6 +1108,9 @@ ibr_cli_error(path.usage.camera_with_path ibr-render 2 [[--camera: --path render
               -s synth/dining/scene.json --path synth/cam/path.json
               --camera x.json -o @OUT@/f_%05d.png)
 
+# --- the sky: depth no ray hit (check-sky.sh) ------------------------------------------------
+ibr_cli_test(sky check-sky.sh $<TARGET_FILE_DIR:ibr-render> $<TARGET_FILE_DIR:make-analytic-scene>)
+
 # --- ibr-export: datasets, models, point clouds, scenes (check-export.sh) ----------------------
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth)
 foreach(case nerfstudio ply colmap scene progress)

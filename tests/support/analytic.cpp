@@ -156,7 +156,7 @@ Status write_native_scene(const fs::path& dir, int n, int w, int h) {
   return write_text(dir / "scene.json", dump_json(m));
 }
 
-Status write_transforms_scene(const fs::path& dir, int n, int w, int h) {
+Status write_transforms_scene(const fs::path& dir, int n, int w, int h, double sky) {
   fs::create_directories(dir / "images");
   fs::create_directories(dir / "depth");
   Json frames = Json::array();
@@ -168,6 +168,11 @@ Status write_transforms_scene(const fs::path& dir, int n, int w, int h) {
     Image rgb(w, h, 3);
     for (std::size_t p = 0; p < r.depth.pixels.size(); ++p) {
       for (int c = 0; c < 3; ++c) rgb.pixels[3 * p + c] = r.depth.pixels[p] * 1000.f;
+    }
+    for (std::size_t p = 0; sky > 0 && p < std::size_t(w) * (h / 5); ++p) {
+      const float blue[3] = {0.25f, 0.45f, 0.9f};
+      for (int c = 0; c < 3; ++c)
+        rgb.pixels[3 * p + c] = float(sky), r.color.pixels[3 * p + c] = blue[c];
     }
     IBR_CHECK(write_image(dir / "images" / (name_of(k) + ".png"), r.color));
     IBR_CHECK(write_image(dir / "depth" / (name_of(k) + ".exr"), rgb));

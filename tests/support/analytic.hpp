@@ -46,7 +46,10 @@ Pinhole look_at_pinhole(const Camera& c, CameraAxes axes);
 // camera forms look_at, pinhole/opencv, pinhole/opengl, eyep+P and depth kinds z, range.
 Status write_native_scene(const std::filesystem::path& dir, int n, int w, int h);
 // Writes transforms.json (+ images) under `dir`: OpenGL camera-to-world, EXR depth in RGB.
-Status write_transforms_scene(const std::filesystem::path& dir, int n, int w, int h);
+// With `sky` > 0, the top fifth of every image is sky as a renderer writes it: that stored
+// depth value (Blender: 1e10) and a sky-blue color.
+Status write_transforms_scene(const std::filesystem::path& dir, int n, int w, int h,
+                              double sky = 0);
 // Writes a COLMAP text model: dir/sparse/{cameras,images}.txt, dir/images, dir/depth (.bin).
 Status write_colmap_scene(const std::filesystem::path& dir, int n, int w, int h);
 // Writes the thesis list: dir/list.txt with image + range EXR carrying ibr:eyep, ibr:P.

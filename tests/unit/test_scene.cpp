@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "core/file_io.hpp"
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
+#include "scene/sky.hpp"
 #include "support/analytic.hpp"
 #include "support/scratch.hpp"
 
@@ -257,6 +259,41 @@ TEST_F(SceneTest, AllInvalidDepthIsRefusedOnLoad) {
   auto d = load_component(s->components[3]);
   ASSERT_FALSE(d);
   EXPECT_NE(d.error().message.find("zeros.exr: depth has no valid pixel"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ibr
+
+namespace ibr {
+namespace {
+
+// The sky at import (scene/sky.hpp): Blender's 1e10, a half-float 65504 and +Inf are found; a
+// sensor's range clamp close to the rest, a far value on too few pixels, and depth without
+// either are not.
+TEST(Sky, FoundWhereNoRayHit) {
+  auto depth_with = [](float far, int far_pixels) {
+    Image d(100, 100, 1);
+    for (std::size_t p = 0; p < d.pixels.size(); ++p) d.pixels[p] = 2.f + float(p % 97) * 0.1f;
+    for (int p = 0; p < far_pixels; ++p) d.pixels[std::size_t(p) * 7] = far;
+    return d;
+  };
+  auto blender = find_sky_value(depth_with(1e10f, 900));
+  ASSERT_TRUE(blender);
+  EXPECT_EQ(blender->value, double(1e10f));
+  EXPECT_EQ(blender->pixels, 900u);
+  EXPECT_NEAR(blender->rest_max, 11.6, 1e-5);
+  EXPECT_EQ(sky_depth_max(*blender), double(1e10f));
+  auto half = find_sky_value(depth_with(65504.f, 50));
+  ASSERT_TRUE(half);
+  EXPECT_EQ(half->value, 65504.0);
+  auto inf = find_sky_value(depth_with(std::numeric_limits<float>::infinity(), 3));
+  ASSERT_TRUE(inf);
+  EXPECT_EQ(inf->value, 0.0);
+  EXPECT_EQ(inf->pixels, 3u);
+  EXPECT_GT(sky_depth_max(*inf), 3e38);                 // +Inf alone
+  EXPECT_FALSE(find_sky_value(depth_with(12.f, 900)));  // a range clamp near the rest
+  EXPECT_FALSE(find_sky_value(depth_with(1e10f, 5)));   // too few pixels for a sky
+  EXPECT_FALSE(find_sky_value(depth_with(2.f, 0)));     // no sky at all
 }
 
 }  // namespace

@@ -161,10 +161,15 @@ TEST(Warp, NoDataDepthNeverWarps) {
     // 1e-30 is a valid (tiny) depth: its disparity 1e30 still fits a float.
     EXPECT_EQ(warped, (std::vector<int>{5, 6, 7}));
   }
-  // depth_max marks far values (Blender's 1e10 background) as no data.
+  // depth_max marks far values (Blender's 1e10 background) and +Inf as sky: drawn at
+  // kSkyDisparity, behind everything; the rest as without it (NaN and negatives no data).
   Image disp = disparity_map(cam, depth, DepthKind::kZ, 1.0, 4.0);
-  EXPECT_EQ(disp.at(7, 0), 0.f);
+  EXPECT_EQ(disp.at(7, 0), kSkyDisparity);
+  EXPECT_EQ(disp.at(3, 0), kSkyDisparity);
+  EXPECT_TRUE(is_sky(disp.at(7, 0)));
   EXPECT_GT(disp.at(5, 0), 0.f);
+  EXPECT_FALSE(is_sky(disp.at(5, 0)));
+  for (int i : {0, 1, 2, 4}) EXPECT_EQ(disp.at(i, 0), 0.f) << i;
 }
 
 TEST(Warp, IncrementalRowsEqualDirectProjection) {
