@@ -96,8 +96,9 @@ bool ViewCull::seam_may_cover(std::uint32_t ia, std::uint32_t ib, std::uint32_t 
   const double slope = dv / du, reach = r * len / std::abs(du);  // r / cos at fixed u
   if (reach >= 0.5) return true;                                 // some center in every column
   const int nu = along_x ? width : height, nv = along_x ? height : width;
-  const double lo = std::max(std::min(u0, u0 + du) - r, -1.0);
-  const double hi = std::min(std::max(u0, u0 + du) + r, nu + 1.0);
+  // (Clamped on both sides, so that a segment far off the display casts no huge value to int.)
+  const double lo = std::clamp(std::min(u0, u0 + du) - r, -1.0, nu + 1.0);
+  const double hi = std::clamp(std::max(u0, u0 + du) + r, -1.0, nu + 1.0);
   // Centers u = k + 0.5 in [lo, hi] (floor without a libm call: truncation of values made
   // positive); at each, whether the center nearest the line's v, m + 0.5 with m = floor(v),
   // is within reach of it.
