@@ -90,6 +90,21 @@ add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/prune.cpp
                               render/select.cpp render/sequence.cpp render/path_render.cpp
                               render/gl_cache.cpp render/disk_cache.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
+# The cache folder's keys (render/disk_cache.hpp) carry a hash of the code that makes the values
+# it keeps, so a folder kept across any change of that code misses instead of serving a stale
+# value; a change of these files configures again.
+set(ibr_cache_code render/mesh.cpp render/mesh.hpp render/prune.cpp render/prune.hpp
+                   render/disk_cache.cpp warp/warp.hpp warp/warp.cpp)
+set(ibr_cache_text "")
+foreach(f IN LISTS ibr_cache_code)
+  file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/${f} h)
+  string(APPEND ibr_cache_text "${f}:${h};")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+endforeach()
+string(SHA256 ibr_cache_code_hash "${ibr_cache_text}")
+string(SUBSTRING ${ibr_cache_code_hash} 0 16 ibr_cache_code_hash)
+set_source_files_properties(render/disk_cache.cpp PROPERTIES COMPILE_DEFINITIONS
+                            IBR_CACHE_CODE="${PROJECT_VERSION}+${ibr_cache_code_hash}")
 
 # Edit operations: classification, cut / copy / paste, layers, views, painting, and the
 # tools' operations (view_ops, paint_op, relight_op, extent, export: each tool's main parses its

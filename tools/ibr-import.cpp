@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       for (int c = 0; c < 4; ++c) opt.transform[c][r] = (*v)[4 * r + c];
     }
     if (auto s = ibr::check_world_from_object(opt.transform); !s)
-      return ibr::tool::report(tool, ibr::Error{"--transform: " + s.error().message});
+      return ibr::tool::usage_error(tool, "--transform: " + s.error().message);
   }
   if (state_path == "-" && from_state == "-")
     return ibr::tool::usage_error(tool, "-i and --from-state cannot both read standard input");

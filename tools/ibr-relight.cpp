@@ -59,7 +59,6 @@ int main(int argc, char** argv) {
   const auto choice = ibr::tool::parse_references_option(references);
   if (!choice) return ibr::tool::usage_error(tool, choice.error().message);
   auto usage = [&](const std::string& m) { return ibr::tool::usage_error(tool, m); };
-  auto error = [&](const std::string& m) { return ibr::tool::report(tool, ibr::Error{m}); };
   if (add == subtract) return usage("give --add or --subtract");
   if (from_text.empty() == dir_text.empty())
     return usage("give --direction-from x,y or --direction dx,dy,dz");
@@ -85,21 +84,21 @@ int main(int argc, char** argv) {
   }
   if (!normals_path.empty() && std::filesystem::path(normals_path).extension() != ".exr")
     return usage("--save-normals must end in .exr");
-  // Bad values are data errors (exit 1).
+  // Values no run could accept are usage errors (exit 2; docs/cli.md).
   ibr::Light& light = request.light;
   auto lc = ibr::parse_color(light_text);
-  if (!lc) return error("--light-color: " + lc.error().message);
+  if (!lc) return usage("--light-color: " + lc.error().message);
   light.color = *lc;
-  if (!(std::isfinite(brightness) && brightness >= 0)) return error("--brightness must be >= 0");
-  if (!(std::isfinite(specular) && specular >= 0)) return error("--specular must be >= 0");
-  if (!(brush > 0 && brush <= ibr::kMaxBrush)) return error("--brush must be in (0, 4096] pixels");
-  if (!(std::isfinite(threshold) && threshold > 0)) return error("--normal-threshold must be > 0");
+  if (!(std::isfinite(brightness) && brightness >= 0)) return usage("--brightness must be >= 0");
+  if (!(std::isfinite(specular) && specular >= 0)) return usage("--specular must be >= 0");
+  if (!(brush > 0 && brush <= ibr::kMaxBrush)) return usage("--brush must be in (0, 4096] pixels");
+  if (!(std::isfinite(threshold) && threshold > 0)) return usage("--normal-threshold must be > 0");
   light.brightness = brightness, light.exponent = specular, light.subtract = subtract;
   request.brush = brush, request.tolerance = tolerance, request.normal_threshold = threshold;
   if (!dir.empty()) {
     const glm::dvec3 d(dir[0], dir[1], dir[2]);
     if (!(glm::length(d) > 0) || !std::isfinite(glm::length(d)))
-      return error("--direction must be a nonzero, finite vector");
+      return usage("--direction must be a nonzero, finite vector");
     light.direction = glm::normalize(d);
   }
   for (const std::string& out : {output, normals_path}) {

@@ -209,10 +209,16 @@ const std::filesystem::path& render_cache_dir() {
   return dir_slot();
 }
 
-std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, int split) {
+std::string_view cache_code_version() {
+  return IBR_CACHE_CODE;
+}
+
+std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, int split,
+                           std::string_view code) {
   Xxh64 h;
   const char tag[] = "ibr topology 1";
   h.update(tag, sizeof tag);
+  h.update(code.data(), code.size());
   const Image& d = item.data->disparity;
   const std::int32_t size[2] = {d.width, d.height};
   h.update(size, sizeof size);
@@ -228,10 +234,11 @@ std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, i
 }
 
 std::uint64_t cover_key(std::uint64_t topology_a, const Camera& a, std::uint64_t topology_b,
-                        const Camera& b) {
+                        const Camera& b, std::string_view code) {
   Xxh64 h;
   const char tag[] = "ibr cover 1";
   h.update(tag, sizeof tag);
+  h.update(code.data(), code.size());
   h.update(&topology_a, sizeof topology_a);
   hash_camera(h, a);
   h.update(&topology_b, sizeof topology_b);

@@ -3,8 +3,9 @@
 // their pairs (render/prune.hpp). A camera path's shards are separate processes, often at
 // once on one machine, and each used to build every reference's topology and covers again
 // before its first frame (docs/design.md §6.1). A file is named by the 64-bit content key of
-// what it was made from (the reference's disparity bytes, its mask, its camera, the settings),
-// so a changed state or scene makes new keys, never a wrong answer; a file that is not
+// what it was made from (the reference's disparity bytes, its mask, its camera, the settings)
+// and of the code that made it (cache_code_version), so a changed state, scene or build makes
+// new keys, never a wrong answer; a file that is not
 // exactly what the key and the format say (short, corrupt, another version) is a miss, and
 // whatever cannot be written is left unwritten: the cache changes the time, never the bytes,
 // and never makes a render fail. Files are written atomically, so processes may share it.
@@ -26,13 +27,21 @@ namespace ibr {
 void set_render_cache_dir(const std::filesystem::path& dir);
 const std::filesystem::path& render_cache_dir();
 
+// The version of the code that makes the cached values: the library's version and a hash of
+// the sources of meshing, pruning, the warp and this cache (taken at configure time, see
+// lib/CMakeLists.txt), e.g. "0.9.0+3f2a...". Every key holds it, so a folder kept across an
+// upgrade, or any change of that code, misses instead of serving a stale value.
+std::string_view cache_code_version();
 // The content key of build_topology(item, threshold, merge, split): XXH64 of a format tag,
-// the item's disparity bytes, its mask (or none), its reference camera and the arguments.
-std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, int split);
-// The content key of pair_cover(a, inner_quads(ta), b, tb): the two topologies' keys and the
-// two reference cameras (the cover is in the references' own pixels: transforms cancel).
+// `code`, the item's disparity bytes, its mask (or none), its reference camera and the
+// arguments.
+std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, int split,
+                           std::string_view code = cache_code_version());
+// The content key of pair_cover(a, inner_quads(ta), b, tb): the two topologies' keys, `code`
+// and the two reference cameras (the cover is in the references' own pixels: transforms
+// cancel).
 std::uint64_t cover_key(std::uint64_t topology_a, const Camera& a, std::uint64_t topology_b,
-                        const Camera& b);
+                        const Camera& b, std::string_view code = cache_code_version());
 
 // The stored value of a key in render_cache_dir(), or nothing (no folder, no file, or one
 // that fails its checks: a topology's sizes and indices must fit its reference's width x

@@ -22,12 +22,13 @@
 //     `tail` cells or more are seen by no fetched candidate, the candidate whose frustum holds
 //     the most of those cells' rays (at the depths seen so far) is fetched, up to kSelectExtra,
 //     until one sees fewer than `tail` of them (cells with no surface at all stay unseen).
-//  3. Choose greedily among the fetched: each cell wants two views (as the Unstructured
-//     Lumigraph blends its k best cameras; the second fills the disocclusions and cracks of
-//     the first). Each step takes the candidate that raises the sum over cells of the two best
-//     qualities (each capped by the fetched's two best) the most, until every cell has both at
-//     half or more of those of all the fetched (all but `tail` cells): covered as well as all
-//     the references would cover it.
+//  3. Choose greedily among the fetched: each cell wants kSelectViews (three) views (as the
+//     Unstructured Lumigraph blends its k best cameras; the second and third fill the
+//     disocclusions and cracks of the first), a second or third only where the fetched hold
+//     one at least half as good as the best. Each step takes the candidate that raises the sum
+//     over cells of the three best qualities (each capped by the fetched's three best) the
+//     most, until every cell has each at half or more of those of all the fetched (all but
+//     `tail` cells): covered as well as all the references would cover it.
 #pragma once
 
 #include <cstddef>

@@ -34,8 +34,9 @@ set(IBR_CLI_FIXTURES ibr_cli_data)
 function(ibr_cli_test name script)
   add_test(NAME cli.${name} COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/${script} ${ARGN}
            WORKING_DIRECTORY ${IBR_CLI_DATA})
+  # A script that cannot run (a client not installed) exits 77: ctest reports it skipped.
   set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED "${IBR_CLI_FIXTURES}" TIMEOUT 300
-                                              LABELS cli)
+                                              LABELS cli SKIP_RETURN_CODE 77)
 endfunction()
 
 # ibr_cli_error(NAME TOOL CODE REGEX OUTPUT ARGS...): cli.NAME runs TOOL ARGS... through
@@ -714,9 +715,9 @@ ibr_cli_import_error(usage.two_stdin 2 [[-i and --from-state cannot both read st
 ibr_cli_error(import.usage.no_output ibr-import 2 [[--output is required]] -
               -s synth/dining/scene.json --from synth/teapot/scene.json)
 # Failures (exit 1).
-ibr_cli_import_error(error.transform_singular 1 [[--transform: the transform is singular]]
+ibr_cli_import_error(usage.transform_singular 2 [[--transform: the transform is singular]]
                      --from synth/teapot/scene.json --transform 1,0,0,0,0,1,0,0,0,0,0,0,0,0,0,1)
-ibr_cli_import_error(error.transform_not_affine 1 [[--transform: the transform is not affine]]
+ibr_cli_import_error(usage.transform_not_affine 2 [[--transform: the transform is not affine]]
                      --from synth/teapot/scene.json --transform 1,0,0,0,0,1,0,0,0,0,1,0,0,0,1,1)
 ibr_cli_import_error(error.no_such_from 1 [[synth/nope\.json: no such file]]
                      --from synth/nope.json)
@@ -846,24 +847,24 @@ ibr_cli_paint_error(usage.unknown_flag 2 [[not expected: --bogus]] --box ${IBR_C
 ibr_cli_error(paint.usage.no_output ibr-paint 2 [[--output is required]] -
               -s synth/teapot/scene.json --box ${IBR_CLI_BOX})
 # Bad values (exit 1), as in an ops file.
-ibr_cli_paint_error(error.color_name 1
+ibr_cli_paint_error(usage.color_name 2
                     [[--color: "blue" is not a color: expected "#rrggbb" \(sRGB.*\) or "r,g,b" \(linear]]
                     --box ${IBR_CLI_BOX} --color blue)
-ibr_cli_paint_error(error.color_short_hex 1 [[--color: "#12345" is not a color]]
+ibr_cli_paint_error(usage.color_short_hex 2 [[--color: "#12345" is not a color]]
                     --box ${IBR_CLI_BOX} --color "#12345")
-ibr_cli_paint_error(error.color_above_one 1
+ibr_cli_paint_error(usage.color_above_one 2
                     [[--color: "255,0,0": components are linear 0\.\.1. did you mean 1,0,0 \(linear\) or #ff0000 \(sRGB\)\?]]
                     --box ${IBR_CLI_BOX} --color 255,0,0)
-ibr_cli_paint_error(error.color_negative 1 [[--color: "1,-1,0" is not a color]]
+ibr_cli_paint_error(usage.color_negative 2 [[--color: "1,-1,0" is not a color]]
                     --box ${IBR_CLI_BOX} --color 1,-1,0)
 # (No "]" in a regex here: an unbalanced bracket stops CMake from splitting the list of args.)
-ibr_cli_paint_error(error.brush_zero 1 [[--brush must be in \(0, 4096. pixels]]
+ibr_cli_paint_error(usage.brush_zero 2 [[--brush must be in \(0, 4096. pixels]]
                     --stroke 70,60 --brush 0)
-ibr_cli_paint_error(error.brush_negative 1 [[--brush must be in \(0, 4096. pixels]]
+ibr_cli_paint_error(usage.brush_negative 2 [[--brush must be in \(0, 4096. pixels]]
                     --stroke 70,60 --brush -3)
-ibr_cli_paint_error(error.brush_too_large 1 [[--brush must be in \(0, 4096. pixels]]
+ibr_cli_paint_error(usage.brush_too_large 2 [[--brush must be in \(0, 4096. pixels]]
                     --stroke 70,60 --brush 5000)
-ibr_cli_paint_error(error.bucket_tolerance 1 [[--bucket-tolerance must be in .0, 1.]]
+ibr_cli_paint_error(usage.bucket_tolerance 2 [[--bucket-tolerance must be in .0, 1.]]
                     --bucket 80,65 --bucket-tolerance 2)
 ibr_cli_paint_error(error.bucket_outside 1 [[--bucket lies outside the 160x120 display view "main"]]
                     --bucket 500,500)
@@ -932,19 +933,19 @@ ibr_cli_relight_error(error.direction_from_hole 1 [[--direction-from 159,5 is a 
                       --view side --add --direction-from 159,5 --box ${IBR_CLI_BOX})
 ibr_cli_relight_error(error.direction_from_outside 1 [[--direction-from 500,5 lies outside the 160x120 display view "main"]]
                       --add --direction-from 500,5 --box ${IBR_CLI_BOX})
-ibr_cli_relight_error(error.direction_zero 1 [[--direction must be a nonzero, finite vector]]
+ibr_cli_relight_error(usage.direction_zero 2 [[--direction must be a nonzero, finite vector]]
                       --add --direction 0,0,0 --box ${IBR_CLI_BOX})
-ibr_cli_relight_error(error.brightness_negative 1 [[--brightness must be >= 0]]
+ibr_cli_relight_error(usage.brightness_negative 2 [[--brightness must be >= 0]]
                       --add --direction 0,1,0 --box ${IBR_CLI_BOX} --brightness -0.5)
-ibr_cli_relight_error(error.specular_negative 1 [[--specular must be >= 0]]
+ibr_cli_relight_error(usage.specular_negative 2 [[--specular must be >= 0]]
                       --add --direction 0,1,0 --box ${IBR_CLI_BOX} --specular -1)
-ibr_cli_relight_error(error.light_color 1 [[--light-color: "#12345" is not a color]]
+ibr_cli_relight_error(usage.light_color 2 [[--light-color: "#12345" is not a color]]
                       --add --direction 0,1,0 --box ${IBR_CLI_BOX} --light-color "#12345")
-ibr_cli_relight_error(error.brush_zero 1 [[--brush must be in \(0, 4096. pixels]]
+ibr_cli_relight_error(usage.brush_zero 2 [[--brush must be in \(0, 4096. pixels]]
                       --add --direction 0,1,0 --stroke 80,60 --brush 0)
-ibr_cli_relight_error(error.brush_negative 1 [[--brush must be in \(0, 4096. pixels]]
+ibr_cli_relight_error(usage.brush_negative 2 [[--brush must be in \(0, 4096. pixels]]
                       --add --direction 0,1,0 --stroke 80,60 --brush -3)
-ibr_cli_relight_error(error.normal_threshold_zero 1 [[--normal-threshold must be > 0]]
+ibr_cli_relight_error(usage.normal_threshold_zero 2 [[--normal-threshold must be > 0]]
                       --add --direction 0,1,0 --box ${IBR_CLI_BOX} --normal-threshold 0)
 ibr_cli_relight_error(error.stroke_outside 1 [[--stroke lies outside the 160x120 display view "main"]]
                       --add --direction 0,1,0 --stroke 1000,1000)

@@ -46,6 +46,7 @@ source "$(dirname -- "$0")/lib.sh"
 bin=$1
 testbin=$2
 case=$3
+skipped=0
 dir=out/export-$case
 rm -rf -- "$dir"
 mkdir -p -- "$dir"
@@ -134,6 +135,7 @@ if [[ $case == nerfstudio ]]; then
       fail "the re-imported scene's render from ref0 differs from the exported frame"
   else
     echo "skipped: idiff not installed"
+    skipped=1
   fi
 elif [[ $case == colmap ]]; then
   col=$dir/colmap
@@ -180,6 +182,7 @@ elif [[ $case == colmap ]]; then
     [[ -s $dir/colmap-bin/points3D.bin ]] || fail "model_converter wrote no points3D.bin"
   else
     echo "skipped: colmap not installed"
+    skipped=1
   fi
 elif [[ $case == scene ]]; then
   # The dining-plate example's edits at this size: cut, paint (the wall), copy, paste, move
@@ -227,7 +230,7 @@ elif [[ $case == scene ]]; then
     done
   done
 elif [[ $case == progress ]]; then
-  command -v script >/dev/null || { echo "skipped: script (util-linux) not installed"; echo ok; exit 0; }
+  command -v script >/dev/null || { echo "skipped: script (util-linux) not installed"; exit 77; }
   script -qec "$(printf '%q ' "$bin/ibr-export" -s "$src" -i "$dir/cut.json" --format nerfstudio -o "$dir/tty")" \
     /dev/null >"$scratch/tty" </dev/null || { cat "$scratch/tty" >&2; fail "ibr-export on a terminal failed"; }
   grep -q $'\r' "$scratch/tty" || fail "no carriage return on a terminal: $(cat -v "$scratch/tty")"
@@ -267,15 +270,24 @@ else
     --format ply --voxel 0.05 -o "$dir/v.ply" --stats
   m=$(sed -nE 's/.*"points":([0-9]+).*/\1/p' "$scratch/stderr")
   [[ -n $m && $m -gt 0 && $m -lt $n ]] || fail "--voxel: $m points, not fewer than $n"
-  if python3 -c "import open3d" 2>/dev/null; then
-    got=$(python3 -c "import open3d, sys; print(len(open3d.io.read_point_cloud(sys.argv[1]).points))" \
+  # Debian's python3-open3d is in the system python3's packages: that one too, where the
+  # python3 on PATH is another.
+  py=
+  for p in python3 /usr/bin/python3; do
+    command -v "$p" >/dev/null && "$p" -c "import open3d" 2>/dev/null && { py=$p; break; }
+  done
+  if [[ -n $py ]]; then
+    got=$("$py" -c "import open3d, sys; print(len(open3d.io.read_point_cloud(sys.argv[1]).points))" \
       "$dir/a.ply") || fail "open3d cannot read the PLY"
     [[ $got == "$n" ]] || fail "open3d reads $got points, expected $n"
-    got=$(python3 -c "import open3d, sys; c = open3d.io.read_point_cloud(sys.argv[1]); print(len(c.points), c.has_colors(), c.has_normals())" \
+    got=$("$py" -c "import open3d, sys; c = open3d.io.read_point_cloud(sys.argv[1]); print(len(c.points), c.has_colors(), c.has_normals())" \
       "$dir/l.ply") || fail "open3d cannot read the --linear-colors PLY"
     [[ $got == "$n True True" ]] || fail "open3d reads the --linear-colors PLY as: $got"
   else
     echo "skipped: python3-open3d not installed"
+    skipped=1
   fi
 fi
+# A client that is not installed: the rest passed, and ctest reports the test skipped (77).
+[[ $skipped == 1 ]] && exit 77
 echo "ok"

@@ -106,7 +106,7 @@ case $case in
   oiiotool)
     if ! command -v oiiotool >/dev/null 2>&1; then
       echo "skipped: oiiotool not installed"
-      exit 0
+      exit 77
     fi
     oiiotool --info -v "$dir/packed/ref0.exr" >"$dir/oiio.txt" 2>&1 || fail "oiiotool --info failed: $(cat "$dir/oiio.txt")"
     grep -q '160 x  *120, 4 channel, float openexr' "$dir/oiio.txt" ||

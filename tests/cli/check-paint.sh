@@ -429,7 +429,7 @@ case $case in
     cp -- "$dir/p.json" "$dir/keep.json"
     md5sum -- "$dir/keep.json" >"$scratch/keep"
     run_capture "$scratch" "$ibr_paint" -s "$scene" -i "$dir/in.json" --box "$box" --color blue -o "$dir/keep.json"
-    expect_rc 1 "$scratch" "ibr-paint --color blue"
+    expect_rc 2 "$scratch" "ibr-paint --color blue"
     run_capture "$scratch" "$ibr_relight" -s "$scene" -i "$dir/in.json" --add --view side \
       --direction-from 159,5 --box "$box" -o "$dir/keep.json"
     expect_rc 1 "$scratch" "ibr-relight --direction-from on a hole"

@@ -13,7 +13,7 @@ source "$(dirname -- "$0")/lib.sh"
 [[ $# -eq 2 ]] || { echo "usage: check-snakemake.sh BIN_DIR EXAMPLES" >&2; exit 2; }
 bin=$(cd -- "$1" && pwd)
 snakefile=$(cd -- "$2/snakemake" && pwd)/Snakefile
-command -v snakemake >/dev/null || { echo "skipped: snakemake not installed"; echo ok; exit 0; }
+command -v snakemake >/dev/null || { echo "skipped: snakemake not installed"; exit 77; }
 dir=$PWD/out/snakemake
 rm -rf -- "$dir"
 mkdir -p -- "$dir/work" "$dir/one"

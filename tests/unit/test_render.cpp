@@ -1,6 +1,7 @@
 // The renderer against its own references and closed-form scenes: exact point-mode
 // self-views, triangle-mode PSNR, skins, AOVs and economy counters, docs/design.md §8 hard cases.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -314,6 +315,32 @@ TEST(DiskCache, AnotherReferencesTopologyIsAMiss) {
   std::filesystem::remove_all(dir);
 }
 
+// A folder kept across an upgrade misses: the keys hold the version of the code that made
+// the values (the library's version and a hash of its meshing, pruning and warp sources).
+TEST(DiskCache, AnotherCodeVersionMisses) {
+  const std::vector<Component> cs = {analytic_component(testdata::view(0), 64, 48, DepthKind::kZ)};
+  const DrawItem item = items_of(cs)[0];
+  const std::string_view now = cache_code_version();
+  EXPECT_NE(now.find('+'), std::string_view::npos) << now;  // "<version>+<code hash>"
+  const std::uint64_t k = topology_key(item, 0.98, true, -1);
+  EXPECT_EQ(topology_key(item, 0.98, true, -1, now), k);
+  EXPECT_NE(topology_key(item, 0.98, true, -1, "0.0.0+0000000000000000"), k);
+  const Camera& c = item.info->camera;
+  EXPECT_NE(cover_key(1, c, 2, c, "0.0.0+0000000000000000"), cover_key(1, c, 2, c));
+  const std::filesystem::path dir =
+      ::testing::TempDir() + "ibr_test_cache_version." + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  set_render_cache_dir(dir);
+  const ItemTopology t = build_topology(item, 0.98, true, -1);
+  store_topology(topology_key(item, 0.98, true, -1, "0.0.0+0000000000000000"),
+                 t);  // an old build's
+  EXPECT_FALSE(load_topology(k, 64, 48));
+  store_topology(k, t);
+  EXPECT_TRUE(load_topology(k, 64, 48));
+  set_render_cache_dir({});
+  std::filesystem::remove_all(dir);
+}
+
 // A content key follows the content, not the addresses: a copy of the data and of the mask
 // has the key; another mask, camera, threshold, merging or split has another.
 TEST(DiskCache, KeysFollowWhatATopologyIsMadeFrom) {
@@ -439,13 +466,21 @@ TEST_F(RenderTest, ATopologyAnotherProcessClaimedIsWaitedForThenRead) {
   const std::vector<DrawItem> items = items_of(cs);
   set_render_cache_dir(dir);
   const std::uint64_t key = topology_key(items[0], s.skin_threshold, true, -1);
-  // A process waits on the claim: /proc/locks lists its blocked flock ("->").
-  auto someone_waits = [] {
+  // A process waits on this claim: /proc/locks lists a blocked flock ("->") on the claim's own
+  // lock file, by its inode ("MAJ:MIN:INODE"), so another process's locks never count.
+  char name[48];
+  std::snprintf(name, sizeof name, "topology-%016llx.bin.lock",
+                static_cast<unsigned long long>(key));
+  auto someone_waits = [&] {
+    struct stat st {};
+    if (::stat((dir / name).c_str(), &st) != 0) return false;
+    const std::string inode = ":" + std::to_string(st.st_ino) + " ";
     for (int tries = 0; tries < 4000; ++tries) {
       std::ifstream f("/proc/locks");
       std::string line;
       while (std::getline(f, line)) {
-        if (line.find("->") != std::string::npos && line.find("FLOCK") != std::string::npos)
+        if (line.find("->") != std::string::npos && line.find("FLOCK") != std::string::npos &&
+            line.find(inode) != std::string::npos)
           return true;
       }
       ::usleep(2000);

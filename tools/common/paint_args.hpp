@@ -55,7 +55,6 @@ struct PaintArgs {
   // exit status (the line printed): 2 for usage, 1 for bad values, as in an ops file.
   int build(const std::string& tool, bool reads_stdin, bool saves_canvas) {
     auto usage = [&](const std::string& m) { return usage_error(tool, m); };
-    auto error = [&](const std::string& m) { return report(tool, Error{m}); };
     if (!stencil.empty()) {
       if (!select.mask.empty()) return usage("give --mask or --stencil, not both");
       std::cerr << tool << ": warning: --stencil is deprecated; use --mask\n";
@@ -104,11 +103,11 @@ struct PaintArgs {
     if (reads_stdin && ops_path == "-")
       return usage("-i and --ops cannot both read standard input");
     auto color = parse_color(color_text);
-    if (!color) return error("--color: " + color.error().message);
+    if (!color) return usage("--color: " + color.error().message);
     drawing.color = *color, drawing.brush = brush;
-    if (!(brush > 0 && brush <= kMaxBrush)) return error("--brush must be in (0, 4096] pixels");
+    if (!(brush > 0 && brush <= kMaxBrush)) return usage("--brush must be in (0, 4096] pixels");
     if (!(bucket_tolerance >= 0 && bucket_tolerance <= 1))
-      return error("--bucket-tolerance must be in [0, 1]");
+      return usage("--bucket-tolerance must be in [0, 1]");
     if (!ops_path.empty()) {
       auto file = read_paint_ops(ops_path);
       if (!file) return report(tool, file.error());
