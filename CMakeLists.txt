@@ -71,7 +71,7 @@ endif()
 add_subdirectory(lib)
 add_subdirectory(tools)
 include(cmake/version.cmake)
-include(cmake/install.cmake)  # cmake --install build --prefix DIR (README "Build and install")
+include(cmake/install.cmake)  # cmake --install build --prefix DIR (README "Install and build")
 
 include(CTest)
 if(BUILD_TESTING)

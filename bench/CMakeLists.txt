@@ -1,5 +1,5 @@
 # Benchmarks (not tests): run by scripts/bench and scripts/accuracy-vs-time, which build them
-# (target ibr-benchmarks); figures go to README. Not part of the default build, so the test
+# (target ibr-benchmarks); figures go to docs/performance.md. Not part of the default build, so the test
 # command does not compile them.
 add_executable(bench-warp EXCLUDE_FROM_ALL bench_warp.cpp)
 target_link_libraries(bench-warp PRIVATE ibr_testdata)

@@ -1,4 +1,4 @@
-// What every bench program reports of its repeated timings (README "Performance": medians of
+// What every bench program reports of its repeated timings (docs/performance.md: medians of
 // repeated runs, the machine being shared and noisy).
 #pragma once
 

@@ -1,4 +1,4 @@
-# What `cmake --install build --prefix DIR` puts where (README "Build and install"):
+# What `cmake --install build --prefix DIR` puts where (README "Install and build"):
 #   DIR/bin/ibr-*                     the tools
 #   DIR/lib/ibr/ibr_oiio.so           the OpenImageIO plugin, where the tools look for it
 #                                     (<exe dir>/../lib/ibr/, lib/core/image_plugin.hpp)

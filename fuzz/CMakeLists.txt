@@ -1,4 +1,4 @@
-# Fuzz targets: one LLVMFuzzerTestOneInput per parser of user input (fuzz/<target>.cpp; README
+# Fuzz targets: one LLVMFuzzerTestOneInput per parser of user input (fuzz/<target>.cpp; docs/testing.md,
 # "Fuzzing"). Included twice over:
 #  - the normal build (build/, any compiler): each target linked with replay_main.cpp as
 #    fuzz_<target>_replay, and the ctest fuzz.<target>.replay feeding it every file of

@@ -4,7 +4,7 @@
 // "madvise", gives none otherwise). Touching fresh memory costs a page fault per page, and a
 // command touches hundreds of MB once (a 1024² RGB float image is 12 MB: 3072 faults of 4 KiB
 // pages, 6 of 2 MiB ones); on virtual machines, where a fault is dear, the faults were a third
-// of a point render's whole process (README "Performance: whole processes"). Smaller blocks
+// of a point render's whole process (docs/performance.md, whole processes). Smaller blocks
 // come from malloc as usual. Every block carries a 16-byte tag in front of it, so delete tells
 // the two apart; the alignment stays __STDCPP_DEFAULT_NEW_ALIGNMENT__ (16).
 // A freed big mapping is kept (up to kKeepBlocks of them, kKeepBytes in all, the oldest given

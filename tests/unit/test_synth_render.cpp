@@ -1,5 +1,5 @@
 // The renderer against ibr-synth's ground truth on the dining room: a regression guard on the
-// accuracy measured by scripts/accuracy-vs-time (README), and ground truth sanity.
+// accuracy measured by scripts/accuracy-vs-time (docs/performance.md), and ground truth sanity.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -55,8 +55,8 @@ inline void setup_process() {
 // glibc's malloc puts its large blocks on transparent huge pages only when told so at process
 // start (GLIBC_TUNABLES=glibc.malloc.hugetlb=1); ibr's own big blocks have them anyway
 // (lib/core/big_alloc.cpp), but the GL driver's buffers come from malloc, and their page
-// faults were a fifth of a triangle render's whole process (README "Performance: whole
-// processes"). The driver also frees and allocates its big buffers again for every draw; by
+// faults were a fifth of a triangle render's whole process (docs/performance.md,
+// whole processes). The driver also frees and allocates its big buffers again for every draw; by
 // default glibc maps blocks of 128 KiB and more on their own (the threshold rises as they are
 // freed, up to 32 MiB) and gives freed memory at the top of its heap back beyond twice that,
 // so every frame of a camera path faulted them in again. kMallocTunables serves blocks up to
