@@ -9,7 +9,7 @@
 // skin_pct:  of those pixels, the share drawn by a triangle whose three reference pixels
 //            belong to different objects in the reference's object-id image
 // Every setting draws all the references; "point-1 auto" and "triangle auto" draw those that
-// --references auto chooses for the view (render/select.hpp), with the selection's time in ms.
+// --references auto chooses for the view (pipeline/select.hpp), with the selection's time in ms.
 // usage: bench-accuracy [--only NAME,...] SCENE.json REPEATS CAMERA.json...
 //   --only: just these settings (and their "auto" rows)
 #include <algorithm>
@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "bench_stats.hpp"
+#include "pipeline/scene_render.hpp"
 #include "render/render.hpp"
-#include "render/scene_render.hpp"
 #include "scene/scene.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"

@@ -22,10 +22,10 @@
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/paint.hpp"
+#include "pipeline/scene_render.hpp"
 #include "raster/canvas.hpp"
 #include "render/normals.hpp"
 #include "render/render.hpp"
-#include "render/scene_render.hpp"
 
 namespace {
 using ibr::bench::median;

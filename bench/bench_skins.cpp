@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <vector>
 
+#include "pipeline/scene_render.hpp"
 #include "render/render.hpp"
-#include "render/scene_render.hpp"
 #include "support/skin_score.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"

@@ -72,7 +72,7 @@ install(FILES ${PROJECT_BINARY_DIR}/ibrConfig.cmake ${PROJECT_BINARY_DIR}/ibrCon
 
 # ibr.pc: the libraries, users first (static linking order), then what they need.
 set(IBR_PC_LIBS)
-foreach(lib edit synth render state scene gl warp camera core)
+foreach(lib edit synth pipeline render state scene gl warp camera raster core)
   if(TARGET ibr_${lib})
     string(APPEND IBR_PC_LIBS " -libr_${lib}")
   endif()

@@ -8,9 +8,12 @@
 #   scene  — manifests, component loading, importers
 #   state  — the edit state: layers, sublayers, masks, views, clipboard (docs/state.md), its
 #            validator, binding to scenes, the ibr-info summary
-#   render — reference-image renderer (points, lines, triangles, skins, blending)
+#   render — the renderer of draw items: points, lines, triangles, skins, pruning, blending,
+#            post-processing, its caches
+#   pipeline — the scene pipeline over it: draw lists of a state, reference selection,
+#            sequences of frames from one load, camera paths
 #   edit   — classification, cut / copy / more / paste, layers, import, painting, export
-#            (render, raster)
+#            (pipeline, raster)
 #   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp core/png_io.cpp
                            core/exr_io.cpp)
@@ -85,10 +88,9 @@ add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp stat
                             state/bind.cpp state/describe.cpp state/workspace.cpp)
 target_link_libraries(ibr_state PUBLIC ibr_scene)
 
-add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/prune.cpp render/points.cpp render/post.cpp
-                              render/scene_render.cpp render/draw_list.cpp render/normals.cpp
-                              render/select.cpp render/sequence.cpp render/path_render.cpp
-                              render/gl_cache.cpp render/disk_cache.cpp)
+add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/prune.cpp render/points.cpp
+                              render/post.cpp render/normals.cpp render/gl_cache.cpp
+                              render/disk_cache.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 # The cache folder's keys (render/disk_cache.hpp) carry a hash of the code that makes the values
 # it keeps, so a folder kept across any change of that code misses instead of serving a stale
@@ -114,7 +116,13 @@ add_library(ibr_edit STATIC edit/classify.cpp edit/reach.cpp edit/cut.cpp edit/l
                             edit/extent.cpp edit/export.cpp
                             edit/export_frames.cpp edit/export_ply.cpp edit/export_colmap.cpp
                             edit/export_scene.cpp)
-target_link_libraries(ibr_edit PUBLIC ibr_render ibr_raster)
+# The scene pipeline over the renderer: draw lists (what a state draws, loaded), reference
+# selection, sequences of frames from one load, camera paths.
+add_library(ibr_pipeline STATIC pipeline/scene_render.cpp pipeline/draw_list.cpp pipeline/select.cpp
+                                pipeline/sequence.cpp pipeline/path_render.cpp)
+target_link_libraries(ibr_pipeline PUBLIC ibr_render)
+
+target_link_libraries(ibr_edit PUBLIC ibr_pipeline ibr_raster)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp

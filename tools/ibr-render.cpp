@@ -10,8 +10,8 @@
 #include "core/file_io.hpp"
 #include "core/timer.hpp"
 #include "edit/view_ops.hpp"
+#include "pipeline/scene_render.hpp"
 #include "render/disk_cache.hpp"
-#include "render/scene_render.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
                  "renders and other processes (a path's shards); made if missing");
   app.add_flag("--stats", stats, "print counters and per-stage times as one JSON object on stderr");
   ibr::tool::Report report(tool);
-  report.add_to(app, false);  // --stats is the renderer's own (render/scene_render.hpp)
+  report.add_to(app, false);  // --stats is the renderer's own (pipeline/scene_render.hpp)
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   ibr::RenderSettings s;

@@ -6,7 +6,7 @@
 
 #include "core/parallel.hpp"
 #include "edit/reach.hpp"
-#include "render/scene_render.hpp"
+#include "pipeline/scene_render.hpp"
 #include "scene/pack.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"

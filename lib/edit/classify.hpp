@@ -10,10 +10,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "raster/selection.hpp"
 #include "gl/context.hpp"
+#include "pipeline/scene_render.hpp"
+#include "raster/selection.hpp"
 #include "render/render.hpp"
-#include "render/scene_render.hpp"
 #include "scene/scene.hpp"
 #include "state/state.hpp"
 
@@ -39,7 +39,7 @@ struct Hits {
   RenderStats render;               // of the z-buffer render
 };
 
-// `list` is load_draw_list(scenes, state) (render/scene_render.hpp): what the view shows, and
+// `list` is load_draw_list(scenes, state) (pipeline/scene_render.hpp): what the view shows, and
 // the loaded pixels. Every component the state draws (list.drawn) is classified, also those
 // the list's reference selection left out (their depth is read here, when their frustum may
 // reach the selection: edit/reach.hpp), so an edit holds from every view. Components the state

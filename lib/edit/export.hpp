@@ -16,7 +16,7 @@
 
 #include "camera/camera.hpp"
 #include "core/result.hpp"
-#include "render/scene_render.hpp"
+#include "pipeline/scene_render.hpp"
 #include "scene/scene.hpp"
 #include "state/state.hpp"
 
@@ -35,7 +35,7 @@ struct FrameOptions {
   // Files besides the scenes' own and the camera files that the output folder must not hold
   // (the state file): start_folder refuses such a folder.
   std::vector<std::filesystem::path> inputs;
-  // Which of the loaded references draw each frame (render/select.hpp, chosen per frame from
+  // Which of the loaded references draw each frame (pipeline/select.hpp, chosen per frame from
   // proxies of the loaded depth): auto, as ibr-render draws a view, by default.
   ReferenceChoice references;
   // Called before each frame is rendered: (index, count, frame name).

@@ -70,13 +70,14 @@ struct FrameImages {
   Image z;      // z-depth in scene units along the frame camera's axis; 0 where no reference
                 // pixel landed, -1 where the sky did (core/conventions.hpp: no depth)
 };
-// The frames through render_sequence (render/sequence.hpp: every drawn reference loaded
+// The frames through render_sequence (pipeline/sequence.hpp: every drawn reference loaded
 // once), each in the state's mode with the references options.references chooses for it (as
 // ibr-render draws that camera), calling options.progress before and `sink` (then
 // options.written) after each. The sink of frame k runs on a writer thread while frame k + 1
-// renders; sinks run one at a time, in frame order, and must not touch GL. Adds frames (the sunk ones), pixels_warped and ms_load / ms_render to `stats`
-// (the sink's time, which overlaps the renders, is the caller's). `with_list`, when given, is
-// called with the loaded references after the last frame's sink.
+// renders; sinks run one at a time, in frame order, and must not touch GL. Adds frames (the sunk
+// ones), pixels_warped and ms_load / ms_render to `stats` (the sink's time, which overlaps the
+// renders, is the caller's). `with_list`, when given, is called with the loaded references after
+// the last frame's sink.
 Status render_frames(std::span<const Scene> scenes, const State& state,
                      std::span<const Frame> frames, const FrameOptions& options,
                      const std::function<Status(std::size_t, FrameImages&)>& sink,

@@ -20,8 +20,8 @@
 #include "core/timer.hpp"
 #include "edit/export_detail.hpp"
 #include "edit/view_ops.hpp"
+#include "pipeline/sequence.hpp"
 #include "render/post.hpp"
-#include "render/sequence.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr::export_detail {

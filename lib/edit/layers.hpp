@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "camera/motion.hpp"  // the motions transform_layer applies
-#include "render/scene_render.hpp"
+#include "pipeline/scene_render.hpp"
 #include "state/state.hpp"
 
 namespace ibr {
@@ -28,7 +28,7 @@ Status check_layer_name(const State& state, const std::string& name, std::int64_
 void transform_layer(State& state, std::uint32_t layer, const glm::dmat4& world_motion);
 
 // The 3D centroid of a layer's on, valid reference pixels (world space, after transforms).
-// `scenes` as for load_draw_list (render/scene_render.hpp).
+// `scenes` as for load_draw_list (pipeline/scene_render.hpp).
 Result<glm::dvec3> layer_centroid(std::span<const Scene> scenes, const State& state,
                                   std::uint32_t layer);
 

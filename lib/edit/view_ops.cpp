@@ -8,9 +8,9 @@
 
 #include "camera/framing.hpp"
 #include "camera/motion.hpp"
-#include "raster/selection.hpp"
 #include "core/json_io.hpp"
-#include "render/scene_render.hpp"
+#include "pipeline/scene_render.hpp"
+#include "raster/selection.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr {

@@ -11,16 +11,16 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <sstream>
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
+#include <sstream>
 
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/export.hpp"
+#include "pipeline/scene_render.hpp"
 #include "raster/selection.hpp"
-#include "render/scene_render.hpp"
 #include "scene/importers.hpp"
 #include "support/scratch.hpp"
 #include "synth/write.hpp"

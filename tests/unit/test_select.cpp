@@ -1,4 +1,4 @@
-// Reference selection (render/select.hpp) and the conservative reach of classification
+// Reference selection (pipeline/select.hpp) and the conservative reach of classification
 // (edit/reach.hpp) on ibr-synth captures: the selection's choices, its determinism, that the
 // reach test never drops a box that can land in the window, and that a cut made in one view of
 // a 64-view capture, whose display draws a few references, holds from every reference camera.
@@ -11,9 +11,9 @@
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/reach.hpp"
-#include "render/scene_render.hpp"
-#include "render/select.hpp"
-#include "render/sequence.hpp"
+#include "pipeline/scene_render.hpp"
+#include "pipeline/select.hpp"
+#include "pipeline/sequence.hpp"
 #include "scene/pack.hpp"
 #include "support/scratch.hpp"
 #include "synth/synth.hpp"

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <random>
 
-#include "render/scene_render.hpp"
+#include "pipeline/scene_render.hpp"
 #include "state/check.hpp"
 #include "state/mask.hpp"
 #include "state/paint.hpp"

@@ -8,9 +8,9 @@
 #include <optional>
 
 #include "camera/camera_path.hpp"
+#include "pipeline/scene_render.hpp"
 #include "render/render.hpp"
 #include "render/render_cache.hpp"
-#include "render/scene_render.hpp"
 #include "scene/scene.hpp"
 #include "support/scratch.hpp"
 #include "synth/raster.hpp"

@@ -1,4 +1,4 @@
-// ibr-render --path (render/path_render.hpp): its options, their checks, and the run.
+// ibr-render --path (pipeline/path_render.hpp): its options, their checks, and the run.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -11,7 +11,7 @@
 #include "common/progress.hpp"
 #include "common/report_args.hpp"
 #include "common/tool.hpp"
-#include "render/path_render.hpp"
+#include "pipeline/path_render.hpp"
 
 namespace ibr::tool {
 

@@ -8,7 +8,7 @@
 
 #include "common/tool.hpp"
 #include "edit/classify.hpp"
-#include "render/select.hpp"
+#include "pipeline/select.hpp"
 
 namespace ibr::tool {
 
@@ -42,7 +42,7 @@ inline CLI::Option* add_tolerance_option(CLI::App& app, double& tolerance) {
       ->check(positive_finite());
 }
 
-// --references: which reference images draw the display (render/select.hpp; default auto).
+// --references: which reference images draw the display (pipeline/select.hpp; default auto).
 // Parsed by parse_references_option (a bad value is a usage error).
 inline CLI::Option* add_references_option(CLI::App& app, std::string& text) {
   return app.add_option("--references", text,

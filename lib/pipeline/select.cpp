@@ -1,11 +1,11 @@
-// Reference selection on coarse proxies (render/select.hpp; Buehler et al. 2001, MPEG TMIV
+// Reference selection on coarse proxies (pipeline/select.hpp; Buehler et al. 2001, MPEG TMIV
 // view selection). Numbers of the method:
 //   quality q = a * r: a = 1 / (1 + (angle / 20 deg)^2) for the angle at the surface point
 //   between the display's ray and the reference's; r = min(1, proxy points in the cell / its
 //   share at the display's resolution, (cell / 8)^2);
 //   a cell is seen when the candidate's nearest depth there is within 10% of the front-most
 //   depth of the cell or of one of its 8 neighbours (front_slack).
-#include "render/select.hpp"
+#include "pipeline/select.hpp"
 
 #include <algorithm>
 #include <charconv>

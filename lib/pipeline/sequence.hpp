@@ -1,5 +1,5 @@
 // Many displays from one load (docs/design.md §7.3): a camera path, an export's frames. Each
-// display is drawn by the references `choice` picks for it (render/select.hpp), as
+// display is drawn by the references `choice` picks for it (pipeline/select.hpp), as
 // render_scene draws that display alone; they are all chosen first, on the candidates'
 // proxies, and only the references some display picked are read, once (every drawn one when
 // with_list is given); one GL context serves every frame. Frame k's sink runs on a writer thread
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "render/scene_render.hpp"
+#include "pipeline/scene_render.hpp"
 
 namespace ibr {
 

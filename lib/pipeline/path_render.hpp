@@ -1,6 +1,6 @@
 // Rendering a camera path in one process (docs/design.md §7.3): every frame of a CameraPath
 // (camera/camera_path.hpp), or the part --frames and --shard choose, through one load
-// (render/sequence.hpp), each written atomically to a numbered file. A frame's bytes depend
+// (pipeline/sequence.hpp), each written atomically to a numbered file. A frame's bytes depend
 // on its camera and the state only, never on which frames share the process.
 #pragma once
 
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "camera/camera_path.hpp"
-#include "render/sequence.hpp"
+#include "pipeline/sequence.hpp"
 
 namespace ibr {
 

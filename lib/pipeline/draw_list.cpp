@@ -1,5 +1,5 @@
-// What a state draws (render/scene_render.hpp: load_draw_list): its layers' sublayers grouped by
-// component and transform, the references --references keeps (render/select.hpp) and their
+// What a state draws (pipeline/scene_render.hpp: load_draw_list): its layers' sublayers grouped by
+// component and transform, the references --references keeps (pipeline/select.hpp) and their
 // pixels, loaded in parallel, with masks and paint applied (docs/design.md §6.1, §7).
 #include <algorithm>
 #include <optional>
@@ -7,7 +7,7 @@
 
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
-#include "render/scene_render.hpp"
+#include "pipeline/scene_render.hpp"
 #include "scene/pack.hpp"
 #include "scene/proxy.hpp"
 #include "state/workspace.hpp"
@@ -25,7 +25,7 @@ struct DrawGroup {
   std::vector<const std::string*> masks;
   std::vector<const Sublayer*> subs;  // the sublayers of `masks`, for their paint
 };
-// The candidates' proxies for the selection (render/select.hpp). Packed: the stored proxy;
+// The candidates' proxies for the selection (pipeline/select.hpp). Packed: the stored proxy;
 // unpacked: from the component's depth, loaded whole and kept in `keep` for the load that
 // follows (which then reads only its color).
 Result<DepthProxy> proxy_of(const ComponentInfo& info, std::optional<ComponentData>& keep) {

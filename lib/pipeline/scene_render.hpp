@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/json_io.hpp"
+#include "pipeline/select.hpp"
 #include "render/render.hpp"
-#include "render/select.hpp"
 #include "scene/scene.hpp"
 #include "state/state.hpp"
 
@@ -18,7 +18,7 @@ namespace ibr {
 
 struct SceneRenderStats {
   std::uint64_t components_loaded = 0;
-  SelectStats selection;            // of --references (render/select.hpp)
+  SelectStats selection;            // of --references (pipeline/select.hpp)
   std::uint64_t pixels_warped = 0;  // valid, on reference pixels sent through the warp
   double ms_context = 0, ms_select = 0, ms_load = 0, ms_write = 0;
   RenderStats render;
@@ -54,7 +54,7 @@ struct DrawList {
   std::vector<std::vector<std::uint8_t>> chosen;
 };
 
-// Which references draw a display (render/select.hpp): only the components `choice` keeps
+// Which references draw a display (pipeline/select.hpp): only the components `choice` keeps
 // among those the state draws are loaded (kNames: every name must be a drawn component).
 // With `displays` (not empty, instead of `display`): the components any of them keeps, each
 // display chosen for as if it were alone, on every candidate's proxy (so a display's choice

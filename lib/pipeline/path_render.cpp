@@ -1,5 +1,5 @@
-// Rendering a camera path in one process (render/path_render.hpp).
-#include "render/path_render.hpp"
+// Rendering a camera path in one process (pipeline/path_render.hpp).
+#include "pipeline/path_render.hpp"
 
 #include <glob.h>
 

@@ -1,6 +1,6 @@
-// Rendering a state from a display camera (render/scene_render.hpp): the GL context beside the
-// draw list (render/draw_list.cpp), the mask sheet, writing renders, --stats.
-#include "render/scene_render.hpp"
+// Rendering a state from a display camera (pipeline/scene_render.hpp): the GL context beside the
+// draw list (pipeline/draw_list.cpp), the mask sheet, writing renders, --stats.
+#include "pipeline/scene_render.hpp"
 
 #include <algorithm>
 #include <thread>

@@ -1,5 +1,5 @@
-// Many displays from one load (render/sequence.hpp).
-#include "render/sequence.hpp"
+// Many displays from one load (pipeline/sequence.hpp).
+#include "pipeline/sequence.hpp"
 
 #include <future>
 #include <memory>
