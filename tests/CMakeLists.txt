@@ -6,7 +6,7 @@ target_link_libraries(ibr_testdata PUBLIC ibr_scene)
 # Ground-truth evaluation shared by the tests and the benchmarks.
 add_library(ibr_evaluate STATIC support/skin_score.cpp)
 target_include_directories(ibr_evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ibr_evaluate PUBLIC ibr_render ibr_synth)
+target_link_libraries(ibr_evaluate PUBLIC ibr_pipeline ibr_synth)
 
 add_executable(make-analytic-scene support/make_analytic_scene.cpp)
 target_link_libraries(make-analytic-scene PRIVATE ibr_testdata)
