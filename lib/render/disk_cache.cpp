@@ -42,7 +42,7 @@ class Writer {
   template <class T>
   void array(const std::vector<T>& v) {
     put(std::uint64_t(v.size()));
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   std::string out;
 };
@@ -62,7 +62,8 @@ class Reader {
     std::uint64_t n = 0;
     if (!get(n) || n > (bytes.size() - at) / sizeof(T)) return false;
     v.resize(std::size_t(n));
-    std::memcpy(v.data(), bytes.data() + at, std::size_t(n) * sizeof(T));
+    if (n)
+      std::memcpy(v.data(), bytes.data() + at, std::size_t(n) * sizeof(T));  // (data() may be null)
     at += std::size_t(n) * sizeof(T);
     return true;
   }
