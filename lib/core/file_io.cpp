@@ -95,9 +95,7 @@ void remove_stale_temps(const fs::path& path) {
     if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) {
       continue;
     }
-    const long pid = std::stol(digits);
-    if (pid <= 0 || pid == ::getpid()) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive
+    if (!process_ended(std::stol(digits))) continue;
     std::error_code rm;
     fs::remove(it->path(), rm);
   }
@@ -166,6 +164,11 @@ Result<std::string> read_text_file(const fs::path& path, std::size_t max_bytes) 
     return fail(path.string() + ": larger than " + std::to_string(max_bytes) + " bytes");
   text.resize(got);
   return text;
+}
+
+bool process_ended(long pid) {
+  if (pid <= 0 || pid == ::getpid()) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
 Status check_writable_target(const fs::path& path) {

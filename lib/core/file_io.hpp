@@ -36,6 +36,10 @@ Status write_atomically(const std::filesystem::path& path,
 // (signals the process inherited as ignored stay ignored). For programs (the tools call it).
 void remove_temp_files_on_signals();
 
+// Whether the process `pid` has ended (no such process), so a temporary file or folder named
+// by it is a leftover (SIGKILL runs no cleanup); false for this process and live ones.
+bool process_ended(long pid);
+
 // Fails with "<path>: cannot write: folder does not exist" (or is not writable) before any
 // work starts, so a long command fails fast and writes nothing.
 Status check_writable_target(const std::filesystem::path& path);

@@ -1,6 +1,5 @@
 // The frame exports' shared parts (edit/export_detail.hpp): cameras, output folder, renders.
 #include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -134,9 +133,7 @@ void remove_dead_temps(const fs::path& dir, const std::string& prefix) {
     if (dash == 0 || dash == std::string::npos || dash > 9 ||
         rest.find_first_not_of("0123456789-") != std::string::npos)
       continue;
-    const long pid = std::stol(rest.substr(0, dash));
-    if (pid <= 0 || pid == ::getpid()) continue;
-    if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;  // alive
+    if (!process_ended(std::stol(rest.substr(0, dash)))) continue;
     std::error_code rm;
     fs::remove_all(it->path(), rm);
   }

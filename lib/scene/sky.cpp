@@ -73,17 +73,13 @@ Result<SkyDeclared> declare_sky(Json& manifest, const fs::path& manifest_path,
 
 std::string sky_warning(const SkyDeclared& d) {
   char buf[384];
-  const std::string value = d.value > 0 ? [&] {
-    char v[32];
-    std::snprintf(v, sizeof v, "%g", d.value);
-    return std::string(v) + (d.infinite ? " and +Inf" : "");
-  }()
-                                        : std::string("+Inf");
+  char value[48] = "+Inf";
+  if (d.value > 0) std::snprintf(value, sizeof value, "%g%s", d.value, d.infinite ? " and +Inf" : "");
   std::snprintf(buf, sizeof buf,
                 "sky (no ray hit) taken from the depth: %s on %llu pixels of %d component%s "
                 "(%.2f%%), far beyond the rest (at most %g); declared as depth_max (set it with "
                 "--depth-max)",
-                value.c_str(), static_cast<unsigned long long>(d.pixels), d.components,
+                value, static_cast<unsigned long long>(d.pixels), d.components,
                 d.components == 1 ? "" : "s", 100.0 * double(d.pixels) / double(d.total),
                 d.rest_max);
   return buf;

@@ -19,19 +19,19 @@ case=$2
 new_scratch
 base=$PWD
 cd "$scratch" || fail "cannot enter $scratch"
-run_capture "$scratch" "$bin/ibr-synth" dining -o "$scratch/work/scene" --views 3 --size 64x48 -q
+run_capture "$scratch" "$bin/ibr-synth" dining -o "$scratch/user/scene" --views 3 --size 64x48 -q
 expect_rc 0 "$scratch" "ibr-synth"
-mkdir -p work/state
-run_capture "$scratch" "$bin/ibr-cut" -s work/scene/scene.json --box 10,10,30,30 \
-  -o work/state/cut.json
+mkdir -p user/state
+run_capture "$scratch" "$bin/ibr-cut" -s user/scene/scene.json --box 10,10,30,30 \
+  -o user/state/cut.json
 expect_rc 0 "$scratch" "ibr-cut"
-touch work/keep.txt
-snapshot() { (cd "$scratch/work" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
+touch user/keep.txt
+snapshot() { (cd "$scratch/user" && find . -type f -print0 | sort -z | xargs -0 sha256sum); }
 
 case $case in
   targets)
     before=$(snapshot)
-    cd work || fail "cannot enter work"
+    cd user || fail "cannot enter user"
     # (name of the case, -o, the expected message)
     cases=(
       "dot|.|\.: is the current folder or holds it"
@@ -55,7 +55,7 @@ case $case in
     done
     ;;
   concurrent)
-    cd work || fail "cannot enter work"
+    cd user || fail "cannot enter user"
     for s in a b; do
       state=()
       [[ $s == b ]] && state=(-i state/cut.json)
