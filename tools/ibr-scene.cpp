@@ -11,102 +11,113 @@
 #include "scene/scene.hpp"
 #include "scene/sky.hpp"
 
-int main(int argc, char** argv) {
-  const std::string tool = "ibr-scene";
-  CLI::App app{
-      "Convert scene descriptions to an ibr scene manifest, check a manifest, or pack a "
-      "scene.",
-      tool};
-  ibr::tool::add_version(app);
+// The command line (add_options).
+struct Options {
   std::string transforms, colmap, list, check, pack, output, depth_dir, image_dir;
   double depth_scale = 1.0, depth_max = 0;
   bool as_json = false;
-  auto* m1 = app.add_option("--from-transforms", transforms,
+  CLI::Option* dmax = nullptr;  // --depth-max, to tell whether it was given
+};
+
+static void add_options(CLI::App& app, Options& o) {
+  ibr::tool::add_version(app);
+  auto* m1 = app.add_option("--from-transforms", o.transforms,
                             "nerfstudio / instant-ngp transforms.json to convert");
-  auto* m2 = app.add_option("--from-colmap", colmap,
+  auto* m2 = app.add_option("--from-colmap", o.colmap,
                             "COLMAP text model folder (cameras.txt, images.txt) to convert");
-  auto* m3 = app.add_option("--from-list", list,
+  auto* m3 = app.add_option("--from-list", o.list,
                             "thesis list file of 'image depth_camera.exr' pairs to convert");
   auto* m4 = app.add_option(
-      "--check", check, "manifest to validate: loads every file, prints one line per component");
-  auto* m5 = app.add_option("--pack", pack,
+      "--check", o.check, "manifest to validate: loads every file, prints one line per component");
+  auto* m5 = app.add_option("--pack", o.pack,
                             "manifest to pack into the folder -o: one tiled OpenEXR file per "
                             "component and a manifest naming them");
   m1->excludes(m2, m3, m4, m5);
   m2->excludes(m3, m4, m5);
   m3->excludes(m4, m5);
   m4->excludes(m5);
-  app.add_option("--depth-dir", depth_dir, "with --from-colmap: folder of depth maps")->needs(m2);
-  app.add_option("--image-dir", image_dir,
+  app.add_option("--depth-dir", o.depth_dir, "with --from-colmap: folder of depth maps")->needs(m2);
+  app.add_option("--image-dir", o.image_dir,
                  "with --from-colmap: folder of images (default ../images or ../../images)")
       ->needs(m2);
-  app.add_option("--depth-scale", depth_scale,
+  app.add_option("--depth-scale", o.depth_scale,
                  "with --from-colmap: stored depth x scale = scene units (default 1)")
       ->needs(m2)
       ->check(ibr::tool::positive_finite());
-  auto* dmax = app.add_option("--depth-max", depth_max,
-                              "conversions: stored depth at or beyond this is sky (no ray hit; "
-                              "default: found in the depth, with a warning)")
-                   ->check(ibr::tool::positive_finite());
-  app.add_option("-o,--output", output,
+  o.dmax = app.add_option("--depth-max", o.depth_max,
+                          "conversions: stored depth at or beyond this is sky (no ray hit; "
+                          "default: found in the depth, with a warning)")
+               ->check(ibr::tool::positive_finite());
+  app.add_option("-o,--output", o.output,
                  "output manifest (conversions; '-' = stdout), or folder (--pack)");
-  app.add_flag("--json", as_json,
+  app.add_flag("--json", o.as_json,
                "with --check: print one JSON array, an object per component (see the man page)");
-  ibr::tool::Report report(tool);
-  report.add_to(app, false);
-  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+}
 
-  if (!check.empty()) {
-    if (!output.empty()) return ibr::tool::usage_error(tool, "--check writes no output; drop -o");
-    auto scene = ibr::load_scene(check);
-    if (!scene) return ibr::tool::report(tool, scene.error());
-    auto lines = ibr::check_scene(*scene);
-    if (!lines) return ibr::tool::report(tool, lines.error());
-    report.stage("check");
-    if (as_json) {
-      std::cout << ibr::check_lines_json(*lines, scene->units).dump() << "\n";
-    } else {
-      for (const auto& c : *lines) std::cout << ibr::format_check_line(c, scene->units) << "\n";
-    }
-    return ibr::tool::kOk;
+// The usage error of the command line; empty if none.
+static std::string validate(const Options& o) {
+  if (!o.check.empty()) return o.output.empty() ? "" : "--check writes no output; drop -o";
+  if (o.as_json) return "--json goes with --check";
+  if (o.dmax->count() && (!o.check.empty() || !o.pack.empty()))
+    return "--depth-max goes with a conversion (--from-...)";
+  if (!o.pack.empty()) {
+    if (o.output.empty() || o.output == "-") return "--pack needs -o/--output FOLDER";
+    return {};
   }
-  if (as_json) return ibr::tool::usage_error(tool, "--json goes with --check");
-  if (dmax->count() && (!check.empty() || !pack.empty()))
-    return ibr::tool::usage_error(tool, "--depth-max goes with a conversion (--from-...)");
-  if (!pack.empty()) {
-    if (output.empty() || output == "-")
-      return ibr::tool::usage_error(tool, "--pack needs -o/--output FOLDER");
-    std::error_code ec;
-    if (std::filesystem::exists(output, ec) &&
-        (!std::filesystem::is_directory(output, ec) || !std::filesystem::is_empty(output, ec))) {
-      return ibr::tool::report(tool, ibr::Error{output + ": exists and is not an empty folder"});
-    }
-    auto text = ibr::read_text_file(pack, ibr::JsonLimits{}.max_bytes);
-    if (!text) return ibr::tool::report(tool, text.error());
-    auto doc = ibr::parse_json(*text, pack);
-    if (!doc) return ibr::tool::report(tool, doc.error());
-    auto scene = ibr::scene_from_json(*doc, pack);
-    if (!scene) return ibr::tool::report(tool, scene.error());
-    report.stage("load");
-    auto stats = ibr::pack_scene(*scene, *doc, output);
-    if (!stats) return ibr::tool::report(tool, stats.error());
-    report.stage("pack");
-    char size[64];
-    std::snprintf(size, sizeof size, "%.1f MB", double(stats->bytes) / 1e6);
-    report.info("wrote " + output + " (" + std::to_string(stats->components) + " components, " +
-                size + ")");
-    return ibr::tool::kOk;
+  if (o.transforms.empty() && o.colmap.empty() && o.list.empty())
+    return "give one of --from-transforms, --from-colmap, --from-list, --check, --pack";
+  if (o.output.empty()) return "a conversion needs -o/--output";
+  if (!o.colmap.empty() && o.depth_dir.empty()) return "--from-colmap needs --depth-dir";
+  return {};
+}
+
+// --check: one line per component (or a JSON array) on stdout.
+static int run_check(const std::string& tool, const Options& o, ibr::tool::Report& report) {
+  auto scene = ibr::load_scene(o.check);
+  if (!scene) return ibr::tool::report(tool, scene.error());
+  auto lines = ibr::check_scene(*scene);
+  if (!lines) return ibr::tool::report(tool, lines.error());
+  report.stage("check");
+  if (o.as_json) {
+    std::cout << ibr::check_lines_json(*lines, scene->units).dump() << "\n";
+  } else {
+    for (const auto& c : *lines) std::cout << ibr::format_check_line(c, scene->units) << "\n";
   }
-  if (transforms.empty() && colmap.empty() && list.empty()) {
-    return ibr::tool::usage_error(
-        tool, "give one of --from-transforms, --from-colmap, --from-list, --check, --pack");
+  return ibr::tool::kOk;
+}
+
+// --pack into the folder -o.
+static int run_pack(const std::string& tool, const Options& o, ibr::tool::Report& report) {
+  const std::string& output = o.output;
+  std::error_code ec;
+  if (std::filesystem::exists(output, ec) &&
+      (!std::filesystem::is_directory(output, ec) || !std::filesystem::is_empty(output, ec))) {
+    return ibr::tool::report(tool, ibr::Error{output + ": exists and is not an empty folder"});
   }
-  if (output.empty()) return ibr::tool::usage_error(tool, "a conversion needs -o/--output");
-  if (!colmap.empty() && depth_dir.empty()) {
-    return ibr::tool::usage_error(tool, "--from-colmap needs --depth-dir");
-  }
+  auto text = ibr::read_text_file(o.pack, ibr::JsonLimits{}.max_bytes);
+  if (!text) return ibr::tool::report(tool, text.error());
+  auto doc = ibr::parse_json(*text, o.pack);
+  if (!doc) return ibr::tool::report(tool, doc.error());
+  auto scene = ibr::scene_from_json(*doc, o.pack);
+  if (!scene) return ibr::tool::report(tool, scene.error());
+  report.stage("load");
+  auto stats = ibr::pack_scene(*scene, *doc, output);
+  if (!stats) return ibr::tool::report(tool, stats.error());
+  report.stage("pack");
+  char size[64];
+  std::snprintf(size, sizeof size, "%.1f MB", double(stats->bytes) / 1e6);
+  report.info("wrote " + output + " (" + std::to_string(stats->components) + " components, " +
+              size + ")");
+  return ibr::tool::kOk;
+}
+
+// A conversion (--from-...) to the manifest -o, its sky declared.
+static int run_convert(const std::string& tool, const Options& o, ibr::tool::Report& report) {
+  const std::string& output = o.output;
   if (auto w = ibr::check_writable_target(output); !w) return ibr::tool::report(tool, w.error());
-  const std::string& input = !transforms.empty() ? transforms : !colmap.empty() ? colmap : list;
+  const std::string& input = !o.transforms.empty() ? o.transforms
+                             : !o.colmap.empty()   ? o.colmap
+                                                   : o.list;
   std::error_code ec;
   if (output != "-" && std::filesystem::exists(output, ec) &&
       std::filesystem::equivalent(output, input, ec)) {
@@ -115,17 +126,17 @@ int main(int argc, char** argv) {
   std::filesystem::path out_path =
       output == "-" ? std::filesystem::path("scene.json") : std::filesystem::path(output);
   ibr::Result<ibr::Json> manifest =
-      !transforms.empty() ? ibr::manifest_from_transforms(transforms, out_path)
-      : !colmap.empty()
-          ? ibr::manifest_from_colmap({colmap, depth_dir, image_dir, depth_scale}, out_path)
-          : ibr::manifest_from_list(list, out_path);
+      !o.transforms.empty() ? ibr::manifest_from_transforms(o.transforms, out_path)
+      : !o.colmap.empty()
+          ? ibr::manifest_from_colmap({o.colmap, o.depth_dir, o.image_dir, o.depth_scale}, out_path)
+          : ibr::manifest_from_list(o.list, out_path);
   if (!manifest) return ibr::tool::report(tool, manifest.error());
   report.stage("convert");
   auto sky = ibr::declare_sky(*manifest, out_path,
-                              dmax->count() ? std::optional(depth_max) : std::nullopt);
+                              o.dmax->count() ? std::optional(o.depth_max) : std::nullopt);
   if (!sky) return ibr::tool::report(tool, sky.error());
   report.stage("sky");
-  if (!dmax->count() && sky->components > 0)
+  if (!o.dmax->count() && sky->components > 0)
     std::cerr << tool << ": warning: " << ibr::sky_warning(*sky) << "\n";
   if (auto w = ibr::write_manifest(output, *manifest); !w)
     return ibr::tool::report(tool, w.error());
@@ -135,4 +146,22 @@ int main(int argc, char** argv) {
                 " components)");
   }
   return ibr::tool::kOk;
+}
+
+int main(int argc, char** argv) {
+  const std::string tool = "ibr-scene";
+  CLI::App app{
+      "Convert scene descriptions to an ibr scene manifest, check a manifest, or pack a "
+      "scene.",
+      tool};
+  Options o;
+  add_options(app, o);
+  ibr::tool::Report report(tool);
+  report.add_to(app, false);
+  if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
+
+  if (std::string e = validate(o); !e.empty()) return ibr::tool::usage_error(tool, e);
+  if (!o.check.empty()) return run_check(tool, o, report);
+  if (!o.pack.empty()) return run_pack(tool, o, report);
+  return run_convert(tool, o, report);
 }

@@ -111,6 +111,16 @@ set_tests_properties(cli.docs.state_masks PROPERTIES SKIP_RETURN_CODE 77 LABELS 
 add_test(NAME cli.docs.design_refs
          COMMAND ${IBR_BASH} ${IBR_CLI_SCRIPTS}/check-design-refs.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.docs.design_refs PROPERTIES SKIP_RETURN_CODE 77 LABELS cli)
+# No top-level function of lib/ or tools/ is over 120 lines (cli/check-function-length.py).
+find_program(IBR_PYTHON3 python3)
+if(IBR_PYTHON3)
+  add_test(NAME cli.function_length
+           COMMAND ${IBR_PYTHON3} ${IBR_CLI_SCRIPTS}/check-function-length.py ${PROJECT_SOURCE_DIR})
+else()
+  add_test(NAME cli.function_length
+           COMMAND ${IBR_BASH} -c "echo 'skipped: python3 not found'; exit 77")
+endif()
+set_tests_properties(cli.function_length PROPERTIES SKIP_RETURN_CODE 77 LABELS cli)
 
 # --- ibr-scene: conversions and --check ------------------------------------------------------
 foreach(format transforms colmap list)
