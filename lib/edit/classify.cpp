@@ -46,16 +46,12 @@ Result<Hits> classify(const State& state, const DrawList& list, const DisplayVie
   return hits;
 }
 
-Result<Hits> classify_against(const State& state, const DrawList& list, const DisplayView& view,
-                              const Selection& sel, double tolerance, const Image& zb,
-                              bool landing) {
-  const Camera& display = view.camera;
-  if (sel.width != display.width || sel.height != display.height) {
-    return fail("selection size differs from the display view");
-  }
-  const int W = display.width, H = display.height;
-  if (zb.width != W || zb.height != H) return fail("z-buffer size differs from the display view");
-  // Allowed depth difference per display pixel.
+namespace {
+
+// Per display pixel (j * W + i, the z-buffer `zb`'s size): the depth difference a hit may have
+// from zb, in display z; -1 where nothing is hit (not selected, the sky, no surface).
+std::vector<float> allowed_depth(const Image& zb, const Selection& sel, double tolerance) {
+  const int W = zb.width, H = zb.height;
   std::vector<float> allow(std::size_t(W) * H, -1.f);
   for (int j = 0; j < H; ++j) {
     for (int i = 0; i < W; ++i) {
@@ -79,133 +75,175 @@ Result<Hits> classify_against(const State& state, const DrawList& list, const Di
       allow[std::size_t(j) * W + i] = float(tolerance) * z + slope;
     }
   }
-  const SelectionWindow window = selection_window(zb, allow);
-  const Layer& layer = state.layers[state.active_layer];
-  // The components to classify: on in some sublayer of the active layer and drawn by the state
-  // (not disabled), whatever the render's reference selection chose.
+  return allow;
+}
+
+// The components to classify (state indices, ascending): on in some sublayer of `layer` and
+// drawn by the state (not disabled), whatever the render's reference selection chose.
+std::vector<std::size_t> components_to_classify(const State& state, const Layer& layer,
+                                                const DrawList& list) {
   std::vector<std::size_t> comps;
   for (std::size_t c = 0; c < state.components.size(); ++c) {
     bool on = false;
     for (const Sublayer& sub : layer.sublayers) on = on || sub.masks[c] != "none";
     if (on && c < list.drawn.size() && list.drawn[c]) comps.push_back(c);
   }
-  // One task per component: its pixels (the draw list's, or its depth read here), then every
-  // sublayer's hits. Results are merged in component order: the same whatever the threads.
-  struct Out {
-    Status status;
-    std::vector<Mask> masks;  // per sublayer; empty: no hit
-    std::vector<std::vector<std::uint32_t>> at;
-    std::uint64_t count = 0, tested = 0, tiles = 0, tiles_reached = 0;
-    bool reached = false;
-  };
-  std::vector<Out> outs(comps.size());
-  for_each_task(comps.size(), 0, [&](std::size_t k) {
-    const std::size_t c = comps[k];
-    Out& o = outs[k];
-    o.masks.resize(layer.sublayers.size());
-    if (landing) o.at.resize(layer.sublayers.size());
-    const ComponentInfo& info = component_info(list.scenes, state, c);
-    const ComponentData* data = nullptr;
-    for (const DrawItem& it : list.items) {
-      if (it.component == c) data = it.data;
-    }
+  return comps;
+}
+
+// What every component is classified against: the display, its z-buffer `zb` (display z per
+// pixel), allowed_depth's `allow` and their selection_window; with `landing`, where hits land.
+struct HitTest {
+  const Camera& display;
+  const Image& zb;
+  const std::vector<float>& allow;
+  const SelectionWindow& window;
+  bool landing;
+};
+
+// One component's task result (classify_against), merged in component order.
+struct ComponentHits {
+  Status status;
+  std::vector<Mask> masks;                     // per sublayer; empty: no hit
+  std::vector<std::vector<std::uint32_t>> at;  // with landing: per sublayer, as Hits::landing
+  std::uint64_t count = 0, tested = 0, tiles = 0, tiles_reached = 0;
+  bool reached = false;
+};
+
+// A component's pixels: the draw list's disparity, or what is read here (open, read_tiles).
+// `disparity` may point into the struct: it is neither copied nor moved.
+struct ComponentPixels {
+  Image own;
+  ComponentData parts;
+  DepthProxy proxy;
+  const Image* disparity = nullptr;
+
+  // From the draw list's `data` (null: the display does not draw the component) the
+  // disparity and its proxy, or the proxy alone (packed; disparity stays null until read_tiles).
+  Status open(const ComponentInfo& info, const std::string& name, const ComponentData* data) {
     // Components the display does not draw: their depth only. Packed: the proxy first, then only
     // the tiles that may reach the window; unpacked: the depth file whole.
-    Image own;
-    const Image* disparity = data ? &data->disparity : nullptr;
-    DepthProxy proxy;
+    disparity = data ? &data->disparity : nullptr;
     if (!disparity && info.packed()) {
       auto p = load_proxy(info);
-      if (!p) {
-        o.status = fail_with(state.components[c].name, p.error());
-        return;
-      }
+      if (!p) return fail_with(name, p.error());
       proxy = std::move(*p);
     } else if (!disparity) {
       auto depth = read_depth_file(info.depth_path, info.depth_channel);
-      if (!depth) {
-        o.status = fail_with(state.components[c].name, depth.error());
-        return;
-      }
+      if (!depth) return fail_with(name, depth.error());
       if (depth->width != info.camera.width || depth->height != info.camera.height) {
-        o.status = fail(info.depth_path.string() + ": depth size differs from the color image's");
-        return;
+        return fail(info.depth_path.string() + ": depth size differs from the color image's");
       }
       own = disparity_map(info.camera, *depth, info.depth_kind, info.depth_scale, info.depth_max);
       disparity = &own;
     }
     if (disparity) proxy = make_proxy(*disparity);
-    // Per sublayer, the tiles that may reach the window.
-    std::vector<TileSet> reach(layer.sublayers.size());
-    TileSet wanted(std::size_t(proxy.tiles_x()) * proxy.tiles_y(), 0);
-    for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
-      if (layer.sublayers[q].masks[c] == "none") continue;
-      const glm::dmat4 A = warp_matrix(info.camera, layer.sublayers[q].world_from_object, display);
-      reach[q] = reachable_tiles(proxy, A, window, &o.tiles_reached);
-      o.tiles += reach[q].size();
-      for (std::size_t t = 0; t < wanted.size(); ++t) wanted[t] |= reach[q][t];
+    return {};
+  }
+  // Without a disparity yet: the `wanted` tiles of the packed component's.
+  Status read_tiles(const ComponentInfo& info, const std::string& name, const TileSet& wanted) {
+    if (disparity) return {};
+    auto loaded = load_component_parts(info, {false, &wanted});
+    if (!loaded) return fail_with(name, loaded.error());
+    parts = std::move(*loaded);
+    disparity = &parts.disparity;
+    return {};
+  }
+};
+
+// The hits of component c (camera `info`) in sublayer q of `layer`, on the tiles `tiles` of
+// its disparity `px`: o.masks[q] (and o.at[q], with landing) where any, counted in `o`.
+Status sublayer_hits(const HitTest& t, const Layer& layer, std::size_t q, std::size_t c,
+                     const ComponentInfo& info, const ComponentPixels& px, const TileSet& tiles,
+                     ComponentHits& o) {
+  const Sublayer& sub = layer.sublayers[q];
+  const glm::dmat4 A = warp_matrix(info.camera, sub.world_from_object, t.display);
+  if (std::find(tiles.begin(), tiles.end(), 1) == tiles.end()) return {};
+  IBR_TRY(mask, decode_mask(sub.masks[c], info.camera.width, info.camera.height));
+  const int W = t.display.width, H = t.display.height;
+  const Image& disparity = *px.disparity;
+  const DepthProxy& proxy = px.proxy;
+  const bool landing = t.landing;
+  Mask hit(mask.size(), 0);
+  std::vector<std::uint32_t> at(landing ? mask.size() : 0, ~0u);
+  std::uint64_t n = 0;
+  const int w = disparity.width, h = disparity.height;
+  // A pixel on in the mask (not the sky) is tested: it hits where it lands within the allowed
+  // depth difference of its display pixel.
+  const auto test_pixel = [&](int i, int j, double x, double y, double disp) {
+    const std::size_t p = std::size_t(j) * w + i;
+    if (!mask[p] || is_sky(float(disp))) return;  // the sky is no surface
+    ++o.tested;
+    if (!(x >= 0 && x < W && y >= 0 && y < H)) return;
+    const std::size_t kk = std::size_t(int(y)) * W + std::size_t(int(x));
+    const float a = t.allow[kk];
+    if (a < 0) return;
+    if (std::abs(1.0 / disp - t.zb.pixels[kk]) > a) return;
+    hit[p] = 1, ++n;
+    if (landing) at[p] = std::uint32_t(kk);
+  };
+  for (int tj = 0; tj < proxy.tiles_y(); ++tj) {
+    for (int ti = 0; ti < proxy.tiles_x(); ++ti) {
+      if (!tiles[std::size_t(tj) * proxy.tiles_x() + ti]) continue;
+      for_each_warped_pixel(A, disparity, ti * kBoundsTile, std::min(w, (ti + 1) * kBoundsTile),
+                            tj * kBoundsTile, std::min(h, (tj + 1) * kBoundsTile), test_pixel);
     }
-    if (std::find(wanted.begin(), wanted.end(), 1) == wanted.end()) return;
-    o.reached = true;
-    ComponentData parts;
-    if (!disparity) {
-      auto loaded = load_component_parts(info, {false, &wanted});
-      if (!loaded) {
-        o.status = fail_with(state.components[c].name, loaded.error());
-        return;
-      }
-      parts = std::move(*loaded);
-      disparity = &parts.disparity;
-    }
-    for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
-      const Sublayer& sub = layer.sublayers[q];
-      if (sub.masks[c] == "none") continue;
-      const glm::dmat4 A = warp_matrix(info.camera, sub.world_from_object, display);
-      const TileSet& tiles = reach[q];
-      if (std::find(tiles.begin(), tiles.end(), 1) == tiles.end()) continue;
-      auto mask = decode_mask(sub.masks[c], info.camera.width, info.camera.height);
-      if (!mask) {
-        o.status = std::unexpected(mask.error());
-        return;
-      }
-      Mask hit(mask->size(), 0);
-      std::vector<std::uint32_t> at(landing ? mask->size() : 0, ~0u);
-      std::uint64_t n = 0;
-      const int w = disparity->width, h = disparity->height;
-      for (int tj = 0; tj < proxy.tiles_y(); ++tj) {
-        for (int ti = 0; ti < proxy.tiles_x(); ++ti) {
-          if (!tiles[std::size_t(tj) * proxy.tiles_x() + ti]) continue;
-          for_each_warped_pixel(
-              A, *disparity, ti * kBoundsTile, std::min(w, (ti + 1) * kBoundsTile),
-              tj * kBoundsTile, std::min(h, (tj + 1) * kBoundsTile),
-              [&](int i, int j, double x, double y, double disp) {
-                const std::size_t p = std::size_t(j) * w + i;
-                if (!(*mask)[p] || is_sky(float(disp))) return;  // the sky is no surface
-                ++o.tested;
-                if (!(x >= 0 && x < W && y >= 0 && y < H)) return;
-                const std::size_t kk = std::size_t(int(y)) * W + std::size_t(int(x));
-                const float a = allow[kk];
-                if (a < 0) return;
-                if (std::abs(1.0 / disp - zb.pixels[kk]) > a) return;
-                hit[p] = 1, ++n;
-                if (landing) at[p] = std::uint32_t(kk);
-              });
-        }
-      }
-      if (n) {
-        o.masks[q] = std::move(hit);
-        if (landing) o.at[q] = std::move(at);
-        o.count += n;
-      }
-    }
-  });
+  }
+  if (n) {
+    o.masks[q] = std::move(hit);
+    if (landing) o.at[q] = std::move(at);
+    o.count += n;
+  }
+  return {};
+}
+
+// One task of classify_against: component c's pixels (the draw list's, or its depth read
+// here), then every sublayer's hits, into `o`.
+Status classify_component(const State& state, const DrawList& list, const HitTest& t, std::size_t c,
+                          ComponentHits& o) {
+  const Layer& layer = state.layers[state.active_layer];
+  o.masks.resize(layer.sublayers.size());
+  if (t.landing) o.at.resize(layer.sublayers.size());
+  const ComponentInfo& info = component_info(list.scenes, state, c);
+  const ComponentData* data = nullptr;
+  for (const DrawItem& it : list.items) {
+    if (it.component == c) data = it.data;
+  }
+  ComponentPixels px;
+  IBR_CHECK(px.open(info, state.components[c].name, data));
+  const DepthProxy& proxy = px.proxy;
+  // Per sublayer, the tiles that may reach the window.
+  std::vector<TileSet> reach(layer.sublayers.size());
+  TileSet wanted(std::size_t(proxy.tiles_x()) * proxy.tiles_y(), 0);
+  for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
+    if (layer.sublayers[q].masks[c] == "none") continue;
+    const glm::dmat4 A = warp_matrix(info.camera, layer.sublayers[q].world_from_object, t.display);
+    reach[q] = reachable_tiles(proxy, A, t.window, &o.tiles_reached);
+    o.tiles += reach[q].size();
+    for (std::size_t k = 0; k < wanted.size(); ++k) wanted[k] |= reach[q][k];
+  }
+  if (std::find(wanted.begin(), wanted.end(), 1) == wanted.end()) return {};
+  o.reached = true;
+  IBR_CHECK(px.read_tiles(info, state.components[c].name, wanted));
+  for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
+    if (layer.sublayers[q].masks[c] == "none") continue;
+    IBR_CHECK(sublayer_hits(t, layer, q, c, info, px, reach[q], o));
+  }
+  return {};
+}
+
+// The tasks' results `outs` (of components `comps`) as Hits, in component order; the first
+// failed task's error.
+Result<Hits> merge_hits(const State& state, const Layer& layer,
+                        const std::vector<std::size_t>& comps, std::vector<ComponentHits>& outs,
+                        bool landing) {
   Hits hits;
   hits.masks.assign(layer.sublayers.size(), std::vector<Mask>(state.components.size()));
   if (landing)
     hits.landing.assign(layer.sublayers.size(),
                         std::vector<std::vector<std::uint32_t>>(state.components.size()));
   for (std::size_t k = 0; k < comps.size(); ++k) {
-    Out& o = outs[k];
+    ComponentHits& o = outs[k];
     if (!o.status) return std::unexpected(o.status.error());
     for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
       hits.masks[q][comps[k]] = std::move(o.masks[q]);
@@ -219,6 +257,32 @@ Result<Hits> classify_against(const State& state, const DrawList& list, const Di
     hits.tiles_reached += o.tiles_reached;
   }
   return hits;
+}
+
+}  // namespace
+
+Result<Hits> classify_against(const State& state, const DrawList& list, const DisplayView& view,
+                              const Selection& sel, double tolerance, const Image& zb,
+                              bool landing) {
+  const Camera& display = view.camera;
+  if (sel.width != display.width || sel.height != display.height) {
+    return fail("selection size differs from the display view");
+  }
+  const int W = display.width, H = display.height;
+  if (zb.width != W || zb.height != H) return fail("z-buffer size differs from the display view");
+  // Allowed depth difference per display pixel.
+  const std::vector<float> allow = allowed_depth(zb, sel, tolerance);
+  const SelectionWindow window = selection_window(zb, allow);
+  const Layer& layer = state.layers[state.active_layer];
+  const std::vector<std::size_t> comps = components_to_classify(state, layer, list);
+  // One task per component: its pixels (the draw list's, or its depth read here), then every
+  // sublayer's hits. Results are merged in component order: the same whatever the threads.
+  const HitTest test{display, zb, allow, window, landing};
+  std::vector<ComponentHits> outs(comps.size());
+  for_each_task(comps.size(), 0, [&](std::size_t k) {
+    outs[k].status = classify_component(state, list, test, comps[k], outs[k]);
+  });
+  return merge_hits(state, layer, comps, outs, landing);
 }
 
 Result<Hits> classify_view(std::span<const Scene> scenes, const State& state,

@@ -158,28 +158,9 @@ Result<std::vector<std::vector<std::uint8_t>>> choose_components(
   return out;
 }
 
-}  // namespace
-
-Status check_component_names(const State& state, const std::vector<std::string>& names) {
-  for (const std::string& name : names) {
-    bool known = false;
-    for (const ComponentRef& c : state.components) known = known || c.name == name;
-    if (known) continue;
-    std::string all;
-    for (const ComponentRef& c : state.components) all += (all.empty() ? "" : ", ") + c.name;
-    return fail("no component named \"" + name + "\" (components: " + all + ")");
-  }
-  return {};
-}
-
-Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
-                                const std::vector<std::string>& disabled,
-                                const DrawSelection* select, const DrawListNeeds& needs) {
-  IBR_CHECK(check_component_names(state, disabled));
-  std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
-  off.insert(disabled.begin(), disabled.end());
-  // DrawGroup (component, transform) -> sublayers, in first-seen order.
-
+// The sublayers the state draws, grouped by (component, transform, dimmed), in first-seen
+// order (layers, then sublayers, then components); masks "none" are no member.
+std::vector<DrawGroup> group_sublayers(const State& state) {
   std::vector<DrawGroup> groups;
   for (std::size_t l = 0; l < state.layers.size(); ++l) {
     if (state.render.show_only_active && l != state.active_layer) continue;
@@ -201,31 +182,17 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       }
     }
   }
-  // The components drawn, in first-seen order; with a selection, only those it chooses.
-  DrawList list;
-  std::vector<std::uint8_t> drawn(state.components.size(), 0);
-  // Per state component: the depth the selection loaded (unpacked candidates).
-  std::vector<std::optional<ComponentData>> fetched(state.components.size());
-  for (const DrawGroup& g : groups) {
-    const ComponentInfo& info = component_info(scenes, state, g.component);
-    drawn[g.component] = !off.count(state.components[g.component].name) && !info.skipped;
-  }
-  list.scenes = scenes;
-  list.drawn = drawn;
-  if (select) {
-    auto t0 = Clock::now();
-    IBR_TRY(chosen,
-            choose_components(scenes, state, groups, drawn, *select, list.selection, fetched));
-    if (!select->load_all) {
-      std::fill(drawn.begin(), drawn.end(), std::uint8_t(0));
-      for (const std::vector<std::uint8_t>& keep : chosen) {
-        for (std::size_t c = 0; c < drawn.size(); ++c) drawn[c] |= keep[c];
-      }
-    }
-    list.chosen = std::move(chosen);
-    list.ms_select = ms_since(t0);
-    if (select->choose_only) return list;
-  }
+  return groups;
+}
+
+// Loads the components of the groups that `drawn` marks (per state component) into list.data,
+// in first-seen order, taking the depths the selection read from `fetched` (which it clears).
+// Returns, per state component, its index in list.data (-1: not loaded).
+Result<std::vector<int>> load_drawn(std::span<const Scene> scenes, const State& state,
+                                    const std::vector<DrawGroup>& groups,
+                                    const std::vector<std::uint8_t>& drawn,
+                                    std::vector<std::optional<ComponentData>>& fetched,
+                                    const DrawListNeeds& needs, DrawList& list) {
   std::vector<int> loaded(state.components.size(), -1);
   std::vector<const ComponentInfo*> to_load;
   std::vector<std::size_t> load_index;
@@ -244,6 +211,29 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
     if (!data[k]) return fail_with(state.components[load_index[k]].name, data[k].error());
     list.data.push_back(std::move(*data[k]));
   }
+  return loaded;
+}
+
+// The valid pixels of `it` (disparity > 0) its mask has on (every one without a mask).
+std::uint64_t valid_on_pixels(const DrawItem& it) {
+  const std::size_t n = it.data->disparity.pixels.size();
+  const float* disparity = it.data->disparity.pixels.data();
+  std::uint64_t warped = 0;
+  if (it.mask) {
+    const std::uint8_t* on = it.mask->data();
+    for (std::size_t p = 0; p < n; ++p) warped += (disparity[p] > 0) & (on[p] != 0);
+  } else {
+    for (std::size_t p = 0; p < n; ++p) warped += disparity[p] > 0;
+  }
+  return warped;
+}
+
+// One item per group that `drawn` marks, into list.items (their masks' unions into list.masks),
+// on the data load_drawn loaded (`loaded`, per state component). Returns each item's group.
+Result<std::vector<const DrawGroup*>> make_items(std::span<const Scene> scenes, const State& state,
+                                                 const std::vector<DrawGroup>& groups,
+                                                 const std::vector<std::uint8_t>& drawn,
+                                                 const std::vector<int>& loaded, DrawList& list) {
   list.masks.reserve(groups.size());
   list.colors.reserve(groups.size());
   std::vector<const DrawGroup*> group_of;  // each item's group
@@ -269,27 +259,23 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       list.masks.push_back(std::move(u));
       it.mask = &list.masks.back();
     }
-    const float* disparity = it.data->disparity.pixels.data();
-    std::uint64_t warped = 0;
-    if (it.mask) {
-      const std::uint8_t* on = it.mask->data();
-      for (std::size_t p = 0; p < n; ++p) warped += (disparity[p] > 0) & (on[p] != 0);
-    } else {
-      for (std::size_t p = 0; p < n; ++p) warped += disparity[p] > 0;
-    }
-    list.pixels_warped += warped;
+    list.pixels_warped += valid_on_pixels(it);
     list.items.push_back(it);
     group_of.push_back(&g);
   }
-  // Painted pixels draw with their paint color (thesis §6.2.3): each item's paints, in its
-  // sublayers' order, over a copy of its component's color. In place, the component's own color
-  // takes them instead when that draws the same: no painted pixel is drawn by two of its items
-  // (a copied object drawn twice, unpainted, beside a painted wall is).
-  struct Painting {
-    std::size_t item;
-    PackedPaint paint;
-    Mask on;
-  };
+  return group_of;
+}
+
+// One paint of one item: the paint of one of its sublayers, and that sublayer's mask.
+struct Painting {
+  std::size_t item;
+  PackedPaint paint;
+  Mask on;
+};
+
+// The paints of list.items (`group_of`: each item's group), per item in its sublayers' order.
+Result<std::vector<Painting>> item_paintings(const DrawList& list,
+                                             const std::vector<const DrawGroup*>& group_of) {
   std::vector<Painting> paintings;
   for (std::size_t k = 0; k < list.items.size(); ++k) {
     const DrawGroup& g = *group_of[k];
@@ -302,41 +288,57 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       paintings.push_back({k, std::move(paint), std::move(on)});
     }
   }
-  const auto data_of = [&](std::size_t k) {
-    return std::size_t(list.items[k].data - list.data.data());
-  };
+  return paintings;
+}
+
+// The index in list.data of item k's data.
+std::size_t data_of(const DrawList& list, std::size_t k) {
+  return std::size_t(list.items[k].data - list.data.data());
+}
+
+// Per list.data entry: 1 where its own color may take its items' paints, no painted pixel of
+// theirs being drawn by two of its items (never, with needs.reference_colors).
+std::vector<std::uint8_t> paint_in_place(const DrawList& list,
+                                         const std::vector<Painting>& paintings,
+                                         const DrawListNeeds& needs) {
   std::vector<std::uint8_t> in_place(list.data.size(), !needs.reference_colors);
-  if (!needs.reference_colors && !paintings.empty()) {
-    std::vector<Mask> drawers(list.data.size());  // per pixel: how many items draw it (to 2)
-    for (const Painting& pt : paintings) {
-      const std::size_t d = data_of(pt.item);
-      if (!drawers[d].empty()) continue;
-      drawers[d].assign(list.data[d].disparity.pixels.size(), 0);
-      std::uint8_t* count = drawers[d].data();
-      const std::size_t n = drawers[d].size();
-      for (const DrawItem& it : list.items) {
-        if (it.data != &list.data[d]) continue;
-        const std::uint8_t* on = it.mask ? it.mask->data() : nullptr;
-        for (std::size_t p = 0; p < n; ++p) {
-          const int c = count[p] + (!on || on[p] != 0);
-          count[p] = std::uint8_t(c < 2 ? c : 2);
-        }
+  if (needs.reference_colors || paintings.empty()) return in_place;
+  std::vector<Mask> drawers(list.data.size());  // per pixel: how many items draw it (to 2)
+  for (const Painting& pt : paintings) {
+    const std::size_t d = data_of(list, pt.item);
+    if (!drawers[d].empty()) continue;
+    drawers[d].assign(list.data[d].disparity.pixels.size(), 0);
+    std::uint8_t* count = drawers[d].data();
+    const std::size_t n = drawers[d].size();
+    for (const DrawItem& it : list.items) {
+      if (it.data != &list.data[d]) continue;
+      const std::uint8_t* on = it.mask ? it.mask->data() : nullptr;
+      for (std::size_t p = 0; p < n; ++p) {
+        const int c = count[p] + (!on || on[p] != 0);
+        count[p] = std::uint8_t(c < 2 ? c : 2);
       }
     }
-    for (const Painting& pt : paintings) {
-      const std::size_t d = data_of(pt.item);
-      if (!in_place[d]) continue;
-      const std::uint8_t *painted = pt.paint.painted.data(), *on = pt.on.data(),
-                         *count = drawers[d].data();
-      std::uint8_t twice = 0;  // a painted pixel this painting draws, drawn by two items
-      for (std::size_t p = 0, n = pt.on.size(); p < n; ++p)
-        twice |= (painted[p] != 0) & (on[p] != 0) & (count[p] > 1);
-      in_place[d] = !twice;
-    }
   }
+  for (const Painting& pt : paintings) {
+    const std::size_t d = data_of(list, pt.item);
+    if (!in_place[d]) continue;
+    const std::uint8_t *painted = pt.paint.painted.data(), *on = pt.on.data(),
+                       *count = drawers[d].data();
+    std::uint8_t twice = 0;  // a painted pixel this painting draws, drawn by two items
+    for (std::size_t p = 0, n = pt.on.size(); p < n; ++p)
+      twice |= (painted[p] != 0) & (on[p] != 0) & (count[p] > 1);
+    in_place[d] = !twice;
+  }
+  return in_place;
+}
+
+// Draws `paintings` over their items' colors: the data's own where `in_place` (per list.data
+// entry) allows, else a copy in list.colors that the item then draws.
+void apply_paintings(DrawList& list, const std::vector<Painting>& paintings,
+                     const std::vector<std::uint8_t>& in_place) {
   std::vector<Image*> color_of(list.items.size(), nullptr);
   for (const Painting& pt : paintings) {
-    const std::size_t d = data_of(pt.item);
+    const std::size_t d = data_of(list, pt.item);
     Image*& color = color_of[pt.item];
     if (!color && in_place[d]) {
       color = &list.data[d].color;
@@ -352,6 +354,64 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
       for (int ch = 0; ch < 3; ++ch) color->pixels[p * color->channels + ch] = c[ch];
     }
   }
+}
+
+}  // namespace
+
+Status check_component_names(const State& state, const std::vector<std::string>& names) {
+  for (const std::string& name : names) {
+    bool known = false;
+    for (const ComponentRef& c : state.components) known = known || c.name == name;
+    if (known) continue;
+    std::string all;
+    for (const ComponentRef& c : state.components) all += (all.empty() ? "" : ", ") + c.name;
+    return fail("no component named \"" + name + "\" (components: " + all + ")");
+  }
+  return {};
+}
+
+Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
+                                const std::vector<std::string>& disabled,
+                                const DrawSelection* select, const DrawListNeeds& needs) {
+  IBR_CHECK(check_component_names(state, disabled));
+  std::set<std::string> off(state.render.disabled.begin(), state.render.disabled.end());
+  off.insert(disabled.begin(), disabled.end());
+  // DrawGroup (component, transform) -> sublayers, in first-seen order.
+  const std::vector<DrawGroup> groups = group_sublayers(state);
+  // The components drawn, in first-seen order; with a selection, only those it chooses.
+  DrawList list;
+  std::vector<std::uint8_t> drawn(state.components.size(), 0);
+  // Per state component: the depth the selection loaded (unpacked candidates).
+  std::vector<std::optional<ComponentData>> fetched(state.components.size());
+  for (const DrawGroup& g : groups) {
+    const ComponentInfo& info = component_info(scenes, state, g.component);
+    drawn[g.component] = !off.count(state.components[g.component].name) && !info.skipped;
+  }
+  list.scenes = scenes;
+  list.drawn = drawn;
+  if (select) {
+    auto t0 = Clock::now();
+    IBR_TRY(chosen,
+            choose_components(scenes, state, groups, drawn, *select, list.selection, fetched));
+    if (!select->load_all) {
+      std::fill(drawn.begin(), drawn.end(), std::uint8_t(0));
+      for (const std::vector<std::uint8_t>& keep : chosen) {
+        for (std::size_t c = 0; c < drawn.size(); ++c) drawn[c] |= keep[c];
+      }
+    }
+    list.chosen = std::move(chosen);
+    list.ms_select = ms_since(t0);
+    if (select->choose_only) return list;
+  }
+  IBR_TRY(loaded, load_drawn(scenes, state, groups, drawn, fetched, needs, list));
+  IBR_TRY(group_of, make_items(scenes, state, groups, drawn, loaded, list));
+  // Painted pixels draw with their paint color (thesis §6.2.3): each item's paints, in its
+  // sublayers' order, over a copy of its component's color. In place, the component's own color
+  // takes them instead when that draws the same: no painted pixel is drawn by two of its items
+  // (a copied object drawn twice, unpainted, beside a painted wall is).
+  IBR_TRY(paintings, item_paintings(list, group_of));
+  const std::vector<std::uint8_t> in_place = paint_in_place(list, paintings, needs);
+  apply_paintings(list, paintings, in_place);
   return list;
 }
 

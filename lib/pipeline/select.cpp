@@ -267,6 +267,220 @@ bool sees(const Footprint& f, const std::vector<float>& slack, std::size_t c) {
   return f.z[c] != kNone && f.z[c] <= slack[c] * 1.1f;
 }
 
+// The search of select_references on one display's grid: the candidates fetched so far, in
+// fetch order, with their footprints, and the front-most display z per cell of them all.
+struct Search {
+  const Camera& display;
+  const Grid& g;
+  const std::vector<SelectCandidate>& cands;
+  const ProxyFetch& fetch;
+  int threads;            // for_each_task's, at least 1
+  std::size_t tail;       // cells that count: fewer are noise
+  std::size_t first = 0;  // the most display-like candidate
+  // The first batch's proxies, fetched together, until they are warped.
+  std::vector<std::optional<Result<DepthProxy>>> early = {};
+  std::vector<std::pair<double, std::size_t>> ranked = {};  // (ray_angle_prior, k), ascending
+  std::vector<std::size_t> order = {};                      // the candidate of each footprint
+  std::vector<Footprint> feet = {};
+  std::vector<float> front = {};  // per cell: the nearest z of every footprint (kNone: none)
+
+  // Candidate k's proxy: the first batch's, else fetched now.
+  Result<DepthProxy> take(std::size_t k) { return early[k] ? std::move(*early[k]) : fetch(k); }
+  void absorb_front(const Footprint& f) {
+    for (std::size_t c = 0; c < g.cells(); ++c) front[c] = std::min(front[c], f.z[c]);
+  }
+};
+
+// Step 1 of select_references: the first fetch, the most display-like camera, whose proxy
+// gives the look depth at which the other candidates are ranked (Search::ranked).
+Status fetch_first(Search& s) {
+  const std::vector<double> like = camera_likeness(s.display, s.cands);
+  s.first = std::size_t(std::min_element(like.begin(), like.end()) - like.begin());
+  // The first batch: it and the next most display-like (fetched later in rank order anyway,
+  // mostly; kept until then, or dropped).
+  std::vector<std::size_t> by_like(s.cands.size());
+  std::iota(by_like.begin(), by_like.end(), std::size_t(0));
+  std::stable_sort(by_like.begin(), by_like.end(),
+                   [&](std::size_t a, std::size_t b) { return like[a] < like[b]; });
+  by_like.resize(std::min<std::size_t>(std::size_t(s.threads), s.cands.size()));
+  s.early.resize(s.cands.size());
+  for_each_task(by_like.size(), s.threads,
+                [&](std::size_t t) { s.early[by_like[t]] = s.fetch(by_like[t]); });
+  IBR_TRY(first_proxy, std::move(*s.early[s.first]));
+  s.order.push_back(s.first);
+  s.feet.push_back(warp_proxy(s.display, s.g, s.cands[s.first], first_proxy));
+  const double look_z =
+      median_of(s.feet[0].all_z, 1.0 / std::max(first_proxy.disparity_max, 1e-12));
+  for (std::size_t k = 0; k < s.cands.size(); ++k) {
+    if (k != s.first) s.ranked.push_back({ray_angle_prior(s.display, look_z, s.cands[k]), k});
+  }
+  std::sort(s.ranked.begin(), s.ranked.end());
+  s.front.assign(s.g.cells(), kNone);
+  s.absorb_front(s.feet[0]);
+  return {};
+}
+
+// Step 2 of select_references: fetches in rank order, a batch of s.threads at a time, while
+// candidates are useful (kSelectPatience in a row gain too few cells), or fewer than `want`.
+Status fetch_useful(Search& s, std::size_t want) {
+  const Grid& g = s.g;
+  std::vector<TopK> prev(g.cells());
+  int useless = 0;
+  std::size_t next = 0;
+  while (next < s.ranked.size() && (useless < kSelectPatience || s.feet.size() < want)) {
+    const std::size_t batch = std::min<std::size_t>(std::size_t(s.threads), s.ranked.size() - next);
+    std::vector<Result<DepthProxy>> got(batch, fail(""));
+    for_each_task(batch, s.threads,
+                  [&](std::size_t t) { got[t] = s.take(s.ranked[next + t].second); });
+    for (std::size_t t = 0; t < batch; ++t) {
+      if (useless >= kSelectPatience && s.feet.size() >= want) break;
+      if (!got[t]) return std::unexpected(got[t].error());
+      const std::size_t k = s.ranked[next + t].second;
+      Footprint f = warp_proxy(s.display, g, s.cands[k], *got[t]);
+      s.absorb_front(f);
+      const std::vector<float> slack = front_slack(g, s.front);
+      // The kSelectViews best qualities so far per cell, among the fetched that still see it.
+      std::fill(prev.begin(), prev.end(), TopK{});
+      for (const Footprint& e : s.feet) {
+        for (std::size_t c = 0; c < g.cells(); ++c) {
+          if (sees(e, slack, c)) prev[c].add(e.quality[c]);
+        }
+      }
+      std::size_t gains = 0;
+      for (std::size_t c = 0; c < g.cells(); ++c) {
+        gains += sees(f, slack, c) && f.quality[c] > 2.f * prev[c].last() &&
+                 f.quality[c] >= 0.5f * prev[c].q[0];
+      }
+      useless = gains >= s.tail ? 0 : useless + 1;
+      s.order.push_back(k);
+      s.feet.push_back(std::move(f));
+    }
+    next += batch;
+  }
+  return {};
+}
+
+// Step 2b of select_references: cells no fetched candidate sees: fetch, most promising first,
+// candidates whose frustum holds those cells' rays somewhere in the depth range seen so far (a
+// view the closest references do not cover needs farther ones), at most kSelectExtra of them.
+Status fetch_unseen(Search& s) {
+  const Grid& g = s.g;
+  std::vector<bool> fetched(s.cands.size(), false);
+  for (std::size_t k : s.order) fetched[k] = true;
+  for (int extra = 0; extra < kSelectExtra; ++extra) {
+    const std::vector<float> slack = front_slack(g, s.front);
+    float zlo = kNone, zhi = 0;
+    for (float z : s.front) {
+      if (z != kNone) zlo = std::min(zlo, z), zhi = std::max(zhi, z);
+    }
+    if (zlo == kNone) break;
+    std::vector<std::size_t> unseen;
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+      bool seen = false;
+      for (const Footprint& f : s.feet) seen = seen || sees(f, slack, c);
+      if (!seen) unseen.push_back(c);
+    }
+    if (unseen.size() < s.tail) break;
+    std::size_t best_k = s.cands.size(), best_n = 0;
+    for (const auto& [prior, k] : s.ranked) {
+      if (fetched[k]) continue;
+      const std::size_t n = rays_seen(s.display, g, unseen, zlo, zhi, s.cands[k]);
+      if (n > best_n) best_n = n, best_k = k;
+    }
+    if (best_n < s.tail) break;
+    IBR_TRY(p, s.take(best_k));
+    Footprint f = warp_proxy(s.display, g, s.cands[best_k], p);
+    s.absorb_front(f);
+    fetched[best_k] = true;
+    s.order.push_back(best_k);
+    std::size_t now_seen = 0;  // of the unseen cells (no surface there, as likely: stop)
+    for (std::size_t c : unseen) now_seen += f.z[c] != kNone;
+    s.feet.push_back(std::move(f));
+    if (now_seen < s.tail) break;
+  }
+  return {};
+}
+
+// Whether `have` holds at least half of each of a cell's `target` qualities.
+bool covered(const TopK& have, const TopK& target) {
+  for (int k = 0; k < kSelectViews; ++k) {
+    if (have.q[k] < 0.5f * target.q[k]) return false;
+  }
+  return true;
+}
+
+// A cell's value for its qualities `h`: their sum, each capped by the cell's `target`.
+float capped_value(const TopK& h, const TopK& target) {
+  float v = 0;
+  for (int k = 0; k < kSelectViews; ++k) v += std::min(h.q[k], target.q[k]);
+  return v;
+}
+
+// Per cell, the qualities the choice aims at: the kSelectViews best among the fetched that see
+// it (`slack` as front_slack's), a second or third only where it is worth having.
+std::vector<TopK> view_targets(const Grid& g, const std::vector<Footprint>& feet,
+                               const std::vector<float>& slack) {
+  std::vector<TopK> target(g.cells());
+  for (const Footprint& f : feet) {
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+      if (sees(f, slack, c)) target[c].add(f.quality[c]);
+    }
+  }
+  // A second or third view is wanted only where one at least half as good as the best exists.
+  for (TopK& t : target) {
+    for (int k = 1; k < kSelectViews; ++k) t.q[k] = t.q[k] >= 0.5f * t.q[0] ? t.q[k] : 0.f;
+  }
+  return target;
+}
+
+// Step 3 of select_references: the greedy choice among the fetched (candidate indices, in the
+// order chosen; never empty). Sets st.cells_seen and st.cells_covered.
+std::vector<std::size_t> choose_greedy(const Search& s, const ReferenceChoice& choice,
+                                       std::size_t want, SelectStats& st) {
+  const Grid& g = s.g;
+  const std::vector<Footprint>& feet = s.feet;
+  const std::vector<float> slack = front_slack(g, s.front);
+  const std::vector<TopK> target = view_targets(g, feet, slack);
+  std::vector<TopK> have(g.cells());
+  for (std::size_t c = 0; c < g.cells(); ++c) st.cells_seen += target[c].q[0] > 0;
+  std::vector<std::size_t> chosen;
+  std::vector<bool> taken(feet.size(), false);
+  while (true) {
+    std::size_t uncovered = 0;
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+      uncovered += target[c].q[0] > 0 && !covered(have[c], target[c]);
+    }
+    const bool enough = choice.kind == ReferenceChoice::Kind::kCount
+                            ? chosen.size() >= want
+                            : !chosen.empty() && uncovered <= s.tail;
+    if (enough) break;
+    double top = 0;
+    std::size_t pick = feet.size();
+    for (std::size_t f = 0; f < feet.size(); ++f) {
+      if (taken[f]) continue;
+      double gain = 0;
+      for (std::size_t c = 0; c < g.cells(); ++c) {
+        if (!sees(feet[f], slack, c)) continue;
+        TopK h = have[c];
+        h.add(feet[f].quality[c]);
+        gain += capped_value(h, target[c]) - capped_value(have[c], target[c]);
+      }
+      if (gain > top) top = gain, pick = f;  // ties: the earlier in rank order
+    }
+    if (pick == feet.size()) break;  // nothing adds anything
+    taken[pick] = true;
+    chosen.push_back(s.order[pick]);
+    for (std::size_t c = 0; c < g.cells(); ++c) {
+      if (sees(feet[pick], slack, c)) have[c].add(feet[pick].quality[c]);
+    }
+  }
+  if (chosen.empty()) chosen.push_back(s.first);  // the display sees nothing: draw the likeliest
+  for (std::size_t c = 0; c < g.cells(); ++c) {
+    st.cells_covered += target[c].q[0] > 0 && covered(have[c], target[c]);
+  }
+  return chosen;
+}
+
 }  // namespace
 
 Result<std::vector<std::size_t>> select_references(const Camera& display,
@@ -279,172 +493,24 @@ Result<std::vector<std::size_t>> select_references(const Camera& display,
   const int cell = select_cell(display);
   const Grid g{cell, (display.width + cell - 1) / cell, (display.height + cell - 1) / cell};
   st.cells = g.cells();
-  std::vector<std::size_t> chosen;
   if (cands.empty()) {
     if (stats) *stats = st;
-    return chosen;
+    return std::vector<std::size_t>();
   }
   const std::size_t tail = std::max<std::size_t>(2, g.cells() / 1000);
   const std::size_t want = choice.kind == ReferenceChoice::Kind::kCount ? choice.count : 1;
   if (threads <= 0) threads = hardware_threads();
-
+  Search s{display, g, cands, fetch, threads, tail};
   // 1. The first fetch: the most display-like camera; its proxy gives the look depth.
-  const std::vector<double> like = camera_likeness(display, cands);
-  const std::size_t first = std::size_t(std::min_element(like.begin(), like.end()) - like.begin());
-  // The first batch: it and the next most display-like (fetched later in rank order anyway,
-  // mostly; kept until then, or dropped).
-  std::vector<std::size_t> by_like(cands.size());
-  std::iota(by_like.begin(), by_like.end(), std::size_t(0));
-  std::stable_sort(by_like.begin(), by_like.end(),
-                   [&](std::size_t a, std::size_t b) { return like[a] < like[b]; });
-  by_like.resize(std::min<std::size_t>(std::size_t(threads), cands.size()));
-  std::vector<std::optional<Result<DepthProxy>>> early(cands.size());
-  for_each_task(by_like.size(), threads,
-                [&](std::size_t t) { early[by_like[t]] = fetch(by_like[t]); });
-  IBR_TRY(first_proxy, std::move(*early[first]));
-  std::vector<std::size_t> order{first};
-  std::vector<Footprint> feet{warp_proxy(display, g, cands[first], first_proxy)};
-  const double look_z = median_of(feet[0].all_z, 1.0 / std::max(first_proxy.disparity_max, 1e-12));
-  std::vector<std::pair<double, std::size_t>> ranked;
-  for (std::size_t k = 0; k < cands.size(); ++k) {
-    if (k != first) ranked.push_back({ray_angle_prior(display, look_z, cands[k]), k});
-  }
-  std::sort(ranked.begin(), ranked.end());
-
+  IBR_CHECK(fetch_first(s));
   // 2. Fetch in rank order while candidates are useful.
-  std::vector<float> front(g.cells(), kNone);
-  auto absorb_front = [&](const Footprint& f) {
-    for (std::size_t c = 0; c < g.cells(); ++c) front[c] = std::min(front[c], f.z[c]);
-  };
-  absorb_front(feet[0]);
-  std::vector<TopK> prev(g.cells());
-  int useless = 0;
-  std::size_t next = 0;
-  while (next < ranked.size() && (useless < kSelectPatience || feet.size() < want)) {
-    const std::size_t batch = std::min<std::size_t>(std::size_t(threads), ranked.size() - next);
-    std::vector<Result<DepthProxy>> got(batch, fail(""));
-    for_each_task(batch, threads, [&](std::size_t t) {
-      const std::size_t k = ranked[next + t].second;
-      got[t] = early[k] ? std::move(*early[k]) : fetch(k);
-    });
-    for (std::size_t t = 0; t < batch; ++t) {
-      if (useless >= kSelectPatience && feet.size() >= want) break;
-      if (!got[t]) return std::unexpected(got[t].error());
-      const std::size_t k = ranked[next + t].second;
-      Footprint f = warp_proxy(display, g, cands[k], *got[t]);
-      absorb_front(f);
-      const std::vector<float> slack = front_slack(g, front);
-      // The kSelectViews best qualities so far per cell, among the fetched that still see it.
-      std::fill(prev.begin(), prev.end(), TopK{});
-      for (const Footprint& e : feet) {
-        for (std::size_t c = 0; c < g.cells(); ++c) {
-          if (sees(e, slack, c)) prev[c].add(e.quality[c]);
-        }
-      }
-      std::size_t gains = 0;
-      for (std::size_t c = 0; c < g.cells(); ++c) {
-        gains += sees(f, slack, c) && f.quality[c] > 2.f * prev[c].last() &&
-                 f.quality[c] >= 0.5f * prev[c].q[0];
-      }
-      useless = gains >= tail ? 0 : useless + 1;
-      order.push_back(k);
-      feet.push_back(std::move(f));
-    }
-    next += batch;
-  }
-  // 2b. Cells no fetched candidate sees: fetch, most promising first, candidates whose frustum
-  // holds those cells' rays somewhere in the depth range seen so far (a view the closest
-  // references do not cover needs farther ones), at most kSelectExtra of them.
-  std::vector<bool> fetched(cands.size(), false);
-  for (std::size_t k : order) fetched[k] = true;
-  for (int extra = 0; extra < kSelectExtra; ++extra) {
-    const std::vector<float> slack = front_slack(g, front);
-    float zlo = kNone, zhi = 0;
-    for (float z : front) {
-      if (z != kNone) zlo = std::min(zlo, z), zhi = std::max(zhi, z);
-    }
-    if (zlo == kNone) break;
-    std::vector<std::size_t> unseen;
-    for (std::size_t c = 0; c < g.cells(); ++c) {
-      bool seen = false;
-      for (const Footprint& f : feet) seen = seen || sees(f, slack, c);
-      if (!seen) unseen.push_back(c);
-    }
-    if (unseen.size() < tail) break;
-    std::size_t best_k = cands.size(), best_n = 0;
-    for (const auto& [prior, k] : ranked) {
-      if (fetched[k]) continue;
-      const std::size_t n = rays_seen(display, g, unseen, zlo, zhi, cands[k]);
-      if (n > best_n) best_n = n, best_k = k;
-    }
-    if (best_n < tail) break;
-    IBR_TRY(p, early[best_k] ? std::move(*early[best_k]) : fetch(best_k));
-    Footprint f = warp_proxy(display, g, cands[best_k], p);
-    absorb_front(f);
-    fetched[best_k] = true;
-    order.push_back(best_k);
-    std::size_t now_seen = 0;  // of the unseen cells (no surface there, as likely: stop)
-    for (std::size_t c : unseen) now_seen += f.z[c] != kNone;
-    feet.push_back(std::move(f));
-    if (now_seen < tail) break;
-  }
-  st.proxies_fetched = feet.size();
-
+  IBR_CHECK(fetch_useful(s, want));
+  // 2b. Cells no fetched candidate sees: fetch candidates whose frustum holds their rays.
+  IBR_CHECK(fetch_unseen(s));
+  st.proxies_fetched = s.feet.size();
   // 3. Greedy choice among the fetched: a cell's value is the sum of its kSelectViews best
   // qualities among the chosen, each capped by the fetched's.
-  const std::vector<float> slack = front_slack(g, front);
-  std::vector<TopK> target(g.cells()), have(g.cells());
-  for (const Footprint& f : feet) {
-    for (std::size_t c = 0; c < g.cells(); ++c) {
-      if (sees(f, slack, c)) target[c].add(f.quality[c]);
-    }
-  }
-  // A second or third view is wanted only where one at least half as good as the best exists.
-  for (TopK& t : target) {
-    for (int k = 1; k < kSelectViews; ++k) t.q[k] = t.q[k] >= 0.5f * t.q[0] ? t.q[k] : 0.f;
-  }
-  for (std::size_t c = 0; c < g.cells(); ++c) st.cells_seen += target[c].q[0] > 0;
-  auto covered = [&](std::size_t c) {
-    for (int k = 0; k < kSelectViews; ++k) {
-      if (have[c].q[k] < 0.5f * target[c].q[k]) return false;
-    }
-    return true;
-  };
-  auto value = [&](const TopK& h, std::size_t c) {
-    float v = 0;
-    for (int k = 0; k < kSelectViews; ++k) v += std::min(h.q[k], target[c].q[k]);
-    return v;
-  };
-  std::vector<bool> taken(feet.size(), false);
-  while (true) {
-    std::size_t uncovered = 0;
-    for (std::size_t c = 0; c < g.cells(); ++c) uncovered += target[c].q[0] > 0 && !covered(c);
-    const bool enough = choice.kind == ReferenceChoice::Kind::kCount
-                            ? chosen.size() >= want
-                            : !chosen.empty() && uncovered <= tail;
-    if (enough) break;
-    double top = 0;
-    std::size_t pick = feet.size();
-    for (std::size_t f = 0; f < feet.size(); ++f) {
-      if (taken[f]) continue;
-      double gain = 0;
-      for (std::size_t c = 0; c < g.cells(); ++c) {
-        if (!sees(feet[f], slack, c)) continue;
-        TopK h = have[c];
-        h.add(feet[f].quality[c]);
-        gain += value(h, c) - value(have[c], c);
-      }
-      if (gain > top) top = gain, pick = f;  // ties: the earlier in rank order
-    }
-    if (pick == feet.size()) break;  // nothing adds anything
-    taken[pick] = true;
-    chosen.push_back(order[pick]);
-    for (std::size_t c = 0; c < g.cells(); ++c) {
-      if (sees(feet[pick], slack, c)) have[c].add(feet[pick].quality[c]);
-    }
-  }
-  if (chosen.empty()) chosen.push_back(first);  // the display sees nothing: draw the likeliest
-  for (std::size_t c = 0; c < g.cells(); ++c) st.cells_covered += target[c].q[0] > 0 && covered(c);
+  std::vector<std::size_t> chosen = choose_greedy(s, choice, want, st);
   std::sort(chosen.begin(), chosen.end());
   st.selected = chosen.size();
   if (stats) *stats = st;

@@ -251,6 +251,173 @@ struct Blocker {
   }
 };
 
+// Phase 2: per row of kMaxBlock tiles (at least one row), its blocks in split order; the rows
+// are split in parallel.
+std::vector<std::vector<Block>> block_rows(const Blocker& blocker, int qw, int qh, int tile_rows) {
+  std::vector<std::vector<Block>> band(std::max(tile_rows, 1));
+  for_each_task(std::size_t(tile_rows), 0, [&](std::size_t r) {
+    const int y = int(r) * kMaxBlock;
+    for (int x = 0; x < qw; x += kMaxBlock) blocker.split(x, y, kMaxBlock, qh, band[r]);
+  });
+  return band;
+}
+
+// Per pixel (j * w + i) of a w x h image: 1 at a corner of some block of `band`. Adds the quads
+// inside blocks of more than one quad to `quads_merged`.
+std::vector<std::uint8_t> block_corners(const std::vector<std::vector<Block>>& band, int w, int h,
+                                        std::uint64_t& quads_merged) {
+  std::vector<std::uint8_t> corner(std::size_t(w) * h, 0);
+  for (const std::vector<Block>& blocks : band) {
+    for (const Block& b : blocks) {
+      const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
+      corner[a] = corner[a + s] = corner[a + s * w] = corner[a + s * w + s] = 1;
+      if (b.s > 1) quads_merged += s * s;
+    }
+  }
+  return corner;
+}
+
+// Per pixel of `item`: 1 at a lone point (on, with fewer than four kept quads around; `kept` as
+// ItemTopology::kept). Adds each tile row's lone points to work[row] (tile_rows of them).
+std::vector<std::uint8_t> lone_points(const DrawItem& item, const std::vector<std::uint8_t>& kept,
+                                      int tile_rows, std::vector<std::uint64_t>& work) {
+  const int w = item.data->disparity.width, h = item.data->disparity.height;
+  std::vector<std::uint8_t> lone(std::size_t(w) * h, 0);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const std::size_t a = std::size_t(j) * w + i;
+      if (!on(item, a)) continue;
+      const int quads = (i > 0 && j > 0 && kept[a - w - 1]) + (j > 0 && kept[a - w]) +
+                        (i > 0 && kept[a - 1]) + kept[a];
+      lone[a] = quads < 4;
+      work[std::min(j / kMaxBlock, std::max(tile_rows - 1, 0))] += lone[a];
+    }
+  }
+  return lone;
+}
+
+// The pixel row, a tile-row boundary, that best balances the two parts' primitives (h when no
+// boundary does): `work` holds each tile row's points; the blocks' triangles are added to it.
+int balanced_split(const std::vector<std::vector<Block>>& band, int tile_rows, int h,
+                   std::vector<std::uint64_t>& work) {
+  for (std::size_t r = 0; r < band.size(); ++r) {
+    for (const Block& b : band[r]) work[r] += b.s == 1 ? 2 : 4 * std::uint64_t(b.s);
+  }
+  std::uint64_t total = 0, above = 0, best = ~0ull;
+  for (std::uint64_t v : work) total += v;
+  int split = h;
+  for (int r = 1; r < tile_rows; ++r) {
+    above += work[r - 1];
+    const std::uint64_t gap = above > total - above ? 2 * above - total : total - 2 * above;
+    if (gap < best) best = gap, split = r * kMaxBlock;
+  }
+  return split;
+}
+
+constexpr std::uint32_t kNoVertex = ~0u;
+
+// Phase 4 for one part, over pixels w per row: `corner` is block_corners', `index` maps each
+// pixel to its vertex in `part` (kNoVertex where it has none, as finish() leaves it again).
+struct PartBuilder {
+  using Bounds = std::array<std::uint16_t, 4>;
+  int w;
+  const std::vector<std::uint8_t>& corner;
+  std::vector<std::uint32_t>& index;
+  ItemTopology::Part& part;
+  std::vector<std::uint32_t> seams = {};  // after every other triangle (Part::first_seam)
+  std::vector<Bounds> seam_blocks = {};
+  std::vector<std::uint32_t> line = {};  // one edge's corners, in order
+  std::vector<std::pair<std::size_t, std::size_t>> ranges = {};
+
+  std::uint32_t at(int i, int j) const { return index[std::size_t(j) * w + i]; }
+
+  // The part's vertices (the pixels its triangles and points use, ascending): the corners on
+  // each of `blocks`' borders and the lone points of pixel rows < split (first part) or >= split.
+  void add_vertices(const std::vector<Block>& blocks, const std::vector<std::uint8_t>& lone, int h,
+                    bool first, int split) {
+    std::vector<std::uint8_t> used(std::size_t(w) * h, 0);
+    for (const Block& b : blocks) {  // the corners on each block's border
+      const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
+      for (std::size_t k = 0; k <= s; ++k) {
+        for (std::size_t q : {a + k, a + s * w + k, a + k * w, a + k * w + s}) used[q] = corner[q];
+      }
+    }
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) {
+        const std::size_t a = std::size_t(j) * w + i;
+        const bool point = lone[a] && (first ? j < split : j >= split);
+        if (!used[a] && !point) continue;
+        index[a] = std::uint32_t(part.vertices.size());
+        part.vertices.push_back(std::uint32_t(a));
+        if (point) part.points.push_back(index[a]);
+      }
+    }
+  }
+
+  // Block b's triangles, and its seams (kept for finish()); its vertices are added.
+  void add_block(const Block& b) {
+    const int x1 = b.x + b.s, y1 = b.y + b.s;
+    const Bounds bounds = {std::uint16_t(b.x), std::uint16_t(b.y), std::uint16_t(x1),
+                           std::uint16_t(y1)};
+    // Every block's triangles start at its bottom-left corner: the GL's provoking vertex,
+    // which carries the block to the fragments (gl_cache.hpp). One quad: thesis §4.6's two
+    // triangles, (a, c, b) and (b, c, d), as (c, b, a) and (c, d, b).
+    if (b.s == 1) {
+      const std::size_t a = std::size_t(b.y) * w + b.x;
+      const std::uint32_t ia = index[a], ib = index[a + 1], ic = index[a + w],
+                          id = index[a + w + 1];
+      part.triangles.insert(part.triangles.end(), {ic, ib, ia, ic, id, ib});
+      part.blocks.insert(part.blocks.end(), {bounds, bounds});
+      return;
+    }
+    // The block's two triangles over its four corners, as a quad's; then, along each edge
+    // with corners of finer neighbours on it, seams over them: triangles of no area in exact
+    // arithmetic (the corners lie on the edge's chord, the block being planar) that fill,
+    // once warped and rounded, the slivers between the chord and the neighbours' edges,
+    // vertex for vertex.
+    const std::uint32_t tl = at(b.x, b.y), tr = at(x1, b.y), bl = at(b.x, y1), br = at(x1, y1);
+    part.triangles.insert(part.triangles.end(), {bl, tr, tl, bl, br, tr});
+    part.blocks.insert(part.blocks.end(), {bounds, bounds});
+    add_edge_seams(b, bounds, x1, b.y, 0, 1);   // right, down
+    add_edge_seams(b, bounds, x1, y1, -1, 0);   // bottom, left
+    add_edge_seams(b, bounds, b.x, y1, 0, -1);  // left, up
+    add_edge_seams(b, bounds, b.x, b.y, 1, 0);  // top, right
+  }
+
+  // The seams of one edge of block b: b.s steps of (di, dj) from its corner (i0, j0).
+  void add_edge_seams(const Block& b, const Bounds& bounds, int i0, int j0, int di, int dj) {
+    line.clear();
+    for (int k = 0; k <= b.s; ++k) {
+      const int i = i0 + k * di, j = j0 + k * dj;
+      if (k == 0 || k == b.s || corner[std::size_t(j) * w + i]) line.push_back(at(i, j));
+    }
+    // The polygon of the edge's corners, closed by its chord, split in halves: triangle
+    // (first, middle, last) of each index range, then its two halves. Each level's
+    // triangles together span the edge once, so the seams total O(s log s) in length (a
+    // fan from the first corner would total O(s^2)): less for the culling and the
+    // rasterizer, whose cost follows a triangle's length even when it covers no pixel.
+    ranges.assign(1, {0, line.size() - 1});
+    while (!ranges.empty()) {
+      const auto [lo, hi] = ranges.back();
+      ranges.pop_back();
+      if (hi - lo < 2) continue;
+      const std::size_t mid = (lo + hi) / 2;
+      seams.insert(seams.end(), {line[lo], line[mid], line[hi]});
+      seam_blocks.push_back(bounds);
+      ranges.push_back({mid, hi});
+      ranges.push_back({lo, mid});
+    }
+  }
+
+  // The seams after every block's triangles; `index` back to kNoVertex.
+  void finish() {
+    part.first_seam = std::uint32_t(part.blocks.size());
+    part.triangles.insert(part.triangles.end(), seams.begin(), seams.end());
+    part.blocks.insert(part.blocks.end(), seam_blocks.begin(), seam_blocks.end());
+    for (std::uint32_t a : part.vertices) index[a] = kNoVertex;
+  }
+};
+
 }  // namespace
 
 std::vector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int height,
@@ -279,51 +446,18 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
   // Phase 2: blocks, tile rows in parallel, concatenated in order.
   const Blocker blocker{disp.pixels.data(), w, qw, sat.data(), merge};
   const int tile_rows = (qh + kMaxBlock - 1) / kMaxBlock;
-  std::vector<std::vector<Block>> band(std::max(tile_rows, 1));
-  for_each_task(std::size_t(tile_rows), 0, [&](std::size_t r) {
-    const int y = int(r) * kMaxBlock;
-    for (int x = 0; x < qw; x += kMaxBlock) blocker.split(x, y, kMaxBlock, qh, band[r]);
-  });
+  const std::vector<std::vector<Block>> band = block_rows(blocker, qw, qh, tile_rows);
   // Phase 3: vertices, the corners of every block and the lone points (on pixels with fewer
   // than four kept quads around: a sample exactly on a bottom or right mesh edge belongs to no
   // triangle under GL's fill rule, so it is also drawn as a point, behind any triangle at the
   // same depth: the z-test is strict).
-  std::vector<std::uint8_t> corner(std::size_t(w) * h, 0);
-  for (const std::vector<Block>& blocks : band) {
-    for (const Block& b : blocks) {
-      const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
-      corner[a] = corner[a + s] = corner[a + s * w] = corner[a + s * w + s] = 1;
-      if (b.s > 1) topo.quads_merged += s * s;
-    }
-  }
-  std::vector<std::uint8_t> lone(std::size_t(w) * h, 0);
+  const std::vector<std::uint8_t> corner = block_corners(band, w, h, topo.quads_merged);
   std::vector<std::uint64_t> work(std::max(tile_rows, 1), 0);  // primitives per tile row
-  for (int j = 0; j < h; ++j) {
-    for (int i = 0; i < w; ++i) {
-      const std::size_t a = std::size_t(j) * w + i;
-      if (!on(item, a)) continue;
-      const int quads = (i > 0 && j > 0 && kept[a - w - 1]) + (j > 0 && kept[a - w]) +
-                        (i > 0 && kept[a - 1]) + kept[a];
-      lone[a] = quads < 4;
-      work[std::min(j / kMaxBlock, std::max(tile_rows - 1, 0))] += lone[a];
-    }
-  }
+  const std::vector<std::uint8_t> lone = lone_points(item, kept, tile_rows, work);
   // The split: the given row, or (split < 0) the tile-row boundary that best balances the
   // primitives (triangles about 2 per quad or 1 per border corner of a block, and points)
   // of the two parts. A tile-row boundary is a block boundary, so the blocks stay as built.
-  if (split < 0) {
-    for (std::size_t r = 0; r < band.size(); ++r) {
-      for (const Block& b : band[r]) work[r] += b.s == 1 ? 2 : 4 * std::uint64_t(b.s);
-    }
-    std::uint64_t total = 0, above = 0, best = ~0ull;
-    for (std::uint64_t v : work) total += v;
-    split = h;
-    for (int r = 1; r < tile_rows; ++r) {
-      above += work[r - 1];
-      const std::uint64_t gap = above > total - above ? 2 * above - total : total - 2 * above;
-      if (gap < best) best = gap, split = r * kMaxBlock;
-    }
-  }
+  if (split < 0) split = balanced_split(band, tile_rows, h, work);
   // A given split inside the image is rounded down to the tile grid.
   split = split >= h ? h : std::max(split, 0) / kMaxBlock * kMaxBlock;
   topo.split = split;
@@ -332,88 +466,13 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
     for (const Block& block : b) blocks[block.y < split ? 0 : 1].push_back(block);
   }
   // Phase 4, per part: its vertices (the pixels its triangles and points use, ascending);
-  // each block's triangles (below).
-  constexpr std::uint32_t kNone = ~0u;
-  std::vector<std::uint32_t> index(std::size_t(w) * h, kNone);
+  // each block's triangles (PartBuilder).
+  std::vector<std::uint32_t> index(std::size_t(w) * h, kNoVertex);
   for (int p = 0; p < 2; ++p) {
-    ItemTopology::Part& part = topo.parts[p];
-    std::vector<std::uint8_t> used(std::size_t(w) * h, 0);
-    for (const Block& b : blocks[p]) {  // the corners on each block's border
-      const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
-      for (std::size_t k = 0; k <= s; ++k) {
-        for (std::size_t q : {a + k, a + s * w + k, a + k * w, a + k * w + s}) used[q] = corner[q];
-      }
-    }
-    for (int j = 0; j < h; ++j) {
-      for (int i = 0; i < w; ++i) {
-        const std::size_t a = std::size_t(j) * w + i;
-        const bool point = lone[a] && (p == 0 ? j < split : j >= split);
-        if (!used[a] && !point) continue;
-        index[a] = std::uint32_t(part.vertices.size());
-        part.vertices.push_back(std::uint32_t(a));
-        if (point) part.points.push_back(index[a]);
-      }
-    }
-    std::vector<std::uint32_t> seams;  // after every other triangle (Part::first_seam)
-    std::vector<std::array<std::uint16_t, 4>> seam_blocks;
-    std::vector<std::uint32_t> line;  // one edge's corners, in order
-    std::vector<std::pair<std::size_t, std::size_t>> ranges;
-    for (const Block& b : blocks[p]) {
-      const int x1 = b.x + b.s, y1 = b.y + b.s;
-      const std::array<std::uint16_t, 4> bounds = {std::uint16_t(b.x), std::uint16_t(b.y),
-                                                   std::uint16_t(x1), std::uint16_t(y1)};
-      // Every block's triangles start at its bottom-left corner: the GL's provoking vertex,
-      // which carries the block to the fragments (gl_cache.hpp). One quad: thesis §4.6's two
-      // triangles, (a, c, b) and (b, c, d), as (c, b, a) and (c, d, b).
-      if (b.s == 1) {
-        const std::size_t a = std::size_t(b.y) * w + b.x;
-        const std::uint32_t ia = index[a], ib = index[a + 1], ic = index[a + w],
-                            id = index[a + w + 1];
-        part.triangles.insert(part.triangles.end(), {ic, ib, ia, ic, id, ib});
-        part.blocks.insert(part.blocks.end(), {bounds, bounds});
-        continue;
-      }
-      // The block's two triangles over its four corners, as a quad's; then, along each edge
-      // with corners of finer neighbours on it, seams over them: triangles of no area in exact
-      // arithmetic (the corners lie on the edge's chord, the block being planar) that fill,
-      // once warped and rounded, the slivers between the chord and the neighbours' edges,
-      // vertex for vertex.
-      auto at = [&](int i, int j) { return index[std::size_t(j) * w + i]; };
-      const std::uint32_t tl = at(b.x, b.y), tr = at(x1, b.y), bl = at(b.x, y1), br = at(x1, y1);
-      part.triangles.insert(part.triangles.end(), {bl, tr, tl, bl, br, tr});
-      part.blocks.insert(part.blocks.end(), {bounds, bounds});
-      auto edge = [&](int i0, int j0, int di, int dj) {  // s steps from corner (i0, j0)
-        line.clear();
-        for (int k = 0; k <= b.s; ++k) {
-          const int i = i0 + k * di, j = j0 + k * dj;
-          if (k == 0 || k == b.s || corner[std::size_t(j) * w + i]) line.push_back(at(i, j));
-        }
-        // The polygon of the edge's corners, closed by its chord, split in halves: triangle
-        // (first, middle, last) of each index range, then its two halves. Each level's
-        // triangles together span the edge once, so the seams total O(s log s) in length (a
-        // fan from the first corner would total O(s^2)): less for the culling and the
-        // rasterizer, whose cost follows a triangle's length even when it covers no pixel.
-        ranges.assign(1, {0, line.size() - 1});
-        while (!ranges.empty()) {
-          const auto [lo, hi] = ranges.back();
-          ranges.pop_back();
-          if (hi - lo < 2) continue;
-          const std::size_t mid = (lo + hi) / 2;
-          seams.insert(seams.end(), {line[lo], line[mid], line[hi]});
-          seam_blocks.push_back(bounds);
-          ranges.push_back({mid, hi});
-          ranges.push_back({lo, mid});
-        }
-      };
-      edge(x1, b.y, 0, 1);   // right, down
-      edge(x1, y1, -1, 0);   // bottom, left
-      edge(b.x, y1, 0, -1);  // left, up
-      edge(b.x, b.y, 1, 0);  // top, right
-    }
-    part.first_seam = std::uint32_t(part.blocks.size());
-    part.triangles.insert(part.triangles.end(), seams.begin(), seams.end());
-    part.blocks.insert(part.blocks.end(), seam_blocks.begin(), seam_blocks.end());
-    for (std::uint32_t a : part.vertices) index[a] = kNone;
+    PartBuilder builder{w, corner, index, topo.parts[p]};
+    builder.add_vertices(blocks[p], lone, h, p == 0, split);
+    for (const Block& b : blocks[p]) builder.add_block(b);
+    builder.finish();
   }
   return topo;
 }
