@@ -26,6 +26,7 @@
 #include "raster/canvas.hpp"
 #include "render/normals.hpp"
 #include "render/render.hpp"
+#include "render/render_shortcuts.hpp"
 
 namespace {
 using ibr::bench::median;
@@ -123,14 +124,15 @@ int main(int argc, char** argv) {
     s.mode = m == "point"  ? RenderMode::kPoint
              : m == "line" ? RenderMode::kLine
                            : RenderMode::kTriangle;
-    s.cull_empty = m != "triangle-nocull";
-    s.merge_planar = m != "triangle-nomerge";
+    RenderShortcuts x;
+    x.cull_empty = m != "triangle-nocull";
+    x.merge_planar = m != "triangle-nomerge";
     s.prune = m != "triangle-noprune";
     std::map<std::string, std::vector<double>> t;
     RenderStats last;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = std::chrono::steady_clock::now();
-      auto out = render(items, *cam, s, context->get());
+      auto out = render(items, *cam, s, x, context->get());
       double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (!out) return 1;

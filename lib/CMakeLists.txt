@@ -36,14 +36,6 @@ set_target_properties(ibr_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
 target_compile_definitions(ibr_core PRIVATE IBR_OIIO_PLUGIN_BUILD_PATH="$<TARGET_FILE:ibr_oiio>")
 add_dependencies(ibr_core ibr_oiio)
 
-# The program's operator new and delete (core/big_alloc.cpp: big blocks on transparent huge
-# pages), linked into every executable of the build tree that links ibr_core; sanitizers bring
-# their own, and programs built against the installed libraries keep the standard ones.
-if(NOT IBR_SANITIZE AND NOT IBR_FUZZ)
-  add_library(ibr_alloc OBJECT core/big_alloc.cpp)
-  target_link_libraries(ibr_core INTERFACE $<BUILD_INTERFACE:$<TARGET_OBJECTS:ibr_alloc>>)
-endif()
-
 add_library(ibr_raster STATIC raster/polygon_fill.cpp raster/selection.cpp raster/scissors.cpp
                              raster/stroke.cpp raster/canvas.cpp raster/paint_ops.cpp)
 target_link_libraries(ibr_raster PUBLIC ibr_core glm::glm)
@@ -88,7 +80,7 @@ add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp stat
                             state/bind.cpp state/describe.cpp state/workspace.cpp)
 target_link_libraries(ibr_state PUBLIC ibr_scene)
 
-add_library(ibr_render STATIC render/render.cpp render/mesh.cpp render/prune.cpp render/points.cpp
+add_library(ibr_render STATIC render/render.cpp render/render_gl.cpp render/mesh.cpp render/prune.cpp render/points.cpp
                               render/post.cpp render/normals.cpp render/gl_cache.cpp
                               render/disk_cache.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)

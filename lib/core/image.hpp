@@ -15,13 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "core/big_buffer.hpp"
 #include "core/result.hpp"
 
 namespace ibr {
 
 struct Image {
   int width = 0, height = 0, channels = 0;
-  std::vector<float> pixels;  // width * height * channels values
+  BigVector<float> pixels;  // width * height * channels values (core/big_buffer.hpp)
 
   Image() = default;
   Image(int w, int h, int c, float fill = 0.f)

@@ -212,8 +212,7 @@ void associate_alpha(T* data, std::size_t pixels, int channels, float gamma) {
 }
 
 template <class T>
-void to_float(const std::vector<unsigned char>& buf, const PngHeader& h, int cb, int ce,
-              Image& img) {
+void to_float(const BigVector<unsigned char>& buf, const PngHeader& h, int cb, int ce, Image& img) {
   const int nc = h.channels;
   for (png_uint_32 y = 0; y < h.height; ++y) {
     const T* row = reinterpret_cast<const T*>(buf.data() + y * h.rowbytes);
@@ -249,7 +248,7 @@ Result<Image> read_png(const std::filesystem::path& path, const ChannelPick& pic
     if (info) *info = header;
     int cb = 0, ce = h.channels;
     IBR_CHECK(pick(header, cb, ce));
-    std::vector<unsigned char> buf(h.rowbytes * h.height);
+    BigVector<unsigned char> buf(h.rowbytes * h.height);
     std::vector<png_bytep> rows(h.height);
     for (png_uint_32 y = 0; y < h.height; ++y) rows[y] = buf.data() + y * h.rowbytes;
     if (!read_rows(s.png, rows.data())) return fail(unreadable(path, io));
@@ -393,7 +392,7 @@ Result<std::string> encode_png(const Image& image, int bits, int zlib_level, int
     const bool data16 = bits == 16 && nc == 1;
     const std::size_t w = image.width, h = image.height;
     const std::size_t rowbytes = w * nc * (bits / 8);
-    std::vector<unsigned char> buf(rowbytes * h);
+    BigVector<unsigned char> buf(rowbytes * h);
     std::vector<png_bytep> rows(h);
     for (std::size_t y = 0; y < h; ++y) rows[y] = buf.data() + y * rowbytes;
     if (bits == 8) {

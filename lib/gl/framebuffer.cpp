@@ -92,8 +92,8 @@ void Framebuffer::bind_and_clear() {
   glClearBufferfv(GL_DEPTH, 0, &depth_clear);
 }
 
-Image Framebuffer::read_color() const {
-  Image img(width_, height_, 4);
+Image Framebuffer::read_color(ImagePool* pool) const {
+  Image img = pool ? pool->take(width_, height_, 4) : Image(width_, height_, 4);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -101,16 +101,16 @@ Image Framebuffer::read_color() const {
   return img;
 }
 
-Image Framebuffer::read_depth_values() const {
-  Image img(width_, height_, 1);
+Image Framebuffer::read_depth_values(ImagePool* pool) const {
+  Image img = pool ? pool->take(width_, height_, 1) : Image(width_, height_, 1);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, img.pixels.data());
   return img;
 }
 
-Image Framebuffer::read_depth() const {
-  Image img = read_depth_values();
+Image Framebuffer::read_depth(ImagePool* pool) const {
+  Image img = read_depth_values(pool);
   for (float& d : img.pixels) d = d > 0 ? kNearZ / d : 0.f;
   return img;
 }

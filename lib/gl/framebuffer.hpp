@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/image.hpp"
+#include "core/image_pool.hpp"
 #include "core/result.hpp"
 #include "gl/gl.hpp"
 
@@ -36,10 +37,12 @@ class Framebuffer {
   GLuint depth_texture() const { return depth_; }  // sample it and take kNearZ / value
   // Binds, sets the viewport and depth state, clears every attachment.
   void bind_and_clear();
-  Image read_color() const;  // 4 channels, top-down
-  Image read_depth() const;  // 1 channel: display z (kNearZ / depth), 0 = hole
+  // With `pool`, the images are taken from it (core/image_pool.hpp).
+  Image read_color(ImagePool* pool = nullptr) const;  // 4 channels, top-down
+  Image read_depth(
+      ImagePool* pool = nullptr) const;  // 1 channel: display z (kNearZ / depth), 0 = hole
   // 1 channel: the stored depth itself (kNearZ / z, 0 = hole), which the depth test compares.
-  Image read_depth_values() const;
+  Image read_depth_values(ImagePool* pool = nullptr) const;
   // 4 values per pixel (component, source, layer, object), top-down; the framebuffer must be
   // created with_ids.
   std::vector<std::uint32_t> read_ids() const;

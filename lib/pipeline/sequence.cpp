@@ -18,6 +18,37 @@ std::uint64_t component_bytes(const ComponentInfo& info) {
   return std::uint64_t(info.camera.width) * std::uint64_t(info.camera.height) * (12 + 4 + 4 + 1);
 }
 
+// The displays split in contiguous blocks whose chosen references (plan[k]: display k's,
+// per component) fit `budget` bytes; a block has at least one display, however many bytes
+// its references take.
+std::vector<std::pair<std::size_t, std::size_t>> budget_blocks(
+    std::span<const Scene> scenes, const State& state,
+    const std::vector<std::vector<std::uint8_t>>& plan, std::uint64_t budget) {
+  std::vector<std::pair<std::size_t, std::size_t>> blocks;
+  std::vector<std::uint8_t> in(state.components.size(), 0);
+  std::uint64_t bytes = 0;
+  std::size_t begin = 0;
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    auto added = [&] {
+      std::uint64_t b = 0;
+      for (std::size_t c = 0; c < in.size(); ++c) {
+        if (plan[k][c] && !in[c]) b += component_bytes(component_info(scenes, state, c));
+      }
+      return b;
+    };
+    std::uint64_t add = added();
+    if (k > begin && bytes + add > budget) {
+      blocks.push_back({begin, k});
+      std::fill(in.begin(), in.end(), std::uint8_t(0));
+      bytes = 0, begin = k, add = added();
+    }
+    for (std::size_t c = 0; c < in.size(); ++c) in[c] |= plan[k][c];
+    bytes += add;
+  }
+  blocks.push_back({begin, plan.size()});
+  return blocks;
+}
+
 }  // namespace
 
 Status render_sequence(std::span<const Scene> scenes, const State& state,
@@ -46,28 +77,7 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
     selection.choose_only = true;
     IBR_TRY(chosen, load_draw_list(scenes, state, options.disabled, &selection));
     plan = std::move(chosen.chosen);
-    blocks.clear();
-    std::vector<std::uint8_t> in(state.components.size(), 0);
-    std::uint64_t bytes = 0;
-    std::size_t begin = 0;
-    for (std::size_t k = 0; k < displays.size(); ++k) {
-      auto added = [&] {
-        std::uint64_t b = 0;
-        for (std::size_t c = 0; c < in.size(); ++c) {
-          if (plan[k][c] && !in[c]) b += component_bytes(component_info(scenes, state, c));
-        }
-        return b;
-      };
-      std::uint64_t add = added();
-      if (k > begin && bytes + add > options.budget_bytes) {
-        blocks.push_back({begin, k});
-        std::fill(in.begin(), in.end(), std::uint8_t(0));
-        bytes = 0, begin = k, add = added();
-      }
-      for (std::size_t c = 0; c < in.size(); ++c) in[c] |= plan[k][c];
-      bytes += add;
-    }
-    blocks.push_back({begin, displays.size()});
+    blocks = budget_blocks(scenes, state, plan, options.budget_bytes);
   }
   stats.ms_load += ms_since(t0);
   const RenderSettings& rs = options.settings;
@@ -123,7 +133,13 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
       // The frame is written beside the next one's render; on this thread, when the
       // process's thread budget is one (core/parallel.hpp).
       const auto policy = hardware_threads() > 1 ? std::launch::async : std::launch::deferred;
-      writer.pending = std::async(policy, [&sink, k, out] { return sink(k, *out); });
+      // The frame's images go back to the cache's pool once written (render_cache.hpp).
+      writer.pending = std::async(policy, [&sink, k, out, images = cache.images] {
+        Status written = sink(k, *out);
+        images->give(std::move(out->color));
+        images->give(std::move(out->z));
+        return written;
+      });
     }
     if (with_list) {
       IBR_CHECK(writer.wait());

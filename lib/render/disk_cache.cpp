@@ -39,8 +39,8 @@ class Writer {
     static_assert(std::is_trivially_copyable_v<T>);
     out.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
-  template <class T>
-  void array(const std::vector<T>& v) {
+  template <class T, class A>
+  void array(const std::vector<T, A>& v) {
     put(std::uint64_t(v.size()));
     if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
@@ -57,8 +57,8 @@ class Reader {
     at += sizeof(T);
     return true;
   }
-  template <class T>
-  bool array(std::vector<T>& v) {
+  template <class T, class A>
+  bool array(std::vector<T, A>& v) {
     std::uint64_t n = 0;
     if (!get(n) || n > (bytes.size() - at) / sizeof(T)) return false;
     v.resize(std::size_t(n));

@@ -175,14 +175,14 @@ __attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads(
 
 // Phase 1, bands of quad rows: kept[j * w + i] for the quad of pixels (i..i+1, j..j+1): its four
 // pixels on and valid, and not a skin.
-std::vector<std::uint8_t> kept_quads(const DrawItem& item, double threshold,
-                                     std::uint64_t& built_out, std::uint64_t& skins_out) {
+BigVector<std::uint8_t> kept_quads(const DrawItem& item, double threshold, std::uint64_t& built_out,
+                                   std::uint64_t& skins_out) {
   const Image& disp = item.data->disparity;
   const Camera& cam = item.info->camera;
   const int w = disp.width, h = disp.height;
   const double t2 = threshold * threshold;
   const int threads = hardware_threads();
-  std::vector<std::uint8_t> kept(std::size_t(w) * h, 0);
+  BigVector<std::uint8_t> kept(std::size_t(w) * h, 0);
   std::vector<std::uint64_t> built(threads, 0), skins(threads, 0);
   const double p0[3] = {cam.P[0].x, cam.P[0].y, cam.P[0].z};
   for_each_band(std::max(h - 1, 0), threads, [&](int t, int j0, int j1) {
@@ -264,9 +264,9 @@ std::vector<std::vector<Block>> block_rows(const Blocker& blocker, int qw, int q
 
 // Per pixel (j * w + i) of a w x h image: 1 at a corner of some block of `band`. Adds the quads
 // inside blocks of more than one quad to `quads_merged`.
-std::vector<std::uint8_t> block_corners(const std::vector<std::vector<Block>>& band, int w, int h,
-                                        std::uint64_t& quads_merged) {
-  std::vector<std::uint8_t> corner(std::size_t(w) * h, 0);
+BigVector<std::uint8_t> block_corners(const std::vector<std::vector<Block>>& band, int w, int h,
+                                      std::uint64_t& quads_merged) {
+  BigVector<std::uint8_t> corner(std::size_t(w) * h, 0);
   for (const std::vector<Block>& blocks : band) {
     for (const Block& b : blocks) {
       const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
@@ -279,10 +279,10 @@ std::vector<std::uint8_t> block_corners(const std::vector<std::vector<Block>>& b
 
 // Per pixel of `item`: 1 at a lone point (on, with fewer than four kept quads around; `kept` as
 // ItemTopology::kept). Adds each tile row's lone points to work[row] (tile_rows of them).
-std::vector<std::uint8_t> lone_points(const DrawItem& item, const std::vector<std::uint8_t>& kept,
-                                      int tile_rows, std::vector<std::uint64_t>& work) {
+BigVector<std::uint8_t> lone_points(const DrawItem& item, const BigVector<std::uint8_t>& kept,
+                                    int tile_rows, std::vector<std::uint64_t>& work) {
   const int w = item.data->disparity.width, h = item.data->disparity.height;
-  std::vector<std::uint8_t> lone(std::size_t(w) * h, 0);
+  BigVector<std::uint8_t> lone(std::size_t(w) * h, 0);
   for (int j = 0; j < h; ++j) {
     for (int i = 0; i < w; ++i) {
       const std::size_t a = std::size_t(j) * w + i;
@@ -321,7 +321,7 @@ constexpr std::uint32_t kNoVertex = ~0u;
 struct PartBuilder {
   using Bounds = std::array<std::uint16_t, 4>;
   int w;
-  const std::vector<std::uint8_t>& corner;
+  const BigVector<std::uint8_t>& corner;
   std::vector<std::uint32_t>& index;
   ItemTopology::Part& part;
   std::vector<std::uint32_t> seams = {};  // after every other triangle (Part::first_seam)
@@ -333,9 +333,9 @@ struct PartBuilder {
 
   // The part's vertices (the pixels its triangles and points use, ascending): the corners on
   // each of `blocks`' borders and the lone points of pixel rows < split (first part) or >= split.
-  void add_vertices(const std::vector<Block>& blocks, const std::vector<std::uint8_t>& lone, int h,
+  void add_vertices(const std::vector<Block>& blocks, const BigVector<std::uint8_t>& lone, int h,
                     bool first, int split) {
-    std::vector<std::uint8_t> used(std::size_t(w) * h, 0);
+    BigVector<std::uint8_t> used(std::size_t(w) * h, 0);
     for (const Block& b : blocks) {  // the corners on each block's border
       const std::size_t a = std::size_t(b.y) * w + b.x, s = std::size_t(b.s);
       for (std::size_t k = 0; k <= s; ++k) {
@@ -420,10 +420,10 @@ struct PartBuilder {
 
 }  // namespace
 
-std::vector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int height,
-                                       std::size_t stride) {
+BigVector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int height,
+                                     std::size_t stride) {
   const std::size_t s = std::size_t(width) + 1;
-  std::vector<std::uint32_t> sat(s * (std::size_t(height) + 1), 0);
+  BigVector<std::uint32_t> sat(s * (std::size_t(height) + 1), 0);
   for (int j = 0; j < height; ++j) {
     std::uint32_t run = 0;
     for (int i = 0; i < width; ++i) {
@@ -440,9 +440,9 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
   ItemTopology topo;
   if (w < 1 || h < 1) return topo;
   topo.kept = kept_quads(item, threshold, topo.triangles_built, topo.triangles_skin);
-  const std::vector<std::uint8_t>& kept = topo.kept;
+  const BigVector<std::uint8_t>& kept = topo.kept;
   const int qw = std::max(w - 1, 0), qh = std::max(h - 1, 0);
-  const std::vector<std::uint32_t> sat = summed_area(kept.data(), qw, qh, std::size_t(w));
+  const BigVector<std::uint32_t> sat = summed_area(kept.data(), qw, qh, std::size_t(w));
   // Phase 2: blocks, tile rows in parallel, concatenated in order.
   const Blocker blocker{disp.pixels.data(), w, qw, sat.data(), merge};
   const int tile_rows = (qh + kMaxBlock - 1) / kMaxBlock;
@@ -451,9 +451,9 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
   // than four kept quads around: a sample exactly on a bottom or right mesh edge belongs to no
   // triangle under GL's fill rule, so it is also drawn as a point, behind any triangle at the
   // same depth: the z-test is strict).
-  const std::vector<std::uint8_t> corner = block_corners(band, w, h, topo.quads_merged);
+  const BigVector<std::uint8_t> corner = block_corners(band, w, h, topo.quads_merged);
   std::vector<std::uint64_t> work(std::max(tile_rows, 1), 0);  // primitives per tile row
-  const std::vector<std::uint8_t> lone = lone_points(item, kept, tile_rows, work);
+  const BigVector<std::uint8_t> lone = lone_points(item, kept, tile_rows, work);
   // The split: the given row, or (split < 0) the tile-row boundary that best balances the
   // primitives (triangles about 2 per quad or 1 per border corner of a block, and points)
   // of the two parts. A tile-row boundary is a block boundary, so the blocks stay as built.

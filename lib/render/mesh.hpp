@@ -34,11 +34,12 @@ constexpr int kMaxBlock = 64;
 // triangle count.
 struct ItemTopology {
   struct Part {
-    std::vector<std::uint32_t> vertices;   // reference pixel index (j * width + i), ascending
-    std::vector<std::uint32_t> triangles;  // 3 indices into `vertices` per triangle
+    // The arrays are BigVectors (core/big_buffer.hpp): a 1024² reference's are megabytes.
+    BigVector<std::uint32_t> vertices;   // reference pixel index (j * width + i), ascending
+    BigVector<std::uint32_t> triangles;  // 3 indices into `vertices` per triangle
     // Per triangle: its block's first and last pixel column and row (i0, j0, i1, j1).
-    std::vector<std::array<std::uint16_t, 4>> blocks;
-    std::vector<std::uint32_t> points;  // indices into `vertices`: the lone points
+    BigVector<std::array<std::uint16_t, 4>> blocks;
+    BigVector<std::uint32_t> points;  // indices into `vertices`: the lone points
     // Triangles [first_seam, count) are the blocks' seams: their three corners lie on one
     // block edge, in order (corner 0 and corner 2 are the ends), so they have no area in
     // exact arithmetic, and a rasterizer's plane through them is ill-conditioned: render.cpp
@@ -54,7 +55,7 @@ struct ItemTopology {
   std::uint64_t quads_merged = 0;     // quads inside blocks of more than one quad
   // Per pixel (j * width + i): nonzero where the quad with that top-left pixel is kept (on,
   // valid, past the skin test), merged or not (render/prune.hpp reads it).
-  std::vector<std::uint8_t> kept;
+  BigVector<std::uint8_t> kept;
   // With a cache folder (render/disk_cache.hpp): its topology_key (the covers' keys use it);
   // else 0.
   std::uint64_t content_key = 0;
@@ -63,8 +64,8 @@ struct ItemTopology {
 // The summed-area table of a width x height byte map (nonzero counts 1; row j starts at
 // values + j * stride): (width + 1) x (height + 1) counts, entry (i, j) the nonzero values in
 // columns < i of rows < j.
-std::vector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int height,
-                                       std::size_t stride);
+BigVector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int height,
+                                     std::size_t stride);
 
 // The topology of `item` (its data, mask and skin threshold; not its transform): quads kept
 // by the skin test (thesis §4.7), merged when `merge`, split in two parts at pixel row `split`

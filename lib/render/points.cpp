@@ -47,8 +47,64 @@ double angle_weight(const glm::dvec3& p, const glm::dvec3& ref_eye) {
   return 1.0 / (0.01 + std::acos(std::clamp(c, -1.0, 1.0)));
 }
 
+namespace {
+
+// A w x h x c image of zeros, from `pool` where one is given.
+Image take_cleared(ImagePool* pool, int w, int h, int c) {
+  if (!pool) return Image(w, h, c);
+  Image img = pool->take(w, h, c);
+  std::fill(img.pixels.begin(), img.pixels.end(), 0.f);
+  return img;
+}
+
+// The weighted blend's pass 2 over out.z (pass 1's z-buffer), one thread in a fixed order
+// (sums do not depend on the thread count): every sample within kBlendAgreement of the
+// z-buffer adds w * color; out.color's covered pixels become the weighted means.
+void blend_weighted(const std::vector<DrawItem>& items, const std::vector<SplatJob>& jobs,
+                    const Camera& display, const RenderSettings& s, RenderResult& out) {
+  const std::size_t n = std::size_t(display.width) * display.height;
+  std::vector<double> acc(4 * n, 0.0);
+  const double half = 0.5 * s.point_size;
+  BigVector<float> xyz;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    warp_positions(jobs[k].A, *jobs[k].disparity, xyz);
+    const Image& color = items[k].colors();
+    const glm::dvec3 ref_eye =
+        glm::dvec3(items[k].world_from_object * glm::dvec4(items[k].info->camera.eyep, 1.0)) -
+        display.eyep;
+    for (std::size_t q = 0; q < xyz.size() / 3; ++q) {
+      const float z = xyz[3 * q + 2];
+      if (!(z > 0)) continue;
+      const double x = xyz[3 * q], y = xyz[3 * q + 1];
+      const double w = angle_weight(display.ray(x, y) * double(z), ref_eye);
+      const glm::vec3 c =
+          items[k].dim *
+          shaded(glm::vec3(color.pixels[3 * q], color.pixels[3 * q + 1], color.pixels[3 * q + 2]),
+                 items[k].component, s.shade_components);
+      const int x0 = int(std::ceil(x - half - 0.5)), y0 = int(std::ceil(y - half - 0.5));
+      for (int yy = std::max(0, y0); yy < std::min(display.height, y0 + s.point_size); ++yy) {
+        for (int xx = std::max(0, x0); xx < std::min(display.width, x0 + s.point_size); ++xx) {
+          const std::size_t p = std::size_t(yy) * display.width + xx;
+          const float zbuf = out.z.pixels[p];
+          if (!(zbuf > 0) || !(std::abs(z - zbuf) <= kBlendAgreement * zbuf)) continue;
+          acc[4 * p] += w * c.x, acc[4 * p + 1] += w * c.y, acc[4 * p + 2] += w * c.z;
+          acc[4 * p + 3] += w;
+        }
+      }
+    }
+  }
+  for (std::size_t p = 0; p < n; ++p) {
+    if (acc[4 * p + 3] > 0) {
+      for (int c = 0; c < 3; ++c)
+        out.color.pixels[4 * p + c] = float(acc[4 * p + c] / acc[4 * p + 3]);
+    }
+  }
+}
+
+}  // namespace
+
 RenderResult render_points(const std::vector<DrawItem>& items, const Camera& display,
-                           const RenderSettings& s) {
+                           const RenderSettings& s, ImagePool* pool) {
   RenderResult out;
   RenderStats& stats = out.stats;
   auto t0 = Clock::now();
@@ -73,11 +129,11 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
 
   t0 = Clock::now();
   const std::size_t n = zb.packed.size();
-  out.color = Image(display.width, display.height, 4);
+  out.color = take_cleared(pool, display.width, display.height, 4);
   // z only where something reads it: the Z AOV, weighted blending, hole filling, supersampling.
   const bool need_z =
       s.aovs.z || s.blend == BlendMode::kWeighted || s.fill_holes || s.supersample > 1;
-  if (need_z) out.z = Image(display.width, display.height, 1);
+  if (need_z) out.z = take_cleared(pool, display.width, display.height, 1);
   if (s.aovs.ids()) out.ids.assign(4 * n, ~0u);
   // Per item: its first id, colors, color factor and ids; ids of one item are contiguous.
   struct Source {
@@ -134,46 +190,7 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
   std::thread second(resolve, n / 2, n);
   resolve(0, n / 2);
   second.join();
-  if (s.blend == BlendMode::kWeighted) {
-    // Pass 2, one thread in a fixed order (sums do not depend on the thread count): every
-    // sample within kBlendAgreement of the z-buffer adds w * color.
-    std::vector<double> acc(4 * n, 0.0);
-    const double half = 0.5 * s.point_size;
-    std::vector<float> xyz;
-    for (std::size_t k = 0; k < items.size(); ++k) {
-      warp_positions(jobs[k].A, *jobs[k].disparity, xyz);
-      const Image& color = items[k].colors();
-      const glm::dvec3 ref_eye =
-          glm::dvec3(items[k].world_from_object * glm::dvec4(items[k].info->camera.eyep, 1.0)) -
-          display.eyep;
-      for (std::size_t q = 0; q < xyz.size() / 3; ++q) {
-        const float z = xyz[3 * q + 2];
-        if (!(z > 0)) continue;
-        const double x = xyz[3 * q], y = xyz[3 * q + 1];
-        const double w = angle_weight(display.ray(x, y) * double(z), ref_eye);
-        const glm::vec3 c =
-            items[k].dim *
-            shaded(glm::vec3(color.pixels[3 * q], color.pixels[3 * q + 1], color.pixels[3 * q + 2]),
-                   items[k].component, s.shade_components);
-        const int x0 = int(std::ceil(x - half - 0.5)), y0 = int(std::ceil(y - half - 0.5));
-        for (int yy = std::max(0, y0); yy < std::min(display.height, y0 + s.point_size); ++yy) {
-          for (int xx = std::max(0, x0); xx < std::min(display.width, x0 + s.point_size); ++xx) {
-            const std::size_t p = std::size_t(yy) * display.width + xx;
-            const float zbuf = out.z.pixels[p];
-            if (!(zbuf > 0) || !(std::abs(z - zbuf) <= kBlendAgreement * zbuf)) continue;
-            acc[4 * p] += w * c.x, acc[4 * p + 1] += w * c.y, acc[4 * p + 2] += w * c.z;
-            acc[4 * p + 3] += w;
-          }
-        }
-      }
-    }
-    for (std::size_t p = 0; p < n; ++p) {
-      if (acc[4 * p + 3] > 0) {
-        for (int c = 0; c < 3; ++c)
-          out.color.pixels[4 * p + c] = float(acc[4 * p + c] / acc[4 * p + 3]);
-      }
-    }
-  }
+  if (s.blend == BlendMode::kWeighted) blend_weighted(items, jobs, display, s, out);
   stats.ms_readback = ms_since(t0);
   return out;
 }

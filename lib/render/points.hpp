@@ -5,13 +5,15 @@
 
 #include <vector>
 
+#include "core/image_pool.hpp"
 #include "render/render.hpp"
 
 namespace ibr {
 
-// `display` is the (possibly supersampled) camera; results are at its size.
+// `display` is the (possibly supersampled) camera; results are at its size. With `pool`, the
+// color and z images are taken from it (core/image_pool.hpp).
 RenderResult render_points(const std::vector<DrawItem>& items, const Camera& display,
-                           const RenderSettings& settings);
+                           const RenderSettings& settings, ImagePool* pool = nullptr);
 
 // The hue of component k for "shade components" (thesis §3.4), shared with the GL path.
 glm::vec3 component_hue(std::uint32_t k);

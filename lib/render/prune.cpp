@@ -19,7 +19,7 @@ InnerQuads inner_quads(const ItemTopology& t, int width, int height) {
   if (t.kept.size() != std::size_t(width) * height || width < 2 || height < 2) return q;
   // Erosion by one quad, separably: a row's runs of three, then three rows of those.
   const int qw = width - 1, qh = height - 1;
-  std::vector<std::uint8_t> across(t.kept.size(), 0);
+  BigVector<std::uint8_t> across(t.kept.size(), 0);
   for (int j = 0; j < qh; ++j) {
     const std::uint8_t* k = &t.kept[std::size_t(j) * width];
     std::uint8_t* o = &across[std::size_t(j) * width];

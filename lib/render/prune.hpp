@@ -50,8 +50,8 @@ struct PairCover {
 // make a staircase); and their summed-area table, over quads [0, width - 1) x [0, height - 1).
 struct InnerQuads {
   int width = 0;
-  std::vector<std::uint8_t> map;   // per quad (j * width + i), nonzero = inner
-  std::vector<std::uint32_t> sat;  // summed_area of map (render/mesh.hpp)
+  BigVector<std::uint8_t> map;   // per quad (j * width + i), nonzero = inner
+  BigVector<std::uint32_t> sat;  // summed_area of map (render/mesh.hpp)
   // Whether quads [i0, i1] x [j0, j1] (inclusive, inside the grid) are all inner.
   bool all(int i0, int j0, int i1, int j1) const;
 };

@@ -43,13 +43,8 @@ struct RenderSettings {
   bool shade_components = false;  // one hue per component (thesis §3.4)
   Aovs aovs;
   bool keep_meshes = false;  // line/triangle: return each item's culled mesh (RenderResult)
-  // Line/triangle: leave out triangles that contain no pixel center (ViewCull) and points off
-  // the display. Changes no pixel (tested); off only to measure what it buys.
-  bool cull_empty = true;
-  // Triangle mode: planar quads drawn as merged blocks (render/mesh.hpp). Changes colors by
-  // float rounding only (tested); off only to measure what it buys. Line mode never merges
-  // (it shows the quads).
-  bool merge_planar = true;
+  // (Culling and merging, which save work and change no surface, are not settings:
+  // render/render_shortcuts.hpp turns them off for benchmarks and tests.)
   // Z-buffer triangle mode: a reference's triangles on what a reference nearer the display
   // draws too are left out (render/prune.hpp). Changes
   // which reference's sample of a surface shows, not which surface (docs/design.md §6.1,

@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "core/image_pool.hpp"
 #include "render/mesh.hpp"
 #include "render/prune.hpp"
 
@@ -31,6 +32,9 @@ class RenderCache {
   RenderCache& operator=(const RenderCache&) = delete;
 
   MeshCache meshes;
+  // The frames' read-back images, given back by whoever finishes with a frame (a sequence's
+  // writer, which may outlive the cache: hence shared).
+  std::shared_ptr<ImagePool> images = std::make_shared<ImagePool>();
   PruneCache prunes;                       // the items' pair covers (z-buffer triangle mode)
   std::unique_ptr<gl_cache::Lanes> lanes;  // made by the first line or triangle render
 };

@@ -171,8 +171,8 @@ Result<std::string> file_identity(const fs::path& path) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
   if (!f) return fail(path.string() + ": cannot be read for the scene's fingerprint");
   Xxh64 x;
-  // 256 KiB: below core/big_alloc.cpp's 1 MiB, whose blocks are fresh huge-page mappings (a
-  // 2 MiB page zeroed per file hashed cost 0.3 ms a file, 19 ms for 64 references).
+  // 256 KiB: a small buffer, served by malloc's free lists, not a fresh mapping per file (a
+  // 2 MiB huge page zeroed per file hashed cost 0.3 ms a file, 19 ms for 64 references).
   std::vector<unsigned char> buf(std::size_t(1) << 18);
   std::uint64_t size = 0;
   for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), f.get())) > 0;) {

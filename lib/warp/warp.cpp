@@ -111,8 +111,8 @@ __attribute__((target_clones("avx2", "default"))) void warp_row_xy(
 
 }  // namespace
 
-void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
-                    int threads, int row_begin, int row_end) {
+void warp_positions(const glm::dmat4& A, const Image& disparity, BigVector<float>& xyz, int threads,
+                    int row_begin, int row_end) {
   const int w = disparity.width, h = disparity.height;
   xyz.resize(std::size_t(w) * h * 3);
   const int r0 = std::clamp(row_begin, 0, h), r1 = row_end < 0 ? h : std::clamp(row_end, r0, h);
@@ -139,8 +139,8 @@ void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<flo
 }
 
 void warp_pixel_list(const glm::dmat4& A, const Image& disparity,
-                     const std::vector<std::uint32_t>& pixels, std::vector<float>& xyz,
-                     std::vector<float>* clip, int threads) {
+                     std::span<const std::uint32_t> pixels, BigVector<float>& xyz,
+                     BigVector<float>* clip, int threads) {
   const int w = disparity.width;
   xyz.resize(pixels.size() * 3);
   if (clip) clip->resize(pixels.size() * 3);

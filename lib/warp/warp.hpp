@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -130,7 +131,7 @@ SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, i
 // arithmetic of for_each_warped_pixel), stored in float for the GPU. Only rows [row_begin,
 // row_end) are computed (row_end < 0: to the last); `xyz` is sized for the whole image. Any
 // thread count gives the same bytes.
-void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<float>& xyz,
+void warp_positions(const glm::dmat4& A, const Image& disparity, BigVector<float>& xyz,
                     int threads = 0, int row_begin = 0, int row_end = -1);
 // warp_positions for the listed reference pixels only (j * width + i each): 3 floats per
 // listed pixel, in list order, the same values warp_positions gives those pixels. With
@@ -138,8 +139,8 @@ void warp_positions(const glm::dmat4& A, const Image& disparity, std::vector<flo
 // homogeneous position a rasterizer clips correctly (A's last row must keep w, as warp_matrix
 // does, and the pixels must have disparity > 0).
 void warp_pixel_list(const glm::dmat4& A, const Image& disparity,
-                     const std::vector<std::uint32_t>& pixels, std::vector<float>& xyz,
-                     std::vector<float>* clip = nullptr, int threads = 0);
+                     std::span<const std::uint32_t> pixels, BigVector<float>& xyz,
+                     BigVector<float>* clip = nullptr, int threads = 0);
 
 // A z-buffer that also keeps which point won: per destination pixel one 64-bit word,
 //   bits 63..32: the point's destination disparity 1/z as float bits (positive floats order
@@ -148,7 +149,7 @@ void warp_pixel_list(const glm::dmat4& A, const Image& disparity,
 //                goes to the smaller id, whatever the order of work.
 struct IdBuffer {
   int width = 0, height = 0;
-  std::vector<std::uint64_t> packed;
+  BigVector<std::uint64_t> packed;  // core/big_buffer.hpp
 
   IdBuffer(int w, int h) : width(w), height(h), packed(static_cast<std::size_t>(w) * h, 0) {}
   bool filled(std::size_t k) const { return packed[k] != 0; }

@@ -183,26 +183,5 @@ TEST(FileIo, FileSizeLimitIsAnErrorNotATruncatedFile) {
   EXPECT_EQ(names_in(dir), (std::set<std::string>{"out.exr", "out.json", "out.png"}));
 }
 
-// lib/core/big_alloc.cpp (not in sanitized builds, whose runtime brings its own operator new):
-// a block of 1 MiB or more starts 64 bytes into a huge-page-aligned mapping of its own and is
-// writable end to end; small blocks keep the default alignment; both are freed by delete (a
-// mismatch between the two paths would crash here).
-#if !defined(__SANITIZE_ADDRESS__)
-TEST(BigAlloc, BigBlocksSitOnHugePageBoundariesSmallOnesKeepTheirAlignment) {
-  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-  for (std::size_t n : {std::size_t(1) << 20, (std::size_t(12) << 20) + 3}) {
-    std::vector<unsigned char> big(n, 0x5a);
-    const auto at = reinterpret_cast<std::uintptr_t>(big.data());
-    EXPECT_EQ((at - 64) % kHuge, 0u) << n;
-    EXPECT_EQ(big.front(), 0x5a);
-    EXPECT_EQ(big.back(), 0x5a);
-  }
-  for (std::size_t n : {std::size_t(1), std::size_t(24), (std::size_t(1) << 20) - 1}) {
-    auto small = std::make_unique<unsigned char[]>(n);
-    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.get()) % __STDCPP_DEFAULT_NEW_ALIGNMENT__, 0u);
-  }
-}
-#endif
-
 }  // namespace
 }  // namespace ibr

@@ -218,8 +218,8 @@ Component analytic_component(int view, int w, int h, DepthKind kind) {
   return c;
 }
 
-template <class T>
-void append(std::string& out, const std::vector<T>& v) {
+template <class T, class A>
+void append(std::string& out, const std::vector<T, A>& v) {
   out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
 }
 

@@ -428,7 +428,7 @@ TEST(ImageCodecs, Png8SrgbEncodingIsExact) {
     values.push_back(std::nextafter(b, 1.f));
   }
   Image img(int(values.size()), 1, 1);
-  img.pixels = values;
+  img.pixels.assign(values.begin(), values.end());
   ASSERT_TRUE(write_image(scratch("exact.png"), img));
   auto raw = read_image_raw(scratch("exact.png"));
   ASSERT_TRUE(raw);
@@ -683,6 +683,30 @@ TEST(ImageCodecs, TwoThreadsReadDifferentFilesAtOnce) {
   b.join();
   EXPECT_TRUE(png_same);
   EXPECT_TRUE(exr_same);
+}
+
+// core/big_buffer.hpp: a block of 1 MiB or more is a mapping of its own starting on a 2 MiB
+// boundary, writable end to end, and freed with its length (a wrong length would unmap a
+// neighbour or leak: the loop allocates and frees 64 of them); smaller blocks come from
+// operator new with its alignment; a vector grown across the threshold keeps its values.
+TEST(BigBuffer, BigBlocksAreHugePageAlignedMappingsSmallOnesComeFromNew) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  for (int round = 0; round < 64; ++round) {
+    for (std::size_t n : {std::size_t(1) << 20, (std::size_t(12) << 20) + 3}) {
+      BigVector<unsigned char> big(n, 0x5a);
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big.data()) % kHuge, 0u) << n;
+      EXPECT_EQ(big.front(), 0x5a);
+      EXPECT_EQ(big.back(), 0x5a);
+    }
+  }
+  for (std::size_t n : {std::size_t(1), std::size_t(24), (std::size_t(1) << 20) - 1}) {
+    BigVector<unsigned char> small(n, 1);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % __STDCPP_DEFAULT_NEW_ALIGNMENT__,
+              0u);
+  }
+  BigVector<std::uint32_t> grown;
+  for (std::uint32_t k = 0; k < (1u << 19); ++k) grown.push_back(k);
+  for (std::uint32_t k = 0; k < (1u << 19); k += 4099) ASSERT_EQ(grown[k], k);
 }
 
 }  // namespace

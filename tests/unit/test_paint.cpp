@@ -187,7 +187,7 @@ TEST_F(PaintTest, PaintInPlaceDrawsWhatPaintedCopiesDraw) {
     for (std::size_t k = 0; k < in_place.items.size(); ++k) {
       const DrawItem& x = in_place.items[k];
       const DrawItem& y = beside.items[k];
-      const std::vector<float>& ref = y.data->color.pixels;
+      const BigVector<float>& ref = y.data->color.pixels;
       for (std::size_t p = 0; p < x.data->disparity.pixels.size(); ++p) {
         if (!(x.data->disparity.pixels[p] > 0) || (x.mask && !(*x.mask)[p])) continue;
         for (int ch = 0; ch < 3; ++ch) {

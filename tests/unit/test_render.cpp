@@ -22,6 +22,7 @@
 #include "render/prune.hpp"
 #include "render/render.hpp"
 #include "render/render_cache.hpp"
+#include "render/render_shortcuts.hpp"
 #include "support/analytic.hpp"
 
 namespace ibr {
@@ -83,8 +84,8 @@ class RenderTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { context_.reset(); }
   static RenderResult run(const std::vector<Component>& cs, const Camera& display,
-                          const RenderSettings& s) {
-    auto r = render(items_of(cs), display, s, context_.get());
+                          const RenderSettings& s, const RenderShortcuts& x = {}) {
+    auto r = render(items_of(cs), display, s, x, context_.get());
     EXPECT_TRUE(r) << (r ? "" : r.error().message);
     return r ? std::move(*r) : RenderResult{};
   }
@@ -656,8 +657,7 @@ TEST_F(RenderTest, CullingEmptyTrianglesChangesNoPixel) {
     RenderSettings s;
     s.aovs = {true, true, true, false};
     RenderResult culled = run(cs, d, s);
-    s.cull_empty = false;
-    RenderResult all = run(cs, d, s);
+    RenderResult all = run(cs, d, s, {.cull_empty = false});
     EXPECT_EQ(culled.color.pixels, all.color.pixels) << size;
     EXPECT_EQ(culled.z.pixels, all.z.pixels) << size;
     EXPECT_GT(culled.stats.triangles_culled, all.stats.triangles_culled) << size;
@@ -729,8 +729,7 @@ TEST_F(RenderTest, MergingPlanarQuadsDrawsFewerTrianglesForTheSameImage) {
     RenderSettings s;
     s.aovs.z = true;
     RenderResult merged = run(cs, d, s);
-    s.merge_planar = false;
-    RenderResult quads = run(cs, d, s);
+    RenderResult quads = run(cs, d, s, {.merge_planar = false});
     std::size_t coverage = 0;
     for (std::size_t p = 0; p < merged.z.pixels.size(); ++p) {
       coverage += merged.color.pixels[4 * p + 3] != quads.color.pixels[4 * p + 3];
@@ -846,9 +845,8 @@ TEST_F(RenderTest, SeamsKeepTheDepthOfTheirSurface) {
     RenderSettings s;
     s.aovs.z = true;
     RenderResult merged = run(cs, d, s);
-    s.merge_planar = false;
     s.aovs.source = true;
-    RenderResult quads = run(cs, d, s);
+    RenderResult quads = run(cs, d, s, {.merge_planar = false});
     seams += merged.stats.seams_drawn;
     float zmin = 1e30f;
     for (float z : quads.z.pixels) zmin = z > 0 ? std::min(zmin, z) : zmin;

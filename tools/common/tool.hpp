@@ -52,35 +52,6 @@ inline void setup_process() {
   ibr::remove_temp_files_on_signals();
 }
 
-// glibc's malloc puts its large blocks on transparent huge pages only when told so at process
-// start (GLIBC_TUNABLES=glibc.malloc.hugetlb=1); ibr's own big blocks have them anyway
-// (lib/core/big_alloc.cpp), but the GL driver's buffers come from malloc, and their page
-// faults were a fifth of a triangle render's whole process (docs/performance.md,
-// whole processes). The driver also frees and allocates its big buffers again for every draw; by
-// default glibc maps blocks of 128 KiB and more on their own (the threshold rises as they are
-// freed, up to 32 MiB) and gives freed memory at the top of its heap back beyond twice that,
-// so every frame of a camera path faulted them in again. kMallocTunables serves blocks up to
-// 32 MiB (glibc's largest setting) from the heap and keeps up to 1 GiB of it when freed. So a
-// tool runs itself again, once, with the tunables added, unless GLIBC_TUNABLES already names
-// glibc.malloc.hugetlb (=0 turns huge pages off; then none is added). The PID stays; an exec
-// that fails leaves the process as it is.
-inline constexpr const char* kMallocTunables =
-    "glibc.malloc.hugetlb=1:glibc.malloc.trim_threshold=1073741824:"
-    "glibc.malloc.mmap_threshold=33554432";
-inline void use_malloc_tunables(char** argv) {
-  const char* old = std::getenv("GLIBC_TUNABLES");
-  const std::string tunables = old ? old : "";
-  if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) return;
-  const std::string next = tunables + (tunables.empty() ? "" : ":") + kMallocTunables;
-  if (::setenv("GLIBC_TUNABLES", next.c_str(), 1) != 0) return;
-  ::execv("/proc/self/exe", argv);
-  if (old) {
-    ::setenv("GLIBC_TUNABLES", old, 1);
-  } else {
-    ::unsetenv("GLIBC_TUNABLES");
-  }
-}
-
 // Parses argv (after setup_process()); returns -1 to continue, else the exit code (0 after
 // --help/--version).
 // The first value given to a FLOAT option of `app` or of a subcommand it ran that is not a
@@ -103,7 +74,6 @@ inline std::string non_finite_value(const CLI::App& app) {
 }
 
 inline int parse(CLI::App& app, int argc, char** argv) {
-  use_malloc_tunables(argv);
   setup_process();
   try {
     app.parse(argc, argv);
