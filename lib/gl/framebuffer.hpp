@@ -38,9 +38,10 @@ class Framebuffer {
   // Binds, sets the viewport and depth state, clears every attachment.
   void bind_and_clear();
   // With `pool`, the images are taken from it (core/image_pool.hpp).
-  Image read_color(ImagePool* pool = nullptr) const;  // 4 channels, top-down
-  Image read_depth(
-      ImagePool* pool = nullptr) const;  // 1 channel: display z (kNearZ / depth), 0 = hole
+  // 4 channels, top-down.
+  Image read_color(ImagePool* pool = nullptr) const;
+  // 1 channel: display z (kNearZ / depth), 0 = hole.
+  Image read_depth(ImagePool* pool = nullptr) const;
   // 1 channel: the stored depth itself (kNearZ / z, 0 = hole), which the depth test compares.
   Image read_depth_values(ImagePool* pool = nullptr) const;
   // 4 values per pixel (component, source, layer, object), top-down; the framebuffer must be

@@ -21,11 +21,13 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <set>
 #include <thread>
 
 #include "core/exr_io.hpp"
 #include "core/image.hpp"
 #include "core/image_plugin.hpp"
+#include "core/image_pool.hpp"
 #include "support/scratch.hpp"
 
 namespace ibr {
@@ -707,6 +709,38 @@ TEST(BigBuffer, BigBlocksAreHugePageAlignedMappingsSmallOnesComeFromNew) {
   BigVector<std::uint32_t> grown;
   for (std::uint32_t k = 0; k < (1u << 19); ++k) grown.push_back(k);
   for (std::uint32_t k = 0; k < (1u << 19); k += 4099) ASSERT_EQ(grown[k], k);
+}
+
+// core/image_pool.hpp: take() hands back a given image of the asked size (its storage, not
+// a copy), makes a new one for any other size, and the pool keeps at most kKeep images.
+TEST(ImagePool, ReusesGivenImagesOfTheAskedSizeOnly) {
+  ImagePool pool;
+  Image a = pool.take(640, 480, 4);
+  ASSERT_EQ(a.pixels.size(), 640u * 480 * 4);
+  const float* storage = a.pixels.data();
+  pool.give(std::move(a));
+  EXPECT_TRUE(a.pixels.empty());
+  Image other = pool.take(640, 480, 1);  // another size: new
+  EXPECT_NE(other.pixels.data(), storage);
+  Image again = pool.take(640, 480, 4);
+  EXPECT_EQ(again.pixels.data(), storage);
+  // kKeep + 2 small ones given, then the big one: the three oldest small ones are dropped.
+  std::vector<const float*> given;
+  for (std::size_t k = 0; k < ImagePool::kKeep + 2; ++k) {
+    Image small(8, 8, 1);
+    given.push_back(small.pixels.data());
+    pool.give(std::move(small));
+  }
+  pool.give(std::move(again));
+  EXPECT_EQ(pool.take(640, 480, 4).pixels.data(), storage);
+  const std::set<const float*> kept(given.begin() + 3, given.end());
+  std::vector<Image> taken;  // held, so no take() reuses a freed block's address
+  std::size_t reused = 0;
+  for (std::size_t k = 0; k < ImagePool::kKeep; ++k) {
+    taken.push_back(pool.take(8, 8, 1));
+    reused += kept.count(taken.back().pixels.data());
+  }
+  EXPECT_EQ(reused, ImagePool::kKeep - 1);
 }
 
 }  // namespace
