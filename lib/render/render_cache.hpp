@@ -2,8 +2,9 @@
 // the items' topologies, the pruning covers of their pairs (render/prune.hpp) and, in line and
 // triangle modes, each GL context's objects (the
 // reference colors, vertex and index storage, render targets, programs) and the second
-// context with its thread (render/gl_cache.hpp). Per frame, only what depends on the display
-// is computed and written: the warped vertices and the culled index lists.
+// context with its thread (render/gl_cache.hpp), and the frames' read-back images for reuse
+// (core/image_pool.hpp). Per frame, only what depends on the display is computed and
+// written: the warped vertices and the culled index lists.
 #pragma once
 
 #include <memory>
