@@ -93,12 +93,13 @@ int main(int argc, char** argv) {
   }
   auto context = gl::create_context();
   if (!context) return 1;
+  RenderContext ctx;           // made after `context`: it is current for the renders (ctx.gl())
   std::vector<Image> objects;  // reference object ids, rasterized from the same mesh
   for (const ComponentInfo& c : scene->components) {
     objects.push_back(synth::rasterize(*synth_scene, c.camera, **context)->object);
   }
   const State state = initial_state(*scene);
-  auto all = load_draw_list(*scene, state);
+  auto all = load_draw_list(ctx.pool(), *scene, state);
   if (!all) {
     std::fprintf(stderr, "bench-accuracy: error: %s\n", all.error().message.c_str());
     return 1;
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
     }
     synth::Raster gt = *synth::rasterize(*synth_scene, *cam, **context);
     const DrawSelection select{*cam, {}};  // --references auto
-    auto chosen = load_draw_list(*scene, state, {}, &select);
+    auto chosen = load_draw_list(ctx.pool(), *scene, state, {}, &select);
     if (!chosen) {
       std::fprintf(stderr, "bench-accuracy: error: %s\n", chosen.error().message.c_str());
       return 1;
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
       RenderResult r;
       for (int k = 0; k < repeats; ++k) {
         auto t0 = std::chrono::steady_clock::now();
-        auto out = render(items, *cam, st.s, context->get());
+        auto out = render(ctx, items, *cam, st.s);
         ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count());

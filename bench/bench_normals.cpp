@@ -55,15 +55,16 @@ int main(int argc, char** argv) {
       if (s > 0) z.at(i, j) = float(s), ++valid;
     }
   }
+  ThreadPool pool;
   std::vector<double> ms1, ms2, cpu1, cpu2;
   NormalMap m1, m2;
   for (int k = 0; k < repeats; ++k) {
     const double c0 = cpu_ms();
     auto t0 = Clock::now();
-    m1 = normals_from_z(z, cam, kDefaultNormalThreshold, 1);
+    m1 = normals_from_z(z, cam, pool, kDefaultNormalThreshold, 1);
     auto t1 = Clock::now();
     const double c1 = cpu_ms();
-    m2 = normals_from_z(z, cam);
+    m2 = normals_from_z(z, cam, pool);
     auto t2 = Clock::now();
     const double c2 = cpu_ms();
     ms1.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());

@@ -49,14 +49,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> modes;
   for (int k = 4; k < argc; ++k) modes.push_back(argv[k]);
   if (modes.empty()) modes = {"point", "triangle"};
-  auto state_list = load_draw_list(*scene, initial_state(*scene));
+  RenderContext ctx;
+  auto state_list = load_draw_list(ctx.pool(), *scene, initial_state(*scene));
   if (!state_list) {
     std::fprintf(stderr, "bench-render: error: %s\n", state_list.error().message.c_str());
     return 1;
   }
   const std::vector<DrawItem>& items = state_list->items;
-  auto context = gl::create_context();
-  if (!context) return 1;
+  if (!ctx.gl()) return 1;
   State state = initial_state(*scene);
   DisplayView view{"bench", *cam};
   Selection box{cam->width, cam->height,
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r) {
         State st = state;
         auto t0 = std::chrono::steady_clock::now();
-        auto h = classify(st, *state_list, view, box, kDefaultTolerance, context->get());
+        auto h = classify(ctx, st, *state_list, view, box, kDefaultTolerance);
         if (!h) return 1;
         apply_cut(st, *h, {});
         ms.push_back(
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r) {
         State st = state;
         auto t0 = std::chrono::steady_clock::now();
-        auto shown = render(items, *cam, classify_settings(st), context->get());
+        auto shown = render(ctx, items, *cam, classify_settings(st));
         if (!shown) return 1;
         Selection sel{cam->width, cam->height, {}};
         Canvas canvas;
@@ -99,10 +99,11 @@ int main(int argc, char** argv) {
           paint_stroke(canvas, stroke, 40, {1, 0, 0});
           sel.selected = canvas.painted;
         } else {
-          normals = normals_from_z(shown->z, *cam);
+          normals = normals_from_z(shown->z, *cam, ctx.pool());
           sel.selected = stroke_footprint(cam->width, cam->height, stroke, 40);
         }
-        auto h = classify_against(st, *state_list, view, sel, kDefaultTolerance, shown->z, true);
+        auto h = classify_against(ctx.pool(), st, *state_list, view, sel, kDefaultTolerance,
+                                  shown->z, true);
         if (!h) return 1;
         if (m == "paint") {
           commit_paint(st, *h, canvas.color);
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
     RenderStats last;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = std::chrono::steady_clock::now();
-      auto out = render(items, *cam, s, x, context->get());
+      auto out = render(ctx, items, *cam, s, x);
       double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (!out) return 1;

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   auto synth_scene = synth::make_scene(scene->name);
   auto context = gl::create_context();
   if (!synth_scene || !context) return 1;
-  auto list = load_draw_list(*scene, initial_state(*scene));
+  ThreadPool pool;
+  auto list = load_draw_list(pool, *scene, initial_state(*scene));
   if (!list) return 1;
   std::vector<double> thresholds;
   for (int k = 2; k < argc; ++k) thresholds.push_back(std::atof(argv[k]));

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
     std::vector<float> result;
   };
   std::uint64_t landed = 0;
+  ThreadPool pool2(2);
   std::vector<Variant> variants = {
       {"splat_depth",
        [&](DepthBuffer& buf) {
@@ -69,7 +70,7 @@ int main(int argc, char** argv) {
        [&](DepthBuffer& buf) {
          std::vector<SplatJob> jobs;
          for (int k = 0; k < 3; ++k) jobs.push_back({A[k], &disp[k]});
-         splat_depth(jobs, buf, 2);
+         splat_depth(jobs, buf, pool2, 2);
        },
        {},
        {}},

@@ -16,7 +16,7 @@
 #            (pipeline, raster)
 #   synth  — procedural scenes with ground truth (meshes, rasterized by gl)
 add_library(ibr_core STATIC core/json_io.cpp core/file_io.cpp core/image.cpp core/png_io.cpp
-                           core/exr_io.cpp)
+                           core/exr_io.cpp core/thread_pool.cpp)
 target_include_directories(ibr_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 # PNG and EXR are read and written directly (libpng, OpenEXR: PUBLIC, so the tests can write
 # fixtures of every kind); OpenImageIO only in the ibr_oiio plugin below, loaded with dlopen
@@ -82,13 +82,13 @@ target_link_libraries(ibr_state PUBLIC ibr_scene)
 
 add_library(ibr_render STATIC render/render.cpp render/render_gl.cpp render/mesh.cpp render/prune.cpp render/points.cpp
                               render/post.cpp render/normals.cpp render/gl_cache.cpp
-                              render/disk_cache.cpp)
+                              render/disk_cache.cpp render/content_key.cpp render/render_context.cpp)
 target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
-# The cache folder's keys (render/disk_cache.hpp) carry a hash of the code that makes the values
+# The caches' keys (render/content_key.hpp) carry a hash of the code that makes the values
 # it keeps, so a folder kept across any change of that code misses instead of serving a stale
 # value; a change of these files configures again.
 set(ibr_cache_code render/mesh.cpp render/mesh.hpp render/prune.cpp render/prune.hpp
-                   render/disk_cache.cpp warp/warp.hpp warp/warp.cpp)
+                   render/disk_cache.cpp render/content_key.cpp warp/warp.hpp warp/warp.cpp)
 set(ibr_cache_text "")
 foreach(f IN LISTS ibr_cache_code)
   file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/${f} h)
@@ -97,7 +97,7 @@ foreach(f IN LISTS ibr_cache_code)
 endforeach()
 string(SHA256 ibr_cache_code_hash "${ibr_cache_text}")
 string(SUBSTRING ${ibr_cache_code_hash} 0 16 ibr_cache_code_hash)
-set_source_files_properties(render/disk_cache.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(render/content_key.cpp PROPERTIES COMPILE_DEFINITIONS
                             IBR_CACHE_CODE="${PROJECT_VERSION}+${ibr_cache_code_hash}")
 
 # Edit operations: classification, cut / copy / paste, layers, views, painting, and the

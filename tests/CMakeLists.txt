@@ -50,6 +50,7 @@ ibr_unit_test(test_select ibr_edit ibr_synth)
 ibr_unit_test(test_export ibr_edit ibr_synth)
 # The OpenGL backends (OSMesa, EGL): contexts, readback, nesting, the same render bytes.
 ibr_unit_test(test_gl ibr_render)
+target_link_libraries(test_gl PRIVATE ibr_tool)  # tools/common/tool.hpp's gl_backend_of
 
 # End-to-end tests of the real executables.
 include(cli/CMakeLists.txt)

@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   if (sel->count() == 0 && !allow_empty)
     return ibr::tool::report(tool, ibr::Error{select.empty_message()});
 
-  auto hits = ibr::classify_against(state, o.list, *o.view, *sel, tolerance, o.shown.z, false);
+  auto hits = ibr::classify_against(o.ctx.pool(), state, o.list, *o.view, *sel, tolerance,
+                                    o.shown.z, false);
   if (!hits) return ibr::tool::report(tool, hits.error());
   hits->render = o.shown.stats;
   if (hits->count == 0 && !allow_empty) {

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "common/context.hpp"
 #include "common/progress.hpp"
 #include "common/report_args.hpp"
 #include "common/state_args.hpp"
@@ -96,7 +97,7 @@ static std::string validate(const CLI::App& app, const Options& args) {
 }
 
 // The export of --format, with `inputs` the files the output folder must not hold.
-static ibr::Result<ibr::ExportStats> export_format(const Options& args,
+static ibr::Result<ibr::ExportStats> export_format(ibr::RenderContext& ctx, const Options& args,
                                                    const ibr::ReferenceChoice& choice,
                                                    const ibr::Workspace& work,
                                                    const std::vector<std::filesystem::path>& inputs,
@@ -108,10 +109,10 @@ static ibr::Result<ibr::ExportStats> export_format(const Options& args,
     o.normals = args.normals;
     o.linear_colors = args.linear;
     o.voxel = args.voxel;
-    return ibr::export_ply(work.scenes, work.state, args.output, o);
+    return ibr::export_ply(ctx, work.scenes, work.state, args.output, o);
   }
   if (args.format == "scene")
-    return ibr::export_scene(work.scenes, work.state, args.output, args.force, inputs);
+    return ibr::export_scene(ctx, work.scenes, work.state, args.output, args.force, inputs);
   ibr::NerfstudioOptions o;
   o.cameras = cameras_kind(args.cameras);
   if (o.cameras == ibr::FrameOptions::Cameras::kFiles)
@@ -131,8 +132,9 @@ static ibr::Result<ibr::ExportStats> export_format(const Options& args,
   o.written = [&](std::size_t k, std::size_t n, const std::string& name, double ms) {
     progress.written(k, n, ms, name);
   };
-  return args.format == "colmap" ? ibr::export_colmap(work.scenes, work.state, args.output, o)
-                                 : ibr::export_nerfstudio(work.scenes, work.state, args.output, o);
+  return args.format == "colmap"
+             ? ibr::export_colmap(ctx, work.scenes, work.state, args.output, o)
+             : ibr::export_nerfstudio(ctx, work.scenes, work.state, args.output, o);
 }
 
 // Opens the workspace, exports it and reports.
@@ -147,7 +149,8 @@ static int run(const std::string& tool, const Options& args, const ibr::Referenc
   std::vector<std::filesystem::path> inputs;
   if (!args.state_path.empty() && args.state_path != "-") inputs.push_back(args.state_path);
   ibr::tool::Progress progress(report, 4, args.progress_mode == "json");
-  ibr::Result<ibr::ExportStats> r = export_format(args, choice, *work, inputs, progress);
+  ibr::RenderContext ctx(ibr::tool::context_options());
+  ibr::Result<ibr::ExportStats> r = export_format(ctx, args, choice, *work, inputs, progress);
   if (!r) progress.abandon();
   else progress.finish();
   if (!r) return ibr::tool::report(tool, r.error());

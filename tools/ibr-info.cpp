@@ -50,8 +50,9 @@ int main(int argc, char** argv) {
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
 
   if (gl->count() > 0) {  // a context as the rendering tools make it, described
-    if (!gl_backend.empty()) ibr::gl::set_backend(*ibr::gl::parse_backend(gl_backend));
-    auto c = ibr::gl::create_context();
+    auto want = ibr::tool::gl_backend_of(gl_backend);
+    if (!want) return ibr::tool::report(tool, want.error());
+    auto c = ibr::gl::create_context(*want);
     if (!c) return ibr::tool::report(tool, c.error());
     const std::string backend = (*c)->backend_name(), renderer = (*c)->renderer(),
                       version = (*c)->version();

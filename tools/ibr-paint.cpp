@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
     sel = {canvas.width, canvas.height, canvas.painted};
   }
   report.stage("draw");
-  auto hits = ibr::classify_against(state, o.list, *o.view, sel, tolerance, o.shown.z, !erase);
+  auto hits = ibr::classify_against(o.ctx.pool(), state, o.list, *o.view, sel, tolerance, o.shown.z,
+                                    !erase);
   if (!hits) return ibr::tool::report(tool, hits.error());
   if (erase) {
     ibr::erase_paint(state, *hits);

@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     if (!s) return ibr::tool::report(tool, s.error());
     request.selection = std::move(*s);
   }
-  auto lit = ibr::relight_view(o.work.state, o.list, *o.view, o.shown, request);
+  auto lit = ibr::relight_view(o.ctx.pool(), o.work.state, o.list, *o.view, o.shown, request);
   if (!lit) return ibr::tool::report(tool, lit.error());
   report.record("normals", lit->ms_normals);
   report.record("light", lit->ms_light);

@@ -116,20 +116,21 @@ static int run(const std::string& tool, const CLI::App& app, Options& o, ibr::Re
   // The state's render settings, unless given here.
   if (!app.count("--mode")) s.mode = state.render.mode;
   if (!app.count("--threshold")) s.skin_threshold = state.render.skin_threshold;
+  ibr::RenderContext ctx(ibr::tool::context_options(o.cache_dir));
   if (o.path.on()) {
     ibr::PathRenderOptions po;
     po.sequence.settings = s;
     po.sequence.disabled = o.disabled;
     po.sequence.references = choice;
     po.width = o.shown.width, po.height = o.shown.height;
-    return o.path.run(tool, report, work->scenes, state, po, o.stats);
+    return o.path.run(tool, report, ctx, work->scenes, state, po, o.stats);
   }
   auto v = ibr::find_view_by(state, o.view);
   if (!v) return ibr::tool::report(tool, v.error());
   ibr::Camera display;
   if (int rc = o.shown.resolve(tool, work->scenes, (*v)->camera, display); rc >= 0) return rc;
 
-  auto r = ibr::render_scene(work->scenes, state, display, s, o.disabled, choice);
+  auto r = ibr::render_scene(ctx, work->scenes, state, display, s, o.disabled, choice);
   if (!r) return ibr::tool::report(tool, r.error());
   auto t0 = ibr::Clock::now();
   if (auto w = ibr::write_render(o.output, r->result, s.aovs); !w)
@@ -157,7 +158,6 @@ int main(int argc, char** argv) {
     std::error_code ec;
     if (std::filesystem::exists(o.cache_dir, ec) && !std::filesystem::is_directory(o.cache_dir, ec))
       return ibr::tool::usage_error(tool, "--cache " + o.cache_dir + ": not a folder");
-    ibr::set_render_cache_dir(o.cache_dir);
   }
   const std::string first_output = o.path.on() ? ibr::frame_file(o.path.pattern, 0) : o.output;
   if (auto w = ibr::check_writable_target(first_output); !w)

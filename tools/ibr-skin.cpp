@@ -2,6 +2,7 @@
 // one-pixel-wide polyline with the scalpel (the cut pixels are discarded, not kept).
 #include <iostream>
 
+#include "common/context.hpp"
 #include "common/report_args.hpp"
 #include "common/state_args.hpp"
 #include "common/tool.hpp"
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
           tool, ibr::outside_view_error("--scalpel", cam.width, cam.height, (*v)->name));
     }
     ibr::add_polyline(sel, line);
-    auto hits = ibr::classify_view(scenes, state, **v, sel, tolerance);
+    ibr::RenderContext ctx(ibr::tool::context_options());
+    auto hits = ibr::classify_view(ctx, scenes, state, **v, sel, tolerance);
     if (!hits) return ibr::tool::report(tool, hits.error());
     ibr::CutOptions o;
     o.discard = true;

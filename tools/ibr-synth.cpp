@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
     if (!(in >> w >> x >> h) || x != 'x' || !in.eof() || w < 8 || h < 8 || w > 8192 || h > 8192) {
       return ibr::tool::usage_error(tool, "--size expects WxH within 8x8 .. 8192x8192");
     }
-    auto r = ibr::synth::write_scene(name, output, views, w, h, *lay);
+    auto r = ibr::synth::write_scene(name, output, views, w, h, *lay,
+                                     ibr::tool::process_flags().backend);
     if (!r) return ibr::tool::report(tool, r.error());
     report.stage("write");
     report.info("wrote " + output + "/scene.json (" + std::to_string(r->views) + " views of " +
@@ -86,6 +87,7 @@ int main(int argc, char** argv) {
   }
   ibr::synth::GroundTruthOptions o;
   o.without = without;
+  o.backend = ibr::tool::process_flags().backend;
   std::istringstream aovs(aov_list);
   for (std::string a; std::getline(aovs, a, ',');) {
     if (a == "Z")

@@ -3,6 +3,7 @@
 // The operations are edit/view_ops.hpp's; this main parses and validates the command line.
 #include <iostream>
 
+#include "common/context.hpp"
 #include "common/path_commands.hpp"
 #include "common/report_args.hpp"
 #include "common/state_args.hpp"
@@ -104,7 +105,8 @@ static int check_usage(const std::string& tool, Options& o, ibr::ViewMove& move,
 
 // The edit of add, remove, activate or a move (`moving`) to `state`.
 static ibr::Status edit(const Options& o, const ibr::ViewMove& move, const CLI::App* moving,
-                        std::span<const ibr::Scene> scenes, ibr::State& state) {
+                        ibr::RenderContext& ctx, std::span<const ibr::Scene> scenes,
+                        ibr::State& state) {
   if (o.add->parsed()) {
     ibr::Camera cam;
     if (!o.camera_path.empty()) {
@@ -120,7 +122,7 @@ static ibr::Status edit(const Options& o, const ibr::ViewMove& move, const CLI::
   }
   if (o.remove->parsed()) return ibr::remove_view(state, o.name);
   if (o.activate->parsed()) return ibr::activate_view(state, o.name);
-  if (moving) return ibr::move_view(scenes, state, o.view, move);
+  if (moving) return ibr::move_view(ctx, scenes, state, o.view, move);
   return {};
 }
 
@@ -136,9 +138,11 @@ static int run(const std::string& tool, const Options& o, const ibr::ViewMove& m
   if (!loaded) return fail(loaded.error());
   auto& [scenes, state] = *loaded;
   report.stage("load");
+  ibr::RenderContext ctx(ibr::tool::context_options());
 
   if (o.path.parsed()) {
-    if (auto w = o.path.write(scenes, state, o.view, o.output, report); !w) return fail(w.error());
+    if (auto w = o.path.write(ctx, scenes, state, o.view, o.output, report); !w)
+      return fail(w.error());
     report.print_stats();
     return ibr::tool::kOk;
   }
@@ -156,7 +160,8 @@ static int run(const std::string& tool, const Options& o, const ibr::ViewMove& m
     std::cout << (o.as_json ? ibr::views_json(state).dump() + "\n" : ibr::views_text(state));
     return ibr::tool::kOk;
   }
-  if (ibr::Status done = edit(o, move, moving, scenes, state); !done) return fail(done.error());
+  if (ibr::Status done = edit(o, move, moving, ctx, scenes, state); !done)
+    return fail(done.error());
   report.stage("edit");
   if (auto w = ibr::write_state(o.output, state); !w) return fail(w.error());
   report.stage("write");

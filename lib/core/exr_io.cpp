@@ -12,8 +12,6 @@
 // state but OpenEXR's global thread pool (set once; results do not depend on it).
 #include "core/exr_io.hpp"
 
-#include "core/exr_memory.hpp"
-
 #include <OpenEXR/IexBaseExc.h>
 #include <OpenEXR/ImfBoxAttribute.h>
 #include <OpenEXR/ImfChannelList.h>
@@ -32,6 +30,7 @@
 #include <OpenEXR/ImfVersion.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -40,8 +39,9 @@
 #include <mutex>
 #include <set>
 
+#include "core/exr_memory.hpp"
 #include "core/image_detail.hpp"
-#include "core/parallel.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ibr::detail {
 namespace {
@@ -239,15 +239,14 @@ bool is_exr_magic(const unsigned char* bytes, std::size_t n) {
   return n >= 4 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 && bytes[3] == 0x01;
 }
 
+std::atomic<int> g_exr_threads{-1};  // set_exr_threads()'s (core/image.hpp); -1: not set
+
 int exr_threads() {
   static std::once_flag once;
   static int threads = 0;
   std::call_once(once, [] {
-    // The thread budget's count (core/parallel.hpp; a budget of one: no pool), unless
-    // IBR_EXR_THREADS says otherwise.
-    int n = hardware_threads();
-    if (n == 1) n = 0;
-    if (const char* env = std::getenv("IBR_EXR_THREADS")) n = std::atoi(env);
+    int n = g_exr_threads.load();
+    if (n < 0) n = hardware_threads() == 1 ? 0 : hardware_threads();
     threads = std::clamp(n, 0, 64);
     try {
       Imf::setGlobalThreadCount(threads);
@@ -394,3 +393,11 @@ Result<std::string> encode_exr(const Image& image, const std::vector<std::string
 }
 
 }  // namespace ibr::detail
+
+namespace ibr {
+
+void set_exr_threads(int n) {
+  detail::g_exr_threads = std::max(n, 0);
+}
+
+}  // namespace ibr

@@ -41,9 +41,8 @@ std::vector<std::string> exr_channel_order(const std::vector<std::string>& names
 Result<std::string> encode_exr(const Image& image, const std::vector<std::string>& names,
                                const std::map<std::string, std::vector<double>>& attributes);
 
-// Threads OpenEXR (de)compresses with: a process-wide pool, set once on first use to
-// hardware_threads() (core/parallel.hpp: the thread budget, else the hardware's count; a
-// budget of one makes no pool), $IBR_EXR_THREADS overriding (0 = on the calling thread only).
+// Threads OpenEXR (de)compresses with: a process-wide pool, made once on first use with
+// set_exr_threads()'s count (core/image.hpp).
 int exr_threads();
 
 }  // namespace ibr::detail

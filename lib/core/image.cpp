@@ -97,6 +97,11 @@ class QuietStderr {
 
 // ---- The OpenImageIO plugin -------------------------------------------------------------
 
+std::filesystem::path& plugin_path() {  // set_oiio_plugin_path()'s
+  static std::filesystem::path path;
+  return path;
+}
+
 struct Plugin {
   void* handle = nullptr;
   std::string path;
@@ -124,9 +129,8 @@ Result<const Plugin*> plugin() {
   }
   tried = true;
   std::vector<std::string> candidates;
-  const char* env = std::getenv("IBR_OIIO_PLUGIN");
-  if (env && *env) {
-    candidates.push_back(env);  // when set, the only place tried
+  if (const std::filesystem::path& only = plugin_path(); !only.empty()) {
+    candidates.push_back(only.string());  // when set, the only place tried
   } else {
     std::error_code ec;
     auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
@@ -490,6 +494,10 @@ Status check_render_targets(int width, int height, bool with_ids) {
                 " MB (raise it with --max-image-mb)");
   }
   return {};
+}
+
+void set_oiio_plugin_path(const std::filesystem::path& path) {
+  plugin_path() = path;
 }
 
 void set_max_image_mb(std::int64_t mb) {

@@ -57,6 +57,16 @@ constexpr std::int64_t kDefaultMaxImageMB = 4096;
 void set_max_image_mb(std::int64_t mb);
 std::int64_t max_image_mb();
 
+// Settings of the image libraries, which are process-wide by those libraries' design; a tool
+// sets them from its flags and environment before its first image is read (tools/common).
+// OpenEXR's (de)compression pool: n threads (0: on the calling thread only); by default the
+// hardware's count (one: no pool). Takes effect only before the first EXR is read or written.
+void set_exr_threads(int n);
+// The one file the OpenImageIO plugin is loaded from (core/image_plugin.hpp); empty, the
+// default: the installed place, then the build tree's. Before the first file of another
+// format than PNG and EXR is read.
+void set_oiio_plugin_path(const std::filesystem::path& path);
+
 // The one check of every render's targets, on the GPU (gl/framebuffer) or the CPU (point
 // mode), made before they are allocated: width x height pixels (supersampled) of RGBA32F
 // color and a 32-bit depth, plus 16 bytes of ids per pixel `with_ids`, within max_image_mb().

@@ -2,8 +2,9 @@
 // oiio_plugin_abi.h) whatever the file's format. image.cpp uses it for files that are neither
 // PNG nor EXR; tests use it to compare the direct PNG/EXR readers with OpenImageIO and to
 // write fixtures of other formats. The plugin is loaded on first use (dlopen) from, in order:
-//   $IBR_OIIO_PLUGIN (a file path), <dir of /proc/self/exe>/../lib/ibr/ibr_oiio.so (an
-//   installed layout), the build tree's ibr_oiio.so (compiled in by CMake).
+//   set_oiio_plugin_path()'s file only, when set (core/image.hpp; tools: $IBR_OIIO_PLUGIN),
+//   else <dir of /proc/self/exe>/../lib/ibr/ibr_oiio.so (an installed layout), then the
+//   build tree's ibr_oiio.so (compiled in by CMake).
 // Once loading failed it is not retried; the error keeps dlerror's words.
 #pragma once
 

@@ -25,23 +25,18 @@ RenderSettings classify_settings(const State& state) {
   return rs;
 }
 
-Result<RenderResult> render_view(const State& state, const DrawList& list, const Camera& display) {
-  const RenderSettings rs = classify_settings(state);
-  std::unique_ptr<gl::Context> context;
-  if (rs.mode != RenderMode::kPoint) {
-    IBR_TRY(c, gl::create_context());
-    context = std::move(c);
-  }
-  return render(list.items, display, rs, context.get());
+Result<RenderResult> render_view(RenderContext& ctx, const State& state, const DrawList& list,
+                                 const Camera& display) {
+  return render(ctx, list.items, display, classify_settings(state));
 }
 
-Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
-                      const Selection& sel, double tolerance, gl::Context* context) {
+Result<Hits> classify(RenderContext& ctx, const State& state, const DrawList& list,
+                      const DisplayView& view, const Selection& sel, double tolerance) {
   if (sel.width != view.camera.width || sel.height != view.camera.height) {
     return fail("selection size differs from the display view");
   }
-  IBR_TRY(r, render(list.items, view.camera, classify_settings(state), context));
-  IBR_TRY(hits, classify_against(state, list, view, sel, tolerance, r.z, false));
+  IBR_TRY(r, render(ctx, list.items, view.camera, classify_settings(state)));
+  IBR_TRY(hits, classify_against(ctx.pool(), state, list, view, sel, tolerance, r.z, false));
   hits.render = r.stats;
   return hits;
 }
@@ -261,9 +256,9 @@ Result<Hits> merge_hits(const State& state, const Layer& layer,
 
 }  // namespace
 
-Result<Hits> classify_against(const State& state, const DrawList& list, const DisplayView& view,
-                              const Selection& sel, double tolerance, const Image& zb,
-                              bool landing) {
+Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawList& list,
+                              const DisplayView& view, const Selection& sel, double tolerance,
+                              const Image& zb, bool landing) {
   const Camera& display = view.camera;
   if (sel.width != display.width || sel.height != display.height) {
     return fail("selection size differs from the display view");
@@ -279,22 +274,17 @@ Result<Hits> classify_against(const State& state, const DrawList& list, const Di
   // sublayer's hits. Results are merged in component order: the same whatever the threads.
   const HitTest test{display, zb, allow, window, landing};
   std::vector<ComponentHits> outs(comps.size());
-  for_each_task(comps.size(), 0, [&](std::size_t k) {
+  for_each_task(pool, comps.size(), [&](std::size_t k) {
     outs[k].status = classify_component(state, list, test, comps[k], outs[k]);
   });
   return merge_hits(state, layer, comps, outs, landing);
 }
 
-Result<Hits> classify_view(std::span<const Scene> scenes, const State& state,
+Result<Hits> classify_view(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                            const DisplayView& view, const Selection& selection, double tolerance) {
-  std::unique_ptr<gl::Context> context;
-  if (state.render.mode != RenderMode::kPoint) {
-    IBR_TRY(c, gl::create_context());
-    context = std::move(c);
-  }
   const DrawSelection select{view.camera, {}};
-  IBR_TRY(list, load_draw_list(scenes, state, {}, &select));
-  return classify(state, list, view, selection, tolerance, context.get());
+  IBR_TRY(list, load_draw_list(ctx.pool(), scenes, state, {}, &select));
+  return classify(ctx, state, list, view, selection, tolerance);
 }
 
 }  // namespace ibr

@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "gl/context.hpp"
 #include "pipeline/scene_render.hpp"
 #include "raster/selection.hpp"
 #include "render/render.hpp"
@@ -44,32 +43,33 @@ struct Hits {
 // the list's reference selection left out (their depth is read here, when their frustum may
 // reach the selection: edit/reach.hpp), so an edit holds from every view. Components the state
 // does not draw (disabled) are not hit.
-Result<Hits> classify(const State& state, const DrawList& list, const DisplayView& view,
-                      const Selection& selection, double tolerance, gl::Context* context);
+Result<Hits> classify(RenderContext& ctx, const State& state, const DrawList& list,
+                      const DisplayView& view, const Selection& selection, double tolerance);
 
 // The render classify makes for its z-buffer: the state's mode (line mode as triangles), its
 // skin threshold, the Z AOV. Its colors are the display the user sees (paint tools reuse it).
 RenderSettings classify_settings(const State& state);
 
-// That render of `display` (colors the user sees, and the z-buffer), with the GL context its
-// mode needs made and released here.
-Result<RenderResult> render_view(const State& state, const DrawList& list, const Camera& display);
+// That render of `display` in `ctx` (colors the user sees, and the z-buffer).
+Result<RenderResult> render_view(RenderContext& ctx, const State& state, const DrawList& list,
+                                 const Camera& display);
 
 // classify against a z-buffer already rendered with classify_settings (no render); with
-// `landing`, also where each hit landed. `render` stats are left empty.
-Result<Hits> classify_against(const State& state, const DrawList& list, const DisplayView& view,
-                              const Selection& selection, double tolerance, const Image& zbuffer,
-                              bool landing);
+// `landing`, also where each hit landed; the components are classified in parallel on the
+// pool. `render` stats are left empty.
+Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawList& list,
+                              const DisplayView& view, const Selection& selection, double tolerance,
+                              const Image& zbuffer, bool landing);
 
 // The same for a tool: loads the state's draw list with the references --references auto
 // chooses for the view (the display every edit classifies against, whatever a tool shows:
-// docs/design.md §7.2) and makes the GL context the state's mode needs (none for point mode).
-// `scenes` as for load_draw_list.
-Result<Hits> classify_view(std::span<const Scene> scenes, const State& state,
+// docs/design.md §7.2) and renders in `ctx`. `scenes` as for load_draw_list.
+Result<Hits> classify_view(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                            const DisplayView& view, const Selection& selection, double tolerance);
-inline Result<Hits> classify_view(const Scene& scene, const State& state, const DisplayView& view,
-                                  const Selection& selection, double tolerance) {
-  return classify_view(std::span<const Scene>(&scene, 1), state, view, selection, tolerance);
+inline Result<Hits> classify_view(RenderContext& ctx, const Scene& scene, const State& state,
+                                  const DisplayView& view, const Selection& selection,
+                                  double tolerance) {
+  return classify_view(ctx, std::span<const Scene>(&scene, 1), state, view, selection, tolerance);
 }
 
 }  // namespace ibr

@@ -18,8 +18,9 @@ namespace ibr {
 namespace fs = std::filesystem;
 using namespace export_detail;
 
-Result<ExportStats> export_nerfstudio(std::span<const Scene> scenes, const State& state,
-                                      const fs::path& out_dir, const NerfstudioOptions& options) {
+Result<ExportStats> export_nerfstudio(RenderContext& ctx, std::span<const Scene> scenes,
+                                      const State& state, const fs::path& out_dir,
+                                      const NerfstudioOptions& options) {
   ExportStats stats;
   IBR_TRY(setup, start_frame_export(scenes, state, out_dir, options, CameraAxes::kOpenGL,
                                     {"images", "depth", "masks"}));
@@ -83,14 +84,14 @@ Result<ExportStats> export_nerfstudio(std::span<const Scene> scenes, const State
   // The PLY from the references the frames were drawn with (loaded once for both).
   auto write_ply = [&](const DrawList& list) -> Status {
     const auto t0 = Clock::now();
-    auto ply = ply_bytes(list, options.ply_options);
+    auto ply = ply_bytes(ctx.pool(), list, options.ply_options);
     if (!ply) return fail_with("sparse_pc.ply", ply.error());
     stats.points = ply->points;
     IBR_CHECK(write_file_atomic(folder.temp / "sparse_pc.ply", ply->bytes));
     stats.ms_write += ms_since(t0);
     return {};
   };
-  IBR_CHECK(render_frames(scenes, state, frames, options, write_frame, stats,
+  IBR_CHECK(render_frames(ctx, scenes, state, frames, options, write_frame, stats,
                           options.ply ? std::function<Status(const DrawList&)>(write_ply)
                                       : std::function<Status(const DrawList&)>()));
   const auto t0 = Clock::now();

@@ -91,8 +91,8 @@ struct ExportStats {
 // holes. NAME is the component's or view's name where it is a plain file name, else
 // "frame<k>". Also refused: a 16-bit PNG depth out of 0.5 mm .. 65.535 m (naming the frame
 // and its depth range).
-Result<ExportStats> export_nerfstudio(std::span<const Scene> scenes, const State& state,
-                                      const std::filesystem::path& out_dir,
+Result<ExportStats> export_nerfstudio(RenderContext& ctx, std::span<const Scene> scenes,
+                                      const State& state, const std::filesystem::path& out_dir,
                                       const NerfstudioOptions& options);
 
 // Writes a COLMAP text model and dense depth maps, as COLMAP's own dense workspace lays them
@@ -114,8 +114,8 @@ constexpr int colmap_points_per_frame(std::size_t frames) {
   if (share < 64) return 64;
   return share > std::size_t(kColmapPointsPerFrameMax) ? kColmapPointsPerFrameMax : int(share);
 }
-Result<ExportStats> export_colmap(std::span<const Scene> scenes, const State& state,
-                                  const std::filesystem::path& out_dir,
+Result<ExportStats> export_colmap(RenderContext& ctx, std::span<const Scene> scenes,
+                                  const State& state, const std::filesystem::path& out_dir,
                                   const FrameOptions& options);
 
 // Writes `out_dir`/scene.json and one color EXR (float linear RGB) and one depth EXR (float
@@ -128,9 +128,9 @@ Result<ExportStats> export_colmap(std::span<const Scene> scenes, const State& st
 // depth/component<k>.exr. Written through a temporary folder
 // as the frame exports are; refused: an output folder that exists and is not empty (unless
 // force) or that holds an input (the scenes' files, `inputs`), a state that draws nothing.
-Result<ExportStats> export_scene(std::span<const Scene> scenes, const State& state,
-                                 const std::filesystem::path& out_dir, bool force,
-                                 std::span<const std::filesystem::path> inputs = {});
+Result<ExportStats> export_scene(RenderContext& ctx, std::span<const Scene> scenes,
+                                 const State& state, const std::filesystem::path& out_dir,
+                                 bool force, std::span<const std::filesystem::path> inputs = {});
 
 // Writes a binary little-endian PLY file (atomically): vertex x y z (float, world
 // coordinates: each sublayer's world_from_object applied), red green blue (uchar, sRGB of the
@@ -140,7 +140,8 @@ Result<ExportStats> export_scene(std::span<const Scene> scenes, const State& sta
 // ascending (x, y, z) voxel index order.
 // Inactive layers are never dimmed. Errors: an unknown layer ("no layer \"x\" (layers: ...)"),
 // no point to write, the file not writable.
-Result<ExportStats> export_ply(std::span<const Scene> scenes, const State& state,
-                               const std::filesystem::path& out, const PlyOptions& options);
+Result<ExportStats> export_ply(RenderContext& ctx, std::span<const Scene> scenes,
+                               const State& state, const std::filesystem::path& out,
+                               const PlyOptions& options);
 
 }  // namespace ibr

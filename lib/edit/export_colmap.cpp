@@ -140,8 +140,9 @@ std::string points3d_text(std::span<const Point3D> points, std::size_t observati
 
 }  // namespace
 
-Result<ExportStats> export_colmap(std::span<const Scene> scenes, const State& state,
-                                  const fs::path& out_dir, const FrameOptions& options) {
+Result<ExportStats> export_colmap(RenderContext& ctx, std::span<const Scene> scenes,
+                                  const State& state, const fs::path& out_dir,
+                                  const FrameOptions& options) {
   ExportStats stats;
   IBR_TRY(setup, start_frame_export(scenes, state, out_dir, options, CameraAxes::kOpenCV,
                                     {"images", "sparse/0", "stereo/depth_maps"}));
@@ -180,7 +181,7 @@ Result<ExportStats> export_colmap(std::span<const Scene> scenes, const State& st
     stats.ms_write += ms_since(t0);
     return {};
   };
-  IBR_CHECK(render_frames(scenes, state, frames, options, write_frame, stats));
+  IBR_CHECK(render_frames(ctx, scenes, state, frames, options, write_frame, stats));
   const auto t0 = Clock::now();
   // Tracks: every frame that sees each point, in frame order.
   std::vector<std::vector<Point2D>> points2d(frames.size());

@@ -78,7 +78,7 @@ struct FrameImages {
 // ones), pixels_warped and ms_load / ms_render to `stats` (the sink's time, which overlaps the
 // renders, is the caller's). `with_list`, when given, is called with the loaded references after
 // the last frame's sink.
-Status render_frames(std::span<const Scene> scenes, const State& state,
+Status render_frames(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                      std::span<const Frame> frames, const FrameOptions& options,
                      const std::function<Status(std::size_t, FrameImages&)>& sink,
                      ExportStats& stats,
@@ -90,7 +90,7 @@ struct PlyBytes {
   std::string bytes;
   std::uint64_t points = 0;
 };
-Result<PlyBytes> ply_bytes(const DrawList& list, const PlyOptions& options);
+Result<PlyBytes> ply_bytes(ThreadPool& pool, const DrawList& list, const PlyOptions& options);
 
 // A number for messages (6 significant digits), and the shortest text that reads back as the
 // same double (std::to_chars; for files).

@@ -235,11 +235,10 @@ Result<FrameExport> start_frame_export(std::span<const Scene> scenes, const Stat
   return FrameExport{std::move(frames), std::move(pinholes), std::move(folder)};
 }
 
-Status render_frames(std::span<const Scene> scenes, const State& state,
+Status render_frames(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                      std::span<const Frame> frames, const FrameOptions& options,
                      const std::function<Status(std::size_t, FrameImages&)>& sink,
-                     ExportStats& stats,
-                     const std::function<Status(const DrawList&)>& with_list) {
+                     ExportStats& stats, const std::function<Status(const DrawList&)>& with_list) {
   SequenceOptions seq;
   seq.settings.mode = state.render.mode;
   seq.settings.skin_threshold = state.render.skin_threshold;
@@ -280,7 +279,7 @@ Status render_frames(std::span<const Scene> scenes, const State& state,
     return {};
   };
   SequenceStats ss;
-  const Status done = render_sequence(scenes, state, cameras, seq, to_frame, ss, with_list);
+  const Status done = render_sequence(ctx, scenes, state, cameras, seq, to_frame, ss, with_list);
   stats.frames += ss.frames;
   stats.pixels_warped += ss.pixels_warped;
   stats.ms_load += ss.ms_load;

@@ -32,7 +32,7 @@ void put_float(std::string& out, float v) {
 
 namespace export_detail {
 
-Result<PlyBytes> ply_bytes(const DrawList& list, const PlyOptions& options) {
+Result<PlyBytes> ply_bytes(ThreadPool& pool, const DrawList& list, const PlyOptions& options) {
   struct Point {
     glm::dvec3 x;
     glm::vec3 color;  // linear
@@ -54,7 +54,7 @@ Result<PlyBytes> ply_bytes(const DrawList& list, const PlyOptions& options) {
         const float d = disp.pixels[p];
         z.pixels[p] = d > 0 ? 1.f / d : 0.f;
       }
-      normals = normals_from_z(z, cam);
+      normals = normals_from_z(z, cam, pool);
     }
     for (int j = 0; j < h; ++j) {
       for (int i = 0; i < w; ++i) {
@@ -119,8 +119,8 @@ Result<PlyBytes> ply_bytes(const DrawList& list, const PlyOptions& options) {
 
 }  // namespace export_detail
 
-Result<ExportStats> export_ply(std::span<const Scene> scenes, const State& state,
-                               const fs::path& out, const PlyOptions& options) {
+Result<ExportStats> export_ply(RenderContext& ctx, std::span<const Scene> scenes,
+                               const State& state, const fs::path& out, const PlyOptions& options) {
   static_assert(std::endian::native == std::endian::little, "PLY is written little-endian");
   ExportStats stats;
   IBR_CHECK(check_writable_target(out));
@@ -157,11 +157,11 @@ Result<ExportStats> export_ply(std::span<const Scene> scenes, const State& state
     drawn.render.show_only_active = false;
   }
   auto t0 = Clock::now();
-  IBR_TRY(list, load_draw_list(scenes, drawn));
+  IBR_TRY(list, load_draw_list(ctx.pool(), scenes, drawn));
   stats.ms_load = ms_since(t0);
   stats.pixels_warped = list.pixels_warped;
   t0 = Clock::now();
-  auto ply = export_detail::ply_bytes(list, options);
+  auto ply = export_detail::ply_bytes(ctx.pool(), list, options);
   if (!ply) return fail_with(out.string(), ply.error());
   stats.points = ply->points;
   IBR_CHECK(write_file_atomic(out, ply->bytes));

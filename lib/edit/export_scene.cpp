@@ -17,15 +17,15 @@ namespace ibr {
 namespace fs = std::filesystem;
 using namespace export_detail;
 
-Result<ExportStats> export_scene(std::span<const Scene> scenes, const State& state,
-                                 const fs::path& out_dir, bool force,
+Result<ExportStats> export_scene(RenderContext& ctx, std::span<const Scene> scenes,
+                                 const State& state, const fs::path& out_dir, bool force,
                                  std::span<const fs::path> inputs) {
   ExportStats stats;
   State drawn = state;
   drawn.render.dim_inactive = false;
   IBR_TRY(folder, start_folder(out_dir, force, {"images", "depth"}, input_files(scenes, inputs)));
   auto t0 = Clock::now();
-  IBR_TRY(list, load_draw_list(scenes, drawn));
+  IBR_TRY(list, load_draw_list(ctx.pool(), scenes, drawn));
   stats.ms_load = ms_since(t0);
   stats.pixels_warped = list.pixels_warped;
   if (list.items.empty()) return fail(out_dir.string() + ": the state draws nothing to export");

@@ -21,12 +21,13 @@ std::string xy_text(const glm::dvec2& p) {
 
 }  // namespace
 
-Result<RelightResult> relight_view(State& state, const DrawList& list, const DisplayView& view,
-                                   const RenderResult& shown, const RelightRequest& request) {
+Result<RelightResult> relight_view(ThreadPool& pool, State& state, const DrawList& list,
+                                   const DisplayView& view, const RenderResult& shown,
+                                   const RelightRequest& request) {
   const Camera& cam = view.camera;
   RelightResult out;
   auto t0 = Clock::now();
-  out.normals = normals_from_z(shown.z, cam, request.normal_threshold);
+  out.normals = normals_from_z(shown.z, cam, pool, request.normal_threshold);
   out.ms_normals = ms_since(t0);
   Light light = request.light;
   if (request.direction_from) {
@@ -55,7 +56,7 @@ Result<RelightResult> relight_view(State& state, const DrawList& list, const Dis
   }
   std::vector<Hits> hits;
   for (const Selection& r : regions) {
-    IBR_TRY(h, classify_against(state, list, view, r, request.tolerance, shown.z, true));
+    IBR_TRY(h, classify_against(pool, state, list, view, r, request.tolerance, shown.z, true));
     hits.push_back(std::move(h));
   }
   for (std::size_t k = 0; k < regions.size(); ++k) {

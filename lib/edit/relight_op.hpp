@@ -38,8 +38,9 @@ struct RelightResult {
 // Lights `state` (in place) as seen in `view`, whose render is `shown` (colors and z) and draw
 // list `list`. Errors, before anything changes: direction_from outside the view or on a hole,
 // a stroke check_stroke refuses or wholly outside the view.
-Result<RelightResult> relight_view(State& state, const DrawList& list, const DisplayView& view,
-                                   const RenderResult& shown, const RelightRequest& request);
+Result<RelightResult> relight_view(ThreadPool& pool, State& state, const DrawList& list,
+                                   const DisplayView& view, const RenderResult& shown,
+                                   const RelightRequest& request);
 
 // The normal map as a 3-channel image (x, y, z of each world unit normal; 0 where none).
 Image normals_image(const NormalMap& normals, int width, int height);

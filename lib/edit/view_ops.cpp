@@ -28,18 +28,19 @@ std::string known_views(const State& state) {
 }
 
 // The display z of a point-mode render of `cam` (0 in holes): what the view shows, cheaply.
-Result<Image> point_z(std::span<const Scene> scenes, const State& state, const Camera& cam) {
+Result<Image> point_z(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
+                      const Camera& cam) {
   RenderSettings s;
   s.mode = RenderMode::kPoint;
   s.aovs.z = true;
-  IBR_TRY(r, render_scene(scenes, state, cam, s, {}));
+  IBR_TRY(r, render_scene(ctx, scenes, state, cam, s, {}));
   return std::move(r.result.z);
 }
 
 // The scene point at the view's center (move_view's orbit pivot).
-Result<glm::dvec3> center_point(std::span<const Scene> scenes, const State& state,
-                                const Camera& cam) {
-  IBR_TRY(z, point_z(scenes, state, cam));
+Result<glm::dvec3> center_point(RenderContext& ctx, std::span<const Scene> scenes,
+                                const State& state, const Camera& cam) {
+  IBR_TRY(z, point_z(ctx, scenes, state, cam));
   double d = z.at(cam.width / 2, cam.height / 2);
   if (!(d > 0)) {
     std::vector<float> valid;
@@ -108,8 +109,8 @@ Status activate_view(State& state, const std::string& which) {
   return {};
 }
 
-Status move_view(std::span<const Scene> scenes, State& state, const std::string& which,
-                 const ViewMove& move) {
+Status move_view(RenderContext& ctx, std::span<const Scene> scenes, State& state,
+                 const std::string& which, const ViewMove& move) {
   IBR_TRY(k, find_view_index(state, which));
   const Camera c = state.views[k].camera;
   const std::vector<double>& n = move.numbers;
@@ -137,7 +138,7 @@ Status move_view(std::span<const Scene> scenes, State& state, const std::string&
       if (move.pivot) {
         p = *move.pivot;
       } else {
-        IBR_TRY(cp, center_point(scenes, state, c));
+        IBR_TRY(cp, center_point(ctx, scenes, state, c));
         p = cp;
       }
       out = orbited(c, n[0], n[1], p);
@@ -241,9 +242,9 @@ Result<CameraPath> path_of(std::span<const Camera> cameras, int width, int heigh
 }
 
 // The mean world point of what `cam` shows (a point-mode render's covered pixels).
-Result<glm::dvec3> view_centroid(std::span<const Scene> scenes, const State& state,
-                                 const Camera& cam) {
-  IBR_TRY(zs, point_z(scenes, state, cam));
+Result<glm::dvec3> view_centroid(RenderContext& ctx, std::span<const Scene> scenes,
+                                 const State& state, const Camera& cam) {
+  IBR_TRY(zs, point_z(ctx, scenes, state, cam));
   glm::dvec3 sum(0.0);
   std::size_t n = 0;
   for (int j = 0; j < cam.height; ++j) {
@@ -260,15 +261,16 @@ Result<glm::dvec3> view_centroid(std::span<const Scene> scenes, const State& sta
 
 }  // namespace
 
-Result<CameraPath> orbit_of_view(std::span<const Scene> scenes, const State& state,
-                                 const std::string& which, const OrbitSpec& spec) {
+Result<CameraPath> orbit_of_view(RenderContext& ctx, std::span<const Scene> scenes,
+                                 const State& state, const std::string& which,
+                                 const OrbitSpec& spec) {
   IBR_TRY(v, find_view_by(state, which));
   const Camera& cam = v->camera;
   glm::dvec3 pivot;
   if (spec.pivot) {
     pivot = *spec.pivot;
   } else {
-    IBR_TRY(c, view_centroid(scenes, state, cam));
+    IBR_TRY(c, view_centroid(ctx, scenes, state, cam));
     pivot = c;
   }
   glm::dvec3 up;

@@ -13,6 +13,7 @@
 #include "camera/camera_path.hpp"
 #include "core/json_io.hpp"
 #include "core/result.hpp"
+#include "render/render_context.hpp"
 #include "scene/scene.hpp"
 #include "state/state.hpp"
 
@@ -47,8 +48,8 @@ struct ViewMove {
 // at the view's center pixel, at the depth a point-mode render shows there (the median depth
 // of the view when the center is a hole); reset goes back to the first component's camera at
 // the view's size.
-Status move_view(std::span<const Scene> scenes, State& state, const std::string& which,
-                 const ViewMove& move);
+Status move_view(RenderContext& ctx, std::span<const Scene> scenes, State& state,
+                 const std::string& which, const ViewMove& move);
 
 // The views as JSON: [{"name", "index", "width", "height", "eye": [x,y,z], "active"}].
 Json views_json(const State& state);
@@ -82,8 +83,9 @@ struct OrbitSpec {
   double elevation = 0, fps = 24;
   std::optional<glm::dvec3> pivot, up;
 };
-Result<CameraPath> orbit_of_view(std::span<const Scene> scenes, const State& state,
-                                 const std::string& which, const OrbitSpec& spec);
+Result<CameraPath> orbit_of_view(RenderContext& ctx, std::span<const Scene> scenes,
+                                 const State& state, const std::string& which,
+                                 const OrbitSpec& spec);
 // The up orbit_of_view turns about without a given one (unit, world).
 Result<glm::dvec3> scene_up(std::span<const Scene> scenes, const State& state, const Camera& view);
 // `frames` frames through the display views `views` (names or indices, at least 2), at the

@@ -1,9 +1,7 @@
-// gl/context.hpp: the backend setting (set_backend, IBR_GL), the driver's threads, loading
-// the backend once per process, and the definitions of gl/gl.hpp's entry points, filled from
-// its get-proc-address.
+// gl/context.hpp: the driver's threads, loading the backend once per process, and the definitions
+// of gl/gl.hpp's entry points, filled from its get-proc-address.
 #include "gl/context.hpp"
 
-#include <atomic>
 #include <cstdlib>
 #include <mutex>
 #include <string>
@@ -18,7 +16,6 @@ IBR_GL_FUNCTIONS(IBR_GL_DEFINE)
 namespace ibr::gl {
 namespace {
 
-std::atomic<int> g_set{-1};  // set_backend()'s, -1: none
 std::mutex g_mutex;
 Backend g_loaded = Backend::kAuto;  // guarded by g_mutex; kAuto: none loaded yet
 
@@ -88,22 +85,9 @@ const char* backend_name(Backend b) {
   }
 }
 
-void set_backend(Backend b) {
-  g_set = int(b);
-}
-
 void set_driver_threads(int n) {
   if (n < 1) return;
   ::setenv("LP_NUM_THREADS", std::to_string(n == 1 ? 0 : n).c_str(), 0);
-}
-
-Result<Backend> requested_backend() {
-  if (const int s = g_set; s >= 0) return Backend(s);
-  const char* env = std::getenv("IBR_GL");
-  if (!env || !*env) return Backend::kAuto;
-  auto b = parse_backend(env);
-  if (!b) return fail_with("IBR_GL", b.error());
-  return b;
 }
 
 std::string Context::backend_name() const {
@@ -116,13 +100,12 @@ std::string Context::version() const {
   return gl_string(GL_VERSION);
 }
 
-Result<Backend> load_backend() {
-  IBR_TRY(want, requested_backend());
+Result<Backend> load_backend(Backend want) {
   return ensure_loaded(want);
 }
 
-Result<std::unique_ptr<Context>> create_context() {
-  IBR_TRY(b, load_backend());
+Result<std::unique_ptr<Context>> create_context(Backend want) {
+  IBR_TRY(b, load_backend(want));
   return b == Backend::kOsMesa ? detail::create_osmesa() : detail::create_egl();
 }
 

@@ -5,11 +5,10 @@
 //   osmesa  libOSMesa.so.8 (Mesa's llvmpipe), the reference (gone from Mesa 25.1)
 //   egl     libEGL.so.1: a GPU through EGL_EXT_platform_device when there is one, otherwise
 //           EGL_MESA_platform_surfaceless (llvmpipe), made current without a surface
-// The backend is a process-wide setting: set_backend() (a tool's --gl), else the environment
-// variable IBR_GL (auto|osmesa|egl), else auto, which prefers OSMesa and takes EGL where
-// OSMesa is missing or fails to load. The GL entry points (gl/gl.hpp) are process-wide, so
-// a process uses one backend: the first one loaded; asking for the other one afterwards is
-// an error.
+// The backend is asked for by whoever creates a context (a RenderContext's, from a tool's --gl
+// or IBR_GL: render/render_context.hpp); auto prefers OSMesa and takes EGL where OSMesa is
+// missing or fails to load. The GL entry points (gl/gl.hpp) are process-wide, so a process
+// uses one backend: the first one loaded; asking for the other one afterwards is an error.
 // A context is current on the thread that created it; contexts nest: when one is destroyed,
 // the context that was current on that thread before it was created is current again.
 #pragma once
@@ -28,34 +27,31 @@ enum class Backend { kAuto, kOsMesa, kEgl };
 Result<Backend> parse_backend(std::string_view name);
 const char* backend_name(Backend b);
 
-// Overrides IBR_GL for the rest of the process (a tool's --gl).
-void set_backend(Backend b);
-// The GL driver's own threads for a thread budget of n (core/parallel.hpp): llvmpipe's
+// The GL driver's own threads for a thread count of n (a tool's --threads): llvmpipe's
 // rasterizer threads (LP_NUM_THREADS, by default the hardware's count) become n for n > 1,
 // and none for n == 1 (it then rasterizes on the drawing thread). The count goes into the
 // environment, unless that already sets LP_NUM_THREADS, so call this before any thread
 // starts and before the first context (a tool's --threads, when parsing). A GPU driver
 // ignores it.
 void set_driver_threads(int n);
-// What create_context() will ask for: set_backend()'s, else IBR_GL's, else kAuto; an error
-// names IBR_GL when it holds something else.
-Result<Backend> requested_backend();
 
 class Context {
  public:
   virtual ~Context() = default;
   virtual Backend backend() const = 0;  // kOsMesa or kEgl
+  // Makes this context current on the calling thread again (after another one was made).
+  virtual Status make_current() = 0;
   std::string backend_name() const;     // "osmesa" or "egl"
   std::string renderer() const;         // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
   std::string version() const;          // e.g. "4.5 (Core Profile) Mesa 22.3.6"
 };
 
-// Loads the requested backend's library and GL entry points now, if not yet loaded (what the
-// first create_context() does otherwise); thread-safe, so a caller may overlap the load (tens
-// of ms: libOSMesa brings LLVM) with other work. Returns the backend loaded, or why none was.
-Result<Backend> load_backend();
+// Loads backend `want`'s library and GL entry points now, if not yet loaded (what the first
+// create_context() does otherwise); thread-safe, so a caller may overlap the load (tens of ms:
+// libOSMesa brings LLVM) with other work. Returns the backend loaded, or why none was.
+Result<Backend> load_backend(Backend want = Backend::kAuto);
 
-// Creates a context of the requested backend and makes it current on the calling thread.
-Result<std::unique_ptr<Context>> create_context();
+// Creates a context of backend `want` and makes it current on the calling thread.
+Result<std::unique_ptr<Context>> create_context(Backend want = Backend::kAuto);
 
 }  // namespace ibr::gl

@@ -117,6 +117,11 @@ class EglContext final : public Context {
     api.destroy_context(api.display, ctx_);
   }
   Backend backend() const override { return Backend::kEgl; }
+  Status make_current() override {
+    if (!api.make_current(api.display, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_))
+      return fail(egl_error("eglMakeCurrent"));
+    return {};
+  }
 
  private:
   EGLContext ctx_;

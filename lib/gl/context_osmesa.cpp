@@ -38,6 +38,11 @@ class OsMesaContext final : public Context {
       api.make_current(prev_, prev_buffer_, GL_UNSIGNED_BYTE, prev_w_, prev_h_);
   }
   Backend backend() const override { return Backend::kOsMesa; }
+  Status make_current() override {
+    if (!api.make_current(ctx_, pixel_, GL_UNSIGNED_BYTE, 1, 1))
+      return fail("osmesa: OSMesaMakeCurrent failed");
+    return {};
+  }
   unsigned char pixel_[4] = {0, 0, 0, 0};  // OSMesa needs a buffer; we draw into FBOs
 
  private:

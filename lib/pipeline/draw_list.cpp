@@ -8,6 +8,7 @@
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
 #include "pipeline/scene_render.hpp"
+#include "render/content_key.hpp"
 #include "scene/pack.hpp"
 #include "scene/proxy.hpp"
 #include "state/workspace.hpp"
@@ -40,7 +41,7 @@ Result<DepthProxy> proxy_of(const ComponentInfo& info, std::optional<ComponentDa
 // proxy_of): only its color is read. Without `keep_depth`, no ComponentData keeps its depth.
 std::vector<Result<ComponentData>> load_with(std::span<const ComponentInfo* const> infos,
                                              std::vector<std::optional<ComponentData>> fetched,
-                                             bool keep_depth) {
+                                             bool keep_depth, ThreadPool& pool) {
   std::vector<const ComponentInfo*> rest;
   std::vector<std::size_t> rest_at, color_at;
   for (std::size_t k = 0; k < infos.size(); ++k) {
@@ -48,9 +49,9 @@ std::vector<Result<ComponentData>> load_with(std::span<const ComponentInfo* cons
     if (!fetched[k]) rest.push_back(infos[k]);
   }
   std::vector<Result<ComponentData>> out(infos.size(), fail(""));
-  std::vector<Result<ComponentData>> loaded = load_components(rest, 0, keep_depth);
+  std::vector<Result<ComponentData>> loaded = load_components(rest, pool.size(), keep_depth);
   for (std::size_t r = 0; r < rest_at.size(); ++r) out[rest_at[r]] = std::move(loaded[r]);
-  for_each_task(color_at.size(), 0, [&](std::size_t t) {
+  for_each_task(pool, color_at.size(), [&](std::size_t t) {
     const std::size_t k = color_at[t];
     auto color = load_component_color(*infos[k]);
     ComponentData& d = *fetched[k];
@@ -81,7 +82,7 @@ void or_into(Mask& u, const Mask& m) {
 Result<std::vector<std::vector<std::uint8_t>>> choose_components(
     std::span<const Scene> scenes, const State& state, const std::vector<DrawGroup>& groups,
     const std::vector<std::uint8_t>& drawn, const DrawSelection& select, SelectStats& stats,
-    std::vector<std::optional<ComponentData>>& fetched) {
+    std::vector<std::optional<ComponentData>>& fetched, ThreadPool& pool) {
   using Kind = ReferenceChoice::Kind;
   const std::span<const Camera> displays =
       select.displays.empty() ? std::span<const Camera>(&select.display, 1) : select.displays;
@@ -150,7 +151,7 @@ Result<std::vector<std::vector<std::uint8_t>>> choose_components(
   };
   std::vector<std::vector<std::uint8_t>> out;
   for (const Camera& display : displays) {
-    IBR_TRY(chosen, select_references(display, sc, select.choice, fetch, &stats));
+    IBR_TRY(chosen, select_references(display, sc, select.choice, fetch, &stats, pool));
     std::fill(keep.begin(), keep.end(), std::uint8_t(0));
     for (std::size_t k : chosen) keep[cands[k]] = 1;
     out.push_back(keep);
@@ -192,7 +193,7 @@ Result<std::vector<int>> load_drawn(std::span<const Scene> scenes, const State& 
                                     const std::vector<DrawGroup>& groups,
                                     const std::vector<std::uint8_t>& drawn,
                                     std::vector<std::optional<ComponentData>>& fetched,
-                                    const DrawListNeeds& needs, DrawList& list) {
+                                    const DrawListNeeds& needs, ThreadPool& pool, DrawList& list) {
   std::vector<int> loaded(state.components.size(), -1);
   std::vector<const ComponentInfo*> to_load;
   std::vector<std::size_t> load_index;
@@ -205,7 +206,7 @@ Result<std::vector<int>> load_drawn(std::span<const Scene> scenes, const State& 
   std::vector<std::optional<ComponentData>> kept(to_load.size());
   for (std::size_t k = 0; k < kept.size(); ++k) kept[k] = std::move(fetched[load_index[k]]);
   fetched.clear();  // what the selection read and did not choose
-  std::vector<Result<ComponentData>> data = load_with(to_load, std::move(kept), needs.depth);
+  std::vector<Result<ComponentData>> data = load_with(to_load, std::move(kept), needs.depth, pool);
   list.data.reserve(data.size());  // items point into data, masks and colors: no reallocation
   for (std::size_t k = 0; k < data.size(); ++k) {
     if (!data[k]) return fail_with(state.components[load_index[k]].name, data[k].error());
@@ -356,6 +357,23 @@ void apply_paintings(DrawList& list, const std::vector<Painting>& paintings,
   }
 }
 
+// Keys every item (render/content_key.hpp) by its scene's fingerprint of its component (no
+// pixel read) and its mask; colors that paint changed, by their bytes.
+void key_items(std::span<const Scene> scenes, const State& state,
+               const std::vector<Painting>& paintings, DrawList& list) {
+  std::vector<std::uint8_t> painted(list.data.size(), 0);
+  for (const Painting& pt : paintings) painted[data_of(list, pt.item)] = 1;
+  for (std::size_t k = 0; k < list.items.size(); ++k) {
+    DrawItem& it = list.items[k];
+    const Scene& scene = scenes[state.components[it.component].scene];
+    const std::size_t index = std::size_t(it.info - scene.components.data());
+    const std::uint64_t component = index < scene.fingerprint.components.size()
+                                        ? component_key(scene.fingerprint, index)
+                                        : 0;  // a scene made in memory: keyed by its bytes
+    key_item(it, component, !painted[data_of(list, k)]);
+  }
+}
+
 }  // namespace
 
 Status check_component_names(const State& state, const std::vector<std::string>& names) {
@@ -370,7 +388,7 @@ Status check_component_names(const State& state, const std::vector<std::string>&
   return {};
 }
 
-Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
+Result<DrawList> load_draw_list(ThreadPool& pool, std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled,
                                 const DrawSelection* select, const DrawListNeeds& needs) {
   IBR_CHECK(check_component_names(state, disabled));
@@ -391,8 +409,8 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
   list.drawn = drawn;
   if (select) {
     auto t0 = Clock::now();
-    IBR_TRY(chosen,
-            choose_components(scenes, state, groups, drawn, *select, list.selection, fetched));
+    IBR_TRY(chosen, choose_components(scenes, state, groups, drawn, *select, list.selection,
+                                      fetched, pool));
     if (!select->load_all) {
       std::fill(drawn.begin(), drawn.end(), std::uint8_t(0));
       for (const std::vector<std::uint8_t>& keep : chosen) {
@@ -403,7 +421,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
     list.ms_select = ms_since(t0);
     if (select->choose_only) return list;
   }
-  IBR_TRY(loaded, load_drawn(scenes, state, groups, drawn, fetched, needs, list));
+  IBR_TRY(loaded, load_drawn(scenes, state, groups, drawn, fetched, needs, pool, list));
   IBR_TRY(group_of, make_items(scenes, state, groups, drawn, loaded, list));
   // Painted pixels draw with their paint color (thesis §6.2.3): each item's paints, in its
   // sublayers' order, over a copy of its component's color. In place, the component's own color
@@ -412,6 +430,7 @@ Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& stat
   IBR_TRY(paintings, item_paintings(list, group_of));
   const std::vector<std::uint8_t> in_place = paint_in_place(list, paintings, needs);
   apply_paintings(list, paintings, in_place);
+  key_items(scenes, state, paintings, list);
   return list;
 }
 

@@ -144,8 +144,9 @@ Result<FrameRange> choose_frames(std::size_t count,
   return r;
 }
 
-Result<PathRenderStats> render_path(std::span<const Scene> scenes, const State& state,
-                                    const CameraPath& path, const PathRenderOptions& options) {
+Result<PathRenderStats> render_path(RenderContext& ctx, std::span<const Scene> scenes,
+                                    const State& state, const CameraPath& path,
+                                    const PathRenderOptions& options) {
   PathRenderStats stats;
   const FrameRange& range = options.range;
   if (range.end - range.begin > 1 && !options.output.numbered)
@@ -184,7 +185,7 @@ Result<PathRenderStats> render_path(std::span<const Scene> scenes, const State& 
     if (options.written) options.written(todo[i], file, ms_since(started[i]));
     return {};
   };
-  IBR_CHECK(render_sequence(scenes, state, cameras, seq, write, stats.sequence));
+  IBR_CHECK(render_sequence(ctx, scenes, state, cameras, seq, write, stats.sequence));
   return stats;
 }
 

@@ -72,7 +72,8 @@ struct PathRenderStats {
 // Renders the chosen frames of `path` (their files written atomically, .png or .exr with the
 // settings' AOVs, as ibr-render writes one view). Errors: an output that is not numbered for
 // more than one frame, a camera that does not make (path_camera), a render, a write.
-Result<PathRenderStats> render_path(std::span<const Scene> scenes, const State& state,
-                                    const CameraPath& path, const PathRenderOptions& options);
+Result<PathRenderStats> render_path(RenderContext& ctx, std::span<const Scene> scenes,
+                                    const State& state, const CameraPath& path,
+                                    const PathRenderOptions& options);
 
 }  // namespace ibr

@@ -13,19 +13,20 @@
 
 namespace ibr {
 
-Result<SceneRender> render_scene(std::span<const Scene> scenes, const State& state,
-                                 const Camera& display, const RenderSettings& settings,
+Result<SceneRender> render_scene(RenderContext& ctx, std::span<const Scene> scenes,
+                                 const State& state, const Camera& display,
+                                 const RenderSettings& settings,
                                  const std::vector<std::string>& disabled,
                                  const ReferenceChoice& references) {
   SceneRender out;
   auto t0 = Clock::now();
   // Line and triangle modes: the GL library loads on a thread of its own while the images
-  // decode (its errors come again, with the same words, from create_context below).
+  // decode (its errors come again, with the same words, from the context's gl() below).
   std::thread gl_loader;
   if (settings.mode != RenderMode::kPoint)
-    gl_loader = std::thread([] { (void)gl::load_backend(); });
+    gl_loader = std::thread([b = ctx.gl_backend()] { (void)gl::load_backend(b); });
   const DrawSelection select{display, references};
-  auto listed = load_draw_list(scenes, state, disabled, &select, kDrawOnly);
+  auto listed = load_draw_list(ctx.pool(), scenes, state, disabled, &select, kDrawOnly);
   if (gl_loader.joinable()) gl_loader.join();
   IBR_TRY(list, std::move(listed));
   out.stats.pixels_warped = list.pixels_warped;
@@ -33,15 +34,12 @@ Result<SceneRender> render_scene(std::span<const Scene> scenes, const State& sta
   out.stats.selection = list.selection;
   out.stats.ms_select = list.ms_select;
   out.stats.ms_load = ms_since(t0) - list.ms_select;
-  const std::vector<DrawItem>& items = list.items;
-  std::unique_ptr<gl::Context> context;
   if (settings.mode != RenderMode::kPoint) {  // point mode needs no GL (render/points.hpp)
     t0 = Clock::now();
-    IBR_TRY(c, gl::create_context());
-    context = std::move(c);
+    IBR_CHECK(ctx.gl());
     out.stats.ms_context = ms_since(t0);
   }
-  IBR_TRY(r, render(items, display, settings, context.get()));
+  IBR_TRY(r, render(ctx, list.items, display, settings));
   out.result = std::move(r);
   out.stats.render = out.result.stats;
   return out;

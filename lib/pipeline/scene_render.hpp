@@ -11,6 +11,7 @@
 #include "core/json_io.hpp"
 #include "pipeline/select.hpp"
 #include "render/render.hpp"
+#include "render/render_context.hpp"
 #include "scene/scene.hpp"
 #include "state/state.hpp"
 
@@ -87,29 +88,30 @@ struct DrawListNeeds {
 };
 // What a render needs: the colors it draws and the disparity.
 inline constexpr DrawListNeeds kDrawOnly{false, false};
-Result<DrawList> load_draw_list(std::span<const Scene> scenes, const State& state,
+Result<DrawList> load_draw_list(ThreadPool& pool, std::span<const Scene> scenes, const State& state,
                                 const std::vector<std::string>& disabled = {},
                                 const DrawSelection* select = nullptr,
                                 const DrawListNeeds& needs = {});
-inline Result<DrawList> load_draw_list(const Scene& scene, const State& state,
+inline Result<DrawList> load_draw_list(ThreadPool& pool, const Scene& scene, const State& state,
                                        const std::vector<std::string>& disabled = {},
                                        const DrawSelection* select = nullptr,
                                        const DrawListNeeds& needs = {}) {
-  return load_draw_list(std::span<const Scene>(&scene, 1), state, disabled, select, needs);
+  return load_draw_list(pool, std::span<const Scene>(&scene, 1), state, disabled, select, needs);
 }
 
 // Renders the draw list of `state` (unknown names in `disabled` are an error) with the
-// references `references` chooses for `display`. Pass the disabled names to open_workspace
-// too, so their files are never opened.
-Result<SceneRender> render_scene(std::span<const Scene> scenes, const State& state,
-                                 const Camera& display, const RenderSettings& settings,
+// references `references` chooses for `display`, in `ctx`. Pass the disabled names to
+// open_workspace too, so their files are never opened.
+Result<SceneRender> render_scene(RenderContext& ctx, std::span<const Scene> scenes,
+                                 const State& state, const Camera& display,
+                                 const RenderSettings& settings,
                                  const std::vector<std::string>& disabled,
                                  const ReferenceChoice& references = {});
-inline Result<SceneRender> render_scene(const Scene& scene, const State& state,
+inline Result<SceneRender> render_scene(RenderContext& ctx, const Scene& scene, const State& state,
                                         const Camera& display, const RenderSettings& settings,
                                         const std::vector<std::string>& disabled,
                                         const ReferenceChoice& references = {}) {
-  return render_scene(std::span<const Scene>(&scene, 1), state, display, settings, disabled,
+  return render_scene(ctx, std::span<const Scene>(&scene, 1), state, display, settings, disabled,
                       references);
 }
 

@@ -274,7 +274,8 @@ struct Search {
   const Grid& g;
   const std::vector<SelectCandidate>& cands;
   const ProxyFetch& fetch;
-  int threads;            // for_each_task's, at least 1
+  ThreadPool& pool;
+  int threads;            // the pool's size: fetches at a time
   std::size_t tail;       // cells that count: fewer are noise
   std::size_t first = 0;  // the most display-like candidate
   // The first batch's proxies, fetched together, until they are warped.
@@ -304,7 +305,7 @@ Status fetch_first(Search& s) {
                    [&](std::size_t a, std::size_t b) { return like[a] < like[b]; });
   by_like.resize(std::min<std::size_t>(std::size_t(s.threads), s.cands.size()));
   s.early.resize(s.cands.size());
-  for_each_task(by_like.size(), s.threads,
+  for_each_task(s.pool, by_like.size(),
                 [&](std::size_t t) { s.early[by_like[t]] = s.fetch(by_like[t]); });
   IBR_TRY(first_proxy, std::move(*s.early[s.first]));
   s.order.push_back(s.first);
@@ -330,7 +331,7 @@ Status fetch_useful(Search& s, std::size_t want) {
   while (next < s.ranked.size() && (useless < kSelectPatience || s.feet.size() < want)) {
     const std::size_t batch = std::min<std::size_t>(std::size_t(s.threads), s.ranked.size() - next);
     std::vector<Result<DepthProxy>> got(batch, fail(""));
-    for_each_task(batch, s.threads,
+    for_each_task(s.pool, batch,
                   [&](std::size_t t) { got[t] = s.take(s.ranked[next + t].second); });
     for (std::size_t t = 0; t < batch; ++t) {
       if (useless >= kSelectPatience && s.feet.size() >= want) break;
@@ -487,7 +488,7 @@ Result<std::vector<std::size_t>> select_references(const Camera& display,
                                                    const std::vector<SelectCandidate>& cands,
                                                    const ReferenceChoice& choice,
                                                    const ProxyFetch& fetch, SelectStats* stats,
-                                                   int threads) {
+                                                   ThreadPool& pool) {
   SelectStats st;
   st.candidates = cands.size();
   const int cell = select_cell(display);
@@ -499,8 +500,7 @@ Result<std::vector<std::size_t>> select_references(const Camera& display,
   }
   const std::size_t tail = std::max<std::size_t>(2, g.cells() / 1000);
   const std::size_t want = choice.kind == ReferenceChoice::Kind::kCount ? choice.count : 1;
-  if (threads <= 0) threads = hardware_threads();
-  Search s{display, g, cands, fetch, threads, tail};
+  Search s{display, g, cands, fetch, pool, pool.size(), tail};
   // 1. The first fetch: the most display-like camera; its proxy gives the look depth.
   IBR_CHECK(fetch_first(s));
   // 2. Fetch in rank order while candidates are useful.

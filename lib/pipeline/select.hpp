@@ -40,6 +40,7 @@
 
 #include "camera/camera.hpp"
 #include "core/result.hpp"
+#include "core/thread_pool.hpp"
 #include "scene/proxy.hpp"
 
 namespace ibr {
@@ -94,11 +95,12 @@ using ProxyFetch = std::function<Result<DepthProxy>(std::size_t k)>;
 
 // The selection for `choice` kAuto or kCount (kAll and kNames need no proxies: the caller
 // takes them as they are). Returns the chosen candidate indices, ascending. A fetch error is
-// returned as it is. `threads` as for for_each_task (0: the hardware's; results identical).
+// returned as it is. Fetches run on the pool, `threads` = its size at a time (results
+// identical for every size).
 Result<std::vector<std::size_t>> select_references(const Camera& display,
                                                    const std::vector<SelectCandidate>& candidates,
                                                    const ReferenceChoice& choice,
                                                    const ProxyFetch& fetch, SelectStats* stats,
-                                                   int threads = 0);
+                                                   ThreadPool& pool);
 
 }  // namespace ibr

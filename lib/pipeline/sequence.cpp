@@ -6,7 +6,7 @@
 
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
-#include "render/render_cache.hpp"
+#include "render/render_context.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr {
@@ -51,7 +51,7 @@ std::vector<std::pair<std::size_t, std::size_t>> budget_blocks(
 
 }  // namespace
 
-Status render_sequence(std::span<const Scene> scenes, const State& state,
+Status render_sequence(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                        std::span<const Camera> displays, const SequenceOptions& options,
                        const std::function<Status(std::size_t, RenderResult&)>& sink,
                        SequenceStats& stats,
@@ -75,17 +75,13 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
   auto t0 = Clock::now();
   if (!with_list && !displays.empty() && all_bytes > options.budget_bytes) {
     selection.choose_only = true;
-    IBR_TRY(chosen, load_draw_list(scenes, state, options.disabled, &selection));
+    IBR_TRY(chosen, load_draw_list(ctx.pool(), scenes, state, options.disabled, &selection));
     plan = std::move(chosen.chosen);
     blocks = budget_blocks(scenes, state, plan, options.budget_bytes);
   }
   stats.ms_load += ms_since(t0);
   const RenderSettings& rs = options.settings;
-  std::unique_ptr<gl::Context> context;
-  if (rs.mode != RenderMode::kPoint && !displays.empty()) {
-    IBR_TRY(c, gl::create_context());
-    context = std::move(c);
-  }
+  if (rs.mode != RenderMode::kPoint && !displays.empty()) IBR_CHECK(ctx.gl());
   struct Writer {
     std::future<Status> pending;
     Status wait() {
@@ -107,7 +103,7 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
         if (any) names.choice.names.push_back(state.components[c].name);
       }
     }
-    IBR_TRY(list, load_draw_list(scenes, state, options.disabled,
+    IBR_TRY(list, load_draw_list(ctx.pool(), scenes, state, options.disabled,
                                  !plan.empty()      ? &names
                                  : displays.empty() ? nullptr
                                                     : &selection,
@@ -116,7 +112,6 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
     stats.pixels_warped += list.pixels_warped;
     stats.components_loaded += list.data.size();
     const std::vector<std::vector<std::uint8_t>>& chosen = plan.empty() ? list.chosen : plan;
-    RenderCache cache;  // the items' meshes and GL objects, made on first use, for the block
     for (std::size_t k = k0; k < k1; ++k) {
       if (options.before) options.before(k, displays.size());
       t0 = Clock::now();
@@ -124,23 +119,24 @@ Status render_sequence(std::span<const Scene> scenes, const State& state,
       for (const DrawItem& it : list.items) {
         if (chosen[k][it.component]) items.push_back(it);
       }
-      IBR_TRY(r, render(items, displays[k], rs, context.get(), &cache));
+      IBR_TRY(r, render(ctx, items, displays[k], rs));
       stats.ms_render += ms_since(t0);
       stats.cache_loads += r.stats.cache_loads;
       auto out = std::make_shared<RenderResult>(std::move(r));
       IBR_CHECK(writer.wait());
       if (k > 0) ++stats.frames;
       // The frame is written beside the next one's render; on this thread, when the
-      // process's thread budget is one (core/parallel.hpp).
-      const auto policy = hardware_threads() > 1 ? std::launch::async : std::launch::deferred;
-      // The frame's images go back to the cache's pool once written (render_cache.hpp).
-      writer.pending = std::async(policy, [&sink, k, out, images = cache.images] {
+      // context's pool has one thread.
+      const auto policy = ctx.pool().size() > 1 ? std::launch::async : std::launch::deferred;
+      // The frame's images go back to the context's pool once written.
+      writer.pending = std::async(policy, [&sink, k, out, images = ctx.images] {
         Status written = sink(k, *out);
         images->give(std::move(out->color));
         images->give(std::move(out->z));
         return written;
       });
     }
+    ctx.drop_unused_topologies();  // the block's references go
     if (with_list) {
       IBR_CHECK(writer.wait());
       if (!displays.empty()) ++stats.frames;

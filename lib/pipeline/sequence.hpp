@@ -2,7 +2,8 @@
 // display is drawn by the references `choice` picks for it (pipeline/select.hpp), as
 // render_scene draws that display alone; they are all chosen first, on the candidates'
 // proxies, and only the references some display picked are read, once (every drawn one when
-// with_list is given); one GL context serves every frame. Frame k's sink runs on a writer thread
+// with_list is given); the context's GL context and caches serve every frame (its topologies
+// not used by a block of frames are dropped after it). Frame k's sink runs on a writer thread
 // while frame k + 1 renders (one frame in flight; sinks one at a time, in order), so what it
 // writes never depends on how the displays were split between processes.
 #pragma once
@@ -42,7 +43,7 @@ struct SequenceOptions {
 // Renders displays[k] for every k in order, calling sink(k, result) for each (on the writer
 // thread; it must not touch GL), then with_list(list) with the loaded references, if given.
 // Stops at the first error of a render or a sink, after the sink in flight has finished.
-Status render_sequence(std::span<const Scene> scenes, const State& state,
+Status render_sequence(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                        std::span<const Camera> displays, const SequenceOptions& options,
                        const std::function<Status(std::size_t, RenderResult&)>& sink,
                        SequenceStats& stats,

@@ -27,11 +27,6 @@ constexpr std::uint32_t kVersion = 1;
 constexpr std::uint32_t kTopology = 1, kCover = 2;
 constexpr std::size_t kHeader = 8 + 4 + 4 + 8 + 8 + 8;
 
-std::filesystem::path& dir_slot() {
-  static std::filesystem::path dir;
-  return dir;
-}
-
 class Writer {
  public:
   template <class T>
@@ -74,25 +69,18 @@ class Reader {
   std::size_t at = 0;
 };
 
-void hash_camera(Xxh64& h, const Camera& c) {
-  const double v[12] = {c.eyep.x,  c.eyep.y,  c.eyep.z,  c.P[0][0], c.P[0][1], c.P[0][2],
-                        c.P[1][0], c.P[1][1], c.P[1][2], c.P[2][0], c.P[2][1], c.P[2][2]};
-  const std::int32_t size[2] = {c.width, c.height};
-  h.update(v, sizeof v);
-  h.update(size, sizeof size);
-}
-
-std::filesystem::path file_of(std::uint32_t kind, std::uint64_t key) {
+std::filesystem::path file_of(const std::filesystem::path& dir, std::uint32_t kind,
+                              std::uint64_t key) {
   char name[40];
   std::snprintf(name, sizeof name, "%s-%016llx.bin", kind == kTopology ? "topology" : "cover",
                 static_cast<unsigned long long>(key));
-  return dir_slot() / name;
+  return dir / name;
 }
 
 // The whole file, when its header checks against the key and its payload (from kHeader on).
-std::optional<std::string> load(std::uint32_t kind, std::uint64_t key) {
-  if (dir_slot().empty()) return std::nullopt;
-  auto bytes = read_text_file(file_of(kind, key), std::size_t(1) << 32);
+std::optional<std::string> load(const std::filesystem::path& dir, std::uint32_t kind,
+                                std::uint64_t key) {
+  auto bytes = read_text_file(file_of(dir, kind, key), std::size_t(1) << 32);
   if (!bytes || bytes->size() < kHeader) return std::nullopt;
   Reader r(std::string_view(*bytes).substr(8));
   std::uint32_t version = 0, k = 0;
@@ -111,8 +99,8 @@ std::string_view payload_of(const std::string& file) {
   return std::string_view(file).substr(kHeader);
 }
 
-void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
-  if (dir_slot().empty()) return;
+void store(const std::filesystem::path& dir, std::uint32_t kind, std::uint64_t key,
+           const std::string& payload) {
   Writer header;
   header.out.append(kMagic, 8);
   header.put(kVersion), header.put(kind), header.put(key);
@@ -122,8 +110,8 @@ void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
   // is a miss later too.
   static std::atomic<unsigned> serial{0};
   std::error_code ec;
-  std::filesystem::create_directories(dir_slot(), ec);  // made on first use
-  const std::filesystem::path path = file_of(kind, key);
+  std::filesystem::create_directories(dir, ec);  // made on first use
+  const std::filesystem::path path = file_of(dir, kind, key);
   std::filesystem::path temp = path;
   temp += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
   {
@@ -142,10 +130,11 @@ void store(std::uint32_t kind, std::uint64_t key, const std::string& payload) {
 
 // The lock file of a claim on (kind, key), opened (made when missing, with the folder), or
 // -1 where it cannot be.
-int open_lock(std::uint32_t kind, std::uint64_t key, std::filesystem::path& path) {
+int open_lock(const std::filesystem::path& dir, std::uint32_t kind, std::uint64_t key,
+              std::filesystem::path& path) {
   std::error_code ec;
-  std::filesystem::create_directories(dir_slot(), ec);
-  path = file_of(kind, key);
+  std::filesystem::create_directories(dir, ec);
+  path = file_of(dir, kind, key);
   path += ".lock";
   int fd = -1;
   do {
@@ -178,10 +167,10 @@ CacheClaim::~CacheClaim() {
   ::close(fd_);
 }
 
-std::optional<CacheClaim> CacheClaim::take(CacheKind kind, std::uint64_t key, bool wait) {
+std::optional<CacheClaim> CacheClaim::take(const std::filesystem::path& dir, CacheKind kind,
+                                           std::uint64_t key, bool wait) {
   CacheClaim c;
-  if (dir_slot().empty()) return c;
-  c.fd_ = open_lock(std::uint32_t(kind), key, c.path_);
+  c.fd_ = open_lock(dir, std::uint32_t(kind), key, c.path_);
   if (c.fd_ < 0) return c;  // no lock to be had: granted
   int r = 0;
   do {
@@ -195,56 +184,12 @@ std::optional<CacheClaim> CacheClaim::take(CacheKind kind, std::uint64_t key, bo
   return c;  // a file system without locks: granted, nothing to release
 }
 
-std::optional<CacheClaim> try_claim(CacheKind kind, std::uint64_t key) {
-  return CacheClaim::take(kind, key, false);
+std::optional<CacheClaim> CacheFolder::try_claim(CacheKind kind, std::uint64_t key) const {
+  return CacheClaim::take(dir_, kind, key, false);
 }
 
-CacheClaim claim(CacheKind kind, std::uint64_t key) {
-  return std::move(*CacheClaim::take(kind, key, true));
-}
-
-void set_render_cache_dir(const std::filesystem::path& dir) {
-  dir_slot() = dir;
-}
-const std::filesystem::path& render_cache_dir() {
-  return dir_slot();
-}
-
-std::string_view cache_code_version() {
-  return IBR_CACHE_CODE;
-}
-
-std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, int split,
-                           std::string_view code) {
-  Xxh64 h;
-  const char tag[] = "ibr topology 1";
-  h.update(tag, sizeof tag);
-  h.update(code.data(), code.size());
-  const Image& d = item.data->disparity;
-  const std::int32_t size[2] = {d.width, d.height};
-  h.update(size, sizeof size);
-  h.update(d.pixels.data(), d.pixels.size() * sizeof(float));
-  const std::uint8_t has_mask = item.mask ? 1 : 0;
-  h.update(&has_mask, 1);
-  if (item.mask) h.update(item.mask->data(), item.mask->size());
-  hash_camera(h, item.info->camera);
-  const std::int32_t args[2] = {merge ? 1 : 0, split};
-  h.update(&threshold, sizeof threshold);
-  h.update(args, sizeof args);
-  return h.digest();
-}
-
-std::uint64_t cover_key(std::uint64_t topology_a, const Camera& a, std::uint64_t topology_b,
-                        const Camera& b, std::string_view code) {
-  Xxh64 h;
-  const char tag[] = "ibr cover 1";
-  h.update(tag, sizeof tag);
-  h.update(code.data(), code.size());
-  h.update(&topology_a, sizeof topology_a);
-  hash_camera(h, a);
-  h.update(&topology_b, sizeof topology_b);
-  hash_camera(h, b);
-  return h.digest();
+CacheClaim CacheFolder::claim(CacheKind kind, std::uint64_t key) const {
+  return std::move(*CacheClaim::take(dir_, kind, key, true));
 }
 
 std::string encode_topology(const ItemTopology& t) {
@@ -314,26 +259,29 @@ std::optional<PairCover> decode_cover(std::string_view bytes) {
   return c;
 }
 
-std::optional<ItemTopology> load_topology(std::uint64_t key, int width, int height) {
-  auto file = load(kTopology, key);
+std::optional<ItemTopology> CacheFolder::load_topology(std::uint64_t key, int width,
+                                                       int height) const {
+  auto file = load(dir_, kTopology, key);
   if (!file) return std::nullopt;
   auto t = decode_topology(payload_of(*file), width, height);
   if (t) t->content_key = key;
   return t;
 }
 
-std::optional<PairCover> load_cover(std::uint64_t key) {
-  auto file = load(kCover, key);
+std::optional<PairCover> CacheFolder::load_cover(std::uint64_t key) const {
+  auto file = load(dir_, kCover, key);
   if (!file) return std::nullopt;
-  return decode_cover(payload_of(*file));
+  auto c = decode_cover(payload_of(*file));
+  if (c) c->key = key;
+  return c;
 }
 
-void store_topology(std::uint64_t key, const ItemTopology& t) {
-  if (!dir_slot().empty()) store(kTopology, key, encode_topology(t));
+void CacheFolder::store_topology(std::uint64_t key, const ItemTopology& t) const {
+  store(dir_, kTopology, key, encode_topology(t));
 }
 
-void store_cover(std::uint64_t key, const PairCover& c) {
-  if (!dir_slot().empty()) store(kCover, key, encode_cover(c));
+void CacheFolder::store_cover(std::uint64_t key, const PairCover& c) const {
+  store(dir_, kCover, key, encode_cover(c));
 }
 
 }  // namespace ibr

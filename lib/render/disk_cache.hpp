@@ -3,9 +3,8 @@
 // their pairs (render/prune.hpp). A camera path's shards are separate processes, often at
 // once on one machine, and each used to build every reference's topology and covers again
 // before its first frame (docs/design.md §6.1). A file is named by the 64-bit content key of
-// what it was made from (the reference's disparity bytes, its mask, its camera, the settings)
-// and of the code that made it (cache_code_version), so a changed state, scene or build makes
-// new keys, never a wrong answer; a file that is not
+// what it was made from and of the code that made it (render/content_key.hpp), so a changed
+// state, scene or build makes new keys, never a wrong answer; a file that is not
 // exactly what the key and the format say (short, corrupt, another version) is a miss, and
 // whatever cannot be written is left unwritten: the cache changes the time, never the bytes,
 // and never makes a render fail. Files are written atomically, so processes may share it.
@@ -16,42 +15,12 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "render/mesh.hpp"
 #include "render/prune.hpp"
 
 namespace ibr {
-
-// The folder for the rest of the process (empty, the default: none); a tool's --cache, set
-// while parsing, before any render. Made (with its parents) when first stored to.
-void set_render_cache_dir(const std::filesystem::path& dir);
-const std::filesystem::path& render_cache_dir();
-
-// The version of the code that makes the cached values: the library's version and a hash of
-// the sources of meshing, pruning, the warp and this cache (taken at configure time, see
-// lib/CMakeLists.txt), e.g. "0.9.0+3f2a...". Every key holds it, so a folder kept across an
-// upgrade, or any change of that code, misses instead of serving a stale value.
-std::string_view cache_code_version();
-// The content key of build_topology(item, threshold, merge, split): XXH64 of a format tag,
-// `code`, the item's disparity bytes, its mask (or none), its reference camera and the
-// arguments.
-std::uint64_t topology_key(const DrawItem& item, double threshold, bool merge, int split,
-                           std::string_view code = cache_code_version());
-// The content key of pair_cover(a, inner_quads(ta), b, tb): the two topologies' keys, `code`
-// and the two reference cameras (the cover is in the references' own pixels: transforms
-// cancel).
-std::uint64_t cover_key(std::uint64_t topology_a, const Camera& a, std::uint64_t topology_b,
-                        const Camera& b, std::string_view code = cache_code_version());
-
-// The stored value of a key in render_cache_dir(), or nothing (no folder, no file, or one
-// that fails its checks: a topology's sizes and indices must fit its reference's width x
-// height pixels). Thread-safe.
-std::optional<ItemTopology> load_topology(std::uint64_t key, int width, int height);
-std::optional<PairCover> load_cover(std::uint64_t key);
-// Stores a value under its key in render_cache_dir() (nothing without one; errors ignored).
-// Thread-safe.
-void store_topology(std::uint64_t key, const ItemTopology& t);
-void store_cover(std::uint64_t key, const PairCover& c);
 
 // Claims, so that processes sharing the folder make each value once (the shards of a path
 // that start together, on one machine or on a cluster's shared disk, used to each make every
@@ -59,10 +28,9 @@ void store_cover(std::uint64_t key, const PairCover& c);
 // lock (flock) on "<the value's file name>.lock" in the folder, which the kernel drops when
 // the process ends, however it ends. One that finds the key claimed does its other work
 // first, then waits for the claim and reads the value (or makes it, when the holder ended
-// without storing it). A claim is granted at once without a folder, or where the folder
-// cannot be locked (then each process makes what it needs, as without claims). Values do not
-// depend on who made them, so claims change the time, never the bytes. A process must not
-// wait for a claim while it holds one.
+// without storing it). A claim is granted at once where the folder cannot be locked (then each
+// process makes what it needs, as without claims). Values do not depend on who made them, so claims
+// change the time, never the bytes. A process must not wait for a claim while it holds one.
 enum class CacheKind { kTopology = 1, kCover = 2 };
 class CacheClaim {
  public:
@@ -75,16 +43,36 @@ class CacheClaim {
   ~CacheClaim();
 
  private:
-  friend std::optional<CacheClaim> try_claim(CacheKind, std::uint64_t);
-  friend CacheClaim claim(CacheKind, std::uint64_t);
-  static std::optional<CacheClaim> take(CacheKind kind, std::uint64_t key, bool wait);
+  friend class CacheFolder;
+  static std::optional<CacheClaim> take(const std::filesystem::path& dir, CacheKind kind,
+                                        std::uint64_t key, bool wait);
   int fd_ = -1;
   std::filesystem::path path_;
 };
-// The claim on making the value of `key`, or nothing while another process holds it.
-std::optional<CacheClaim> try_claim(CacheKind kind, std::uint64_t key);
-// The claim on making the value of `key`, once no other process holds it (blocks till then).
-CacheClaim claim(CacheKind kind, std::uint64_t key);
+
+// The folder (made, with its parents, when first stored to), its values and its claims. Every
+// member is thread-safe.
+class CacheFolder {
+ public:
+  explicit CacheFolder(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  const std::filesystem::path& dir() const { return dir_; }
+
+  // The stored value of a key, or nothing (no file, or one that fails its checks: a
+  // topology's sizes and indices must fit its reference's width x height pixels).
+  std::optional<ItemTopology> load_topology(std::uint64_t key, int width, int height) const;
+  std::optional<PairCover> load_cover(std::uint64_t key) const;
+  // Stores a value under its key (errors ignored: a miss later).
+  void store_topology(std::uint64_t key, const ItemTopology& t) const;
+  void store_cover(std::uint64_t key, const PairCover& c) const;
+
+  // The claim on making the value of `key`, or nothing while another process holds it.
+  std::optional<CacheClaim> try_claim(CacheKind kind, std::uint64_t key) const;
+  // The claim on making the value of `key`, once no other process holds it (blocks till then).
+  CacheClaim claim(CacheKind kind, std::uint64_t key) const;
+
+ private:
+  std::filesystem::path dir_;
+};
 
 // The payloads, exposed for tests: decode(encode(x)) == x; decoding refuses (nothing) bytes
 // whose sizes or indices do not fit (a topology: those of a width x height reference).

@@ -6,13 +6,9 @@
 #include <vector>
 
 #include "gl/context.hpp"
-#include "render/render_cache.hpp"
 #include "render/shaders.hpp"
 
 namespace ibr {
-
-RenderCache::RenderCache() = default;
-RenderCache::~RenderCache() = default;
 
 namespace gl_cache {
 namespace {
@@ -121,11 +117,12 @@ Result<gl::Framebuffer*> Lane::target(int slot, int width, int height, bool with
   return &*t;
 }
 
-PartBuffers& Lane::part(const ItemTopology::Part& part, const Image& colors,
-                        const Image& disparity) {
-  const int nth = asked_[{&part, &colors}]++;
-  Entry& e = parts_[{&part, &colors, nth}];
-  if (!e.buffers) e.buffers = std::make_unique<PartBuffers>(part, colors, disparity);
+PartBuffers& Lane::part(const ItemTopology& t, int p, const DrawItem& item) {
+  const PartKey key{t.content_key, p, item.color_key};
+  const int nth = asked_[key]++;
+  Entry& e = parts_[{key, nth}];
+  if (!e.buffers)
+    e.buffers = std::make_unique<PartBuffers>(t.parts[p], item.colors(), item.data->disparity);
   e.used = true;
   return *e.buffers;
 }
@@ -136,7 +133,7 @@ void Lane::drop_unused() {
   asked_.clear();
 }
 
-Worker::Worker() : thread_([this] { loop(); }) {}
+Worker::Worker(gl::Backend backend) : backend_(backend), thread_([this] { loop(); }) {}
 
 Worker::~Worker() {
   {
@@ -160,7 +157,7 @@ void Worker::wait() {
 }
 
 void Worker::loop() {
-  auto context = gl::create_context();
+  auto context = gl::create_context(backend_);
   auto lane = context ? std::make_unique<Lane>() : nullptr;
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {

@@ -1,4 +1,4 @@
-// The GL objects a RenderCache (render/render_cache.hpp) keeps across renders, per context
+// The GL objects a RenderContext (render/render_context.hpp) keeps across renders, per context
 // ("lane"): the programs, the render targets and each item part's storage; and the worker
 // thread that owns the second context of render()'s split. Internal to render.cpp.
 #pragma once
@@ -17,6 +17,7 @@
 
 #include "core/image.hpp"
 #include "core/result.hpp"
+#include "gl/context.hpp"
 #include "gl/framebuffer.hpp"
 #include "gl/gl.hpp"
 #include "gl/program.hpp"
@@ -57,10 +58,11 @@ class Lane {
   // Render target `slot` (0: the z-buffer pass, 1: the weighted blend's sums) of this size,
   // made again when the size or the ids attachment differ. The caller binds and clears it.
   Result<gl::Framebuffer*> target(int slot, int width, int height, bool with_ids);
-  // The storage of `part` drawn with `colors`, made on first use (keyed by their addresses
-  // and by how many times they were asked for since drop_unused(): two items of one render
-  // that share a topology and colors, at other transforms, get storage of their own).
-  PartBuffers& part(const ItemTopology::Part& part, const Image& colors, const Image& disparity);
+  // The storage of part p of `t` (item's topology) drawn with the item's colors, made on first
+  // use (keyed by the topology's content key, p, the item's color_key and how many times
+  // they were asked for since drop_unused(): two items of one render that share a topology
+  // and colors, at other transforms, get storage of their own).
+  PartBuffers& part(const ItemTopology& t, int p, const DrawItem& item);
   // Deletes the parts' storage that part() did not hand out since the last call; call it
   // after each render.
   void drop_unused();
@@ -72,18 +74,19 @@ class Lane {
   };
   std::map<std::string, gl::Program> programs_;
   std::array<std::optional<gl::Framebuffer>, 2> targets_;
-  std::map<std::tuple<const void*, const void*, int>, Entry> parts_;
-  std::map<std::pair<const void*, const void*>, int> asked_;  // since drop_unused()
+  using PartKey = std::tuple<std::uint64_t, int, std::uint64_t>;  // topology, part, colors
+  std::map<std::pair<PartKey, int>, Entry> parts_;                // and the n-th ask
+  std::map<PartKey, int> asked_;                                  // since drop_unused()
 };
 
-// A thread with its own GL context and Lane, running one job at a time. The context is made
-// on the thread when it starts; a job gets the lane, or null and the reason the context
-// could not be made. Destroying the worker deletes the lane's objects and the context on the
-// thread, then joins it.
+// A thread with its own GL context (of `backend`) and Lane, running one job at a time. The
+// context is made on the thread when it starts; a job gets the lane, or null and the reason the
+// context could not be made. Destroying the worker deletes the lane's objects and the context on
+// the thread, then joins it.
 class Worker {
  public:
   using Job = std::function<void(Lane*, const Error*)>;
-  Worker();
+  explicit Worker(gl::Backend backend);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
@@ -96,10 +99,13 @@ class Worker {
   std::condition_variable cv_;
   Job job_;
   bool busy_ = false, stop_ = false;
+  gl::Backend backend_;
   std::thread thread_;  // last: started once the members above exist
 };
 
 struct Lanes {
+  explicit Lanes(gl::Backend b) : backend(b) {}
+  gl::Backend backend;             // the second context's
   Lane first;                      // the context of render()'s caller
   std::unique_ptr<Worker> second;  // made by the first split render
 };

@@ -11,6 +11,7 @@
 
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
+#include "render/content_key.hpp"
 #include "render/disk_cache.hpp"
 
 namespace ibr {
@@ -175,17 +176,17 @@ __attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads(
 
 // Phase 1, bands of quad rows: kept[j * w + i] for the quad of pixels (i..i+1, j..j+1): its four
 // pixels on and valid, and not a skin.
-BigVector<std::uint8_t> kept_quads(const DrawItem& item, double threshold, std::uint64_t& built_out,
-                                   std::uint64_t& skins_out) {
+BigVector<std::uint8_t> kept_quads(const DrawItem& item, double threshold, ThreadPool& pool,
+                                   std::uint64_t& built_out, std::uint64_t& skins_out) {
   const Image& disp = item.data->disparity;
   const Camera& cam = item.info->camera;
   const int w = disp.width, h = disp.height;
   const double t2 = threshold * threshold;
-  const int threads = hardware_threads();
+  const int threads = pool.size();
   BigVector<std::uint8_t> kept(std::size_t(w) * h, 0);
   std::vector<std::uint64_t> built(threads, 0), skins(threads, 0);
   const double p0[3] = {cam.P[0].x, cam.P[0].y, cam.P[0].z};
-  for_each_band(std::max(h - 1, 0), threads, [&](int t, int j0, int j1) {
+  for_each_band(pool, std::max(h - 1, 0), threads, [&](int t, int j0, int j1) {
     SkinRow r0(w), r1(w);
     auto row = [&](int j, SkinRow& r) {
       const glm::dvec3 b = cam.P[2] + cam.P[1] * pixel_center(j) + cam.P[0] * 0.5;
@@ -253,9 +254,10 @@ struct Blocker {
 
 // Phase 2: per row of kMaxBlock tiles (at least one row), its blocks in split order; the rows
 // are split in parallel.
-std::vector<std::vector<Block>> block_rows(const Blocker& blocker, int qw, int qh, int tile_rows) {
+std::vector<std::vector<Block>> block_rows(const Blocker& blocker, int qw, int qh, int tile_rows,
+                                           ThreadPool& pool) {
   std::vector<std::vector<Block>> band(std::max(tile_rows, 1));
-  for_each_task(std::size_t(tile_rows), 0, [&](std::size_t r) {
+  for_each_task(pool, std::size_t(tile_rows), [&](std::size_t r) {
     const int y = int(r) * kMaxBlock;
     for (int x = 0; x < qw; x += kMaxBlock) blocker.split(x, y, kMaxBlock, qh, band[r]);
   });
@@ -434,19 +436,20 @@ BigVector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int 
   return sat;
 }
 
-ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split) {
+ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split,
+                            ThreadPool& pool) {
   const Image& disp = item.data->disparity;
   const int w = disp.width, h = disp.height;
   ItemTopology topo;
   if (w < 1 || h < 1) return topo;
-  topo.kept = kept_quads(item, threshold, topo.triangles_built, topo.triangles_skin);
+  topo.kept = kept_quads(item, threshold, pool, topo.triangles_built, topo.triangles_skin);
   const BigVector<std::uint8_t>& kept = topo.kept;
   const int qw = std::max(w - 1, 0), qh = std::max(h - 1, 0);
   const BigVector<std::uint32_t> sat = summed_area(kept.data(), qw, qh, std::size_t(w));
   // Phase 2: blocks, tile rows in parallel, concatenated in order.
   const Blocker blocker{disp.pixels.data(), w, qw, sat.data(), merge};
   const int tile_rows = (qh + kMaxBlock - 1) / kMaxBlock;
-  const std::vector<std::vector<Block>> band = block_rows(blocker, qw, qh, tile_rows);
+  const std::vector<std::vector<Block>> band = block_rows(blocker, qw, qh, tile_rows, pool);
   // Phase 3: vertices, the corners of every block and the lone points (on pixels with fewer
   // than four kept quads around: a sample exactly on a bottom or right mesh edge belongs to no
   // triangle under GL's fill rule, so it is also drawn as a point, behind any triangle at the
@@ -477,49 +480,62 @@ ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, 
   return topo;
 }
 
-const ItemTopology& MeshCache::get(const DrawItem& item, double threshold, bool merge, int split) {
-  return *obtain(item, threshold, merge, split, true);
+const ItemTopology& MeshCache::get(const DrawItem& item, double threshold, bool merge, int split,
+                                   ThreadPool& pool, const CacheFolder* folder) {
+  return *obtain(item, threshold, merge, split, pool, folder, true);
 }
 
 const ItemTopology* MeshCache::try_get(const DrawItem& item, double threshold, bool merge,
-                                       int split) {
-  return obtain(item, threshold, merge, split, false);
+                                       int split, ThreadPool& pool, const CacheFolder* folder) {
+  return obtain(item, threshold, merge, split, pool, folder, false);
 }
 
 const ItemTopology* MeshCache::obtain(const DrawItem& item, double threshold, bool merge, int split,
-                                      bool wait) {
-  const Key key{item.data, item.mask, threshold, merge, split};
+                                      ThreadPool& pool, const CacheFolder* folder, bool wait) {
+  const std::uint64_t k = topology_key(item, threshold, merge, split);
+  const Key key{item.component, k};
   std::lock_guard<std::mutex> lock(mutex_);
-  if (auto it = topologies_.find(key); it != topologies_.end()) return &it->second;
+  if (auto it = topologies_.find(key); it != topologies_.end()) {
+    it->second.used = true;
+    return &it->second.topology;
+  }
   ItemTopology t;
-  if (!render_cache_dir().empty()) {
-    const std::uint64_t k = topology_key(item, threshold, merge, split);
+  if (folder) {
     const int w = item.data->disparity.width, h = item.data->disparity.height;
-    std::optional<ItemTopology> stored = load_topology(k, w, h);
+    std::optional<ItemTopology> stored = folder->load_topology(k, w, h);
     std::optional<CacheClaim> claimed;
     if (!stored) {
-      claimed =
-          wait ? std::optional(claim(CacheKind::kTopology, k)) : try_claim(CacheKind::kTopology, k);
+      claimed = wait ? std::optional(folder->claim(CacheKind::kTopology, k))
+                     : folder->try_claim(CacheKind::kTopology, k);
       if (!claimed) return nullptr;
-      stored = load_topology(k, w, h);  // stored by a process that held the claim before
+      stored = folder->load_topology(k, w, h);  // stored by a process that held the claim before
     }
     if (stored) {
       t = std::move(*stored);
       ++loads_;
     } else {
-      t = build_topology(item, threshold, merge, split);
+      t = build_topology(item, threshold, merge, split, pool);
       t.content_key = k;
-      store_topology(k, t);
+      folder->store_topology(k, t);
     }
   } else {
-    t = build_topology(item, threshold, merge, split);
+    t = build_topology(item, threshold, merge, split, pool);
   }
-  return &topologies_.emplace(key, std::move(t)).first->second;
+  t.content_key = k;
+  return &topologies_.emplace(key, Entry{std::move(t)}).first->second.topology;
+}
+
+void MeshCache::drop_unused() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::erase_if(topologies_, [](const auto& kv) { return !kv.second.used; });
+  for (auto& [key, e] : topologies_) e.used = false;
 }
 
 ItemMesh build_mesh(const DrawItem& item, double threshold, RenderStats& stats,
                     const ViewCull* cull) {
-  const ItemTopology topo = build_topology(item, threshold, false, item.data->disparity.height);
+  ThreadPool pool;
+  const ItemTopology topo =
+      build_topology(item, threshold, false, item.data->disparity.height, pool);
   ItemMesh mesh;
   for (const ItemTopology::Part& part : topo.parts) {
     for (std::size_t k = 0; k < part.triangles.size(); k += 3) {

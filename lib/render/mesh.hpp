@@ -9,6 +9,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/thread_pool.hpp"
 #include "render/render.hpp"
 
 namespace ibr {
@@ -56,8 +57,8 @@ struct ItemTopology {
   // Per pixel (j * width + i): nonzero where the quad with that top-left pixel is kept (on,
   // valid, past the skin test), merged or not (render/prune.hpp reads it).
   BigVector<std::uint8_t> kept;
-  // With a cache folder (render/disk_cache.hpp): its topology_key (the covers' keys use it);
-  // else 0.
+  // Its content key (render/content_key.hpp: topology_key; the covers' keys use it), set by
+  // MeshCache; 0 when built outside one.
   std::uint64_t content_key = 0;
 };
 
@@ -71,33 +72,45 @@ BigVector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int 
 // by the skin test (thesis §4.7), merged when `merge`, split in two parts at pixel row `split`
 // (>= the height: one part; inside the image: rounded down to a multiple of kMaxBlock; < 0:
 // the multiple of kMaxBlock that best balances the parts' triangles and points, for the two
-// contexts of render()). Any thread count gives the same result. Pixel coordinates must fit
-// 16 bits.
-ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split);
+// contexts of render()). Row bands on the pool; any thread count gives the same result.
+// Pixel coordinates must fit 16 bits.
+ItemTopology build_topology(const DrawItem& item, double threshold, bool merge, int split,
+                            ThreadPool& pool);
 
-// Topologies kept across renders of the same items (RenderCache::meshes: a camera path, an
-// export's frames; render/render_cache.hpp), keyed by the item's data and mask (their
-// addresses: they must live, and not change, while the cache is used), the skin threshold,
-// merging and the split row.
+class CacheFolder;  // render/disk_cache.hpp
+
+// Topologies kept across renders (RenderContext::meshes, render/render_context.hpp: a camera
+// path's frames, an export's), keyed by the item's component index and topology_key (its
+// geometry_key, which must be set, and the arguments: render/content_key.hpp).
 class MeshCache {
  public:
-  // The topology for these arguments, made on first use: read from the cache folder where
-  // it holds it (render/disk_cache.hpp), else built (and stored there), once another process
-  // that claimed it is done. Thread-safe.
-  const ItemTopology& get(const DrawItem& item, double threshold, bool merge, int split);
+  // The topology for these arguments, made on first use: read from `folder` where it holds
+  // it (null: none; render/disk_cache.hpp), else built (and stored there), once another
+  // process that claimed it is done. Thread-safe.
+  const ItemTopology& get(const DrawItem& item, double threshold, bool merge, int split,
+                          ThreadPool& pool, const CacheFolder* folder);
   // The same, or null while another process has it claimed (render/disk_cache.hpp: build what
   // no other process is building first, then get() the rest).
-  const ItemTopology* try_get(const DrawItem& item, double threshold, bool merge, int split);
-  // Topologies read from the cache folder so far.
+  const ItemTopology* try_get(const DrawItem& item, double threshold, bool merge, int split,
+                              ThreadPool& pool, const CacheFolder* folder);
+  // Topologies read from a cache folder so far.
   std::uint64_t loads() const { return loads_; }
+  // Deletes the topologies not asked for since the last call (render() calls it after each
+  // render: a long path keeps what its current frame draws, not every reference it ever
+  // drew).
+  void drop_unused();
 
  private:
   const ItemTopology* obtain(const DrawItem& item, double threshold, bool merge, int split,
-                             bool wait);
+                             ThreadPool& pool, const CacheFolder* folder, bool wait);
+  struct Entry {
+    ItemTopology topology;
+    bool used = true;
+  };
   std::uint64_t loads_ = 0;  // guarded by mutex_
-  using Key = std::tuple<const void*, const void*, double, bool, int>;
+  using Key = std::pair<std::uint32_t, std::uint64_t>;  // component, topology_key
   std::mutex mutex_;
-  std::map<Key, ItemTopology> topologies_;
+  std::map<Key, Entry> topologies_;
 };
 
 // Per-view culling: a triangle that contains no display pixel center (or lies off the

@@ -113,14 +113,15 @@ __attribute__((target_clones("avx2", "default"))) void normals_row(
 
 }  // namespace
 
-NormalMap normals_from_z(const Image& z, const Camera& display, double threshold, int threads) {
+NormalMap normals_from_z(const Image& z, const Camera& display, ThreadPool& pool, double threshold,
+                         int threads) {
   NormalMap out;
   out.width = z.width;
   out.height = z.height;
   const int w = z.width, h = z.height;
   if (w <= 0 || h <= 0 || z.channels <= 0) return out;
   out.n.resize(std::size_t(w) * h);  // every element is written below
-  threads = band_threads(threads, h);
+  threads = band_threads(pool, threads, h);
 
   // The z-buffer with a border of holes, holes and non-finite values as 0.
   const std::size_t pw = std::size_t(w) + 2;
@@ -134,7 +135,7 @@ NormalMap normals_from_z(const Image& z, const Camera& display, double threshold
   // |v| / z <= threshold, squared and in the scaled units; a negative (or NaN) threshold
   // accepts no edge.
   const float t2 = threshold >= 0 ? static_cast<float>(threshold * k * threshold * k) : -1.f;
-  run_threads(threads, [&](int t) {
+  run_threads(pool, threads, [&](int t) {
     for (int j = h * t / threads; j < h * (t + 1) / threads; ++j) {
       float* row = padded.data() + (j + 1) * pw + 1;
       const float* in = z.pixels.data() + z.index(0, j);
@@ -148,7 +149,7 @@ NormalMap normals_from_z(const Image& z, const Camera& display, double threshold
       }
     }
   });
-  run_threads(threads, [&](int t) {
+  run_threads(pool, threads, [&](int t) {
     for (int j = h * t / threads; j < h * (t + 1) / threads; ++j) {
       const glm::dvec3 r0 = vp + pixel_center(0) * du + pixel_center(j) * dv;
       const float base[3] = {float(r0.x), float(r0.y), float(r0.z)};

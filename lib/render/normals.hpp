@@ -10,6 +10,7 @@
 
 #include "camera/camera.hpp"
 #include "core/image.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ibr {
 
@@ -38,9 +39,8 @@ struct NormalMap {
 // pixels without a valid pair get (0, 0, 0).
 // The points are computed relative to the eye (never adding eyep), so the result does not
 // depend on where the camera is: a scene far from the origin gives the same normals.
-// Row bands on `threads` threads (0 = the hardware's count); the result does not depend on the
-// thread count.
-NormalMap normals_from_z(const Image& z, const Camera& display,
+// `threads` row bands on the pool (0: its size); the result does not depend on the count.
+NormalMap normals_from_z(const Image& z, const Camera& display, ThreadPool& pool,
                          double threshold = kDefaultNormalThreshold, int threads = 0);
 
 }  // namespace ibr

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "core/timer.hpp"
 #include "warp/warp.hpp"
@@ -49,10 +48,9 @@ double angle_weight(const glm::dvec3& p, const glm::dvec3& ref_eye) {
 
 namespace {
 
-// A w x h x c image of zeros, from `pool` where one is given.
-Image take_cleared(ImagePool* pool, int w, int h, int c) {
-  if (!pool) return Image(w, h, c);
-  Image img = pool->take(w, h, c);
+// A w x h x c image of zeros, from `images`.
+Image take_cleared(ImagePool& images, int w, int h, int c) {
+  Image img = images.take(w, h, c);
   std::fill(img.pixels.begin(), img.pixels.end(), 0.f);
   return img;
 }
@@ -61,13 +59,14 @@ Image take_cleared(ImagePool* pool, int w, int h, int c) {
 // (sums do not depend on the thread count): every sample within kBlendAgreement of the
 // z-buffer adds w * color; out.color's covered pixels become the weighted means.
 void blend_weighted(const std::vector<DrawItem>& items, const std::vector<SplatJob>& jobs,
-                    const Camera& display, const RenderSettings& s, RenderResult& out) {
+                    const Camera& display, const RenderSettings& s, ThreadPool& pool,
+                    RenderResult& out) {
   const std::size_t n = std::size_t(display.width) * display.height;
   std::vector<double> acc(4 * n, 0.0);
   const double half = 0.5 * s.point_size;
   BigVector<float> xyz;
   for (std::size_t k = 0; k < items.size(); ++k) {
-    warp_positions(jobs[k].A, *jobs[k].disparity, xyz);
+    warp_positions(jobs[k].A, *jobs[k].disparity, xyz, pool);
     const Image& color = items[k].colors();
     const glm::dvec3 ref_eye =
         glm::dvec3(items[k].world_from_object * glm::dvec4(items[k].info->camera.eyep, 1.0)) -
@@ -104,7 +103,7 @@ void blend_weighted(const std::vector<DrawItem>& items, const std::vector<SplatJ
 }  // namespace
 
 RenderResult render_points(const std::vector<DrawItem>& items, const Camera& display,
-                           const RenderSettings& s, ImagePool* pool) {
+                           const RenderSettings& s, ImagePool& images, ThreadPool& pool) {
   RenderResult out;
   RenderStats& stats = out.stats;
   auto t0 = Clock::now();
@@ -124,16 +123,16 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
     }
   }
   IdBuffer zb(display.width, display.height);
-  splat_ids(jobs, base, s.point_size, zb);
+  splat_ids(jobs, base, s.point_size, zb, pool);
   stats.ms_raster = ms_since(t0);
 
   t0 = Clock::now();
   const std::size_t n = zb.packed.size();
-  out.color = take_cleared(pool, display.width, display.height, 4);
+  out.color = take_cleared(images, display.width, display.height, 4);
   // z only where something reads it: the Z AOV, weighted blending, hole filling, supersampling.
   const bool need_z =
       s.aovs.z || s.blend == BlendMode::kWeighted || s.fill_holes || s.supersample > 1;
-  if (need_z) out.z = take_cleared(pool, display.width, display.height, 1);
+  if (need_z) out.z = take_cleared(images, display.width, display.height, 1);
   if (s.aovs.ids()) out.ids.assign(4 * n, ~0u);
   // Per item: its first id, colors, color factor and ids; ids of one item are contiguous.
   struct Source {
@@ -147,8 +146,8 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
     sources.push_back({base[k], items[k].colors().pixels.data(), items[k].dim, items[k].component,
                        items[k].layer});
   }
-  // Resolve ids to colors, rows in two bands (each pixel written once: any thread count
-  // gives the same bytes).
+  // Resolve ids to colors, pixels in two halves on the pool (each pixel written once: any
+  // thread count gives the same bytes).
   // (No pixel is filled when there is no item, so last_source is then never read.)
   auto resolve = [&, last_source = sources.empty() ? nullptr : &sources.back()](std::size_t p0,
                                                                                 std::size_t p1) {
@@ -187,10 +186,8 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
       if (ids) ids[4 * p] = src->component, ids[4 * p + 1] = pixel, ids[4 * p + 2] = src->layer;
     }
   };
-  std::thread second(resolve, n / 2, n);
-  resolve(0, n / 2);
-  second.join();
-  if (s.blend == BlendMode::kWeighted) blend_weighted(items, jobs, display, s, out);
+  pool.run(2, [&](std::size_t half) { resolve(half * (n / 2), half ? n : n / 2); });
+  if (s.blend == BlendMode::kWeighted) blend_weighted(items, jobs, display, s, pool, out);
   stats.ms_readback = ms_since(t0);
   return out;
 }

@@ -6,14 +6,15 @@
 #include <vector>
 
 #include "core/image_pool.hpp"
+#include "core/thread_pool.hpp"
 #include "render/render.hpp"
 
 namespace ibr {
 
-// `display` is the (possibly supersampled) camera; results are at its size. With `pool`, the
-// color and z images are taken from it (core/image_pool.hpp).
+// `display` is the (possibly supersampled) camera; results are at its size. The color and z
+// images are taken from `images` (core/image_pool.hpp); the warp runs on `pool`.
 RenderResult render_points(const std::vector<DrawItem>& items, const Camera& display,
-                           const RenderSettings& settings, ImagePool* pool = nullptr);
+                           const RenderSettings& settings, ImagePool& images, ThreadPool& pool);
 
 // The hue of component k for "shade components" (thesis §3.4), shared with the GL path.
 glm::vec3 component_hue(std::uint32_t k);

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <optional>
 
+#include "render/content_key.hpp"
 #include "render/disk_cache.hpp"
 #include "warp/warp.hpp"
 
@@ -119,7 +120,7 @@ PairCover pair_cover(const DrawItem& a, const InnerQuads& inner_a, const DrawIte
 }
 
 const InnerQuads& PruneCache::inner(const DrawItem& a, const ItemTopology& ta) {
-  const InnerKey key{a.data, a.mask, &ta};
+  const InnerKey key{a.component, ta.content_key};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (auto it = inner_.find(key); it != inner_.end()) {
@@ -136,21 +137,21 @@ const InnerQuads& PruneCache::inner(const DrawItem& a, const ItemTopology& ta) {
 }
 
 const PairCover* PruneCache::stored(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                                    const ItemTopology& tb) {
-  const Key key{a.data, a.mask, &ta, b.data, b.mask, &tb};
+                                    const ItemTopology& tb, const CacheFolder* folder) {
+  const std::uint64_t ck = cover_key(ta.content_key, tb.content_key);
+  const Key key{a.component, b.component, ck};
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (auto it = covers_.find(key); it != covers_.end()) {
       it->second.used = true;
       // a's inner quads stay while its pairs are in use, for the pairs to come.
-      if (auto in = inner_.find(InnerKey{a.data, a.mask, &ta}); in != inner_.end())
+      if (auto in = inner_.find(InnerKey{a.component, ta.content_key}); in != inner_.end())
         in->second.used = true;
       return &it->second.value;
     }
   }
-  if (render_cache_dir().empty() || !ta.content_key || !tb.content_key) return nullptr;
-  std::optional<PairCover> c =
-      load_cover(cover_key(ta.content_key, a.info->camera, tb.content_key, b.info->camera));
+  if (!folder) return nullptr;
+  std::optional<PairCover> c = folder->load_cover(ck);
   for (int p = 0; p < 2 && c; ++p) {
     if (c->triangles[p].size() != tb.parts[p].blocks.size()) c.reset();
   }
@@ -163,32 +164,32 @@ const PairCover* PruneCache::stored(const DrawItem& a, const ItemTopology& ta, c
 }
 
 const PairCover& PruneCache::get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                                 const ItemTopology& tb) {
-  return *obtain(a, ta, b, tb, true);
+                                 const ItemTopology& tb, const CacheFolder* folder) {
+  return *obtain(a, ta, b, tb, folder, true);
 }
 
 const PairCover* PruneCache::try_get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                                     const ItemTopology& tb) {
-  return obtain(a, ta, b, tb, false);
+                                     const ItemTopology& tb, const CacheFolder* folder) {
+  return obtain(a, ta, b, tb, folder, false);
 }
 
 const PairCover* PruneCache::obtain(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                                    const ItemTopology& tb, bool wait) {
-  if (const PairCover* c = stored(a, ta, b, tb)) return c;
+                                    const ItemTopology& tb, const CacheFolder* folder, bool wait) {
+  if (const PairCover* c = stored(a, ta, b, tb, folder)) return c;
+  const std::uint64_t ck = cover_key(ta.content_key, tb.content_key);
   std::optional<CacheClaim> claimed;
-  std::uint64_t ck = 0;
-  const bool folder = !render_cache_dir().empty() && ta.content_key && tb.content_key;
   if (folder) {
-    ck = cover_key(ta.content_key, a.info->camera, tb.content_key, b.info->camera);
-    claimed = wait ? std::optional(claim(CacheKind::kCover, ck)) : try_claim(CacheKind::kCover, ck);
+    claimed = wait ? std::optional(folder->claim(CacheKind::kCover, ck))
+                   : folder->try_claim(CacheKind::kCover, ck);
     if (!claimed) return nullptr;
     // Stored by a process that held the claim before.
-    if (const PairCover* c = stored(a, ta, b, tb)) return c;
+    if (const PairCover* c = stored(a, ta, b, tb, folder)) return c;
   }
   // Outside the lock: pairs build side by side.
   PairCover c = pair_cover(a, inner(a, ta), b, tb);
-  if (folder) store_cover(ck, c);
-  const Key key{a.data, a.mask, &ta, b.data, b.mask, &tb};
+  c.key = ck;
+  if (folder) folder->store_cover(ck, c);
+  const Key key{a.component, b.component, ck};
   std::lock_guard<std::mutex> lock(mutex_);
   auto& e = covers_.try_emplace(key, Entry<PairCover>{std::move(c)}).first->second;
   e.used = true;
@@ -197,7 +198,9 @@ const PairCover* PruneCache::obtain(const DrawItem& a, const ItemTopology& ta, c
 
 const std::vector<std::uint32_t>& PruneCache::survivors(
     const ItemTopology& t, int p, const std::vector<const PairCover*>& covers) {
-  SurvivorKey key{&t.parts[p], std::vector<const void*>(covers.begin(), covers.end())};
+  std::vector<std::uint64_t> keys;
+  for (const PairCover* c : covers) keys.push_back(c->key);
+  SurvivorKey key{t.content_key, p, std::move(keys)};
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = survivors_.find(key);
   if (it == survivors_.end()) {
@@ -217,17 +220,13 @@ const std::vector<std::uint32_t>& PruneCache::survivors(
 
 void PruneCache::drop_unused() {
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::size_t covers = covers_.size();
-  std::erase_if(covers_, [](const auto& kv) { return !kv.second.used; });
-  std::erase_if(inner_, [](const auto& kv) { return !kv.second.used; });
-  if (covers_.size() != covers) {
-    survivors_.clear();
-  } else {
-    std::erase_if(survivors_, [](const auto& kv) { return !kv.second.used; });
-  }
-  for (auto& [key, e] : covers_) e.used = false;
-  for (auto& [key, e] : inner_) e.used = false;
-  for (auto& [key, e] : survivors_) e.used = false;
+  auto drop = [](auto& map) {
+    std::erase_if(map, [](const auto& kv) { return !kv.second.used; });
+    for (auto& [key, e] : map) e.used = false;
+  };
+  drop(covers_);
+  drop(inner_);
+  drop(survivors_);
 }
 
 }  // namespace ibr

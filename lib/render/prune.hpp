@@ -42,6 +42,7 @@ constexpr double kPruneTolerance = 1e-4;
 // the part's order.
 struct PairCover {
   std::array<std::vector<std::uint8_t>, 2> triangles;
+  std::uint64_t key = 0;  // its content key (render/content_key.hpp: cover_key)
 };
 
 // The quads of a topology (its `kept`, width x height pixels) that a pixel of another
@@ -70,24 +71,27 @@ bool may_prune(const DrawItem& a, const DrawItem& b);
 // item's reference eye, then by index. An item is pruned only by items of lower rank.
 std::vector<int> prune_order(const std::vector<DrawItem>& items, const Camera& display);
 
-// Pair covers kept across renders (RenderCache), keyed by both items' data and masks (their
-// addresses: they must live, and not change, while the cache is used).
+class CacheFolder;  // render/disk_cache.hpp
+
+// Pair covers kept across renders (RenderContext::prunes, render/render_context.hpp), keyed by
+// both items' component indices and cover_key (of both topologies' content keys:
+// render/content_key.hpp).
 class PruneCache {
  public:
-  // The cover of b by a if it is made already: kept here, or in the cache folder
-  // (render/disk_cache.hpp; read and kept here then), else null. Thread-safe.
+  // The cover of b by a if it is made already: kept here, or in `folder` (null: none;
+  // render/disk_cache.hpp; read and kept here then), else null. Thread-safe.
   const PairCover* stored(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                          const ItemTopology& tb);
-  // The cover of b by a, computed on first use (and stored in the cache folder, if one is
-  // set) where stored() has none, once another process that claimed it is done
-  // (render/disk_cache.hpp). Thread-safe.
+                          const ItemTopology& tb, const CacheFolder* folder);
+  // The cover of b by a, computed on first use (and stored in `folder`, if any) where stored()
+  // has none, once another process that claimed it is done (render/disk_cache.hpp).
+  // Thread-safe.
   const PairCover& get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                       const ItemTopology& tb);
+                       const ItemTopology& tb, const CacheFolder* folder);
   // The same, or null while another process has it claimed (make what no other process is
   // making first, then get() the rest).
   const PairCover* try_get(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                           const ItemTopology& tb);
-  // Covers read from the cache folder so far.
+                           const ItemTopology& tb, const CacheFolder* folder);
+  // Covers read from a cache folder so far.
   std::uint64_t loads() const { return loads_; }
   // a's inner quads, computed on first use (get() asks for them). Thread-safe.
   const InnerQuads& inner(const DrawItem& a, const ItemTopology& ta);
@@ -96,28 +100,27 @@ class PruneCache {
   // item, before culling, while its ranking stays. Thread-safe.
   const std::vector<std::uint32_t>& survivors(const ItemTopology& t, int p,
                                               const std::vector<const PairCover*>& covers);
-  // Deletes the covers and inner quads not asked for since the last call (a render calls it
-  // once it holds its own), so a long path keeps about one frame's pairs, not every pair its
-  // frames ever ranked; and the survivors not asked for since, or all of them when a cover
-  // went (they are keyed by the covers' addresses). Not concurrently with the others.
+  // Deletes the covers, inner quads and survivors not asked for since the last call (a render
+  // calls it once it holds its own), so a long path keeps about one frame's pairs, not every
+  // pair its frames ever ranked. Not concurrently with the others.
   void drop_unused();
 
  private:
   const PairCover* obtain(const DrawItem& a, const ItemTopology& ta, const DrawItem& b,
-                          const ItemTopology& tb, bool wait);
+                          const ItemTopology& tb, const CacheFolder* folder, bool wait);
   template <class V>
   struct Entry {
     V value;
     bool used = true;
   };
-  using Key =
-      std::tuple<const void*, const void*, const void*, const void*, const void*, const void*>;
-  using InnerKey = std::tuple<const void*, const void*, const void*>;
+  using Key = std::tuple<std::uint32_t, std::uint32_t, std::uint64_t>;  // a, b, cover_key
+  using InnerKey = std::pair<std::uint32_t, std::uint64_t>;             // a, its topology's key
+  // The topology's key, the part, the covers' keys.
+  using SurvivorKey = std::tuple<std::uint64_t, int, std::vector<std::uint64_t>>;
   std::mutex mutex_;
   std::uint64_t loads_ = 0;  // guarded by mutex_
   std::map<Key, Entry<PairCover>> covers_;
   std::map<InnerKey, Entry<InnerQuads>> inner_;
-  using SurvivorKey = std::pair<const void*, std::vector<const void*>>;
   std::map<SurvivorKey, Entry<std::vector<std::uint32_t>>> survivors_;
 };
 

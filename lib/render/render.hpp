@@ -14,7 +14,6 @@
 #include "core/image.hpp"
 #include "core/render_mode.hpp"
 #include "core/result.hpp"
-#include "gl/context.hpp"
 #include "scene/scene.hpp"
 
 namespace ibr {
@@ -65,6 +64,10 @@ struct DrawItem {
   float dim = 1.f;                  // color factor (dimmed inactive layers: kDimFactor)
   const Image* color = nullptr;     // the colors to draw (paint applied); null: data->color
   const Image& colors() const { return color ? *color : data->color; }
+  // Content keys (render/content_key.hpp: key_item): of what its topology is made from (the
+  // reference's disparity and camera, the mask), and of the colors drawn. The caches key by
+  // them and the component index, never by address. 0: not keyed (render() keys it).
+  std::uint64_t geometry_key = 0, color_key = 0;
 };
 
 // One item's mesh for one view (render/mesh.hpp: build_mesh).
@@ -100,14 +103,14 @@ struct RenderResult {
   RenderStats stats;
 };
 
-class RenderCache;  // render/render_cache.hpp
+class RenderContext;  // render/render_context.hpp
 
-// Renders `items` seen by `display` (its width x height). Line and triangle modes need a
-// current GL context; point mode runs on the CPU and takes none (context may be null). With
-// `cache`, the items' display-independent meshes and GL objects are made once for all renders
-// that pass it (render/render_cache.hpp).
-Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& display,
-                            const RenderSettings& settings, gl::Context* context,
-                            RenderCache* cache = nullptr);
+// Renders `items` seen by `display` (its width x height) in `ctx`: its pool runs the CPU's
+// work, and what does not depend on the display (the items' topologies, pruning covers, GL
+// objects) is made once for all renders in it that draw the same items (by content). Line
+// and triangle modes draw on ctx's GL context (made on the first such render); point mode
+// runs on the CPU and makes none. Items not keyed yet (DrawItem::geometry_key) are keyed here.
+Result<RenderResult> render(RenderContext& ctx, const std::vector<DrawItem>& items,
+                            const Camera& display, const RenderSettings& settings);
 
 }  // namespace ibr

@@ -103,20 +103,20 @@ void seam_plane(const ItemTopology::Part& part, std::uint32_t q, const BigVector
 // cover one too, or with `cpu_points` into the returned PartDraw's points.
 PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
               const ItemTopology::Part& part, const std::vector<std::uint32_t>* survivors,
-              const glm::dmat4& A, const Camera& display, bool cull_empty, int threads,
-              bool cpu_points, RenderStats& stats, ItemMesh* keep) {
+              const glm::dmat4& A, const Camera& display, bool cull_empty, ThreadPool& pool,
+              int threads, bool cpu_points, RenderStats& stats, ItemMesh* keep) {
   const Image& disp = item.data->disparity;
   BigVector<float> xyz, clip;
-  warp_pixel_list(A, disp, part.vertices, xyz, &clip, threads);
+  warp_pixel_list(A, disp, part.vertices, xyz, pool, &clip, threads);
   // The triangles that may cover a display pixel center, in bands, in order.
   const ViewCull cull{xyz.data(), display.width, display.height};
   const int ntri = int(part.triangles.size() / 3);
   const int candidates = survivors ? int(survivors->size()) : ntri;
-  const int bands = band_threads(threads, candidates, 4096);
+  const int bands = band_threads(pool, threads, candidates, 4096);
   std::vector<std::vector<std::uint32_t>> kept(bands);
   std::vector<std::uint64_t> seams(bands, 0);
   const int first_seam = int(part.first_seam);
-  for_each_band(candidates, bands, [&](int t, int t0, int t1) {
+  for_each_band(pool, candidates, bands, [&](int t, int t0, int t1) {
     for (int n = t0; n < t1; ++n) {
       const int q = survivors ? int((*survivors)[std::size_t(n)]) : n;
       const std::uint32_t* v = &part.triangles[3 * std::size_t(q)];
@@ -140,7 +140,7 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
   // Vertices: x z, y z, z (the clip position; q, the rest, was written with the storage:
   // gl_cache.hpp), straight into the mapped buffer by every thread.
   const std::size_t n = part.vertices.size();
-  for_each_band(int(n), band_threads(threads, int(n), 4096), [&](int, int k0, int k1) {
+  for_each_band(pool, int(n), band_threads(pool, threads, int(n), 4096), [&](int, int k0, int k1) {
     for (int q = k0; q < k1; ++q)
       std::memcpy(b.vertices + gl_cache::PartBuffers::kFloats * std::size_t(q),
                   &clip[3 * std::size_t(q)], 12);
@@ -263,7 +263,7 @@ Draws prepare_draws(const std::vector<DrawItem>& items,
                     const std::vector<const ItemTopology*>& topologies, const Survivors& survivors,
                     std::initializer_list<int> parts, const Camera& display,
                     const RenderSettings& s, bool cull_empty, gl_cache::Lane& lane,
-                    RenderResult& out) {
+                    ThreadPool& pool, RenderResult& out) {
   const bool weighted = s.blend == BlendMode::kWeighted;
   // One part per context (render_gl's split): the other context's thread runs beside this
   // one, so this one warps and culls alone (more threads only contended for the cores).
@@ -278,9 +278,9 @@ Draws prepare_draws(const std::vector<DrawItem>& items,
     const DrawItem& item = items[k];
     const glm::dmat4 A = warp_matrix(item.info->camera, item.world_from_object, display);
     const ItemTopology::Part& part = topologies[k]->parts[p];
-    gl_cache::PartBuffers& b = lane.part(part, item.colors(), item.data->disparity);
+    gl_cache::PartBuffers& b = lane.part(*topologies[k], p, item);
     draws.parts.push_back(fill(b, item, k, part, survivors.empty() ? nullptr : survivors[k][p], A,
-                               display, cull_empty, threads, cpu_points, out.stats,
+                               display, cull_empty, pool, threads, cpu_points, out.stats,
                                s.keep_meshes ? &out.meshes[k] : nullptr));
     draws.parts.back().triangle_base = base[k];
     base[k] += draws.parts.back().triangle_indices / 3;
@@ -408,7 +408,7 @@ Result<RenderResult> render_on(const std::vector<DrawItem>& items,
                                const Survivors& survivors, std::initializer_list<int> parts,
                                const Camera& display, const RenderSettings& s, bool cull_empty,
                                std::vector<PartDraw>* merge_draws, gl_cache::Lane& lane,
-                               ImagePool& images) {
+                               ImagePool& images, ThreadPool& pool) {
   RenderResult out;
   RenderStats& stats = out.stats;
   const bool weighted = s.blend == BlendMode::kWeighted, cpu_points = !weighted;
@@ -420,7 +420,7 @@ Result<RenderResult> render_on(const std::vector<DrawItem>& items,
   IBR_CHECK(check_texture_size(items));
   auto t0 = Clock::now();
   Draws draws =
-      prepare_draws(items, topologies, survivors, parts, display, s, cull_empty, lane, out);
+      prepare_draws(items, topologies, survivors, parts, display, s, cull_empty, lane, pool, out);
   stats.ms_mesh = ms_since(t0);
 
   t0 = Clock::now();
@@ -474,21 +474,21 @@ Result<RenderResult> render_split(const std::vector<DrawItem>& items,
                                   const std::vector<const ItemTopology*>& topologies,
                                   const Survivors& survivors, const Camera& display,
                                   const RenderSettings& s, bool cull_empty, gl_cache::Lanes& lanes,
-                                  ImagePool& images) {
+                                  ImagePool& images, ThreadPool& pool) {
   Result<RenderResult> other = fail("second context did not run");
   std::vector<PartDraw> first_draws, second_draws;
-  if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>();
+  if (!lanes.second) lanes.second = std::make_unique<gl_cache::Worker>(lanes.backend);
   lanes.second->start([&](gl_cache::Lane* lane, const Error* e) {
     if (!lane) {
       other = std::unexpected(*e);
       return;
     }
     other = render_on(items, topologies, survivors, {1}, display, s, cull_empty, &second_draws,
-                      *lane, images);
+                      *lane, images, pool);
     lane->drop_unused();
   });
   Result<RenderResult> mine = render_on(items, topologies, survivors, {0}, display, s, cull_empty,
-                                        &first_draws, lanes.first, images);
+                                        &first_draws, lanes.first, images, pool);
   lanes.second->wait();
   if (!mine) return mine;
   if (!other) return other;
@@ -546,12 +546,12 @@ Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
                                const std::vector<const ItemTopology*>& topologies,
                                const Survivors& survivors, const Camera& display,
                                const RenderSettings& s, bool cull_empty, gl_cache::Lanes& lanes,
-                               ImagePool& images) {
-  const bool split = s.blend == BlendMode::kZBuffer && hardware_threads() > 1;
-  IBR_TRY(out,
-          split ? render_split(items, topologies, survivors, display, s, cull_empty, lanes, images)
-                : render_on(items, topologies, survivors, {0, 1}, display, s, cull_empty, nullptr,
-                            lanes.first, images));
+                               ImagePool& images, ThreadPool& pool) {
+  const bool split = s.blend == BlendMode::kZBuffer && pool.size() > 1;
+  IBR_TRY(out, split ? render_split(items, topologies, survivors, display, s, cull_empty, lanes,
+                                    images, pool)
+                     : render_on(items, topologies, survivors, {0, 1}, display, s, cull_empty,
+                                 nullptr, lanes.first, images, pool));
   lanes.first.drop_unused();
   return out;
 }

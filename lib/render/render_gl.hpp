@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/image_pool.hpp"
+#include "core/thread_pool.hpp"
 #include "render/gl_cache.hpp"
 #include "render/mesh.hpp"
 #include "render/render.hpp"
@@ -20,15 +22,15 @@ using Survivors = std::vector<std::array<const std::vector<std::uint32_t>*, 2>>;
 
 // Draws `items` (topologies[k] the topology of items[k]) seen by `display` on the current GL
 // context (culling with ViewCull unless !cull_empty: render_shortcuts.hpp) and, in the
-// z-buffer modes with a thread budget over one, a second one on its own
-// thread (lanes.second, made on first use). out.z holds display z where the render needs it
-// (the Z AOV, the lone points, fill and downsample), else nothing. Objects the render did
-// not use are dropped from the lanes after it. Read-back images come from `images`, and those
-// only the render used go back to it.
+// z-buffer modes with a pool of more than one thread, a second one on its own thread
+// (lanes.second, made on first use). The CPU's work runs on `pool`. out.z holds display z where the
+// render needs it (the Z AOV, the lone points, fill and downsample), else nothing. Objects the
+// render did not use are dropped from the lanes after it. Read-back images come from `images`, and
+// those only the render used go back to it.
 Result<RenderResult> render_gl(const std::vector<DrawItem>& items,
                                const std::vector<const ItemTopology*>& topologies,
                                const Survivors& survivors, const Camera& display,
                                const RenderSettings& s, bool cull_empty, gl_cache::Lanes& lanes,
-                               ImagePool& images);
+                               ImagePool& images, ThreadPool& pool);
 
 }  // namespace ibr

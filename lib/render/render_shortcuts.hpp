@@ -20,8 +20,8 @@ struct RenderShortcuts {
 };
 
 // render() with the shortcuts `x` allows.
-Result<RenderResult> render(const std::vector<DrawItem>& items, const Camera& display,
-                            const RenderSettings& settings, const RenderShortcuts& x,
-                            gl::Context* context, RenderCache* cache = nullptr);
+Result<RenderResult> render(RenderContext& ctx, const std::vector<DrawItem>& items,
+                            const Camera& display, const RenderSettings& settings,
+                            const RenderShortcuts& x);
 
 }  // namespace ibr

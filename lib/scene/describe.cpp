@@ -115,7 +115,8 @@ namespace {
 template <class Read>
 Status draw_cells(Image& sheet, int n, int cols, int thumb, Read read) {
   std::vector<std::optional<Error>> errors(static_cast<std::size_t>(n));
-  for_each_task(std::size_t(n), 0, [&](std::size_t k) {
+  ThreadPool pool;
+  for_each_task(pool, std::size_t(n), [&](std::size_t k) {
     auto img = read(k);
     if (!img) {
       errors[k] = img.error();

@@ -196,8 +196,9 @@ Result<SceneFingerprint> fingerprint_scene(const Json& manifest, std::string_vie
   }
   // Task 2k hashes component k's color file, 2k + 1 its depth file.
   const std::size_t n = scene.components.size();
+  ThreadPool pool(threads);
   std::vector<Result<std::string>> ids(2 * n, std::string());
-  for_each_task(2 * n, threads, [&](std::size_t t) {
+  for_each_task(pool, 2 * n, [&](std::size_t t) {
     const ComponentInfo& c = scene.components[t / 2];
     if (c.skipped) return;
     // A packed file's identity is the one --pack recorded (its size checked by load_scene).

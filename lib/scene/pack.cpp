@@ -470,6 +470,7 @@ Result<PackStats> pack_scene(const Scene& scene, const Json& manifest, const fs:
     std::uintmax_t bytes = 0;
   };
   const std::size_t n = scene.components.size();
+  ThreadPool pool(threads);
   std::vector<Result<Packed>> done(n, fail(""));
   // File names: the component's name where it is a plain file name, else its index.
   auto file_name = [&](std::size_t k) {
@@ -480,7 +481,7 @@ Result<PackStats> pack_scene(const Scene& scene, const Json& manifest, const fs:
               (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.');
     return (plain ? name : "component" + std::to_string(k)) + ".exr";
   };
-  for_each_task(n, threads, [&](std::size_t k) {
+  for_each_task(pool, n, [&](std::size_t k) {
     const ComponentInfo& info = scene.components[k];
     // The color and the raw stored depth (before depth_scale), exactly as a load reads them.
     Image color, raw;

@@ -351,8 +351,9 @@ std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo
   // Task 2k decodes component k's color, 2k + 1 its depth (a packed component: task 2k reads
   // both, its tiles in OpenEXR's pool); then each component is finished.
   const std::size_t n = infos.size();
+  ThreadPool pool(threads);
   std::vector<Result<Image>> files(2 * n, fail(""));
-  for_each_task(2 * n, threads, [&](std::size_t t) {
+  for_each_task(pool, 2 * n, [&](std::size_t t) {
     const ComponentInfo& info = *infos[t / 2];
     if (info.skipped) return;
     if (info.packed()) {
@@ -370,7 +371,7 @@ std::vector<Result<ComponentData>> load_components(std::span<const ComponentInfo
                           : read_depth_file(info.depth_path, info.depth_channel);
   });
   std::vector<Result<ComponentData>> out(n, fail(""));
-  for_each_task(n, threads, [&](std::size_t k) {
+  for_each_task(pool, n, [&](std::size_t k) {
     const ComponentInfo& info = *infos[k];
     if (info.skipped) {
       out[k] = fail(info.name + ": component was skipped when the scene was loaded");

@@ -12,7 +12,7 @@ namespace ibr::synth {
 namespace fs = std::filesystem;
 
 Result<WriteStats> write_scene(const std::string& name, const fs::path& dir, int views, int width,
-                               int height, Layout layout) {
+                               int height, Layout layout, gl::Backend backend) {
   if (views < 1 || views > 256)
     return fail("view count " + std::to_string(views) + " is outside 1..256");
   if (width < 8 || height < 8 || width > 8192 || height > 8192) {
@@ -24,7 +24,7 @@ Result<WriteStats> write_scene(const std::string& name, const fs::path& dir, int
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return fail(dir.string() + ": cannot create folder: " + ec.message());
-  IBR_TRY(context, gl::create_context());
+  IBR_TRY(context, gl::create_context(backend));
   Json comps = Json::array();
   for (const View& v : vs) {
     IBR_TRY(cam, camera_from_json(v.camera, width, height, v.name));
@@ -56,7 +56,7 @@ Status write_ground_truth(const std::string& name, const Camera& camera,
   IBR_CHECK(check_writable_target(out));
   IBR_TRY(scene, make_scene(name));
   for (const std::string& obj : o.without) IBR_CHECK(remove_object(scene, obj));
-  IBR_TRY(context, gl::create_context());
+  IBR_TRY(context, gl::create_context(o.backend));
   IBR_TRY(r, rasterize(scene, camera, *context));
   std::vector<std::string> names = {"R", "G", "B", "A"};
   if (o.z) names.push_back("Z");

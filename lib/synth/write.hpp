@@ -8,6 +8,7 @@
 
 #include "camera/camera.hpp"
 #include "core/result.hpp"
+#include "gl/context.hpp"
 #include "synth/synth.hpp"
 
 namespace ibr::synth {
@@ -20,13 +21,15 @@ struct WriteStats {
 // the view's depth kind, 0 = no data) and refK_object.exr (channel "object": object id, 0 =
 // background). Creates DIR if needed; every file is written atomically, each view's as soon
 // as it is rendered (peak memory is one view's images, whatever the view count). 1..256
-// views placed by `layout` (synth.hpp).
+// views placed by `layout` (synth.hpp), rasterized on a GL context of `backend`.
 Result<WriteStats> write_scene(const std::string& name, const std::filesystem::path& dir, int views,
-                               int width, int height, Layout layout = Layout::kFront);
+                               int width, int height, Layout layout = Layout::kFront,
+                               gl::Backend backend = gl::Backend::kAuto);
 
 struct GroundTruthOptions {
   std::vector<std::string> without;  // objects left out
   bool z = false, object = false;    // AOVs (EXR only)
+  gl::Backend backend = gl::Backend::kAuto;  // of the GL context it rasterizes on
 };
 
 // Renders the named scene from `camera` to `out`: .png (sRGB RGBA) or .exr (linear R, G, B, A

@@ -111,15 +111,15 @@ __attribute__((target_clones("avx2", "default"))) void warp_row_xy(
 
 }  // namespace
 
-void warp_positions(const glm::dmat4& A, const Image& disparity, BigVector<float>& xyz, int threads,
-                    int row_begin, int row_end) {
+void warp_positions(const glm::dmat4& A, const Image& disparity, BigVector<float>& xyz,
+                    ThreadPool& pool, int threads, int row_begin, int row_end) {
   const int w = disparity.width, h = disparity.height;
   xyz.resize(std::size_t(w) * h * 3);
   const int r0 = std::clamp(row_begin, 0, h), r1 = row_end < 0 ? h : std::clamp(row_end, r0, h);
   const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
   const int rows = r1 - r0;
-  threads = band_threads(threads, rows);
-  run_threads(threads, [&](int t) {
+  threads = band_threads(pool, threads, rows);
+  run_threads(pool, threads, [&](int t) {
     std::vector<double> x(w), y(w);
     std::vector<float> disp(w);
     for (int j = r0 + rows * t / threads; j < r0 + rows * (t + 1) / threads; ++j) {
@@ -139,13 +139,13 @@ void warp_positions(const glm::dmat4& A, const Image& disparity, BigVector<float
 }
 
 void warp_pixel_list(const glm::dmat4& A, const Image& disparity,
-                     std::span<const std::uint32_t> pixels, BigVector<float>& xyz,
+                     std::span<const std::uint32_t> pixels, BigVector<float>& xyz, ThreadPool& pool,
                      BigVector<float>* clip, int threads) {
   const int w = disparity.width;
   xyz.resize(pixels.size() * 3);
   if (clip) clip->resize(pixels.size() * 3);
   const double a0[4] = {A[0].x, A[0].y, A[0].z, A[0].w}, a3[4] = {A[3].x, A[3].y, A[3].z, A[3].w};
-  for_each_band(int(pixels.size()), band_threads(threads, int(pixels.size()), 4096),
+  for_each_band(pool, int(pixels.size()), band_threads(pool, threads, int(pixels.size()), 4096),
                 [&](int, int k0, int k1) {
                   for (int k = k0; k < k1; ++k) {
                     const int i = int(pixels[k] % unsigned(w)), j = int(pixels[k] / unsigned(w));
@@ -243,13 +243,13 @@ std::uint64_t splat_id_rows(const SplatJob& job, std::uint32_t id_base, int n, i
 }  // namespace
 
 SplatStats splat_ids(const std::vector<SplatJob>& jobs, const std::vector<std::uint32_t>& id_base,
-                     int point_size, IdBuffer& buffer, int threads) {
+                     int point_size, IdBuffer& buffer, ThreadPool& pool, int threads) {
   int max_rows = 0;
   for (const SplatJob& job : jobs) max_rows = std::max(max_rows, job.disparity->height);
-  threads = band_threads(threads, max_rows);
+  threads = band_threads(pool, threads, max_rows);
   std::vector<IdBuffer> extra(threads - 1, IdBuffer(0, 0));
   std::vector<std::uint64_t> landed(threads, 0);
-  run_threads(threads, [&](int t) {
+  run_threads(pool, threads, [&](int t) {
     IdBuffer& buf = t == 0 ? buffer : extra[t - 1];
     if (t > 0) buf = IdBuffer(buffer.width, buffer.height);
     for (std::size_t k = 0; k < jobs.size(); ++k) {
@@ -258,7 +258,7 @@ SplatStats splat_ids(const std::vector<SplatJob>& jobs, const std::vector<std::u
                                  h * (t + 1) / threads, buf);
     }
   });
-  run_threads(threads, [&](int t) {  // merge by max: order-independent
+  run_threads(pool, threads, [&](int t) {  // merge by max: order-independent
     const std::size_t n = buffer.packed.size();
     for (const IdBuffer& b : extra) {
       for (std::size_t k = n * t / threads, e = n * (t + 1) / threads; k < e; ++k) {
@@ -313,13 +313,14 @@ SplatStats splat_depth(const glm::dmat4& A, const Image& disparity, DepthBuffer&
   return SplatStats{splat_rows(A, disparity, 0, disparity.height, buffer)};
 }
 
-SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, int threads) {
+SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, ThreadPool& pool,
+                       int threads) {
   int max_rows = 0;
   for (const SplatJob& job : jobs) max_rows = std::max(max_rows, job.disparity->height);
-  threads = band_threads(threads, max_rows);
+  threads = band_threads(pool, threads, max_rows);
   std::vector<DepthBuffer> extra(threads - 1, DepthBuffer(0, 0));
   std::vector<std::uint64_t> landed(threads, 0);
-  run_threads(threads, [&](int t) {
+  run_threads(pool, threads, [&](int t) {
     DepthBuffer& buf = t == 0 ? buffer : extra[t - 1];
     if (t > 0) buf = DepthBuffer(buffer.width, buffer.height);
     for (const SplatJob& job : jobs) {
@@ -327,7 +328,7 @@ SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, i
       landed[t] += splat_rows(job.A, *job.disparity, h * t / threads, h * (t + 1) / threads, buf);
     }
   });
-  run_threads(threads, [&](int t) {  // merge by max: order-independent
+  run_threads(pool, threads, [&](int t) {  // merge by max: order-independent
     const std::size_t n = buffer.disparity.size();
     float* out = buffer.disparity.data();
     for (const DepthBuffer& b : extra) {

@@ -20,6 +20,7 @@
 #include "camera/camera.hpp"
 #include "core/conventions.hpp"
 #include "core/image.hpp"
+#include "core/thread_pool.hpp"
 
 namespace ibr {
 
@@ -120,26 +121,27 @@ struct SplatJob {
   glm::dmat4 A;
   const Image* disparity;
 };
-// Splats several references with `threads` threads (0 = the hardware's count): each thread
-// takes a band of rows of every reference into its own buffer, then the buffers are merged
-// by max. Max is commutative, so the buffer is bit-identical to calling splat_depth on each
-// job in turn, whatever the thread count.
-SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, int threads = 0);
+// Splats several references in `threads` bands of rows on the pool (0: the pool's size):
+// each band of every reference goes into its own buffer, then the buffers are merged by max.
+// Max is commutative, so the buffer is bit-identical to calling splat_depth on each job in
+// turn, whatever the band count.
+SplatStats splat_depth(const std::vector<SplatJob>& jobs, DepthBuffer& buffer, ThreadPool& pool,
+                       int threads = 0);
 
 // Destination position of every reference pixel, 3 floats per pixel (row-major): continuous
 // x, y and z (c/w); z = 0 for pixels without data or not in front. Computed in double (the
 // arithmetic of for_each_warped_pixel), stored in float for the GPU. Only rows [row_begin,
-// row_end) are computed (row_end < 0: to the last); `xyz` is sized for the whole image. Any
-// thread count gives the same bytes.
+// row_end) are computed (row_end < 0: to the last); `xyz` is sized for the whole image. Row
+// bands on the pool (`threads` of them, 0: the pool's size); any count gives the same bytes.
 void warp_positions(const glm::dmat4& A, const Image& disparity, BigVector<float>& xyz,
-                    int threads = 0, int row_begin = 0, int row_end = -1);
+                    ThreadPool& pool, int threads = 0, int row_begin = 0, int row_end = -1);
 // warp_positions for the listed reference pixels only (j * width + i each): 3 floats per
 // listed pixel, in list order, the same values warp_positions gives those pixels. With
 // `clip`, also (x z, y z, z) for every listed pixel, behind the display too (z < 0): the
 // homogeneous position a rasterizer clips correctly (A's last row must keep w, as warp_matrix
 // does, and the pixels must have disparity > 0).
 void warp_pixel_list(const glm::dmat4& A, const Image& disparity,
-                     std::span<const std::uint32_t> pixels, BigVector<float>& xyz,
+                     std::span<const std::uint32_t> pixels, BigVector<float>& xyz, ThreadPool& pool,
                      BigVector<float>* clip = nullptr, int threads = 0);
 
 // A z-buffer that also keeps which point won: per destination pixel one 64-bit word,
@@ -159,9 +161,9 @@ struct IdBuffer {
 
 // Point-mode splat with ids: every valid pixel of every job covers the destination pixels
 // whose centers lie in the point_size x point_size square around its position (GL's square
-// points), with the z-test above. Row bands on `threads` threads, merged by max: the same
-// bytes for any thread count.
+// points), with the z-test above. `threads` row bands on the pool (0: its size), merged by
+// max: the same bytes for any band count.
 SplatStats splat_ids(const std::vector<SplatJob>& jobs, const std::vector<std::uint32_t>& id_base,
-                     int point_size, IdBuffer& buffer, int threads = 0);
+                     int point_size, IdBuffer& buffer, ThreadPool& pool, int threads = 0);
 
 }  // namespace ibr

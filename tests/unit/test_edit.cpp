@@ -15,6 +15,7 @@
 #include "raster/scissors.hpp"
 #include "support/scratch.hpp"
 #include "support/skin_score.hpp"
+#include "support/test_context.hpp"
 #include "synth/raster.hpp"
 #include "synth/write.hpp"
 
@@ -53,8 +54,8 @@ class EditTest : public ::testing::Test {
   }
   // What the plate's ground-truth mask in `view` hits in `state`'s active layer.
   static Result<Hits> plate_hits(const State& state, const DisplayView& view) {
-    return classify(state, *load_draw_list(*scene_, state), view, plate_selection(view.camera),
-                    kDefaultTolerance, context_.get());
+    return classify(testdata::context(), state, *load_draw_list(testdata::pool(), *scene_, state),
+                    view, plate_selection(view.camera), kDefaultTolerance);
   }
   // Calls f(c, p, hit, x, y, disp) for every valid pixel p of references c >= `first`, warped
   // into `view` (x, y, disp there); `hit`: whether hits->masks[0][c] has it.
@@ -118,7 +119,7 @@ TEST_F(EditTest, CuttingAPlateTakesThePlateAndNothingElse) {
       *camera_from_look_at({{0.6, 1.6, 1.6}, {0, 0.8, -0.5}, {0, 1, 0}, 55.0}, 320, 240);
   RenderSettings s;
   s.aovs.component = s.aovs.source = true;
-  auto r = render_scene(*scene_, state, other_view, s, {});
+  auto r = render_scene(testdata::context(), *scene_, state, other_view, s, {});
   ASSERT_TRUE(r);
   std::size_t from_removed = 0;
   for (std::size_t p = 0; p < r->result.ids.size() / 4; ++p) {
@@ -139,7 +140,7 @@ TEST_F(EditTest, CuttingAPlateTakesThePlateAndNothingElse) {
 TEST_F(EditTest, ExactMaskCutTakesNoBackgroundAtSilhouettes) {
   State state = initial_state(*scene_);
   const DisplayView& view = state.views[0];  // ref0's camera
-  const DrawList list = *load_draw_list(*scene_, state);
+  const DrawList list = *load_draw_list(testdata::pool(), *scene_, state);
   synth::Raster gt = *synth::rasterize(*synth_, view.camera, *context_);
   std::uint64_t all_object = 0, all_background = 0;
   for (const char* name : {"plate0", "cup", "vase", "teapot", "chair0", "table"}) {
@@ -152,7 +153,7 @@ TEST_F(EditTest, ExactMaskCutTakesNoBackgroundAtSilhouettes) {
     for (std::size_t p = 0; p < sel.selected.size(); ++p)
       selected += sel.selected[p] = gt.object.pixels[p] == id;
     ASSERT_GT(selected, 100u) << name;
-    auto hits = classify(state, list, view, sel, kDefaultTolerance, context_.get());
+    auto hits = classify(testdata::context(), state, list, view, sel, kDefaultTolerance);
     ASSERT_TRUE(hits) << hits.error().message;
     // In the other references: object pixels taken, background pixels taken, and the object
     // pixels the view sees (they land on the object in its ground truth, at its depth).
@@ -201,14 +202,14 @@ TEST_F(EditTest, CutThenPasteRendersTheSameBytes) {
   Camera other_view =
       *camera_from_look_at({{-0.5, 1.5, 1.7}, {0, 0.8, -0.5}, {0, 1, 0}, 55.0}, 320, 240);
   RenderSettings s;
-  auto before = render_scene(*scene_, state, other_view, s, {});
-  auto after = render_scene(*scene_, cut, other_view, s, {});
+  auto before = render_scene(testdata::context(), *scene_, state, other_view, s, {});
+  auto after = render_scene(testdata::context(), *scene_, cut, other_view, s, {});
   ASSERT_TRUE(before && after);
   // Same transform: the two layers' masks of a component are drawn as one mesh (their union).
   EXPECT_EQ(before->result.color.pixels, after->result.color.pixels);
   // And after combining the two layers into one.
   ASSERT_TRUE(combine_layers(cut, {0, 1}));
-  auto combined = render_scene(*scene_, cut, other_view, s, {});
+  auto combined = render_scene(testdata::context(), *scene_, cut, other_view, s, {});
   ASSERT_TRUE(combined);
   EXPECT_EQ(before->result.color.pixels, combined->result.color.pixels);
   // Pasting an empty clipboard is refused.
@@ -245,7 +246,7 @@ TEST_F(EditTest, PasteThenMoveLandsWherePredictedInTwoViews) {
         *camera_from_look_at({{-0.7, 1.5, 1.6}, {0, 0.8, -0.5}, {0, 1, 0}, 50.0}, 320, 240)}) {
     RenderSettings s;
     s.aovs.component = s.aovs.source = s.aovs.layer = true;
-    auto r = render_scene(*scene_, state, view, s, {});
+    auto r = render_scene(testdata::context(), *scene_, state, view, s, {});
     ASSERT_TRUE(r);
     glm::dvec2 measured(0.0), predicted(0.0);
     std::size_t n = 0;
@@ -275,7 +276,7 @@ TEST_F(EditTest, PasteThenMoveLandsWherePredictedInTwoViews) {
 // depth jump) and <= 1% of single-object quads (scripts' bench-skins table: 100% and 0.39%
 // on the 5-view dining room).
 TEST_F(EditTest, DefaultSkinThresholdRemovesSkinsNotSurfaces) {
-  auto list = load_draw_list(*scene_, initial_state(*scene_));
+  auto list = load_draw_list(testdata::pool(), *scene_, initial_state(*scene_));
   ASSERT_TRUE(list);
   const testdata::SkinScore s =
       testdata::score_skin_test(list->items, objects_, kDefaultSkinThreshold);
@@ -291,7 +292,7 @@ TEST_F(EditTest, ScissorsOnAPlateOutlineMatchTheGroundTruth) {
   // The view at 640x480 (the references are 320x240): the plate spans ~1800 pixels.
   const Camera view = *resized(state.views[0].camera, 640, 480);
   RenderSettings s;
-  auto r = render_scene(*scene_, state, view, s, {});
+  auto r = render_scene(testdata::context(), *scene_, state, view, s, {});
   ASSERT_TRUE(r);
   const Selection truth = plate_selection(view);
   // Seeds: the outermost truth pixel in 8 directions from its centroid.
@@ -348,8 +349,9 @@ TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
         }
       }
     }
-    auto hits = classify(state, *load_draw_list(*scene_, state), v, grown, kDefaultTolerance,
-                         context_.get());
+    auto hits =
+        classify(testdata::context(), state, *load_draw_list(testdata::pool(), *scene_, state), v,
+                 grown, kDefaultTolerance);
     ASSERT_TRUE(hits);
     apply_cut(state, *hits, {false, true});
   }
@@ -381,9 +383,9 @@ TEST_F(EditTest, MoreFromASecondViewLeavesNothingOfThePlate) {
         160, 120);
     RenderSettings s;
     s.aovs.component = s.aovs.source = true;
-    auto r = render_scene(*scene_, state, v, s, {});
+    auto r = render_scene(testdata::context(), *scene_, state, v, s, {});
     ASSERT_TRUE(r);
-    auto before = render_scene(*scene_, uncut, v, s, {});
+    auto before = render_scene(testdata::context(), *scene_, uncut, v, s, {});
     ASSERT_TRUE(before);
     for (std::size_t p = 0; p < r->result.ids.size() / 4; ++p) {
       const std::uint32_t comp = r->result.ids[4 * p], src = r->result.ids[4 * p + 1];
@@ -419,8 +421,8 @@ TEST(EditSize, PlateCutStateOfAFourMegapixelSceneIsSmall) {
                 std::vector<std::uint8_t>(std::size_t(view.width) * view.height)};
   for (std::size_t p = 0; p < sel.selected.size(); ++p)
     sel.selected[p] = gt.object.pixels[p] == plate;
-  auto hits = classify(state, *load_draw_list(scene, state), state.views[0], sel, kDefaultTolerance,
-                       context->get());
+  auto hits = classify(testdata::context(), state, *load_draw_list(testdata::pool(), scene, state),
+                       state.views[0], sel, kDefaultTolerance);
   ASSERT_TRUE(hits);
   ASSERT_GT(hits->count, 10000u);
   apply_cut(state, *hits, {});

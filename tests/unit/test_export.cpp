@@ -23,6 +23,7 @@
 #include "raster/selection.hpp"
 #include "scene/importers.hpp"
 #include "support/scratch.hpp"
+#include "support/test_context.hpp"
 #include "synth/write.hpp"
 
 namespace ibr {
@@ -116,7 +117,7 @@ TEST_F(ExportTest, NerfstudioReadsBackAndReproducesTheFrames) {
   NerfstudioOptions opt;
   std::vector<std::string> progress;
   opt.progress = [&](std::size_t, std::size_t, const std::string& n) { progress.push_back(n); };
-  auto st = export_nerfstudio(scenes(), state, out, opt);
+  auto st = export_nerfstudio(testdata::context(), scenes(), state, out, opt);
   ASSERT_TRUE(st) << st.error().message;
   EXPECT_EQ(st->frames, 3u);
   EXPECT_EQ(progress, (std::vector<std::string>{"ref0", "ref1", "ref2"}));
@@ -143,12 +144,13 @@ TEST_F(ExportTest, NerfstudioReadsBackAndReproducesTheFrames) {
     const Image mask = *read_image_raw(out / "masks" / (name + ".png"));
     // The frame is the state's render (all references, the state's triangle mode).
     RenderSettings tri;
-    auto shown = render_scene(*scene_, state, a, tri, {}, *parse_references("all"));
+    auto shown =
+        render_scene(testdata::context(), *scene_, state, a, tri, {}, *parse_references("all"));
     ASSERT_TRUE(shown);
     ReferenceChoice alone;
     alone.kind = ReferenceChoice::Kind::kNames;
     alone.names = {name};
-    auto r = render_scene(*again, again_state, b, point, {}, alone);
+    auto r = render_scene(testdata::context(), *again, again_state, b, point, {}, alone);
     ASSERT_TRUE(r) << r.error().message;
     std::size_t covered = 0, differ = 0, frame_differ = 0;
     for (std::size_t p = 0; p < std::size_t(a.width) * a.height; ++p) {
@@ -167,22 +169,23 @@ TEST_F(ExportTest, NerfstudioReadsBackAndReproducesTheFrames) {
     EXPECT_EQ(frame_differ, 0u) << name;
   }
   // Replacing needs force.
-  EXPECT_FALSE(export_nerfstudio(scenes(), state, out, {}));
+  EXPECT_FALSE(export_nerfstudio(testdata::context(), scenes(), state, out, {}));
   NerfstudioOptions force;
   force.force = true;
-  EXPECT_TRUE(export_nerfstudio(scenes(), state, out, force));
+  EXPECT_TRUE(export_nerfstudio(testdata::context(), scenes(), state, out, force));
 }
 
 TEST_F(ExportTest, ACutIsGoneFromTheFrames) {
   State state = initial_state(*scene_);
   Selection sel{96, 72, std::vector<std::uint8_t>(96 * 72)};
   add_box(sel, {30, 25, 66, 50});
-  auto hits = classify_view(*scene_, state, state.views[0], sel, kDefaultTolerance);
+  auto hits =
+      classify_view(testdata::context(), *scene_, state, state.views[0], sel, kDefaultTolerance);
   ASSERT_TRUE(hits);
   State cut = state;
   apply_cut(cut, *hits, {});
-  ASSERT_TRUE(export_nerfstudio(scenes(), state, *dir_ / "before", {}));
-  ASSERT_TRUE(export_nerfstudio(scenes(), cut, *dir_ / "after", {}));
+  ASSERT_TRUE(export_nerfstudio(testdata::context(), scenes(), state, *dir_ / "before", {}));
+  ASSERT_TRUE(export_nerfstudio(testdata::context(), scenes(), cut, *dir_ / "after", {}));
   for (std::size_t k = 0; k < 3; ++k) {
     const std::string name = scene_->components[k].name;
     const Image before = *read_image_raw(*dir_ / "before" / "images" / (name + ".png"));
@@ -190,8 +193,8 @@ TEST_F(ExportTest, ACutIsGoneFromTheFrames) {
     const Image after_depth = *read_image_raw(*dir_ / "after" / "depth" / (name + ".png"));
     RenderSettings with_z;
     with_z.aovs.z = true;
-    auto shown = render_scene(*scene_, cut, scene_->components[k].camera, with_z, {},
-                              *parse_references("all"));
+    auto shown = render_scene(testdata::context(), *scene_, cut, scene_->components[k].camera,
+                              with_z, {}, *parse_references("all"));
     ASSERT_TRUE(shown);
     std::size_t changed = 0, unlike = 0;
     for (std::size_t p = 0; p < after.pixels.size() / 3; ++p) {
@@ -216,14 +219,14 @@ TEST_F(ExportTest, DepthBeyondMillimetresIsRefused) {
   state.layers[0].sublayers[0].world_from_object =
       glm::translate(glm::dmat4(1.0), e) * glm::scale(glm::dmat4(1.0), glm::dvec3(100.0)) *
       glm::translate(glm::dmat4(1.0), -e);
-  auto r = export_nerfstudio(scenes(), state, *dir_ / "far", {});
+  auto r = export_nerfstudio(testdata::context(), scenes(), state, *dir_ / "far", {});
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("frame ref0: depth "), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("--depth exr"), std::string::npos);
   EXPECT_FALSE(fs::exists(*dir_ / "far"));
   NerfstudioOptions exr;
   exr.depth_exr = true;
-  ASSERT_TRUE(export_nerfstudio(scenes(), state, *dir_ / "far", exr));
+  ASSERT_TRUE(export_nerfstudio(testdata::context(), scenes(), state, *dir_ / "far", exr));
   const Image d = *read_image_raw(*dir_ / "far" / "depth" / "ref0.exr");
   float zmax = 0;
   for (float v : d.pixels) zmax = std::max(zmax, v);
@@ -243,7 +246,7 @@ TEST_F(ExportTest, FramesDrawTheReferencesRenderSceneChooses) {
   views.cameras = NerfstudioOptions::Cameras::kViews;
   for (const NerfstudioOptions& opt : {NerfstudioOptions{}, views}) {
     const fs::path out = *dir_ / (opt.cameras == views.cameras ? "arc8-views" : "arc8-refs");
-    auto st = export_nerfstudio({&arc, 1}, state, out, opt);
+    auto st = export_nerfstudio(testdata::context(), {&arc, 1}, state, out, opt);
     ASSERT_TRUE(st) << st.error().message;
     std::vector<std::pair<std::string, Camera>> frames;
     if (opt.cameras == views.cameras) {
@@ -256,7 +259,7 @@ TEST_F(ExportTest, FramesDrawTheReferencesRenderSceneChooses) {
     rs.mode = RenderMode::kPoint;
     for (const auto& [name, cam] : frames) {
       const Image frame = *read_image_raw(out / "images" / (name + ".png"));
-      auto shown = render_scene(arc, state, cam, rs, {});
+      auto shown = render_scene(testdata::context(), arc, state, cam, rs, {});
       ASSERT_TRUE(shown);
       EXPECT_LT(shown->stats.selection.selected, 8u) << name;
       std::size_t unlike = 0;
@@ -297,13 +300,13 @@ Ply read_ply(const std::string& bytes, bool normals) {
 TEST_F(ExportTest, PlyHoldsEveryDrawnPixelAtItsWorldPosition) {
   State state = initial_state(*scene_);
   const fs::path a = *dir_ / "a.ply", b = *dir_ / "b.ply";
-  auto st = export_ply(scenes(), state, a, {});
+  auto st = export_ply(testdata::context(), scenes(), state, a, {});
   ASSERT_TRUE(st) << st.error().message;
-  ASSERT_TRUE(export_ply(scenes(), state, b, {}));
+  ASSERT_TRUE(export_ply(testdata::context(), scenes(), state, b, {}));
   const std::string bytes = *read_text_file(a, 1 << 30);
   EXPECT_EQ(bytes, *read_text_file(b, 1 << 30));
   const Ply ply = read_ply(bytes, false);
-  auto list = load_draw_list(*scene_, state);
+  auto list = load_draw_list(testdata::pool(), *scene_, state);
   ASSERT_TRUE(list);
   EXPECT_EQ(ply.count, list->pixels_warped);
   EXPECT_EQ(st->points, list->pixels_warped);
@@ -331,11 +334,11 @@ TEST_F(ExportTest, PlyHoldsEveryDrawnPixelAtItsWorldPosition) {
   // Normals, and the voxel merge.
   PlyOptions n;
   n.normals = true;
-  ASSERT_TRUE(export_ply(scenes(), state, *dir_ / "n.ply", n));
+  ASSERT_TRUE(export_ply(testdata::context(), scenes(), state, *dir_ / "n.ply", n));
   EXPECT_EQ(read_ply(*read_text_file(*dir_ / "n.ply", 1 << 30), true).count, ply.count);
   PlyOptions v;
   v.voxel = 0.25;
-  auto vs = export_ply(scenes(), state, *dir_ / "v.ply", v);
+  auto vs = export_ply(testdata::context(), scenes(), state, *dir_ / "v.ply", v);
   ASSERT_TRUE(vs);
   EXPECT_GT(vs->points, 0u);
   EXPECT_LT(vs->points, ply.count / 4);
@@ -343,13 +346,16 @@ TEST_F(ExportTest, PlyHoldsEveryDrawnPixelAtItsWorldPosition) {
   Selection sel{96, 72, std::vector<std::uint8_t>(96 * 72)};
   add_box(sel, {30, 25, 66, 50});
   State cut = state;
-  apply_cut(cut, *classify_view(*scene_, state, state.views[0], sel, kDefaultTolerance), {});
-  auto cs = export_ply(scenes(), cut, *dir_ / "cut.ply", {});
+  apply_cut(
+      cut,
+      *classify_view(testdata::context(), *scene_, state, state.views[0], sel, kDefaultTolerance),
+      {});
+  auto cs = export_ply(testdata::context(), scenes(), cut, *dir_ / "cut.ply", {});
   ASSERT_TRUE(cs);
   EXPECT_LT(cs->points, ply.count);
   PlyOptions bad;
   bad.layers = {"nope"};
-  auto e = export_ply(scenes(), state, *dir_ / "bad.ply", bad);
+  auto e = export_ply(testdata::context(), scenes(), state, *dir_ / "bad.ply", bad);
   ASSERT_FALSE(e);
   EXPECT_EQ(e.error().message, "no layer \"nope\" (layers: 0 layer0)");
   EXPECT_FALSE(fs::exists(*dir_ / "bad.ply"));
@@ -375,7 +381,7 @@ TEST_F(ExportTest, ColmapModelHasTheCamerasAndConsistentTracks) {
   const fs::path out = *dir_ / "colmap";
   State state = initial_state(*scene_);
   state.render.mode = RenderMode::kPoint;
-  auto st = export_colmap(scenes(), state, out, {});
+  auto st = export_colmap(testdata::context(), scenes(), state, out, {});
   ASSERT_TRUE(st) << st.error().message;
   EXPECT_EQ(st->frames, 3u);
   const fs::path sparse = out / "sparse" / "0";
@@ -452,9 +458,11 @@ TEST_F(ExportTest, ColmapModelHasTheCamerasAndConsistentTracks) {
   RenderSettings point;
   point.mode = RenderMode::kPoint;
   for (std::size_t k = 0; k < 3; ++k) {
-    auto shown = render_scene(*scene_, state, cameras[k], point, {}, *parse_references("all"));
-    auto r = render_scene(again, initial_state(again), again.components[k].camera, point, {},
-                          *parse_references(again.components[k].name));
+    auto shown = render_scene(testdata::context(), *scene_, state, cameras[k], point, {},
+                              *parse_references("all"));
+    auto r =
+        render_scene(testdata::context(), again, initial_state(again), again.components[k].camera,
+                     point, {}, *parse_references(again.components[k].name));
     ASSERT_TRUE(shown && r);
     EXPECT_GE(psnr(r->result.color, shown->result.color), 40.0) << k;
   }
@@ -470,7 +478,9 @@ TEST_F(ExportTest, FlattenedSceneRendersAsTheState) {
   State cut = initial_state(*scene_);
   Selection sel{96, 72, std::vector<std::uint8_t>(96 * 72)};
   add_box(sel, {30, 25, 66, 50});
-  apply_cut(cut, *classify_view(*scene_, cut, cut.views[0], sel, kDefaultTolerance), {});
+  apply_cut(cut,
+            *classify_view(testdata::context(), *scene_, cut, cut.views[0], sel, kDefaultTolerance),
+            {});
   const glm::dvec3 e = scene_->components[1].camera.eyep;
   const glm::dmat4 about_e = glm::translate(glm::dmat4(1.0), e);
   const glm::dmat4 rigid = glm::translate(glm::dmat4(1.0), glm::dvec3(0.2, 0, 0.1)) * about_e *
@@ -487,7 +497,7 @@ TEST_F(ExportTest, FlattenedSceneRendersAsTheState) {
     State state = cut;
     state.layers[0].sublayers[0].world_from_object = m;
     const fs::path out = *dir_ / (std::string("flat-") + what);
-    auto st = export_scene(scenes(), state, out, false);
+    auto st = export_scene(testdata::context(), scenes(), state, out, false);
     ASSERT_TRUE(st) << st.error().message;
     EXPECT_EQ(st->components, 3u);
     const Scene flat = *load_scene(out / "scene.json");
@@ -498,9 +508,10 @@ TEST_F(ExportTest, FlattenedSceneRendersAsTheState) {
       RenderSettings rs;
       rs.mode = mode;
       for (const ComponentInfo& c : scene_->components) {
-        auto want = render_scene(*scene_, state, c.camera, rs, {}, *parse_references("all"));
-        auto got =
-            render_scene(flat, initial_state(flat), c.camera, rs, {}, *parse_references("all"));
+        auto want = render_scene(testdata::context(), *scene_, state, c.camera, rs, {},
+                                 *parse_references("all"));
+        auto got = render_scene(testdata::context(), flat, initial_state(flat), c.camera, rs, {},
+                                *parse_references("all"));
         ASSERT_TRUE(want && got);
         EXPECT_GE(psnr(got->result.color, want->result.color), 45.0)
             << c.name << " " << what << " mode " << int(mode);
@@ -509,7 +520,7 @@ TEST_F(ExportTest, FlattenedSceneRendersAsTheState) {
   }
   State none = initial_state(*scene_);
   for (const ComponentInfo& c : scene_->components) none.render.disabled.push_back(c.name);
-  auto e2 = export_scene(scenes(), none, *dir_ / "none", false);
+  auto e2 = export_scene(testdata::context(), scenes(), none, *dir_ / "none", false);
   ASSERT_FALSE(e2);
   EXPECT_NE(e2.error().message.find("draws nothing"), std::string::npos) << e2.error().message;
   EXPECT_FALSE(fs::exists(*dir_ / "none"));

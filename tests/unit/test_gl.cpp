@@ -16,10 +16,12 @@
 #include <sstream>
 #include <thread>
 
+#include "common/tool.hpp"
 #include "gl/context.hpp"
 #include "gl/framebuffer.hpp"
 #include "gl/gl.hpp"
 #include "render/render.hpp"
+#include "render/render_context.hpp"
 #include "support/analytic.hpp"
 
 namespace ibr {
@@ -64,8 +66,7 @@ void in_child(F body) {
 }
 
 std::unique_ptr<gl::Context> context_of(Backend b) {
-  gl::set_backend(b);
-  auto c = gl::create_context();
+  auto c = gl::create_context(b);
   CHILD_CHECK(c, (c ? "" : c.error().message));
   return std::move(*c);
 }
@@ -91,15 +92,13 @@ TEST_P(GlBackendTest, CoreContext45) {
     CHILD_CHECK(major == 4 && minor == 5, major << "." << minor);
     CHILD_CHECK(profile & GL_CONTEXT_CORE_PROFILE_BIT, profile);
     // The other backend cannot join a process that uses this one (gl/context.hpp).
-    gl::set_backend(b == Backend::kOsMesa ? Backend::kEgl : Backend::kOsMesa);
-    auto other = gl::create_context();
+    auto other = gl::create_context(b == Backend::kOsMesa ? Backend::kEgl : Backend::kOsMesa);
     CHILD_CHECK(!other, "a second backend in one process");
     CHILD_CHECK(
         other.error().message.find("already uses " + c->backend_name()) != std::string::npos,
         other.error().message);
     // auto takes the backend already loaded.
-    gl::set_backend(Backend::kAuto);
-    auto again = gl::create_context();
+    auto again = gl::create_context(Backend::kAuto);
     CHILD_CHECK(again && (*again)->backend() == b, (again ? "" : again.error().message));
   });
 }
@@ -226,8 +225,10 @@ void append(std::string& out, const std::vector<T, A>& v) {
 // Line and triangle renders (z-buffer: two contexts on two threads; weighted blending: one)
 // of two analytic references, with every AOV: color, z and ids, as bytes.
 std::string render_bytes(Backend b) {
-  auto context = context_of(b);
-  CHILD_CHECK(is_llvmpipe(*context), "not llvmpipe: " << context->renderer());
+  RenderContext ctx({0, {}, b});
+  auto context = ctx.gl();
+  CHILD_CHECK(context, (context ? "" : context.error().message));
+  CHILD_CHECK(is_llvmpipe(**context), "not llvmpipe: " << (*context)->renderer());
   const std::vector<Component> cs = {analytic_component(0, 128, 96, DepthKind::kZ),
                                      analytic_component(2, 128, 96, DepthKind::kRange)};
   std::vector<DrawItem> items;
@@ -246,7 +247,7 @@ std::string render_bytes(Backend b) {
       s.mode = m;
       s.blend = blend;
       s.aovs.z = s.aovs.component = s.aovs.source = true;
-      auto r = render(items, display, s, context.get());
+      auto r = render(ctx, items, display, s);
       CHILD_CHECK(r, (r ? "" : r.error().message));
       append(out, r->color.pixels);
       append(out, r->z.pixels);
@@ -305,22 +306,19 @@ TEST(GlSetting, ParseBackend) {
     EXPECT_EQ(*gl::parse_backend(gl::backend_name(b)), b);
 }
 
-TEST(GlSetting, EnvironmentAndOverride) {
+// A tool's backend (tools/common/tool.hpp; the library reads no environment): --gl, else
+// $IBR_GL (a bad one is an error naming it, at start), else auto.
+TEST(GlSetting, FlagOverEnvironment) {
   in_child([] {
     ::unsetenv("IBR_GL");
-    CHILD_CHECK(*gl::requested_backend() == Backend::kAuto, "no IBR_GL: auto");
+    CHILD_CHECK(*tool::gl_backend_of("") == Backend::kAuto, "no IBR_GL: auto");
     ::setenv("IBR_GL", "egl", 1);
-    CHILD_CHECK(*gl::requested_backend() == Backend::kEgl, "IBR_GL=egl");
+    CHILD_CHECK(*tool::gl_backend_of("") == Backend::kEgl, "IBR_GL=egl");
     ::setenv("IBR_GL", "bogus", 1);
-    auto r = gl::requested_backend();
+    auto r = tool::gl_backend_of("");
     const std::string want = "IBR_GL: 'bogus' is not an OpenGL backend (auto, osmesa or egl)";
     CHILD_CHECK(!r && r.error().message == want, (r ? "accepted" : r.error().message));
-    auto c = gl::create_context();  // the error comes at context creation, naming IBR_GL
-    CHILD_CHECK(!c && c.error().message == want, (c ? "a context" : c.error().message));
-    gl::set_backend(Backend::kOsMesa);  // --gl overrides IBR_GL, even a bad one
-    CHILD_CHECK(*gl::requested_backend() == Backend::kOsMesa, "set_backend");
-    gl::set_backend(Backend::kAuto);
-    CHILD_CHECK(*gl::requested_backend() == Backend::kAuto, "set_backend(auto)");
+    CHILD_CHECK(*tool::gl_backend_of("osmesa") == Backend::kOsMesa, "--gl over a bad IBR_GL");
   });
 }
 

@@ -642,13 +642,13 @@ TEST(ImageCodecs, OtherFormatsReadThroughTheOpenImageIOPlugin) {
   EXPECT_EQ(tiff->pixels[0], std::round(0.5f * 65535.f));
 }
 
-// A process of its own (the plugin is loaded once per process): $IBR_OIIO_PLUGIN names a
+// A process of its own (the plugin is loaded once per process): set_oiio_plugin_path names a
 // missing file, and a file that is neither PNG nor EXR gets the clear error.
 TEST(ImageCodecsDeathTest, MissingPluginIsAClearError) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
-        ::setenv("IBR_OIIO_PLUGIN", "/nonexistent/ibr_oiio.so", 1);
+        set_oiio_plugin_path("/nonexistent/ibr_oiio.so");
         std::ofstream(scratch("y.jpg")) << "not a jpeg";
         auto r = read_image_info(scratch("y.jpg"));
         std::fprintf(stderr, "%s\n", r ? "read" : r.error().message.c_str());

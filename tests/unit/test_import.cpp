@@ -16,6 +16,7 @@
 #include "raster/selection.hpp"
 #include "state/check.hpp"
 #include "support/scratch.hpp"
+#include "support/test_context.hpp"
 #include "synth/scenes.hpp"
 #include "synth/write.hpp"
 
@@ -39,7 +40,7 @@ double psnr(const Image& a, const Image& b) {
 RenderResult draw(const Workspace& w, const Camera& cam, bool z = false) {
   RenderSettings s;
   s.aovs.z = z;
-  auto r = render_scene(w.scenes, w.state, cam, s, {});
+  auto r = render_scene(testdata::context(), w.scenes, w.state, cam, s, {});
   EXPECT_TRUE(r) << r.error().message;
   return r ? std::move(r->result) : RenderResult{};
 }
@@ -98,9 +99,9 @@ class ImportTest : public ::testing::Test {
     Workspace w = open(teapot());
     Selection sel{320, 240, std::vector<std::uint8_t>(320 * 240, 0)};
     add_box(sel, {170, 60, 300, 200});
-    auto ctx = gl::create_context();
-    auto hits = classify(w.state, *load_draw_list(w.scenes, w.state), w.state.views[0], sel,
-                         kDefaultTolerance, ctx->get());
+    auto hits =
+        classify(testdata::context(), w.state, *load_draw_list(testdata::pool(), w.scenes, w.state),
+                 w.state.views[0], sel, kDefaultTolerance);
     EXPECT_TRUE(hits && hits->count > 1000);
     apply_cut(w.state, *hits, {});
     EXPECT_TRUE(apply_paste(w.state, "spout"));
@@ -238,7 +239,7 @@ TEST_F(ImportTest, OneSceneImportedTwiceIsReadOnce) {
   EXPECT_EQ(r->components_added, 0u);
   EXPECT_EQ(w.state.components.size(), 5u);
   EXPECT_EQ(w.state.layers[2].name, "teapot-2");
-  auto s = render_scene(w.scenes, w.state, w.state.views[0].camera, {}, {},
+  auto s = render_scene(testdata::context(), w.scenes, w.state, w.state.views[0].camera, {}, {},
                         *parse_references("all"));
   ASSERT_TRUE(s);
   EXPECT_EQ(s->stats.components_loaded, 5u);  // 3 + 2, not 3 + 4
@@ -264,7 +265,7 @@ TEST_F(ImportTest, ComponentsOffInEveryVisibleLayerAreNotRead) {
   // Only the base layer visible: the teapot's components are not loaded.
   w.state.active_layer = 0;
   w.state.render.show_only_active = true;
-  auto s = render_scene(w.scenes, w.state, w.state.views[0].camera, {}, {});
+  auto s = render_scene(testdata::context(), w.scenes, w.state, w.state.views[0].camera, {}, {});
   ASSERT_TRUE(s);
   EXPECT_EQ(s->stats.components_loaded, 3u);
   // The import deleted: its components are off everywhere, and their files are never opened.
@@ -283,11 +284,11 @@ TEST_F(ImportTest, EveryEditWorksOnImportedComponents) {
   Workspace w = open(dining());
   ASSERT_TRUE(apply_import(w, open(teapot()), w.state.views[0], {}));
   const DisplayView view = w.state.views[0];
-  auto ctx = gl::create_context();
   Selection sel{320, 240, std::vector<std::uint8_t>(320 * 240, 0)};
   add_box(sel, {0, 0, 320, 240});
-  auto hits = classify(w.state, *load_draw_list(w.scenes, w.state), view, sel, kDefaultTolerance,
-                       ctx->get());
+  auto hits =
+      classify(testdata::context(), w.state, *load_draw_list(testdata::pool(), w.scenes, w.state),
+               view, sel, kDefaultTolerance);
   ASSERT_TRUE(hits);
   // The active layer is the import: only teapot components are hit.
   std::uint64_t base_hits = 0, import_hits = 0;
@@ -311,7 +312,7 @@ TEST_F(ImportTest, EveryEditWorksOnImportedComponents) {
     RenderSettings s;
     s.mode = mode;
     s.aovs.component = true;
-    auto r = render_scene(w.scenes, w.state, view.camera, s, {});
+    auto r = render_scene(testdata::context(), w.scenes, w.state, view.camera, s, {});
     ASSERT_TRUE(r);
     std::set<std::uint32_t> ids;
     for (std::size_t p = 0; p < r->result.ids.size(); p += 4) ids.insert(r->result.ids[p]);

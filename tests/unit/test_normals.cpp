@@ -11,6 +11,7 @@
 
 #include "core/conventions.hpp"
 #include "render/normals.hpp"
+#include "support/test_context.hpp"
 
 namespace ibr {
 namespace {
@@ -153,7 +154,7 @@ Plane tilted(const Camera& cam, glm::dvec3 target, glm::dvec3 axis, double deg) 
 TEST(Normals, PlaneFacingTheCamera) {
   const Camera cam = look({0, 0, 5}, {0, 0, 0}, 60);
   const Truth t = cast(cam, Plane{{0, 0, 0}, {0, 0, 1}}, std::nullopt);
-  const NormalMap m = normals_from_z(t.z, cam);
+  const NormalMap m = normals_from_z(t.z, cam, testdata::pool());
   ASSERT_EQ(m.width, 256);
   ASSERT_EQ(m.height, 256);
   ASSERT_EQ(m.n.size(), 256u * 256u);
@@ -174,7 +175,7 @@ TEST(Normals, TiltedPlanes) {
   for (const auto& [axis, deg] : tilts) {
     const Plane p = tilted(cam, target, axis, deg);
     const Truth t = cast(cam, p, std::nullopt);
-    const NormalMap m = normals_from_z(t.z, cam);
+    const NormalMap m = normals_from_z(t.z, cam, testdata::pool());
     const Errors e = errors(m, t);
     std::printf("plane tilted %g deg: mean error %.2e deg, max %.2e deg over %zu pixels\n", deg,
                 e.mean, e.max, e.count);
@@ -216,7 +217,7 @@ auto next_to(const Truth& t, int object, int other) {
 TEST(Normals, Sphere) {
   const Camera cam = look({0.3, 0.2, 6}, {0, 0, 0}, 40);
   const Truth t = cast(cam, std::nullopt, Sphere{{0, 0, 0}, 1.5});
-  const NormalMap m = normals_from_z(t.z, cam);
+  const NormalMap m = normals_from_z(t.z, cam, testdata::pool());
   const Errors e = errors(m, t, inside(t, 1, 2));
   const Errors all = errors(m, t);
   std::printf(
@@ -241,10 +242,10 @@ TEST(Normals, SphereInFrontOfPlane) {
   const Plane plane{{0, 0, -2}, {0, 0, 1}};
   const Sphere sphere{{0, 0, 0}, 1.5};
   const Truth t = cast(cam, plane, sphere);
-  const NormalMap m = normals_from_z(t.z, cam);
+  const NormalMap m = normals_from_z(t.z, cam, testdata::pool());
   // The threshold keeps the plane out of the sphere's normals: they are those of the sphere
   // alone (its background holes), bit for bit, silhouette included.
-  const NormalMap alone = normals_from_z(cast(cam, std::nullopt, sphere).z, cam);
+  const NormalMap alone = normals_from_z(cast(cam, std::nullopt, sphere).z, cam, testdata::pool());
   int differ = 0;
   for (std::size_t k = 0; k < m.n.size(); ++k) differ += t.object[k] == 1 && m.n[k] != alone.n[k];
   EXPECT_EQ(differ, 0);
@@ -252,7 +253,7 @@ TEST(Normals, SphereInFrontOfPlane) {
   const Errors plane_edge = errors(m, t, next_to(t, 0, 1));
   const Errors sphere_in = errors(m, t, inside(t, 1, 2));
   // Without the threshold the skins between sphere and plane bend the plane's normals.
-  const NormalMap loose = normals_from_z(t.z, cam, 1e30);
+  const NormalMap loose = normals_from_z(t.z, cam, testdata::pool(), 1e30);
   const Errors sphere_edge_loose = errors(loose, t, next_to(t, 1, 0));
   const Errors plane_edge_loose = errors(loose, t, next_to(t, 0, 1));
   // The silhouette pixels' error is that of one-sided differences where the sphere's normal
@@ -290,7 +291,7 @@ Grazing grazing(const glm::dvec3& offset) {
 
 TEST(Normals, GrazingPlaneAndFarFromTheOrigin) {
   const Grazing near = grazing({0, 0, 0});
-  const NormalMap m = normals_from_z(near.truth.z, near.cam);
+  const NormalMap m = normals_from_z(near.truth.z, near.cam, testdata::pool());
   const Errors e = errors(m, near.truth);
   std::printf("plane at 80 deg: mean error %.2e deg, max %.2e deg over %zu pixels\n", e.mean, e.max,
               e.count);
@@ -299,7 +300,7 @@ TEST(Normals, GrazingPlaneAndFarFromTheOrigin) {
 
   // Camera and geometry 1e5 units away (docs/design.md §8): the same normals.
   const Grazing far = grazing({1e5, -4e4, 1e5});
-  const NormalMap mf = normals_from_z(far.truth.z, far.cam);
+  const NormalMap mf = normals_from_z(far.truth.z, far.cam, testdata::pool());
   const Errors ef = errors(mf, far.truth);
   double worst = 0;
   int pattern = 0;
@@ -323,7 +324,8 @@ TEST(Normals, GrazingPlaneAndFarFromTheOrigin) {
   const Camera c0 = look({0.3, 0.2, 6}, {0, 0, 0}, 40), c1 = look(c0.eyep + off, off, 40);
   const Truth t0 = cast(c0, Plane{{0, 0, -2}, {0, 0, 1}}, Sphere{{0, 0, 0}, 1.5});
   const Truth t1 = cast(c1, Plane{off + glm::dvec3(0, 0, -2), {0, 0, 1}}, Sphere{off, 1.5});
-  const NormalMap m0 = normals_from_z(t0.z, c0), m1 = normals_from_z(t1.z, c1);
+  const NormalMap m0 = normals_from_z(t0.z, c0, testdata::pool()),
+                  m1 = normals_from_z(t1.z, c1, testdata::pool());
   worst = 0;
   pattern = 0;
   for (std::size_t k = 0; k < m0.n.size(); ++k) {
@@ -342,7 +344,8 @@ TEST(Normals, ThresholdIsRelativeToDepth) {
   const Camera c0 = look({0.3, 0.2, 6}, {0, 0, 0}, 40), c1 = look(c0.eyep * 1e-3, {0, 0, 0}, 40);
   const Truth t0 = cast(c0, Plane{{0, 0, -2}, {0, 0, 1}}, Sphere{{0, 0, 0}, 1.5});
   const Truth t1 = cast(c1, Plane{{0, 0, -2e-3}, {0, 0, 1}}, Sphere{{0, 0, 0}, 1.5e-3});
-  const NormalMap m0 = normals_from_z(t0.z, c0), m1 = normals_from_z(t1.z, c1);
+  const NormalMap m0 = normals_from_z(t0.z, c0, testdata::pool()),
+                  m1 = normals_from_z(t1.z, c1, testdata::pool());
   int pattern = 0;
   double worst = 0;
   for (std::size_t k = 0; k < m0.n.size(); ++k) {
@@ -369,7 +372,7 @@ TEST(Normals, HolesAndBorders) {
   for (auto [di, dj] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) t.z.at(30 + di, 30 + dj) = 0;
   // A pixel with a single neighbour (e): one vector, no pair.
   for (auto [di, dj] : {std::pair{-1, 0}, {0, 1}, {0, -1}}) t.z.at(50 + di, 30 + dj) = 0;
-  const NormalMap m = normals_from_z(t.z, cam);
+  const NormalMap m = normals_from_z(t.z, cam, testdata::pool());
   for (int i : {10, 20, 30, 40}) EXPECT_TRUE(is_zero(m.n[10 * 64 + i])) << i;
   EXPECT_TRUE(is_zero(m.n[30 * 64 + 30]));
   EXPECT_TRUE(is_zero(m.n[30 * 64 + 50]));
@@ -383,9 +386,9 @@ TEST(Normals, HolesAndBorders) {
     EXPECT_LE(angle_deg(at(m, i, j), truth(i, j)), 0.01) << i << "," << j;
   }
   // An all-hole buffer and an empty one.
-  const NormalMap none = normals_from_z(Image(8, 8, 1, 0.f), cam);
+  const NormalMap none = normals_from_z(Image(8, 8, 1, 0.f), cam, testdata::pool());
   for (const glm::vec3& n : none.n) EXPECT_TRUE(is_zero(n));
-  EXPECT_TRUE(normals_from_z(Image(), cam).n.empty());
+  EXPECT_TRUE(normals_from_z(Image(), cam, testdata::pool()).n.empty());
 }
 
 TEST(Normals, MirroredCameraStillFacesTheCamera) {
@@ -396,7 +399,7 @@ TEST(Normals, MirroredCameraStillFacesTheCamera) {
   const Camera mirrored = *camera_from_eyep_P(c.eyep, P, c.width, c.height);
   ASSERT_LT(glm::determinant(mirrored.P), 0);
   const Truth t = cast(mirrored, std::nullopt, Sphere{{0, 0, 0}, 1.2});
-  const NormalMap m = normals_from_z(t.z, mirrored);
+  const NormalMap m = normals_from_z(t.z, mirrored, testdata::pool());
   const Errors e = errors(m, t, inside(t, 1, 2));
   EXPECT_GT(e.count, 1000u);
   EXPECT_LE(e.mean, 1.0);
@@ -406,9 +409,10 @@ TEST(Normals, MirroredCameraStillFacesTheCamera) {
 TEST(Normals, IndependentOfThreadCount) {
   const Camera cam = look({0.3, 0.2, 6}, {0, 0, 0}, 40, 257, 203);
   const Truth t = cast(cam, Plane{{0, 0, -2}, {0, 0, 1}}, Sphere{{0, 0, 0}, 1.5});
-  const NormalMap one = normals_from_z(t.z, cam, kDefaultNormalThreshold, 1);
+  const NormalMap one = normals_from_z(t.z, cam, testdata::pool(), kDefaultNormalThreshold, 1);
   for (int threads : {0, 2, 3, 8}) {
-    const NormalMap m = normals_from_z(t.z, cam, kDefaultNormalThreshold, threads);
+    const NormalMap m =
+        normals_from_z(t.z, cam, testdata::pool(), kDefaultNormalThreshold, threads);
     ASSERT_EQ(m.n.size(), one.n.size());
     EXPECT_EQ(std::memcmp(m.n.data(), one.n.data(), m.n.size() * sizeof(glm::vec3)), 0) << threads;
   }

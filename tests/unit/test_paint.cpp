@@ -16,6 +16,7 @@
 #include "render/normals.hpp"
 #include "support/analytic.hpp"
 #include "support/scratch.hpp"
+#include "support/test_context.hpp"
 #include "synth/raster.hpp"
 #include "synth/write.hpp"
 
@@ -40,7 +41,7 @@ class PaintTest : public ::testing::Test {
   }
   static Workspace teapot() { return *open_workspace(*dir_ / "teapot/scene.json", ""); }
   static RenderResult draw(const Workspace& w, const Camera& cam) {
-    return std::move(render_scene(w.scenes, w.state, cam, {}, {})->result);
+    return std::move(render_scene(testdata::context(), w.scenes, w.state, cam, {}, {})->result);
   }
   // The ground-truth spout pixels of `cam`.
   static Mask spout_mask(const Camera& cam) {
@@ -52,11 +53,12 @@ class PaintTest : public ::testing::Test {
   // Hits of `region` in view A (with landing) and the canvas rendered there.
   static Hits hits_of(const Workspace& w, const DisplayView& view, const Mask& region,
                       std::vector<glm::vec3>* display = nullptr) {
-    DrawList list = *load_draw_list(w.scenes, w.state);
-    RenderResult shown = *render_view(w.state, list, view.camera);
+    DrawList list = *load_draw_list(testdata::pool(), w.scenes, w.state);
+    RenderResult shown = *render_view(testdata::context(), w.state, list, view.camera);
     if (display) *display = make_canvas(shown.color).color;
     Selection sel{view.camera.width, view.camera.height, region};
-    return *classify_against(w.state, list, view, sel, kDefaultTolerance, shown.z, true);
+    return *classify_against(testdata::pool(), w.state, list, view, sel, kDefaultTolerance, shown.z,
+                             true);
   }
   // Paints `region` of `view` (its hits) blue.
   static void paint_blue(Workspace& w, const DisplayView& view, const Mask& region) {
@@ -117,16 +119,17 @@ TEST_F(PaintTest, PaintedSpoutIsRedFromAnotherViewAndEraseRestoresIt) {
 TEST_F(PaintTest, TheEraserBeforeTheCommitCommitsNothing) {
   Workspace w = teapot();
   const Json before = state_to_json(w.state);
-  DrawList list = *load_draw_list(w.scenes, w.state);
+  DrawList list = *load_draw_list(testdata::pool(), w.scenes, w.state);
   const DisplayView& view = w.state.views[0];
-  RenderResult shown = *render_view(w.state, list, view.camera);
+  RenderResult shown = *render_view(testdata::context(), w.state, list, view.camera);
   Canvas canvas = make_canvas(shown.color);
   std::vector<PaintOp> ops(2);
   ops[0].kind = PaintOpKind::kStroke, ops[0].xy = {100, 100, 200, 150};
   ops[1].kind = PaintOpKind::kErase, ops[1].xy = {100, 100, 200, 150};
   ASSERT_TRUE(apply_paint_ops(canvas, ops, {1, 0, 0}, 9));
   Selection sel{canvas.width, canvas.height, canvas.painted};
-  Hits hits = *classify_against(w.state, list, view, sel, kDefaultTolerance, shown.z, true);
+  Hits hits = *classify_against(testdata::pool(), w.state, list, view, sel, kDefaultTolerance,
+                                shown.z, true);
   EXPECT_EQ(hits.count, 0u);
   commit_paint(w.state, hits, canvas.color);
   EXPECT_EQ(state_to_json(w.state), before);
@@ -177,8 +180,9 @@ TEST_F(PaintTest, PaintInPlaceDrawsWhatPaintedCopiesDraw) {
     Sublayer& pasted = c.state.layers.back().sublayers[0];
     pasted.world_from_object = glm::translate(glm::dmat4(1.0), glm::dvec3(0.05, 0, 0));
     if (copy) pasted.paint.clear();
-    const DrawList beside = *load_draw_list(c.scenes, c.state);
-    const DrawList in_place = *load_draw_list(c.scenes, c.state, {}, nullptr, kDrawOnly);
+    const DrawList beside = *load_draw_list(testdata::pool(), c.scenes, c.state);
+    const DrawList in_place =
+        *load_draw_list(testdata::pool(), c.scenes, c.state, {}, nullptr, kDrawOnly);
     EXPECT_FALSE(beside.colors.empty());
     EXPECT_EQ(in_place.colors.empty(), !copy);
     ASSERT_EQ(in_place.items.size(), beside.items.size());
@@ -200,8 +204,8 @@ TEST_F(PaintTest, PaintInPlaceDrawsWhatPaintedCopiesDraw) {
       }
     }
     EXPECT_GT(painted, 100u);
-    EXPECT_EQ(render_view(c.state, in_place, b)->color.pixels,
-              render_view(c.state, beside, b)->color.pixels);
+    EXPECT_EQ(render_view(testdata::context(), c.state, in_place, b)->color.pixels,
+              render_view(testdata::context(), c.state, beside, b)->color.pixels);
   }
 }
 
@@ -214,11 +218,12 @@ TEST(Relight, PlanesChangeByExactlyTheFormula) {
   w.state.render.mode = RenderMode::kPoint;
   const DisplayView view = w.state.views[0];
   const Camera& cam = view.camera;
-  DrawList list = *load_draw_list(w.scenes, w.state);
-  RenderResult shown = *render_view(w.state, list, cam);
-  const NormalMap normals = normals_from_z(shown.z, cam);
+  DrawList list = *load_draw_list(testdata::pool(), w.scenes, w.state);
+  RenderResult shown = *render_view(testdata::context(), w.state, list, cam);
+  const NormalMap normals = normals_from_z(shown.z, cam, testdata::pool());
   Selection all{cam.width, cam.height, Mask(std::size_t(cam.width) * cam.height, 1)};
-  Hits hits = *classify_against(w.state, list, view, all, kDefaultTolerance, shown.z, true);
+  Hits hits = *classify_against(testdata::pool(), w.state, list, view, all, kDefaultTolerance,
+                                shown.z, true);
   Light light;
   light.direction = glm::normalize(glm::dvec3(0.3, 1.0, 0.6));
   light.brightness = 0.7, light.exponent = 3;
@@ -228,8 +233,10 @@ TEST(Relight, PlanesChangeByExactlyTheFormula) {
     ASSERT_TRUE(apply_light(lit.state, hits, list, normals.n, light));
     RenderSettings point;
     point.mode = RenderMode::kPoint;
-    const Image after = render_scene(lit.scenes, lit.state, cam, point, {})->result.color;
-    const Image base = render_scene(w.scenes, w.state, cam, point, {})->result.color;
+    const Image after =
+        render_scene(testdata::context(), lit.scenes, lit.state, cam, point, {})->result.color;
+    const Image base =
+        render_scene(testdata::context(), w.scenes, w.state, cam, point, {})->result.color;
     // On the ground (y = 0, normal +y) and the back wall (z = -6, normal +z), away from other
     // objects (the 3x3 neighbourhood all on the same object).
     double worst = 0;
@@ -266,7 +273,8 @@ TEST(Relight, PlanesChangeByExactlyTheFormula) {
     minus.subtract = true;
     if (!diffuse) {
       ASSERT_TRUE(apply_light(lit.state, hits, list, normals.n, minus));
-      const Image back = render_scene(lit.scenes, lit.state, cam, point, {})->result.color;
+      const Image back =
+          render_scene(testdata::context(), lit.scenes, lit.state, cam, point, {})->result.color;
       double err = 0;
       for (std::size_t k = 0; k < back.pixels.size(); ++k)
         err = std::max(err, double(std::abs(back.pixels[k] - base.pixels[k])));

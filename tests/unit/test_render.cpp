@@ -16,14 +16,16 @@
 
 #include "camera/framing.hpp"
 #include "core/parallel.hpp"
+#include "render/content_key.hpp"
 #include "render/disk_cache.hpp"
 #include "render/mesh.hpp"
 #include "render/post.hpp"
 #include "render/prune.hpp"
 #include "render/render.hpp"
-#include "render/render_cache.hpp"
+#include "render/render_context.hpp"
 #include "render/render_shortcuts.hpp"
 #include "support/analytic.hpp"
+#include "support/test_context.hpp"
 
 namespace ibr {
 namespace {
@@ -77,21 +79,19 @@ double psnr(const Image& a, const Image& b, const Image& valid) {
 
 class RenderTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    auto c = gl::create_context();
-    ASSERT_TRUE(c) << c.error().message;
-    context_ = std::move(*c);
+  static void SetUpTestSuite() { ctx_ = new RenderContext(); }
+  static void TearDownTestSuite() {
+    delete ctx_;
+    ctx_ = nullptr;
   }
-  static void TearDownTestSuite() { context_.reset(); }
   static RenderResult run(const std::vector<Component>& cs, const Camera& display,
                           const RenderSettings& s, const RenderShortcuts& x = {}) {
-    auto r = render(items_of(cs), display, s, x, context_.get());
+    auto r = render(*ctx_, items_of(cs), display, s, x);
     EXPECT_TRUE(r) << (r ? "" : r.error().message);
     return r ? std::move(*r) : RenderResult{};
   }
-  static std::unique_ptr<gl::Context> context_;
+  static inline RenderContext* ctx_ = nullptr;  // the suite's: its caches are kept across tests
 };
-std::unique_ptr<gl::Context> RenderTest::context_;
 
 TEST_F(RenderTest, PointModeSelfViewIsExact) {
   std::vector<Component> cs = {analytic_component(testdata::view(1), 160, 120, DepthKind::kRange)};
@@ -147,7 +147,7 @@ TEST_F(RenderTest, RendersAreDeterministic) {
 // halves one after the other on the caller's context, and builds topologies and covers on
 // one thread: the same colors, depths, ids and kept meshes as the default budget, in every
 // mode, with a cache (a path) and without.
-TEST_F(RenderTest, AThreadBudgetOfOneGivesTheSameBytes) {
+TEST_F(RenderTest, APoolOfOneThreadGivesTheSameBytes) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
                                analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
   const Camera displays[] = {*camera_from_look_at(testdata::view(1), 150, 100),
@@ -157,14 +157,10 @@ TEST_F(RenderTest, AThreadBudgetOfOneGivesTheSameBytes) {
     s.mode = m;
     s.aovs = {true, true, true, true};
     s.keep_meshes = true;
-    RenderCache one_cache, default_cache;
+    RenderContext single({1, {}, gl::Backend::kAuto});
     for (int k = 0; k < 4; ++k) {
-      RenderCache* one_c = k < 2 ? &one_cache : nullptr;
-      RenderCache* default_c = k < 2 ? &default_cache : nullptr;
-      set_thread_budget(1);
-      auto one = render(items_of(cs), displays[k % 2], s, context_.get(), one_c);
-      set_thread_budget(0);
-      auto all = render(items_of(cs), displays[k % 2], s, context_.get(), default_c);
+      auto one = render(single, items_of(cs), displays[k % 2], s);
+      auto all = render(*ctx_, items_of(cs), displays[k % 2], s);
       ASSERT_TRUE(one && all);
       EXPECT_EQ(one->color.pixels, all->color.pixels) << int(m) << " " << k;
       EXPECT_EQ(one->z.pixels, all->z.pixels) << int(m) << " " << k;
@@ -194,10 +190,9 @@ TEST_F(RenderTest, ExactDepthTiesGoToTheFirstItemOnOneContextAndOnTwo) {
     s.mode = m;
     s.prune = false;
     s.aovs = {true, true, true, true};
-    set_thread_budget(1);
-    auto one = render(items_of(cs), display, s, context_.get());
-    set_thread_budget(0);
-    auto two = render(items_of(cs), display, s, context_.get());
+    RenderContext single({1, {}, gl::Backend::kAuto});
+    auto one = render(single, items_of(cs), display, s);
+    auto two = render(*ctx_, items_of(cs), display, s);
     ASSERT_TRUE(one && two);
     EXPECT_EQ(one->color.pixels, two->color.pixels) << int(m);
     EXPECT_EQ(one->z.pixels, two->z.pixels) << int(m);
@@ -212,9 +207,9 @@ TEST_F(RenderTest, ExactDepthTiesGoToTheFirstItemOnOneContextAndOnTwo) {
   }
 }
 
-// A RenderCache (a path's frames) changes the work, not the bytes: displays of other sizes and
-// positions, and renders that draw only some of the items (its GL objects for the others are
-// dropped, then made again), give what renders without one give, in every mode and blend.
+// A context's caches (a path's frames) change the work, not the bytes: displays of other sizes
+// and positions, and renders that draw only some of the items (its GL objects for the others
+// are dropped, then made again), give what a fresh context gives, in every mode and blend.
 TEST_F(RenderTest, RendersWithACacheEqualRendersWithout) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
                                analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
@@ -228,11 +223,12 @@ TEST_F(RenderTest, RendersWithACacheEqualRendersWithout) {
       s.mode = m;
       s.blend = blend;
       s.aovs = {true, true, true, true};
-      RenderCache cache;
+      RenderContext kept;
       for (int k = 0; k < 6; ++k) {
         const std::vector<DrawItem>& items = k % 3 == 1 ? first : all;
-        auto a = render(items, displays[k % 3], s, context_.get(), &cache);
-        auto b = render(items, displays[k % 3], s, context_.get());
+        auto a = render(kept, items, displays[k % 3], s);
+        RenderContext fresh;
+        auto b = render(fresh, items, displays[k % 3], s);
         ASSERT_TRUE(a && b);
         EXPECT_EQ(a->color.pixels, b->color.pixels) << int(m) << " " << k;
         EXPECT_EQ(a->z.pixels, b->z.pixels) << int(m) << " " << k;
@@ -264,7 +260,7 @@ TEST(DiskCache, TopologiesAndCoversSurviveTheirEncoding) {
   const Component c = analytic_component(testdata::view(0), 128, 96, DepthKind::kZ);
   const std::vector<Component> cs = {c};
   const DrawItem item = items_of(cs)[0];
-  const ItemTopology t = build_topology(item, kDefaultSkinThreshold, true, -1);
+  const ItemTopology t = build_topology(item, kDefaultSkinThreshold, true, -1, testdata::pool());
   ASSERT_GT(t.parts[0].triangles.size() + t.parts[1].triangles.size(), 0u);
   ASSERT_GT(t.parts[0].first_seam, 0u);
   const std::string bytes = encode_topology(t);
@@ -301,18 +297,21 @@ TEST(DiskCache, TopologiesAndCoversSurviveTheirEncoding) {
 TEST(DiskCache, AnotherReferencesTopologyIsAMiss) {
   const std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
                                      analytic_component(testdata::view(1), 64, 48, DepthKind::kZ)};
-  const std::vector<DrawItem> items = items_of(cs);
+  std::vector<DrawItem> items = items_of(cs);
+  for (DrawItem& it : items) key_item(it);
   const std::filesystem::path dir =
       ::testing::TempDir() + "ibr_test_forged_cache." + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
-  set_render_cache_dir(dir);
-  const ItemTopology a = build_topology(items[0], kDefaultSkinThreshold, true, -1);
-  store_topology(topology_key(items[1], kDefaultSkinThreshold, true, -1), a);
+  const CacheFolder folder(dir);
+  const ItemTopology a =
+      build_topology(items[0], kDefaultSkinThreshold, true, -1, testdata::pool());
+  folder.store_topology(topology_key(items[1], kDefaultSkinThreshold, true, -1), a);
   MeshCache cache;
-  const ItemTopology& b = cache.get(items[1], kDefaultSkinThreshold, true, -1);
+  const ItemTopology& b =
+      cache.get(items[1], kDefaultSkinThreshold, true, -1, testdata::pool(), &folder);
   EXPECT_EQ(cache.loads(), 0u);
-  expect_same_topology(b, build_topology(items[1], kDefaultSkinThreshold, true, -1));
-  set_render_cache_dir({});
+  expect_same_topology(b,
+                       build_topology(items[1], kDefaultSkinThreshold, true, -1, testdata::pool()));
   std::filesystem::remove_all(dir);
 }
 
@@ -320,25 +319,24 @@ TEST(DiskCache, AnotherReferencesTopologyIsAMiss) {
 // the values (the library's version and a hash of its meshing, pruning and warp sources).
 TEST(DiskCache, AnotherCodeVersionMisses) {
   const std::vector<Component> cs = {analytic_component(testdata::view(0), 64, 48, DepthKind::kZ)};
-  const DrawItem item = items_of(cs)[0];
+  DrawItem item = items_of(cs)[0];
+  key_item(item);
   const std::string_view now = cache_code_version();
   EXPECT_NE(now.find('+'), std::string_view::npos) << now;  // "<version>+<code hash>"
   const std::uint64_t k = topology_key(item, 0.98, true, -1);
   EXPECT_EQ(topology_key(item, 0.98, true, -1, now), k);
   EXPECT_NE(topology_key(item, 0.98, true, -1, "0.0.0+0000000000000000"), k);
-  const Camera& c = item.info->camera;
-  EXPECT_NE(cover_key(1, c, 2, c, "0.0.0+0000000000000000"), cover_key(1, c, 2, c));
+  EXPECT_NE(cover_key(1, 2, "0.0.0+0000000000000000"), cover_key(1, 2));
   const std::filesystem::path dir =
       ::testing::TempDir() + "ibr_test_cache_version." + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
-  set_render_cache_dir(dir);
-  const ItemTopology t = build_topology(item, 0.98, true, -1);
-  store_topology(topology_key(item, 0.98, true, -1, "0.0.0+0000000000000000"),
-                 t);  // an old build's
-  EXPECT_FALSE(load_topology(k, 64, 48));
-  store_topology(k, t);
-  EXPECT_TRUE(load_topology(k, 64, 48));
-  set_render_cache_dir({});
+  const CacheFolder folder(dir);
+  const ItemTopology t = build_topology(item, 0.98, true, -1, testdata::pool());
+  folder.store_topology(topology_key(item, 0.98, true, -1, "0.0.0+0000000000000000"),
+                        t);  // an old build's
+  EXPECT_FALSE(folder.load_topology(k, 64, 48));
+  folder.store_topology(k, t);
+  EXPECT_TRUE(folder.load_topology(k, 64, 48));
   std::filesystem::remove_all(dir);
 }
 
@@ -348,32 +346,50 @@ TEST(DiskCache, KeysFollowWhatATopologyIsMadeFrom) {
   const std::vector<Component> cs = {analytic_component(testdata::view(0), 64, 48, DepthKind::kZ),
                                      analytic_component(testdata::view(0), 64, 48, DepthKind::kZ)};
   std::vector<DrawItem> items = items_of(cs);
-  const std::uint64_t k = topology_key(items[0], 0.98, true, -1);
-  EXPECT_EQ(topology_key(items[1], 0.98, true, -1), k);  // the same content elsewhere
+  // The topology key of `it` keyed afresh from its bytes (key_item keys only what is unkeyed).
+  auto key = [](DrawItem it, double threshold = 0.98, bool merge = true, int split = -1) {
+    it.geometry_key = it.color_key = 0;
+    key_item(it);
+    return topology_key(it, threshold, merge, split);
+  };
+  const std::uint64_t k = key(items[0]);
+  EXPECT_EQ(key(items[1]), k);  // the same content elsewhere
   std::vector<std::uint8_t> all(64 * 48, 1), some(64 * 48, 1), some_copy;
   some[100] = 0;
   some_copy = some;
   items[1].mask = &all;
-  EXPECT_NE(topology_key(items[1], 0.98, true, -1), k);  // a mask, even one of every pixel
+  EXPECT_NE(key(items[1]), k);  // a mask, even one of every pixel
   items[0].mask = &some, items[1].mask = &some_copy;
-  EXPECT_EQ(topology_key(items[0], 0.98, true, -1), topology_key(items[1], 0.98, true, -1));
+  EXPECT_EQ(key(items[0]), key(items[1]));
   items[1].mask = &all;
-  EXPECT_NE(topology_key(items[0], 0.98, true, -1), topology_key(items[1], 0.98, true, -1));
-  EXPECT_NE(topology_key(items[0], 0.9, true, -1), topology_key(items[0], 0.98, true, -1));
-  EXPECT_NE(topology_key(items[0], 0.98, false, -1), topology_key(items[0], 0.98, true, -1));
-  EXPECT_NE(topology_key(items[0], 0.98, true, 0), topology_key(items[0], 0.98, true, -1));
+  EXPECT_NE(key(items[0]), key(items[1]));
+  EXPECT_NE(key(items[0], 0.9), key(items[0]));
+  EXPECT_NE(key(items[0], 0.98, false), key(items[0]));
+  EXPECT_NE(key(items[0], 0.98, true, 0), key(items[0]));
   ComponentInfo moved = *items[0].info;
   moved.camera.eyep.x += 1e-9;
   DrawItem elsewhere = items[0];
   elsewhere.info = &moved;
-  EXPECT_NE(topology_key(elsewhere, 0.98, true, -1), topology_key(items[0], 0.98, true, -1));
-  EXPECT_NE(cover_key(1, moved.camera, 2, items[0].info->camera),
-            cover_key(1, items[0].info->camera, 2, items[0].info->camera));
-  EXPECT_NE(cover_key(1, moved.camera, 2, moved.camera),
-            cover_key(2, moved.camera, 1, moved.camera));
+  EXPECT_NE(key(elsewhere), key(items[0]));
+  // A component key from a scene's fingerprint stands for its bytes; the camera and the mask
+  // still count.
+  DrawItem a = items[0], b = items[0];
+  a.geometry_key = a.color_key = b.geometry_key = b.color_key = 0;
+  key_item(a, 7, true), key_item(b, 7, true);
+  EXPECT_EQ(a.geometry_key, b.geometry_key);
+  EXPECT_EQ(a.color_key, b.color_key);
+  DrawItem c = elsewhere;
+  c.geometry_key = c.color_key = 0;
+  key_item(c, 7, true);
+  EXPECT_NE(c.geometry_key, a.geometry_key);
+  DrawItem painted = items[0];
+  painted.geometry_key = painted.color_key = 0;
+  key_item(painted, 7, false);  // colors changed since loading: keyed by their bytes
+  EXPECT_NE(painted.color_key, a.color_key);
+  EXPECT_NE(cover_key(1, 2), cover_key(2, 1));
 }
 
-// A cache folder changes the time, not the bytes: a render with a fresh RenderCache stores the
+// A cache folder changes the time, not the bytes: a render in a fresh context stores the
 // items' topologies and covers there; the next (another process, as far as it knows) reads
 // them and gives the bytes a render without the folder gives. Files whose payload was changed
 // are misses (and written again); another skin threshold is another key.
@@ -387,11 +403,10 @@ TEST_F(RenderTest, ACacheFolderChangesTheTimeNotTheBytes) {
   const Camera d = *camera_from_look_at(testdata::view(1), 150, 100);
   RenderSettings s;
   s.aovs = {true, true, true, true};
-  auto plain = render(items_of(cs), d, s, context_.get());
+  auto plain = render(*ctx_, items_of(cs), d, s);
   ASSERT_TRUE(plain);
   ASSERT_GT(plain->stats.triangles_pruned, 0u);  // so covers are stored too
   EXPECT_EQ(plain->stats.cache_loads, 0u);
-  set_render_cache_dir(dir);
   auto expect_plain = [&](const RenderResult& r, const char* what) {
     EXPECT_EQ(r.color.pixels, plain->color.pixels) << what;
     EXPECT_EQ(r.z.pixels, plain->z.pixels) << what;
@@ -404,8 +419,8 @@ TEST_F(RenderTest, ACacheFolderChangesTheTimeNotTheBytes) {
     return n;
   };
   {
-    RenderCache cache;
-    auto first = render(items_of(cs), d, s, context_.get(), &cache);
+    RenderContext fresh({0, dir, gl::Backend::kAuto});
+    auto first = render(fresh, items_of(cs), d, s);
     ASSERT_TRUE(first);
     EXPECT_EQ(first->stats.cache_loads, 0u);
     expect_plain(*first, "first");
@@ -413,8 +428,8 @@ TEST_F(RenderTest, ACacheFolderChangesTheTimeNotTheBytes) {
   EXPECT_EQ(files("topology-"), 2);
   EXPECT_GE(files("cover-"), 1);
   {
-    RenderCache cache;
-    auto second = render(items_of(cs), d, s, context_.get(), &cache);
+    RenderContext fresh({0, dir, gl::Backend::kAuto});
+    auto second = render(fresh, items_of(cs), d, s);
     ASSERT_TRUE(second);
     EXPECT_EQ(second->stats.cache_loads, std::uint64_t(2 + files("cover-")));
     expect_plain(*second, "second");
@@ -427,25 +442,24 @@ TEST_F(RenderTest, ACacheFolderChangesTheTimeNotTheBytes) {
     f.put(char(last ^ 0x5a));
   }
   {
-    RenderCache cache;
-    auto changed = render(items_of(cs), d, s, context_.get(), &cache);
+    RenderContext fresh({0, dir, gl::Backend::kAuto});
+    auto changed = render(fresh, items_of(cs), d, s);
     ASSERT_TRUE(changed);
     EXPECT_EQ(changed->stats.cache_loads, 0u);
     expect_plain(*changed, "changed files");
   }
   {
-    RenderCache cache;
-    auto again = render(items_of(cs), d, s, context_.get(), &cache);
+    RenderContext fresh({0, dir, gl::Backend::kAuto});
+    auto again = render(fresh, items_of(cs), d, s);
     ASSERT_TRUE(again);
     EXPECT_GT(again->stats.cache_loads, 0u);  // written again
     RenderSettings other = s;
     other.skin_threshold = 0.9;
-    RenderCache cache2;
-    auto t = render(items_of(cs), d, other, context_.get(), &cache2);
+    RenderContext fresh2({0, dir, gl::Backend::kAuto});
+    auto t = render(fresh2, items_of(cs), d, other);
     ASSERT_TRUE(t);
     EXPECT_EQ(t->stats.cache_loads, 0u);
   }
-  set_render_cache_dir({});
   fs::remove_all(dir);
 }
 
@@ -462,10 +476,11 @@ TEST_F(RenderTest, ATopologyAnotherProcessClaimedIsWaitedForThenRead) {
                                analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
   const Camera d = *camera_from_look_at(testdata::view(1), 150, 100);
   RenderSettings s;
-  auto plain = render(items_of(cs), d, s, context_.get());
+  auto plain = render(*ctx_, items_of(cs), d, s);
   ASSERT_TRUE(plain);
-  const std::vector<DrawItem> items = items_of(cs);
-  set_render_cache_dir(dir);
+  std::vector<DrawItem> items = items_of(cs);
+  for (DrawItem& it : items) key_item(it);
+  const CacheFolder folder(dir);
   const std::uint64_t key = topology_key(items[0], s.skin_threshold, true, -1);
   // A process waits on this claim: /proc/locks lists a blocked flock ("->") on the claim's own
   // lock file, by its inode ("MAJ:MIN:INODE"), so another process's locks never count.
@@ -490,19 +505,19 @@ TEST_F(RenderTest, ATopologyAnotherProcessClaimedIsWaitedForThenRead) {
   };
   for (const bool stores : {true, false}) {
     fs::remove_all(dir);
-    std::optional<CacheClaim> held = try_claim(CacheKind::kTopology, key);
+    std::optional<CacheClaim> held = folder.try_claim(CacheKind::kTopology, key);
     ASSERT_TRUE(held);
-    EXPECT_FALSE(try_claim(CacheKind::kTopology, key)) << "held: not granted again";
-    ItemTopology marked = build_topology(items[0], s.skin_threshold, true, -1);
+    EXPECT_FALSE(folder.try_claim(CacheKind::kTopology, key)) << "held: not granted again";
+    ItemTopology marked = build_topology(items[0], s.skin_threshold, true, -1, testdata::pool());
     marked.triangles_built += 1000000;
     bool waited = false;
     std::thread claimer([&] {
       waited = someone_waits();
-      if (stores) store_topology(key, marked);
+      if (stores) folder.store_topology(key, marked);
       held.reset();  // released: the waiter goes on
     });
-    RenderCache cache;
-    auto r = render(items, d, s, context_.get(), &cache);
+    RenderContext fresh({0, dir, gl::Backend::kAuto});
+    auto r = render(fresh, items, d, s);
     claimer.join();
     ASSERT_TRUE(r);
     EXPECT_TRUE(waited) << stores;
@@ -513,7 +528,6 @@ TEST_F(RenderTest, ATopologyAnotherProcessClaimedIsWaitedForThenRead) {
     for (const auto& e : fs::directory_iterator(dir))
       EXPECT_NE(e.path().extension(), ".lock") << e.path();
   }
-  set_render_cache_dir({});
   fs::remove_all(dir);
 }
 
@@ -563,9 +577,9 @@ TEST_F(RenderTest, PruningLeavesWhatTheNearestReferenceDoesNotShow) {
   std::vector<Component> same = {analytic_component(testdata::view(0), 160, 120, DepthKind::kZ),
                                  analytic_component(testdata::view(2), 160, 120, DepthKind::kZ)};
   std::vector<DrawItem> items = items_of(same);
-  auto moved = render(items, d, s, context_.get());
+  auto moved = render(*ctx_, items, d, s);
   items[1].world_from_object = glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 1e-9, 0.0));
-  auto apart = render(items, d, s, context_.get());
+  auto apart = render(*ctx_, items, d, s);
   ASSERT_TRUE(moved && apart);
   EXPECT_GT(moved->stats.triangles_pruned, 0u);
   EXPECT_EQ(apart->stats.triangles_pruned, 0u);
@@ -578,9 +592,15 @@ TEST_F(RenderTest, PairCoversAndRanks) {
   std::vector<Component> cs = {analytic_component(testdata::view(0), 128, 96, DepthKind::kZ),
                                analytic_component(testdata::view(2), 128, 96, DepthKind::kRange)};
   cs.push_back(cs[0]);
-  const std::vector<DrawItem> items = items_of(cs);
-  const ItemTopology ta = build_topology(items[0], kDefaultSkinThreshold, true, -1);
-  const ItemTopology tc = build_topology(items[2], kDefaultSkinThreshold, true, -1);
+  std::vector<DrawItem> items = items_of(cs);
+  for (DrawItem& it : items) key_item(it);
+  // Topologies as MeshCache makes them: with their content keys (the covers' keys).
+  auto topology = [&](std::size_t k) {
+    ItemTopology t = build_topology(items[k], kDefaultSkinThreshold, true, -1, testdata::pool());
+    t.content_key = topology_key(items[k], kDefaultSkinThreshold, true, -1);
+    return t;
+  };
+  const ItemTopology ta = topology(0), tc = topology(2);
   const PairCover self = pair_cover(items[0], inner_quads(ta, 128, 96), items[2], tc);
   std::size_t covered = 0, total = 0;
   for (int p = 0; p < 2; ++p) {
@@ -595,7 +615,7 @@ TEST_F(RenderTest, PairCoversAndRanks) {
   // The cache's survivors: the triangles no cover covers, kept while asked for, made again
   // once a cover they were keyed by is dropped.
   PruneCache cache;
-  const PairCover* by_a = &cache.get(items[0], ta, items[2], tc);
+  const PairCover* by_a = &cache.get(items[0], ta, items[2], tc, nullptr);
   for (int p = 0; p < 2; ++p) {
     const std::vector<std::uint32_t>& left = cache.survivors(tc, p, {by_a});
     EXPECT_EQ(left.size(),
@@ -605,13 +625,13 @@ TEST_F(RenderTest, PairCoversAndRanks) {
     EXPECT_EQ(cache.survivors(tc, p, {}).size(), tc.parts[p].triangles.size() / 3);
   }
   cache.drop_unused();  // all were asked for: all stay
-  EXPECT_EQ(&cache.get(items[0], ta, items[2], tc), by_a);
+  EXPECT_EQ(&cache.get(items[0], ta, items[2], tc, nullptr), by_a);
   EXPECT_EQ(cache.survivors(tc, 0, {by_a}).size(),
             std::size_t(std::count(self.triangles[0].begin(), self.triangles[0].end(), 0)));
   cache.drop_unused();
   cache.drop_unused();  // not asked for since the last call: the cover goes, its survivors too
-  const ItemTopology tb = build_topology(items[1], kDefaultSkinThreshold, true, -1);
-  const PairCover* by_b = &cache.get(items[1], tb, items[2], tc);
+  const ItemTopology tb = topology(1);
+  const PairCover* by_b = &cache.get(items[1], tb, items[2], tc, nullptr);
   const PairCover direct = pair_cover(items[1], inner_quads(tb, 128, 96), items[2], tc);
   EXPECT_EQ(cache.survivors(tc, 0, {by_b}).size(),
             std::size_t(std::count(direct.triangles[0].begin(), direct.triangles[0].end(), 0)));
@@ -628,9 +648,9 @@ TEST_F(RenderTest, ItemsSharingATopologyDrawAtTheirOwnTransforms) {
   for (RenderMode m : {RenderMode::kLine, RenderMode::kTriangle}) {
     RenderSettings s;
     s.mode = m;
-    auto both = render({a, b}, display, s, context_.get());
-    auto only_a = render({a}, display, s, context_.get());
-    auto only_b = render({b}, display, s, context_.get());
+    auto both = render(*ctx_, {a, b}, display, s);
+    auto only_a = render(*ctx_, {a}, display, s);
+    auto only_b = render(*ctx_, {b}, display, s);
     ASSERT_TRUE(both && only_a && only_b);
     std::size_t from_a = 0, from_b = 0, mismatched = 0;
     for (std::size_t p = 0; p < both->color.pixels.size() / 4; ++p) {
@@ -688,7 +708,7 @@ TEST_F(RenderTest, LonePointsLandOnTheirPixelsInZBufferOrder) {
     items[1].mask = &left;
     RenderSettings s;
     s.aovs = {true, true, true, false};
-    auto r = render(items, cs[0].info.camera, s, context_.get());
+    auto r = render(*ctx_, items, cs[0].info.camera, s);
     ASSERT_TRUE(r) << r.error().message;
     std::size_t points = 0;
     for (int j = 0; j < h; j += 2) {
@@ -753,8 +773,9 @@ TEST_F(RenderTest, TopologySplitBalancesThePartsAndKeepsEveryPrimitive) {
   it.info = &c.info;
   it.data = &c.data;
   for (bool merge : {false, true}) {
-    const ItemTopology one = build_topology(it, kDefaultSkinThreshold, merge, 260);
-    const ItemTopology two = build_topology(it, kDefaultSkinThreshold, merge, -1);
+    const ItemTopology one =
+        build_topology(it, kDefaultSkinThreshold, merge, 260, testdata::pool());
+    const ItemTopology two = build_topology(it, kDefaultSkinThreshold, merge, -1, testdata::pool());
     EXPECT_EQ(two.split % kMaxBlock, 0);
     EXPECT_GT(two.split, 0);
     EXPECT_LT(two.split, 260);
@@ -789,7 +810,7 @@ TEST_F(RenderTest, MergedBlocksAreTwoTrianglesAndZeroAreaSeams) {
   DrawItem it;
   it.info = &c.info;
   it.data = &c.data;
-  const ItemTopology topo = build_topology(it, kDefaultSkinThreshold, true, 260);
+  const ItemTopology topo = build_topology(it, kDefaultSkinThreshold, true, 260, testdata::pool());
   const ItemTopology::Part& p = topo.parts[0];
   const int w = c.info.camera.width;
   std::size_t big = 0, seams = 0;
@@ -872,11 +893,11 @@ TEST_F(RenderTest, AReferenceWiderThanTheLargestTextureIsRefusedInTriangleMode) 
   cs[0].info.name = "wide";
   Camera d = *camera_from_look_at(testdata::view(0), 64, 48);
   RenderSettings s;
-  auto r = render(items_of(cs), d, s, context_.get());
+  auto r = render(*ctx_, items_of(cs), d, s);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("wide is 16385x2"), std::string::npos) << r.error().message;
   s.mode = RenderMode::kPoint;
-  EXPECT_TRUE(render(items_of(cs), d, s, context_.get()));
+  EXPECT_TRUE(render(*ctx_, items_of(cs), d, s));
 }
 
 TEST_F(RenderTest, SkinTestDropsQuadsAcrossDepthJumps) {

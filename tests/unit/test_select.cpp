@@ -16,6 +16,7 @@
 #include "pipeline/sequence.hpp"
 #include "scene/pack.hpp"
 #include "support/scratch.hpp"
+#include "support/test_context.hpp"
 #include "synth/synth.hpp"
 #include "synth/write.hpp"
 
@@ -59,7 +60,8 @@ class SelectSceneTest : public ::testing::Test {
       cands[k].placements.push_back({});
     }
     auto fetch = [&](std::size_t k) { return load_proxy(scene_->components[k]); };
-    return *select_references(display, cands, choice, fetch, stats, threads);
+    ThreadPool pool(threads);
+    return *select_references(display, cands, choice, fetch, stats, pool);
   }
   static inline Scene* scene_ = nullptr;
 };
@@ -87,18 +89,18 @@ TEST_F(SelectSceneTest, TheChoiceIsTheSameWhateverTheThreads) {
 TEST_F(SelectSceneTest, TheDrawListLoadsOnlyTheChosen) {
   const State state = initial_state(*scene_);
   const DrawSelection names{scene_->components[2].camera, *parse_references("ref9,ref2")};
-  auto list = load_draw_list(*scene_, state, {}, &names);
+  auto list = load_draw_list(testdata::pool(), *scene_, state, {}, &names);
   ASSERT_TRUE(list);
   ASSERT_EQ(list->items.size(), 2u);
   EXPECT_EQ(list->items[0].component, 2u);  // state order, not the order named
   EXPECT_EQ(list->items[1].component, 9u);
   EXPECT_EQ(list->drawn, std::vector<std::uint8_t>(16, 1));
   const DrawSelection unknown{scene_->components[2].camera, *parse_references("nope")};
-  auto bad = load_draw_list(*scene_, state, {}, &unknown);
+  auto bad = load_draw_list(testdata::pool(), *scene_, state, {}, &unknown);
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("no component named \"nope\""), std::string::npos);
   const DrawSelection off{scene_->components[2].camera, *parse_references("ref3")};
-  auto disabled = load_draw_list(*scene_, state, {"ref3"}, &off);
+  auto disabled = load_draw_list(testdata::pool(), *scene_, state, {"ref3"}, &off);
   ASSERT_FALSE(disabled);
   EXPECT_NE(disabled.error().message.find("\"ref3\" is not drawn"), std::string::npos);
 }
@@ -110,7 +112,7 @@ TEST_F(SelectSceneTest, ManyDisplaysLoadTheUnionOfTheirChoices) {
   const std::vector<Camera> displays = {scene_->components[1].camera, scene_->components[3].camera};
   DrawSelection many;
   many.displays = displays;
-  auto list = load_draw_list(*scene_, state, {}, &many);
+  auto list = load_draw_list(testdata::pool(), *scene_, state, {}, &many);
   ASSERT_TRUE(list);
   ASSERT_EQ(list->chosen.size(), 2u);
   std::vector<std::uint8_t> loaded(16, 0);
@@ -118,7 +120,7 @@ TEST_F(SelectSceneTest, ManyDisplaysLoadTheUnionOfTheirChoices) {
   std::vector<std::uint8_t> either(16, 0);
   for (std::size_t d = 0; d < displays.size(); ++d) {
     const DrawSelection alone{displays[d], {}};
-    auto one = load_draw_list(*scene_, state, {}, &alone);
+    auto one = load_draw_list(testdata::pool(), *scene_, state, {}, &alone);
     ASSERT_TRUE(one);
     ASSERT_EQ(one->chosen.size(), 1u);
     EXPECT_EQ(list->chosen[d], one->chosen[0]) << d;
@@ -127,7 +129,7 @@ TEST_F(SelectSceneTest, ManyDisplaysLoadTheUnionOfTheirChoices) {
   EXPECT_EQ(loaded, either);
   EXPECT_LT(list->items.size(), 16u);  // views 1 and 3 of the arc do not need the far end
   many.load_all = true;
-  auto all = load_draw_list(*scene_, state, {}, &many);
+  auto all = load_draw_list(testdata::pool(), *scene_, state, {}, &many);
   ASSERT_TRUE(all);
   EXPECT_EQ(all->items.size(), 16u);
   EXPECT_EQ(all->chosen, list->chosen);
@@ -149,7 +151,8 @@ TEST_F(SelectSceneTest, ASequenceOverBudgetDrawsTheSameFramesInBlocks) {
       frames[k] = r.color;
       return {};
     };
-    EXPECT_TRUE(render_sequence(std::span<const Scene>(scene_, 1), state, displays, o, sink, st));
+    EXPECT_TRUE(render_sequence(testdata::context(), std::span<const Scene>(scene_, 1), state,
+                                displays, o, sink, st));
     return frames;
   };
   SequenceStats one, blocks;
@@ -246,13 +249,15 @@ TEST(SelectCaptureTest, ACutHoldsFromEveryReferenceCamera) {
       }
     }
   }
-  auto hits = classify_view(scene, state, view, sel, kDefaultTolerance);
+  auto hits = classify_view(testdata::context(), scene, state, view, sel, kDefaultTolerance);
   ASSERT_TRUE(hits);
-  auto packed_hits = classify_view(packed, initial_state(packed), view, sel, kDefaultTolerance);
+  auto packed_hits = classify_view(testdata::context(), packed, initial_state(packed), view, sel,
+                                   kDefaultTolerance);
   ASSERT_TRUE(packed_hits);
   EXPECT_EQ(hits->masks, packed_hits->masks);
   const DrawSelection shown{view.camera, {}};
-  const std::size_t drawn = load_draw_list(scene, state, {}, &shown)->items.size();
+  const std::size_t drawn =
+      load_draw_list(testdata::pool(), scene, state, {}, &shown)->items.size();
   std::size_t hit_refs = 0;
   for (const Mask& m : hits->masks[0]) hit_refs += !m.empty();
   EXPECT_LT(drawn, 10u);
@@ -264,7 +269,7 @@ TEST(SelectCaptureTest, ACutHoldsFromEveryReferenceCamera) {
   std::size_t all_plate = 0, all_shown = 0;
   for (int k = 0; k < 64; ++k) {
     const Camera& cam = scene.components[k].camera;
-    auto r = render_scene(scene, state, cam, rs, {});
+    auto r = render_scene(testdata::context(), scene, state, cam, rs, {});
     ASSERT_TRUE(r);
     std::size_t plate_pixels = 0, shown_plate = 0;
     for (float v : ids[k].pixels) plate_pixels += v == plate;

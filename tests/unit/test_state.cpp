@@ -13,6 +13,7 @@
 #include "state/state.hpp"
 #include "support/analytic.hpp"
 #include "support/scratch.hpp"
+#include "support/test_context.hpp"
 
 namespace ibr {
 namespace {
@@ -268,15 +269,15 @@ TEST_F(StateTest, EqualTransformSublayersRenderAsOneMesh) {
   split.layers.push_back({"layer1", {b}});
   Camera view = *camera_from_look_at(testdata::view(1), 120, 90);
   RenderSettings s;
-  auto one = render_scene(*scene_, base, view, s, {});
-  auto two = render_scene(*scene_, split, view, s, {});
+  auto one = render_scene(testdata::context(), *scene_, base, view, s, {});
+  auto two = render_scene(testdata::context(), *scene_, split, view, s, {});
   ASSERT_TRUE(one && two);
   EXPECT_EQ(one->result.color.pixels, two->result.color.pixels);
   EXPECT_EQ(two->stats.components_loaded, 3u);
 
   State off = base;
   off.layers[0].sublayers[0].masks[2] = "none";
-  auto fewer = render_scene(*scene_, off, view, s, {});
+  auto fewer = render_scene(testdata::context(), *scene_, off, view, s, {});
   ASSERT_TRUE(fewer);
   EXPECT_EQ(fewer->stats.components_loaded, 2u);  // economy: ref2 is never read
 }
@@ -291,9 +292,9 @@ TEST_F(StateTest, DimInactiveLayersScalesTheirColors) {
   Camera view = *camera_from_look_at(testdata::view(1), 120, 90);
   RenderSettings rs;
   rs.mode = RenderMode::kPoint;
-  auto plain = render_scene(*scene_, s, view, rs, {});
+  auto plain = render_scene(testdata::context(), *scene_, s, view, rs, {});
   s.render.dim_inactive = true;
-  auto dimmed = render_scene(*scene_, s, view, rs, {});
+  auto dimmed = render_scene(testdata::context(), *scene_, s, view, rs, {});
   ASSERT_TRUE(plain && dimmed);
   std::size_t lit = 0;
   for (std::size_t k = 0; k < plain->result.color.pixels.size(); k += 4) {

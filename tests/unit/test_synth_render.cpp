@@ -10,9 +10,10 @@
 #include "camera/camera_path.hpp"
 #include "pipeline/scene_render.hpp"
 #include "render/render.hpp"
-#include "render/render_cache.hpp"
+#include "render/render_context.hpp"
 #include "scene/scene.hpp"
 #include "support/scratch.hpp"
+#include "support/test_context.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"
 #include "synth/write.hpp"
@@ -50,7 +51,7 @@ class DiningRoom : public ::testing::Test {
     auto s = load_scene(dir / "scene.json");
     ASSERT_TRUE(s) << s.error().message;
     scene_ = std::move(*s);
-    auto l = load_draw_list(*scene_, initial_state(*scene_));
+    auto l = load_draw_list(testdata::pool(), *scene_, initial_state(*scene_));
     ASSERT_TRUE(l) << l.error().message;
     list_ = std::move(*l);
     auto c = gl::create_context();
@@ -82,13 +83,13 @@ TEST_F(DiningRoom, NovelViewTriangleModeRegressionGuard) {
   auto gt = synth::rasterize(*synth_, novel, *context_);
   ASSERT_TRUE(gt);
   RenderSettings s;
-  auto r = render(items, novel, s, context_.get());
+  auto r = render(testdata::context(), items, novel, s);
   ASSERT_TRUE(r);
   // Measured 27.56 dB for this view (scripts/accuracy-vs-time, novel0); guard: minus 0.5 dB.
   EXPECT_GE(psnr_vs_truth(r->color, *gt), 27.56 - 0.5);
   // Point mode at 1 px on the same view: measured 25.73 dB.
   s.mode = RenderMode::kPoint;
-  auto p = render(items, novel, s, nullptr);
+  auto p = render(testdata::context(), items, novel, s);
   ASSERT_TRUE(p);
   EXPECT_GE(psnr_vs_truth(p->color, *gt), 25.73 - 0.5);
 }
@@ -104,9 +105,9 @@ TEST_F(DiningRoom, PruningKeepsEveryPixel) {
     const Camera v = view(eye);
     RenderSettings s;
     s.aovs.z = true;
-    auto pruned = render(list_->items, v, s, context_.get());
+    auto pruned = render(testdata::context(), list_->items, v, s);
     s.prune = false;
-    auto whole = render(list_->items, v, s, context_.get());
+    auto whole = render(testdata::context(), list_->items, v, s);
     ASSERT_TRUE(pruned && whole);
     EXPECT_LT(pruned->stats.triangles_drawn * 10, whole->stats.triangles_drawn * 8);
     // Which reference's sample wins moves depths at silhouettes and corners by under 1%, and
@@ -139,7 +140,7 @@ TEST(SynthRender, ReferenceSelfViewMatchesGroundTruth) {
   it.data = &d;
   RenderSettings s;
   s.mode = RenderMode::kPoint;
-  auto r = render({it}, scene->components[1].camera, s, nullptr);
+  auto r = render(testdata::context(), {it}, scene->components[1].camera, s);
   ASSERT_TRUE(r);
   auto context = gl::create_context();
   auto gt = synth::rasterize(*synth::make_scene("teapot"), scene->components[1].camera, **context);
@@ -157,13 +158,12 @@ TEST_F(DiningRoom, NoFragmentOnTheDisplaysNearPlaneAlongAnOrbit) {
   const std::vector<Camera> path = orbit_path(view({0, 1.75, 1.85}), {0, 0.9, -0.55}, {0, 1, 0}, 120,
                                                  {0, 60, false}, 0);
   for (const bool prune : {true, false}) {
-    RenderCache cache;
     RenderSettings s;
     s.aovs.z = true;
     s.prune = prune;
     std::size_t near = 0, covered = 0;
     for (std::size_t k = 0; k < path.size(); k += 3) {
-      auto r = render(list_->items, path[k], s, context_.get(), &cache);
+      auto r = render(testdata::context(), list_->items, path[k], s);
       ASSERT_TRUE(r) << r.error().message;
       for (const float z : r->z.pixels) near += z > 0 && z<1e-3f, covered += z> 0;
     }

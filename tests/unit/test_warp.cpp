@@ -240,9 +240,10 @@ TEST(Warp, SplatKeepsNearestAndIsDeterministic) {
   // Threaded: bit-identical for 1, 2, 3 and 7 threads.
   for (int threads : {1, 2, 3, 7}) {
     DepthBuffer par(d.width, d.height);
+    ThreadPool pool(threads);
     SplatStats s = splat_depth(
         {{warp_matrix(a, glm::dmat4(1.0), d), &da}, {warp_matrix(b, glm::dmat4(1.0), d), &db}}, par,
-        threads);
+        pool, threads);
     EXPECT_EQ(par.disparity, one.disparity) << threads << " threads";
     EXPECT_GT(s.pixels_landed, 0u);
   }

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/context.hpp"
 #include "common/progress.hpp"
 #include "common/report_args.hpp"
 #include "common/tool.hpp"
@@ -78,8 +79,9 @@ struct PathArgs {
 
   // Renders the chosen frames with `options` (its output, range and callbacks set here); with
   // `stats`, one JSON line of counters and milliseconds. Returns the exit status.
-  int run(const std::string& tool, const Report& rep, std::span<const Scene> scenes,
-          const State& state, PathRenderOptions options, bool stats) {
+  int run(const std::string& tool, const Report& rep, RenderContext& ctx,
+          std::span<const Scene> scenes, const State& state, PathRenderOptions options,
+          bool stats) {
     options.output = pattern;
     options.range = range;
     options.skip_existing = skip_existing;
@@ -91,7 +93,7 @@ struct PathArgs {
     options.written = [&](std::size_t k, const std::string& f, double ms) {
       bar.written(k, n, ms, f);
     };
-    auto r = render_path(scenes, state, path, options);
+    auto r = render_path(ctx, scenes, state, path, options);
     if (!r) {
       bar.abandon();
       return report(tool, r.error());

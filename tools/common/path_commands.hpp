@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/context.hpp"
 #include "common/report_args.hpp"
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
@@ -90,7 +91,7 @@ struct PathCommands {
   }
 
   // The path the parsed subcommand asks for, from display view `view` (orbit).
-  Result<CameraPath> make(std::span<const Scene> scenes, const State& state,
+  Result<CameraPath> make(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                           const std::string& view) const {
     if (orbit->parsed()) {
       OrbitSpec spec;
@@ -101,7 +102,7 @@ struct PathCommands {
       spec.fps = fps;
       spec.pivot = pivot;
       spec.up = up;
-      return orbit_of_view(scenes, state, view, spec);
+      return orbit_of_view(ctx, scenes, state, view, spec);
     }
     if (interpolate->parsed()) {
       std::vector<std::string> names;
@@ -114,9 +115,9 @@ struct PathCommands {
 
   // make(), then the path written to `output` (camera_path.json), with report's stages
   // ("path", "write") and its frames counted.
-  Status write(std::span<const Scene> scenes, const State& state, const std::string& view,
-               const std::string& output, Report& report) const {
-    IBR_TRY(p, make(scenes, state, view));
+  Status write(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
+               const std::string& view, const std::string& output, Report& report) const {
+    IBR_TRY(p, make(ctx, scenes, state, view));
     report.stage("path");
     IBR_CHECK(write_file_atomic(output, dump_json(camera_path_json(p))));
     report.stage("write");

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "common/context.hpp"
 #include "core/timer.hpp"
 #include "edit/classify.hpp"
 #include "edit/view_ops.hpp"
@@ -17,6 +18,7 @@ namespace ibr::tool {
 using ibr::ms_since;  // core/timer.hpp
 
 struct ShownView {
+  RenderContext ctx{context_options()};  // the tool's (--threads, --gl)
   Workspace work;
   const DisplayView* view = nullptr;  // in work.state
   DrawList list;                      // points into work
@@ -39,16 +41,16 @@ inline Result<std::unique_ptr<ShownView>> open_and_render(const std::string& sce
   IBR_TRY(v, find_view_by(s->work.state, view));
   s->view = v;
   const DrawSelection best{v->camera, {}};
-  IBR_TRY(list, load_draw_list(s->work.scenes, s->work.state, {}, &best));
+  IBR_TRY(list, load_draw_list(s->ctx.pool(), s->work.scenes, s->work.state, {}, &best));
   s->list = std::move(list);
   s->ms_load = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  IBR_TRY(shown, render_view(s->work.state, s->list, v->camera));
+  IBR_TRY(shown, render_view(s->ctx, s->work.state, s->list, v->camera));
   s->shown = std::move(shown);
   if (references.kind != ReferenceChoice::Kind::kAuto) {
     const DrawSelection chosen{v->camera, references};
-    IBR_TRY(other, load_draw_list(s->work.scenes, s->work.state, {}, &chosen));
-    IBR_TRY(colors, render_view(s->work.state, other, v->camera));
+    IBR_TRY(other, load_draw_list(s->ctx.pool(), s->work.scenes, s->work.state, {}, &chosen));
+    IBR_TRY(colors, render_view(s->ctx, s->work.state, other, v->camera));
     s->shown.color = std::move(colors.color);
   }
   s->ms_render = ms_since(t0);

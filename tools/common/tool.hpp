@@ -13,7 +13,6 @@
 
 #include "core/file_io.hpp"
 #include "core/image.hpp"
-#include "core/parallel.hpp"
 #include "core/result.hpp"
 #include "gl/context.hpp"
 #include "ibr/version.hpp"
@@ -42,6 +41,54 @@ inline int usage_error(const std::string& tool, const std::string& msg) {
 inline std::int64_t& max_image_mb_option() {
   static std::int64_t mb = kDefaultMaxImageMB;
   return mb;
+}
+
+// What a tool's flags and environment say about the process: the library reads no
+// environment and keeps no setting of its own, so parse() reads them here and the tool passes
+// them on (a RenderContext's options: common/context.hpp).
+struct ProcessFlags {
+  int threads = 0;                           // --threads (0: the hardware's count)
+  std::string gl;                            // --gl's value, else empty
+  gl::Backend backend = gl::Backend::kAuto;  // --gl, else $IBR_GL, else auto (after parse())
+  // What parse() calls on them, set by add_gl_option and add_threads_option (a tool without
+  // them links no GL library).
+  Result<gl::Backend> (*backend_of)(const std::string& flag) = nullptr;
+  void (*driver_threads)(int n) = nullptr;
+};
+inline ProcessFlags& process_flags() {
+  static ProcessFlags f;
+  return f;
+}
+
+// The backend `flag` (a --gl value, checked by gl_backend_check) names, else $IBR_GL's (an
+// error naming it when it is not a backend), else auto.
+inline Result<gl::Backend> gl_backend_of(const std::string& flag) {
+  if (!flag.empty()) return gl::parse_backend(flag);
+  const char* env = std::getenv("IBR_GL");
+  if (!env || !*env) return gl::Backend::kAuto;
+  auto b = gl::parse_backend(env);
+  if (!b) return fail_with("IBR_GL", b.error());
+  return b;
+}
+
+// The environment, read once the flags are parsed: $IBR_GL (where --gl is an option and not
+// given; a bad value is an error naming it), $IBR_EXR_THREADS (OpenEXR's pool, else
+// --threads' count: core/image.hpp), $IBR_OIIO_PLUGIN (core/image_plugin.hpp), and the GL
+// driver's threads for --threads (gl/context.hpp).
+inline Status apply_process_flags() {
+  ProcessFlags& f = process_flags();
+  if (f.backend_of) {
+    IBR_TRY(b, f.backend_of(f.gl));
+    f.backend = b;
+  }
+  if (const char* env = std::getenv("IBR_EXR_THREADS")) {
+    set_exr_threads(std::atoi(env));
+  } else if (f.threads > 0) {
+    set_exr_threads(f.threads == 1 ? 0 : f.threads);
+  }
+  if (const char* env = std::getenv("IBR_OIIO_PLUGIN"); env && *env) set_oiio_plugin_path(env);
+  if (f.threads > 0 && f.driver_threads) f.driver_threads(f.threads);
+  return {};
 }
 
 // What every tool does first: a write beyond the file-size limit (ulimit -f) fails with
@@ -90,6 +137,7 @@ inline int parse(CLI::App& app, int argc, char** argv) {
   if (std::string bad = non_finite_value(app); !bad.empty())
     return usage_error(app.get_name(), bad);
   set_max_image_mb(max_image_mb_option());
+  if (Status s = apply_process_flags(); !s) return report(app.get_name(), s.error());
   return -1;
 }
 
@@ -126,31 +174,28 @@ inline CLI::Validator gl_backend_check(bool allow_empty = false) {
       "auto|osmesa|egl");
 }
 
-// --gl BACKEND, on every tool that renders with OpenGL: the backend of gl/context.hpp for the
-// whole process, over the environment variable IBR_GL. A bad value is a usage error.
+// --gl BACKEND, on every tool that renders with OpenGL: the backend of its GL contexts
+// (gl/context.hpp), over the environment variable IBR_GL. A bad value is a usage error.
 inline CLI::Option* add_gl_option(CLI::App& app) {
+  process_flags().backend_of = gl_backend_of;
   return app
-      .add_option_function<std::string>(
-          "--gl", [](const std::string& v) { gl::set_backend(*gl::parse_backend(v)); },
-          "OpenGL backend: auto (OSMesa, else EGL), osmesa or egl (default: $IBR_GL, else "
-          "auto)")
+      .add_option("--gl", process_flags().gl,
+                  "OpenGL backend: auto (OSMesa, else EGL), osmesa or egl (default: $IBR_GL, else "
+                  "auto)")
       ->type_name("BACKEND")
       ->check(gl_backend_check());
 }
 
-// --threads N, on every tool that renders with OpenGL: the process's thread budget
-// (core/parallel.hpp: ibr's own threads, OpenEXR's pool) and the GL driver's threads to match
+// --threads N, on every tool that renders with OpenGL: the size of its RenderContext's pool
+// (render/render_context.hpp), OpenEXR's pool and the GL driver's threads to match
 // (gl/context.hpp); 0, the default, is the hardware's count. The bytes written do not depend
-// on it. Set while parsing, before any thread starts.
+// on it.
 inline CLI::Option* add_threads_option(CLI::App& app) {
+  process_flags().driver_threads = gl::set_driver_threads;
   return app
-      .add_option_function<int>(
-          "--threads",
-          [](int n) {
-            set_thread_budget(n);
-            gl::set_driver_threads(n);
-          },
-          "threads to use, the GL driver's included; 0: one per hardware thread (default 0)")
+      .add_option("--threads", process_flags().threads,
+                  "threads to use, the GL driver's included; 0: one per hardware thread (default "
+                  "0)")
       ->type_name("N")
       ->check(CLI::Range(0, 1024));
 }

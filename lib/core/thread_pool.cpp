@@ -1,0 +1,79 @@
+// core/thread_pool.hpp: a job is a counter of tasks handed out (atomic, so handing one out
+// takes no lock) and a count of tasks finished; the job's thread waits, once it finds no task
+// left, for the ones workers still run, and for those workers to leave the job, before the job
+// (on its stack) goes.
+#include "core/thread_pool.hpp"
+
+#include <algorithm>
+
+namespace ibr {
+
+int hardware_threads() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+ThreadPool::ThreadPool(int threads) {
+  if (threads <= 0) threads = hardware_threads();
+  for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { loop(); });
+}
+
+ThreadPool::~ThreadPool() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+std::size_t ThreadPool::work(Job& job) {
+  std::size_t ran = 0;
+  for (std::size_t k = job.next++; k < job.n; k = job.next++, ++ran) (*job.task)(k);
+  return ran;
+}
+
+void ThreadPool::run(std::size_t n, const std::function<void(std::size_t)>& task) {
+  if (n == 0) return;
+  if (workers_.empty() || n == 1) {
+    for (std::size_t k = 0; k < n; ++k) task(k);
+    return;
+  }
+  Job job{&task, n};
+  {
+    std::lock_guard lock(mutex_);
+    jobs_.push_back(&job);
+  }
+  if (n == 2) {
+    wake_.notify_one();
+  } else {
+    wake_.notify_all();
+  }
+  const std::size_t ran = work(job);
+  std::unique_lock lock(mutex_);
+  job.finished += ran;
+  // No task is left to hand out: the job leaves the queue (if no worker took it out yet).
+  if (auto it = std::find(jobs_.begin(), jobs_.end(), &job); it != jobs_.end()) jobs_.erase(it);
+  done_.wait(lock, [&] { return job.finished == n && job.helpers == 0; });
+}
+
+void ThreadPool::loop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [&] { return stop_ || !jobs_.empty(); });
+    if (stop_) return;
+    Job& job = *jobs_.front();
+    if (job.next.load() >= job.n) {  // all handed out: nothing here for this worker
+      jobs_.pop_front();
+      continue;
+    }
+    ++job.helpers;
+    lock.unlock();
+    const std::size_t ran = work(job);
+    lock.lock();
+    job.finished += ran;
+    --job.helpers;
+    if (job.finished == job.n && job.helpers == 0) done_.notify_all();
+  }
+}
+
+}  // namespace ibr
