@@ -43,17 +43,32 @@ void ThreadPool::run(std::size_t n, const std::function<void(std::size_t)>& task
     std::lock_guard lock(mutex_);
     jobs_.push_back(&job);
   }
-  if (n == 2) {
-    wake_.notify_one();
-  } else {
-    wake_.notify_all();
-  }
+  wake_.notify_all();
+  done_.notify_all();  // threads waiting for their own jobs help too
   const std::size_t ran = work(job);
   std::unique_lock lock(mutex_);
   job.finished += ran;
   // No task is left to hand out: the job leaves the queue (if no worker took it out yet).
   if (auto it = std::find(jobs_.begin(), jobs_.end(), &job); it != jobs_.end()) jobs_.erase(it);
-  done_.wait(lock, [&] { return job.finished == n && job.helpers == 0; });
+  // While workers finish its last tasks, this thread works on other jobs (nested ones, whose
+  // threads would otherwise run them alone), then sleeps.
+  while (job.finished != n || job.helpers != 0) {
+    if (!help(lock)) done_.wait(lock);
+  }
+}
+
+bool ThreadPool::help(std::unique_lock<std::mutex>& lock) {
+  while (!jobs_.empty() && jobs_.front()->next.load() >= jobs_.front()->n) jobs_.pop_front();
+  if (jobs_.empty()) return false;
+  Job& other = *jobs_.front();
+  ++other.helpers;
+  lock.unlock();
+  const std::size_t ran = work(other);
+  lock.lock();
+  other.finished += ran;
+  --other.helpers;
+  if (other.finished == other.n && other.helpers == 0) done_.notify_all();
+  return true;
 }
 
 void ThreadPool::loop() {
@@ -61,18 +76,7 @@ void ThreadPool::loop() {
   for (;;) {
     wake_.wait(lock, [&] { return stop_ || !jobs_.empty(); });
     if (stop_) return;
-    Job& job = *jobs_.front();
-    if (job.next.load() >= job.n) {  // all handed out: nothing here for this worker
-      jobs_.pop_front();
-      continue;
-    }
-    ++job.helpers;
-    lock.unlock();
-    const std::size_t ran = work(job);
-    lock.lock();
-    job.finished += ran;
-    --job.helpers;
-    if (job.finished == job.n && job.helpers == 0) done_.notify_all();
+    help(lock);
   }
 }
 

@@ -3,7 +3,8 @@
 // (render/render_context.hpp); a one-shot load makes one for the call. Jobs from several
 // threads at once, and jobs started from inside a job (nested), share the workers: the
 // thread that starts a job always works on it too, so a job finishes even when every worker
-// is busy elsewhere (no deadlock, no oversubscription).
+// is busy elsewhere (no deadlock, no oversubscription), and while it waits for the workers to
+// finish its job's last tasks it works on other jobs.
 #pragma once
 
 #include <atomic>
@@ -47,6 +48,9 @@ class ThreadPool {
   };
   // Runs the job's tasks until none is left; returns how many it ran.
   static std::size_t work(Job& job);
+  // Works on the first queued job with tasks left (dropping the exhausted ones before it), the
+  // lock released meanwhile; false when there is none. `lock` holds mutex_.
+  bool help(std::unique_lock<std::mutex>& lock);
   void loop();
 
   std::mutex mutex_;
