@@ -465,7 +465,7 @@ Result<RenderResult> render_on(const std::vector<DrawItem>& items,
 // stored depths, the second winning only where strictly nearer (the depth test's GL_GREATER),
 // and then the lone points of both are splatted, the first's before the second's. That is
 // what one z-buffer holds after every item's first half and then every item's second half
-// (render_on's order), so with a thread budget of one (core/parallel.hpp) both halves are
+// (render_on's order), so with a pool of one thread (render_context.hpp) both halves are
 // drawn that way into one target on this thread's context, and the bytes are the same. The
 // split does not depend on the machine, so neither do the bytes. (Triangle ids, ids[3], of
 // the second half are shifted past the first half's triangles of the item whose component the

@@ -143,7 +143,7 @@ TEST_F(RenderTest, RendersAreDeterministic) {
   }
 }
 
-// A thread budget of one (core/parallel.hpp; a tool's --threads 1) draws the z-buffer's two
+// A context with a pool of one thread (a tool's --threads 1) draws the z-buffer's two
 // halves one after the other on the caller's context, and builds topologies and covers on
 // one thread: the same colors, depths, ids and kept meshes as the default budget, in every
 // mode, with a cache (a path) and without.
@@ -178,7 +178,7 @@ TEST_F(RenderTest, APoolOfOneThreadGivesTheSameBytes) {
 }
 
 // Exact depth ties: a component and its copy (another component number) drawn at the same
-// place, without pruning, tie at every pixel both cover. One target (a thread budget of one)
+// place, without pruning, tie at every pixel both cover. One target (a pool of one thread)
 // and two merged contexts resolve them alike, to the first item, for its triangles, seams and
 // lone points alike: the same colors, depths and ids, in line and triangle mode.
 TEST_F(RenderTest, ExactDepthTiesGoToTheFirstItemOnOneContextAndOnTwo) {

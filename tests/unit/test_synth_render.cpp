@@ -151,7 +151,7 @@ TEST(SynthRender, ReferenceSelfViewMatchesGroundTruth) {
 // No fragment lands on the display's near plane along a camera path: a seam's ill-conditioned
 // plane (render/mesh.hpp) put 11 there, in 9 of the 120 frames of scripts/bench-path's orbit
 // before seams took their depth from their block's plane. Every third frame of a 60-degree
-// orbit about the room's center, drawn as a path draws them (one RenderCache), pruned and not
+// orbit about the room's center, drawn as a path draws them (one RenderContext), pruned and not
 // (with the seams drawn as ordinary triangles: 12 and 22 such pixels).
 TEST_F(DiningRoom, NoFragmentOnTheDisplaysNearPlaneAlongAnOrbit) {
   ASSERT_TRUE(list_ && context_);
