@@ -25,7 +25,7 @@ target_link_libraries(ibr_core PUBLIC nlohmann_json::nlohmann_json PkgConfig::PN
                                       OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
 
 # The plugin: OpenImageIO behind a small C ABI (core/oiio_plugin_abi.h). ibr_core finds it in
-# the build tree by this compiled-in path (or $IBR_OIIO_PLUGIN, or <prefix>/lib/ibr/ installed:
+# the build tree by this compiled-in path (or set_oiio_plugin_path's, or <prefix>/lib/ibr/ installed:
 # cmake/install.cmake),
 # and every target that reads images (all link ibr_core) has it built first.
 add_library(ibr_oiio MODULE core/oiio_plugin.cpp)

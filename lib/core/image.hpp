@@ -1,6 +1,6 @@
 // In-memory float images and image files: PNG (libpng) and OpenEXR (OpenEXR) read and
 // written directly, any other format read through OpenImageIO, which is loaded (the ibr_oiio
-// plugin, core/image_plugin.hpp; $IBR_OIIO_PLUGIN names it) only when such a file is met.
+// plugin, core/image_plugin.hpp; set_oiio_plugin_path names it) only when such a file is met.
 // Reading picks the codec by the file's first bytes, writing by the extension. Layout and
 // color conventions: core/conventions.hpp (top-down, row-major, interleaved; linear inside).
 // Pixels are those OpenImageIO 2.4 gave (EXR channel order, PNG alpha association), so
@@ -52,7 +52,10 @@ constexpr std::int64_t kMaxImagePixels = std::int64_t(1) << 28;
 // default 4096 MB. Checked on the header, before any pixel is allocated (for every format),
 // so a hostile or corrupt header is a refusal, not an allocation; OpenImageIO's own
 // "limits:imagesize_MB" is set to the same value when it reads a file. The render targets of a
-// render are bounded alike (gl/framebuffer). Tools raise it with --max-image-mb. Process-wide.
+// render are bounded alike (gl/framebuffer). Tools raise it with --max-image-mb. Process-wide,
+// as OpenImageIO's own limit is (an attribute of the library, which this one sets): a safety
+// bound every reader checks, not a setting of a render, so it is not carried by a
+// RenderContext (render/render_context.hpp) but set once by the tool before it reads.
 constexpr std::int64_t kDefaultMaxImageMB = 4096;
 void set_max_image_mb(std::int64_t mb);
 std::int64_t max_image_mb();

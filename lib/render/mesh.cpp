@@ -493,12 +493,16 @@ const ItemTopology* MeshCache::try_get(const DrawItem& item, double threshold, b
 const ItemTopology* MeshCache::obtain(const DrawItem& item, double threshold, bool merge, int split,
                                       ThreadPool& pool, const CacheFolder* folder, bool wait) {
   const std::uint64_t k = topology_key(item, threshold, merge, split);
-  const Key key{item.component, k};
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (auto it = topologies_.find(key); it != topologies_.end()) {
-    it->second.used = true;
-    return &it->second.topology;
+  Entry* e = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    e = &topologies_.try_emplace(Key{item.component, k}).first->second;
+    e->used = true;
   }
+  // Made outside the map's lock, so the pool's threads build other items' topologies (and
+  // help with this one's bands) meanwhile; a second asker of the same key waits for it.
+  std::lock_guard<std::mutex> making(e->mutex);
+  if (e->made) return &e->topology;
   ItemTopology t;
   if (folder) {
     const int w = item.data->disparity.width, h = item.data->disparity.height;
@@ -512,6 +516,7 @@ const ItemTopology* MeshCache::obtain(const DrawItem& item, double threshold, bo
     }
     if (stored) {
       t = std::move(*stored);
+      std::lock_guard<std::mutex> lock(mutex_);
       ++loads_;
     } else {
       t = build_topology(item, threshold, merge, split, pool);
@@ -522,7 +527,9 @@ const ItemTopology* MeshCache::obtain(const DrawItem& item, double threshold, bo
     t = build_topology(item, threshold, merge, split, pool);
   }
   t.content_key = k;
-  return &topologies_.emplace(key, Entry{std::move(t)}).first->second.topology;
+  e->topology = std::move(t);
+  e->made = true;
+  return &e->topology;
 }
 
 void MeshCache::drop_unused() {

@@ -104,8 +104,10 @@ class MeshCache {
   const ItemTopology* obtain(const DrawItem& item, double threshold, bool merge, int split,
                              ThreadPool& pool, const CacheFolder* folder, bool wait);
   struct Entry {
+    std::mutex mutex;  // held while the topology is made
+    bool made = false;
     ItemTopology topology;
-    bool used = true;
+    bool used = true;  // guarded by MeshCache::mutex_
   };
   std::uint64_t loads_ = 0;  // guarded by mutex_
   using Key = std::pair<std::uint32_t, std::uint64_t>;  // component, topology_key

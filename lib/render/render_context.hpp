@@ -5,7 +5,8 @@
 // reuse. A tool makes one from its flags and environment (tools/common/tool.hpp) and passes it
 // to render(), render_sequence() and the edit operations; the library reads no environment
 // and keeps no process-wide setting of its own. (What is process-wide by nature stays so: the
-// GL library loaded, gl/context.hpp; OpenEXR's own pool, core/exr_io.hpp.)
+// GL library loaded, gl/context.hpp; the image libraries' settings, OpenEXR's pool, the
+// OpenImageIO plugin and the image-size limit that OpenImageIO's own mirrors, core/image.hpp.)
 //
 // Everything cached is keyed by content (render/content_key.hpp), never by address, so the
 // caches may outlive any item, draw list or scene: a value is found again only where what it

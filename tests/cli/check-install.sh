@@ -83,6 +83,14 @@ case $mode in
     [[ -s $scratch/sheet.png ]] || fail "ibr-info wrote no sheet"
     grep -qF "$prefix/lib/ibr/ibr_oiio.so" "$scratch/stderr" ||
       { grep 'ibr_oiio' "$scratch/stderr" >&2; fail "the plugin was not loaded from $prefix/lib/ibr/"; }
+    # $IBR_OIIO_PLUGIN, read by the tools (the library reads no environment), is the only place
+    # tried when set: a missing file is the error, naming it.
+    IBR_OIIO_PLUGIN=$scratch/none/ibr_oiio.so run_capture "$scratch" "$prefix/bin/ibr-info" \
+      -s "$scratch/scene/scene.json" --sheet "$scratch/sheet2.png"
+    expect_rc 1 "$scratch" "ibr-info --sheet with a missing IBR_OIIO_PLUGIN"
+    grep -qF "$scratch/none/ibr_oiio.so" "$scratch/stderr" ||
+      { show "$scratch" >&2; fail "a missing IBR_OIIO_PLUGIN is not named"; }
+    [[ ! -e $scratch/sheet2.png ]] || fail "a failed ibr-info wrote its sheet"
     echo "ok: ${#tools[@]} tools and man pages installed; the plugin loads from $prefix/lib/ibr"
     ;;
   man)
