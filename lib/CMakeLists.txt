@@ -118,6 +118,7 @@ target_link_libraries(ibr_edit PUBLIC ibr_pipeline ibr_raster)
 
 # ibr-synth: procedural scenes with ground truth (CPU geometry; the GL renderer draws them).
 add_library(ibr_synth STATIC synth/mesh_builder.cpp synth/teapot.cpp synth/teapot_data.cpp
-                             synth/scenes.cpp synth/synth.cpp synth/raster.cpp synth/write.cpp)
+                             synth/scenes.cpp synth/synth.cpp synth/raster.cpp synth/write.cpp
+                             synth/depth_noise.cpp)
 target_link_libraries(ibr_synth PUBLIC ibr_warp ibr_gl)
 

@@ -37,6 +37,12 @@ int main(int argc, char** argv) {
                  "walk (a walk-through) (default front)")
       ->check(CLI::IsMember(ibr::synth::layout_names()));
   app.add_option("--size", size, "reference image size WxH (default 640x480)");
+  std::string depth_noise = "none";
+  std::uint64_t seed = 1;
+  app.add_option("--depth-noise", depth_noise,
+                 "degrade the references' depth as a capture does: none, mvs, kinect or a,b,c "
+                 "(sigma = a + b z + c z^2; default none)");
+  app.add_option("--seed", seed, "the depth noise's random seed (default 1)");
   app.add_option("--render", camera_path, "render the ground truth seen by this camera file");
   app.add_option("--without", without, "with --render: leave these objects out")->delimiter(',');
   app.add_option("--aov", aov_list, "with --render: extra EXR channels: any of Z,object");
@@ -65,6 +71,8 @@ int main(int argc, char** argv) {
   }
   if (name.empty()) return ibr::tool::usage_error(tool, "give a scene name (or --list)");
   if (output.empty()) return ibr::tool::usage_error(tool, "-o/--output is required");
+  if (!camera_path.empty() && app.count("--depth-noise") + app.count("--seed") > 0)
+    return ibr::tool::usage_error(tool, "--depth-noise and --seed go with a scene, not --render");
   if (camera_path.empty()) {
     if (!without.empty() || !aov_list.empty()) {
       return ibr::tool::usage_error(tool, "--without and --aov go with --render");
@@ -77,8 +85,11 @@ int main(int argc, char** argv) {
     if (!(in >> w >> x >> h) || x != 'x' || !in.eof() || w < 8 || h < 8 || w > 8192 || h > 8192) {
       return ibr::tool::usage_error(tool, "--size expects WxH within 8x8 .. 8192x8192");
     }
+    auto noise = ibr::synth::parse_depth_noise(depth_noise);
+    if (!noise) return ibr::tool::usage_error(tool, "--depth-noise: " + noise.error().message);
+    noise->seed = seed;
     auto r = ibr::synth::write_scene(name, output, views, w, h, *lay,
-                                     ibr::tool::process_flags().backend);
+                                     ibr::tool::process_flags().backend, *noise);
     if (!r) return ibr::tool::report(tool, r.error());
     report.stage("write");
     report.info("wrote " + output + "/scene.json (" + std::to_string(r->views) + " views of " +

@@ -66,14 +66,19 @@ Json describe_scene(const Scene& scene) {
     Json cam = camera_to_json(c.camera);
     cam["axis"] = {n.x, n.y, n.z};
     cam["fov_x_deg"] = c.camera.fov_x_deg();
-    comps.push_back(Json{{"name", c.name},
-                         {"width", c.camera.width},
-                         {"height", c.camera.height},
-                         {"color", relative_to(c.color_path, base)},
-                         {"depth", relative_to(c.depth_path, base)},
-                         {"depth_kind", depth_kind_name(c.depth_kind)},
-                         {"depth_scale", c.depth_scale},
-                         {"camera", cam}});
+    Json comp{{"name", c.name},
+              {"width", c.camera.width},
+              {"height", c.camera.height},
+              {"color", relative_to(c.color_path, base)},
+              {"depth", relative_to(c.depth_path, base)},
+              {"depth_kind", depth_kind_name(c.depth_kind)},
+              {"depth_scale", c.depth_scale},
+              {"camera", cam}};
+    if (!c.uncertainty.exact()) {
+      const DepthUncertainty& u = c.uncertainty;
+      comp["depth_uncertainty"] = Json{{"sigma", {u.a, u.b, u.c}}, {"step", u.step}};
+    }
+    comps.push_back(std::move(comp));
   }
   return Json{{"name", scene.name},
               {"units", scene.units},
@@ -103,6 +108,13 @@ std::string format_description(const Json& d) {
                   cam["axis"][2].get<double>(), cam["fov_x_deg"].get<double>(),
                   c["color"].get<std::string>().c_str(), c["depth"].get<std::string>().c_str());
     s += buf;
+    if (c.contains("depth_uncertainty")) {  // a line of its own, under the component's
+      const Json& u = c["depth_uncertainty"];
+      std::snprintf(buf, sizeof buf, "    depth sigma %.6g + %.6g z + %.6g z^2, step %.6g\n",
+                    u["sigma"][0].get<double>(), u["sigma"][1].get<double>(),
+                    u["sigma"][2].get<double>(), u["step"].get<double>());
+      s += buf;
+    }
   }
   return s;
 }

@@ -32,7 +32,9 @@ Result<std::vector<ComponentCheck>> check_scene(const Scene& scene);
 std::string format_check_line(const ComponentCheck& c, const std::string& units);
 
 // Header-level summary (no pixels read): scene name, units, per component files, size,
-// depth kind and scale, camera (eyep, canonical P, axis, horizontal fov). A packed
+// depth kind and scale, its depth uncertainty where it is not exact ("depth_uncertainty":
+// {"sigma": [a, b, c], "step"}; text: a line "depth sigma a + b z + c z^2, step s" under the
+// component's), camera (eyep, canonical P, axis, horizontal fov). A packed
 // component's color and depth files are both its packed file.
 Json describe_scene(const Scene& scene);
 std::string format_description(const Json& description);

@@ -116,11 +116,29 @@ detail::PackedSize parse_packed(const JsonField& f, ComponentInfo& c, const fs::
   return *dim;
 }
 
+// "depth_uncertainty": {"sigma": [a, b, c], "step": s}, every number >= 0, both optional.
+DepthUncertainty parse_uncertainty(const JsonField& f) {
+  f.require_object();
+  f.allow_only({"sigma", "step"});
+  DepthUncertainty u;
+  auto nonnegative = [](const JsonField& v, double x) {
+    if (!(x >= 0)) v.error("must be >= 0, got " + std::to_string(x));
+    return x;
+  };
+  if (auto s = f.find("sigma")) {
+    const std::vector<double> abc = s->numbers(3);
+    for (std::size_t k = 0; k < 3; ++k) nonnegative(s->at(k), abc[k]);
+    u.a = abc[0], u.b = abc[1], u.c = abc[2];
+  }
+  if (auto s = f.find("step")) u.step = nonnegative(*s, s->number());
+  return u;
+}
+
 ComponentInfo parse_component(const JsonField& f, const fs::path& base,
                               const std::set<std::string>& skip) {
   f.require_object();
   f.allow_only({"name", "color", "depth", "depth_kind", "depth_scale", "depth_channel", "depth_max",
-                "camera", "packed", "packed_identity"});
+                "depth_uncertainty", "camera", "packed", "packed_identity"});
   ComponentInfo c;
   c.name = f.at("name").nonempty_string();
   const bool packed = f.has("packed");
@@ -153,6 +171,7 @@ ComponentInfo parse_component(const JsonField& f, const fs::path& base,
   if (auto s = f.find("depth_scale")) c.depth_scale = s->positive_number();
   if (auto s = f.find("depth_channel")) c.depth_channel = s->nonempty_string();
   if (auto s = f.find("depth_max")) c.depth_max = s->positive_number();
+  if (auto u = f.find("depth_uncertainty")) c.uncertainty = parse_uncertainty(*u);
   if (skip.count(c.name)) {
     // Not opened at all; the camera form is still checked (at a nominal 1x1 size).
     c.skipped = true;

@@ -34,6 +34,7 @@ struct ComponentInfo {
   // > 0: stored values >= depth_max, and +Inf, are sky: no ray hit, drawn as background at
   // infinity, never a surface (core/conventions.hpp, SKY); Blender's background is 1e10
   double depth_max = 0.0;
+  DepthUncertainty uncertainty;  // "depth_uncertainty": {"sigma": [a, b, c], "step": s}
   Camera camera;              // sized from the color image's header
   bool skipped = false;       // loaded with `skip`: no file opened, camera unsized
   // A packed component (scene/pack.hpp): its OpenEXR file, and the identity --pack recorded

@@ -12,7 +12,8 @@ namespace ibr::synth {
 namespace fs = std::filesystem;
 
 Result<WriteStats> write_scene(const std::string& name, const fs::path& dir, int views, int width,
-                               int height, Layout layout, gl::Backend backend) {
+                               int height, Layout layout, gl::Backend backend,
+                               const DepthNoise& noise) {
   if (views < 1 || views > 256)
     return fail("view count " + std::to_string(views) + " is outside 1..256");
   if (width < 8 || height < 8 || width > 8192 || height > 8192) {
@@ -32,16 +33,29 @@ Result<WriteStats> write_scene(const std::string& name, const fs::path& dir, int
     IBR_CHECK(write_image(dir / (v.name + ".png"), r.color));
     WriteOptions z;
     z.channel_names = {"Z"};
-    IBR_CHECK(write_image(dir / (v.name + "_depth.exr"), depth_of(r, cam, v.depth_kind), z));
+    const Image exact = depth_of(r, cam, v.depth_kind);
+    if (noise.none()) {
+      IBR_CHECK(write_image(dir / (v.name + "_depth.exr"), exact, z));
+    } else {
+      const std::uint32_t k = std::uint32_t(&v - vs.data());
+      IBR_CHECK(write_image(dir / (v.name + "_depth.exr"),
+                            noisy_depth(exact, cam, v.depth_kind, noise, k), z));
+      IBR_CHECK(write_image(dir / (v.name + "_depth_exact.exr"), exact, z));
+    }
     WriteOptions o;
     o.channel_names = {"object"};
     IBR_CHECK(write_image(dir / (v.name + "_object.exr"), r.object, o));
-    comps.push_back(Json{{"name", v.name},
-                         {"color", v.name + ".png"},
-                         {"depth", v.name + "_depth.exr"},
-                         {"depth_kind", v.depth_kind == DepthKind::kRange ? "range" : "z"},
-                         {"depth_channel", "Z"},
-                         {"camera", v.camera}});
+    Json comp{{"name", v.name},
+              {"color", v.name + ".png"},
+              {"depth", v.name + "_depth.exr"},
+              {"depth_kind", v.depth_kind == DepthKind::kRange ? "range" : "z"},
+              {"depth_channel", "Z"},
+              {"camera", v.camera}};
+    if (!noise.model.exact()) {
+      const DepthUncertainty& u = noise.model;
+      comp["depth_uncertainty"] = Json{{"sigma", {u.a, u.b, u.c}}, {"step", u.step}};
+    }
+    comps.push_back(std::move(comp));
   }
   Json manifest{{"ibr_scene", 1}, {"name", name}, {"units", scene.units}, {"components", comps}};
   IBR_CHECK(write_file_atomic(dir / "scene.json", dump_json(manifest)));

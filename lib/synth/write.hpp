@@ -9,6 +9,7 @@
 #include "camera/camera.hpp"
 #include "core/result.hpp"
 #include "gl/context.hpp"
+#include "synth/depth_noise.hpp"
 #include "synth/synth.hpp"
 
 namespace ibr::synth {
@@ -21,10 +22,14 @@ struct WriteStats {
 // the view's depth kind, 0 = no data) and refK_object.exr (channel "object": object id, 0 =
 // background). Creates DIR if needed; every file is written atomically, each view's as soon
 // as it is rendered (peak memory is one view's images, whatever the view count). 1..256
-// views placed by `layout` (synth.hpp), rasterized on a GL context of `backend`.
+// views placed by `layout` (synth.hpp), rasterized on a GL context of `backend`. With depth
+// `noise` (synth/depth_noise.hpp; view k draws the k-th random stream), refK_depth.exr holds
+// the degraded depth, refK_depth_exact.exr the exact one (the ground truth), and the manifest
+// the model's "depth_uncertainty".
 Result<WriteStats> write_scene(const std::string& name, const std::filesystem::path& dir, int views,
                                int width, int height, Layout layout = Layout::kFront,
-                               gl::Backend backend = gl::Backend::kAuto);
+                               gl::Backend backend = gl::Backend::kAuto,
+                               const DepthNoise& noise = {});
 
 struct GroundTruthOptions {
   std::vector<std::string> without;  // objects left out

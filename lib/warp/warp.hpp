@@ -26,6 +26,18 @@ namespace ibr {
 
 enum class DepthKind { kRange, kZ };
 
+// A reference's depth uncertainty (docs/design.md §3, "Captured depth"): the standard
+// deviation of its depth at z-depth z, sigma(z) = a + b z + c z² (scene units), and the step
+// its stored values are quantized to (scene units; 0: none). Structured light is about
+// c = 1.5e-3 / m with a 1 mm step, good time-of-flight or multi-view stereo b = 0.002-0.003.
+// All zero, as a manifest without "depth_uncertainty" says: exact depth.
+struct DepthUncertainty {
+  double a = 0, b = 0, c = 0, step = 0;
+  double sigma(double z) const { return a + z * (b + z * c); }
+  bool exact() const { return a == 0 && b == 0 && c == 0 && step == 0; }
+  bool operator==(const DepthUncertainty&) const = default;
+};
+
 // Generalized disparity of continuous pixel (x, y) with scene-unit depth d of `kind`:
 // |P x_hat| / d for range, 1 / d for z (canonical P). Returns 0 ("no data") when d is not
 // a positive finite number.

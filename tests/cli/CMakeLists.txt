@@ -320,6 +320,14 @@ foreach(case list ground_truth without deterministic layout_front)
 endforeach()
 ibr_cli_test(synth.many_views check-synth.sh $<TARGET_FILE:ibr-synth> many_views
              $<TARGET_FILE:ibr-scene>)
+ibr_cli_test(synth.depth_noise check-synth.sh $<TARGET_FILE:ibr-synth> depth_noise
+             $<TARGET_FILE:ibr-info>)
+ibr_cli_error(synth.usage.bad_depth_noise ibr-synth 2
+              [[--depth-noise: 'loud' is not a depth noise \(none, mvs, kinect, or a,b,c]]
+              @OUT@/scene dining -o @OUT@/scene --depth-noise loud)
+ibr_cli_error(synth.usage.depth_noise_with_render ibr-synth 2
+              [[--depth-noise and --seed go with a scene, not --render]] @OUT@/gt.png dining
+              --render synth/cam/ok.json -o @OUT@/gt.png --seed 3)
 
 ibr_cli_error(synth.usage.no_name ibr-synth 2 [[give a scene name \(or --list\)]] @OUT@/scene
               -o @OUT@/scene)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# check-synth.sh IBR_SYNTH CASE [IBR_SCENE]   (run in the fixture folder, after
-# make-synth-fixtures.sh; IBR_SCENE for many_views)
+# check-synth.sh IBR_SYNTH CASE [IBR_SCENE | IBR_INFO]   (run in the fixture folder, after
+# make-synth-fixtures.sh; IBR_SCENE for many_views, IBR_INFO for depth_noise)
 #
 #   list           --list prints the four scenes with their objects, nothing on stderr
 #   ground_truth   --render CAM -o gt.exr --aov Z,object: an OpenEXR file with channels
@@ -14,6 +14,10 @@
 #                  files all exist, a scene ibr-scene --check accepts
 #   layout_front   --layout front writes the same bytes as no --layout; arc and walk differ
 #                  from it and from each other
+#   depth_noise    --depth-noise mvs: the same bytes twice; another --seed other depths; the
+#                  exact depth kept as VIEW_depth_exact.exr, the same bytes as a run without
+#                  noise writes as VIEW_depth.exr; colors untouched; the manifest's
+#                  depth_uncertainty, which ibr-info (IBR_INFO) shows
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
 
@@ -117,6 +121,29 @@ case $case in
       if cmp -s "$dir/$1/scene.json" "$dir/$2/scene.json"; then fail "$1 and $2: same scene.json"; fi
       if cmp -s "$dir/$1/ref3.png" "$dir/$2/ref3.png"; then fail "$1 and $2: same ref3.png"; fi
     done
+    ;;
+  depth_noise)
+    ibr_info=${3:-}
+    [[ -n $ibr_info ]] || fail "depth_noise needs IBR_INFO"
+    ok "$ibr_synth" statue -o "$dir/exact" --views 2 --size 64x48 -q
+    ok "$ibr_synth" statue -o "$dir/a" --views 2 --size 64x48 --depth-noise mvs -q
+    ok "$ibr_synth" statue -o "$dir/b" --views 2 --size 64x48 --depth-noise mvs -q
+    ok "$ibr_synth" statue -o "$dir/c" --views 2 --size 64x48 --depth-noise mvs --seed 2 -q
+    for v in ref0 ref1; do
+      cmp -- "$dir/a/${v}_depth.exr" "$dir/b/${v}_depth.exr" >&2 || fail "$v: two runs, other depths"
+      if cmp -s "$dir/a/${v}_depth.exr" "$dir/c/${v}_depth.exr"; then fail "$v: --seed 2, same depth"; fi
+      if cmp -s "$dir/a/${v}_depth.exr" "$dir/exact/${v}_depth.exr"; then fail "$v: no noise"; fi
+      cmp -- "$dir/a/${v}_depth_exact.exr" "$dir/exact/${v}_depth.exr" >&2 ||
+        fail "$v: the exact depth kept differs from a run without noise"
+      cmp -- "$dir/a/$v.png" "$dir/exact/$v.png" >&2 || fail "$v: the noise changed the colors"
+    done
+    [[ ! -e $dir/exact/ref0_depth_exact.exr ]] || fail "no noise, yet an exact depth file"
+    grep -q '"depth_uncertainty"' "$dir/a/scene.json" || fail "no depth_uncertainty in the manifest"
+    if grep -q '"depth_uncertainty"' "$dir/exact/scene.json"; then fail "exact, yet uncertain"; fi
+    run_capture "$scratch" "$ibr_info" -s "$dir/a/scene.json"
+    expect_rc 0 "$scratch" "ibr-info -s a noisy scene"
+    [[ $(grep -c '^    depth sigma 0 + 0.0025 z + 0 z^2, step 0$' "$scratch/stdout") == 2 ]] ||
+      { show "$scratch" >&2; fail "ibr-info does not show both references' depth sigma"; }
     ;;
   *) fail "unknown case $case" ;;
 esac

@@ -189,6 +189,32 @@ TEST_F(SceneTest, RefusalsNameTheFieldAndFile) {
       << pixels.error().message;
 }
 
+// "depth_uncertainty" (warp/warp.hpp's DepthUncertainty): absent is exact; read as given;
+// refused, naming the field, when a term is negative, missing or unknown.
+TEST_F(SceneTest, DepthUncertaintyIsReadAndChecked) {
+  Json m = manifest();
+  auto exact = load(m);
+  ASSERT_TRUE(exact) << exact.error().message;
+  EXPECT_TRUE(exact->components[0].uncertainty.exact());
+  m["components"][1]["depth_uncertainty"] = Json{{"sigma", {0.001, 0.0025, 0.0}}, {"step", 0.001}};
+  auto noisy = load(m);
+  ASSERT_TRUE(noisy) << noisy.error().message;
+  const DepthUncertainty& u = noisy->components[1].uncertainty;
+  EXPECT_EQ(u, (DepthUncertainty{0.001, 0.0025, 0.0, 0.001}));
+  EXPECT_DOUBLE_EQ(u.sigma(2.0), 0.001 + 0.005);
+  EXPECT_TRUE(noisy->components[0].uncertainty.exact());
+  m["components"][1]["depth_uncertainty"]["sigma"][1] = -0.1;
+  auto negative = load(m);
+  ASSERT_FALSE(negative);
+  EXPECT_NE(negative.error().message.find("components[1].depth_uncertainty.sigma[1]: must be >= 0"),
+            std::string::npos)
+      << negative.error().message;
+  m["components"][1]["depth_uncertainty"] = Json{{"sigma", {0.001, 0.002}}};
+  EXPECT_NE(load(m).error().message.find("depth_uncertainty.sigma"), std::string::npos);
+  m["components"][1]["depth_uncertainty"] = Json{{"sigmas", {0.0, 0.0, 0.0}}};
+  EXPECT_NE(load(m).error().message.find("unknown field \"sigmas\""), std::string::npos);
+}
+
 // XXH64 of the reference implementation (seed 0): empty, short, and one 32-byte stripe + tail.
 TEST(Fingerprint, Xxh64MatchesTheReference) {
   EXPECT_EQ(xxh64(""), 0xEF46DB3751D8E999ull);

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "synth/depth_noise.hpp"
 #include "synth/mesh_builder.hpp"
 #include "synth/scenes.hpp"
 #include "synth/synth.hpp"
@@ -554,6 +555,123 @@ TEST(Synth, DiningPlate0IsTheVisibleLowerRightPlateOfView0) {
   // Nothing hides its centre from the eye.
   EXPECT_EQ(first_hit(s.mesh, cam->eyep, center - cam->eyep), id_of(s, "plate0"));
   std::printf("[ dining   ] plate0 at (%.0f, %.0f) in ref0 (%dx%d)\n", q.x, q.y, w, h);
+}
+
+// --depth-noise specs: the named profiles, a,b,c, and refusals that name the value.
+TEST(DepthNoise, SpecsParseOrAreRefused) {
+  EXPECT_TRUE(parse_depth_noise("none")->none());
+  const DepthNoise mvs = *parse_depth_noise("mvs");
+  EXPECT_EQ(mvs.model, (DepthUncertainty{0, 0.0025, 0, 0}));
+  const DepthNoise kinect = *parse_depth_noise("kinect");
+  EXPECT_EQ(kinect.model, (DepthUncertainty{0, 0, 1.5e-3, 1e-3}));
+  const DepthNoise abc = *parse_depth_noise("0.001,0.002,0.0005");
+  EXPECT_EQ(abc.model, (DepthUncertainty{0.001, 0.002, 0.0005, 0}));
+  EXPECT_GT(abc.flying, 0.0);
+  for (const char* bad : {"", "kinetic", "1,2", "1,2,3,4", "1,-2,3", "1,,3", "nan,0,0", "1,2,x"}) {
+    auto r = parse_depth_noise(bad);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_EQ(r.error().message, "'" + std::string(bad) +
+                                     "' is not a depth noise (none, mvs, kinect, or a,b,c: three "
+                                     "numbers >= 0)");
+  }
+}
+
+// A z-depth map: a wall at z = 4 with a box at z = 2 in its middle, 0 (no data) in a corner.
+Image two_planes(int w, int h) {
+  Image d(w, h, 1);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const bool box = i >= w / 4 && i < 3 * w / 4 && j >= h / 4 && j < 3 * h / 4;
+      d.pixels[std::size_t(j) * w + i] = i < 8 && j < 8 ? 0.f : box ? 2.f : 4.f;
+    }
+  }
+  return d;
+}
+
+// The noise: away from edges, Gaussian along the ray with the model's sigma (within 5%, mean
+// within 3 standard errors); holes and flying pixels at the box's edges in about the fractions
+// asked, flying values between the two sides; dropout elsewhere; no-data pixels stay so; the
+// same seed gives the same bytes, another seed others.
+TEST(DepthNoise, MatchesItsModelAtEdgesAndAway) {
+  const int w = 256, h = 192;
+  const Camera cam = *camera_from_look_at({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 60.0}, w, h);
+  const Image exact = two_planes(w, h);
+  DepthNoise n = *parse_depth_noise("0.001,0.004,0");
+  const Image a = noisy_depth(exact, cam, DepthKind::kZ, n, 0);
+  EXPECT_EQ(a.pixels, noisy_depth(exact, cam, DepthKind::kZ, n, 0).pixels);
+  EXPECT_NE(a.pixels, noisy_depth(exact, cam, DepthKind::kZ, n, 1).pixels);
+  DepthNoise other = n;
+  other.seed = 2;
+  EXPECT_NE(a.pixels, noisy_depth(exact, cam, DepthKind::kZ, other, 0).pixels);
+  auto edge = [&](int i, int j) {  // a box edge pixel (either side)
+    const bool x_edge = (i == w / 4 - 1 || i == w / 4 || i == 3 * w / 4 - 1 || i == 3 * w / 4) &&
+                        j >= h / 4 && j < 3 * h / 4;
+    const bool y_edge = (j == h / 4 - 1 || j == h / 4 || j == 3 * h / 4 - 1 || j == 3 * h / 4) &&
+                        i >= w / 4 && i < 3 * w / 4;
+    return x_edge || y_edge;
+  };
+  std::map<float, std::vector<double>> residual;  // per exact depth, away from edges
+  std::size_t edges = 0, edge_holes = 0, flying = 0, inner = 0, dropped = 0;
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const std::size_t p = std::size_t(j) * w + i;
+      const float e = exact.pixels[p], v = a.pixels[p];
+      if (e == 0) {
+        EXPECT_EQ(v, 0.f);
+        continue;
+      }
+      if (edge(i, j)) {
+        ++edges;
+        edge_holes += v == 0;
+        // 6 sigma of the farther side around the mix: a flying pixel is off both sides.
+        const bool off = std::abs(v - 2.f) > 6 * 0.009f && std::abs(v - 4.f) > 6 * 0.017f;
+        flying += v != 0 && off;
+        if (v != 0) {
+          EXPECT_TRUE(v > 2.f - 0.06f && v < 4.f + 0.11f) << i << " " << j << " " << v;
+        }
+      } else if (i > 8 || j > 8) {
+        ++inner;
+        if (v == 0) {
+          ++dropped;
+        } else {
+          residual[e].push_back(double(v) - e);
+        }
+      }
+    }
+  }
+  for (const auto& [z, r] : residual) {
+    double mean = 0, var = 0;
+    for (double x : r) mean += x;
+    mean /= double(r.size());
+    for (double x : r) var += (x - mean) * (x - mean);
+    const double sigma = std::sqrt(var / double(r.size() - 1)), want = n.model.sigma(z);
+    EXPECT_NEAR(sigma, want, 0.05 * want) << z;
+    EXPECT_LT(std::abs(mean), 3 * want / std::sqrt(double(r.size()))) << z;
+  }
+  EXPECT_NEAR(double(edge_holes) / double(edges), n.edge_holes, 0.06);
+  EXPECT_NEAR(double(flying) / double(edges), n.flying, 0.08);
+  EXPECT_NEAR(double(dropped) / double(inner), n.dropout, 0.002);
+}
+
+// Quantization: kinect's 1 mm steps hold every value a multiple of 1 mm; range depth gets the
+// noise of its z (sigma grows along the ray alike).
+TEST(DepthNoise, StepsAndRangeDepth) {
+  const int w = 64, h = 48;
+  const Camera cam = *camera_from_look_at({{0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 60.0}, w, h);
+  Image range(w, h, 1, 3.f);
+  DepthNoise k = *parse_depth_noise("kinect");
+  k.edge_holes = k.flying = k.dropout = 0;
+  const Image q = noisy_depth(range, cam, DepthKind::kRange, k, 0);
+  double var = 0;
+  for (float v : q.pixels) {
+    ASSERT_GT(v, 0.f);
+    EXPECT_NEAR(v / 1e-3, std::round(v / 1e-3), 1e-3) << v;
+    var += (v - 3.0) * (v - 3.0);
+  }
+  // z < 3 off the axis, so sigma(z) there is below sigma(3): the spread lies under it.
+  const double sigma = std::sqrt(var / double(q.pixels.size()));
+  EXPECT_GT(sigma, 0.7 * k.model.sigma(3.0));
+  EXPECT_LT(sigma, 1.05 * k.model.sigma(3.0));
 }
 
 }  // namespace
