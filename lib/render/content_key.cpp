@@ -57,6 +57,9 @@ void key_item(DrawItem& item, std::uint64_t component, bool as_loaded) {
       hash_image(h, item.data->disparity);
     }
     hash_camera(h, item.info->camera);  // as drawn (in the key above too, where there is one)
+    const DepthUncertainty& u = item.info->uncertainty;  // the skin test's tolerance
+    const double model[4] = {u.a, u.b, u.c, u.step};
+    h.update(model, sizeof model);
     const std::uint8_t has_mask = item.mask ? 1 : 0;
     h.update(&has_mask, 1);
     if (item.mask) h.update(item.mask->data(), item.mask->size());

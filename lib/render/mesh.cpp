@@ -122,8 +122,24 @@ namespace {
 struct SkinRow {
   std::vector<double> rx, ry, rz, px, py, pz;
   std::vector<std::uint8_t> ok;
+  // Captured depth: per pixel, kSkinNoiseSigmas standard deviations of its point along its
+  // ray (sigma(z) |ray|, the step's rounding included), squared; empty for exact depth.
+  std::vector<double> noise2;
   explicit SkinRow(int w) : rx(w), ry(w), rz(w), px(w), py(w), pz(w), ok(w) {}
 };
+
+// SkinRow::noise2 of row `d` (its rays filled) under `u`.
+void skin_noise(const float* d, const DepthUncertainty& u, SkinRow& r) {
+  const std::size_t w = r.rx.size();
+  r.noise2.resize(w);
+  const double q2 = u.step * u.step / 12.0;  // a uniform rounding's variance
+  for (std::size_t i = 0; i < w; ++i) {
+    const double z = d[i] > 0 ? 1.0 / double(d[i]) : 0.0;
+    const double s = u.sigma(z);
+    const double rr = r.rx[i] * r.rx[i] + r.ry[i] * r.ry[i] + r.rz[i] * r.rz[i];
+    r.noise2[i] = kSkinNoiseSigmas * kSkinNoiseSigmas * (s * s + q2) * rr;
+  }
+}
 
 // Fills one SkinRow (its arrays passed one by one, so the loop vectorizes) from pixel row d
 // (and its mask row, or null), whose rays are base + p0 i.
@@ -145,12 +161,16 @@ __attribute__((target_clones("avx2", "default"))) void skin_row(
 
 // Thesis §4.7 for the quads of pixel rows j (a) and j + 1 (b), p3 = pixel (i, j): a quad is
 // dropped when an edge from p3 runs along p3's reference ray, (r . v)^2 > T^2 |r|^2 |v|^2.
+// With kNoisy (captured depth), of each edge's part along the ray, a = (r . v) / |r|, what
+// the two pixels' noise explains, sqrt(noise2 p3 + noise2 k), is taken off first:
+// (|a| - that)+^2 > T^2 ((|a| - that)+^2 + |v|^2 - a^2), which is the test above for noise 0.
 // Writes kept[i] (four pixels on and not a skin) for i < w - 1; returns the quads with four
 // pixels on, and adds the skins to `skins`. Branch-free so that it vectorizes; IEEE +, *, /
 // in the same order as glm::dot give the same bits in every clone.
-__attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads(
-    const SkinRow& a, const SkinRow& b, int w, double t2, std::uint8_t* __restrict kept,
-    std::uint64_t& skins) {
+template <bool kNoisy>
+[[gnu::always_inline]] inline std::uint64_t skin_quads_of(const SkinRow& a, const SkinRow& b, int w,
+                                                          double t2, std::uint8_t* __restrict kept,
+                                                          std::uint64_t& skins) {
   std::uint64_t four = 0, skin_count = 0;
   for (int i = 0; i + 1 < w; ++i) {
     const double rx = a.rx[i], ry = a.ry[i], rz = a.rz[i];
@@ -163,7 +183,14 @@ __attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads(
     for (int k = 0; k < 3; ++k) {
       const double vx = kx[k] - qx, vy = ky[k] - qy, vz = kz[k] - qz;
       const double rv = rx * vx + ry * vy + rz * vz;
-      skin |= rv * rv > t2 * rr * (vx * vx + vy * vy + vz * vz);
+      if constexpr (kNoisy) {
+        const double kn[3] = {a.noise2[i + 1], b.noise2[i], b.noise2[i + 1]};
+        const double along2 = rv * rv / rr, across2 = vx * vx + vy * vy + vz * vz - along2;
+        const double left = std::max(std::sqrt(along2) - std::sqrt(a.noise2[i] + kn[k]), 0.0);
+        skin |= left * left > t2 * (left * left + std::max(across2, 0.0));
+      } else {
+        skin |= rv * rv > t2 * rr * (vx * vx + vy * vy + vz * vz);
+      }
     }
     const bool all = a.ok[i] & a.ok[i + 1] & b.ok[i] & b.ok[i + 1];
     four += all;
@@ -172,6 +199,18 @@ __attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads(
   }
   skins += skin_count;
   return four;
+}
+
+__attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads(
+    const SkinRow& a, const SkinRow& b, int w, double t2, std::uint8_t* __restrict kept,
+    std::uint64_t& skins) {
+  return skin_quads_of<false>(a, b, w, t2, kept, skins);
+}
+
+__attribute__((target_clones("avx2", "default"))) std::uint64_t skin_quads_noisy(
+    const SkinRow& a, const SkinRow& b, int w, double t2, std::uint8_t* __restrict kept,
+    std::uint64_t& skins) {
+  return skin_quads_of<true>(a, b, w, t2, kept, skins);
 }
 
 // Phase 1, bands of quad rows: kept[j * w + i] for the quad of pixels (i..i+1, j..j+1): its four
@@ -186,6 +225,7 @@ BigVector<std::uint8_t> kept_quads(const DrawItem& item, double threshold, Threa
   BigVector<std::uint8_t> kept(std::size_t(w) * h, 0);
   std::vector<std::uint64_t> built(threads, 0), skins(threads, 0);
   const double p0[3] = {cam.P[0].x, cam.P[0].y, cam.P[0].z};
+  const bool noisy = !item.info->uncertainty.exact();
   for_each_band(pool, std::max(h - 1, 0), threads, [&](int t, int j0, int j1) {
     SkinRow r0(w), r1(w);
     auto row = [&](int j, SkinRow& r) {
@@ -194,12 +234,15 @@ BigVector<std::uint8_t> kept_quads(const DrawItem& item, double threshold, Threa
       const std::uint8_t* mask = item.mask ? item.mask->data() + std::size_t(j) * w : nullptr;
       skin_row(disp.pixels.data() + std::size_t(j) * w, mask, w, base, p0, r.rx.data(), r.ry.data(),
                r.rz.data(), r.px.data(), r.py.data(), r.pz.data(), r.ok.data());
+      if (noisy) skin_noise(disp.pixels.data() + std::size_t(j) * w, item.info->uncertainty, r);
     };
     if (j0 < j1) row(j0, r1);
     for (int j = j0; j < j1; ++j) {
       std::swap(r0, r1);
       row(j + 1, r1);
-      built[t] += 2 * skin_quads(r0, r1, w, t2, kept.data() + std::size_t(j) * w, skins[t]);
+      std::uint8_t* out = kept.data() + std::size_t(j) * w;
+      built[t] += 2 * (noisy ? skin_quads_noisy(r0, r1, w, t2, out, skins[t])
+                             : skin_quads(r0, r1, w, t2, out, skins[t]));
     }
   });
   for (int t = 0; t < threads; ++t) built_out += built[t], skins_out += 2 * skins[t];

@@ -69,7 +69,9 @@ BigVector<std::uint32_t> summed_area(const std::uint8_t* values, int width, int 
                                      std::size_t stride);
 
 // The topology of `item` (its data, mask and skin threshold; not its transform): quads kept
-// by the skin test (thesis §4.7), merged when `merge`, split in two parts at pixel row `split`
+// by the skin test (thesis §4.7; on captured depth, with the noise its DepthUncertainty
+// explains taken off each edge: kSkinNoiseSigmas), merged when `merge`, split in two parts at
+// pixel row `split`
 // (>= the height: one part; inside the image: rounded down to a multiple of kMaxBlock; < 0:
 // the multiple of kMaxBlock that best balances the parts' triangles and points, for the two
 // contexts of render()). Row bands on the pool; any thread count gives the same result.

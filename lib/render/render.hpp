@@ -23,6 +23,10 @@ enum class BlendMode { kZBuffer, kWeighted };
 // Skin test (thesis §4.7): a quad is dropped when an edge from its anchor pixel's 3D point
 // makes |cos| > threshold with the anchor's reference ray. 1 keeps every quad.
 constexpr double kDefaultSkinThreshold = 0.98;
+// Captured depth (DepthUncertainty, warp/warp.hpp): the part of an edge along the anchor's ray
+// within this many standard deviations of the two pixels' depth noise is not taken for a
+// skin, so noise on a surface does not make holes while real depth edges still do.
+constexpr double kSkinNoiseSigmas = 3;
 
 // Color factor of inactive layers when the state asks to dim them (thesis §3.5).
 constexpr float kDimFactor = 0.35f;

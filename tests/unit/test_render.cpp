@@ -11,6 +11,7 @@
 #include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <optional>
+#include <random>
 #include <set>
 #include <thread>
 
@@ -916,6 +917,64 @@ TEST_F(RenderTest, SkinTestDropsQuadsAcrossDepthJumps) {
   EXPECT_GT(some.points.size(), all.points.size());
   // Smooth surfaces keep almost every quad.
   EXPECT_LT(drop.triangles_skin, drop.triangles_built / 10);
+}
+
+// Captured depth: noise of 1% of z. Quads across the sphere's silhouette (corners' exact
+// depths 10% apart or more) are skins with the noise declared (DepthUncertainty) as on exact
+// depth (within 1% of them); of the smooth quads (within 0.5%), the plain test drops many, the
+// declared one almost none. Exact depth with an all-zero model drops exactly what it dropped.
+TEST_F(RenderTest, SkinTestTakesDeclaredDepthNoiseOffItsEdges) {
+  const int w = 160, h = 120;
+  Component c = analytic_component(testdata::view(0), w, h, DepthKind::kZ);
+  Component noisy = c;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01;
+  for (float& d : noisy.data.disparity.pixels) {
+    if (d > 0) d = float(d / (1.0 + 0.01 * n01(rng)));  // z (1 + 0.01 N)
+  }
+  DrawItem it;
+  it.info = &noisy.info;
+  it.data = &noisy.data;
+  const ItemTopology plain = build_topology(it, kDefaultSkinThreshold, false, h, testdata::pool());
+  noisy.info.uncertainty.b = 0.01;
+  const ItemTopology declared =
+      build_topology(it, kDefaultSkinThreshold, false, h, testdata::pool());
+  DrawItem e = it;
+  e.info = &c.info;
+  e.data = &c.data;
+  const ItemTopology exact = build_topology(e, kDefaultSkinThreshold, false, h, testdata::pool());
+  std::size_t jumps = 0, jump_skins = 0, exact_jump_skins = 0, smooth = 0, plain_drops = 0,
+              declared_drops = 0;
+  const auto& d = c.data.disparity.pixels;
+  for (int j = 0; j + 1 < h; ++j) {
+    for (int i = 0; i + 1 < w; ++i) {
+      const std::size_t p = std::size_t(j) * w + i;
+      const float q[4] = {d[p], d[p + 1], d[p + w], d[p + w + 1]};
+      if (*std::min_element(q, q + 4) <= 0) continue;
+      const double span = *std::max_element(q, q + 4) / *std::min_element(q, q + 4) - 1;
+      if (span > 0.1) {
+        ++jumps;
+        jump_skins += !declared.kept[p];
+        exact_jump_skins += !exact.kept[p];
+      } else if (span < 0.005) {
+        ++smooth;
+        plain_drops += !plain.kept[p];
+        declared_drops += !declared.kept[p];
+      }
+    }
+  }
+  ASSERT_GT(jumps, 100u);
+  EXPECT_GE(jump_skins + jumps / 100, exact_jump_skins) << "a real depth jump kept";
+  EXPECT_GT(exact_jump_skins, jumps * 9 / 10);
+  EXPECT_GT(plain_drops, smooth / 200) << "the plain test, on noise";
+  EXPECT_LT(declared_drops, smooth / 2000 + 1) << "noise taken for edges";
+  // A model of zeros is exact depth: the same mesh, bit for bit.
+  RenderStats before, after;
+  const ItemMesh exact_mesh = build_mesh(e, kDefaultSkinThreshold, before);
+  c.info.uncertainty = DepthUncertainty{};
+  const ItemMesh same = build_mesh(e, kDefaultSkinThreshold, after);
+  EXPECT_EQ(same.triangles, exact_mesh.triangles);
+  EXPECT_EQ(after.triangles_skin, before.triangles_skin);
 }
 
 // docs/design.md §8: the scene 1e5 units from the origin and/or in millimetres renders the same
