@@ -41,6 +41,7 @@ void ThreadPool::run(std::size_t n, const std::function<void(std::size_t)>& task
   Job job{&task, n};
   {
     std::lock_guard lock(mutex_);
+    job.order = ++started_;
     jobs_.push_back(&job);
   }
   wake_.notify_all();
@@ -50,17 +51,19 @@ void ThreadPool::run(std::size_t n, const std::function<void(std::size_t)>& task
   job.finished += ran;
   // No task is left to hand out: the job leaves the queue (if no worker took it out yet).
   if (auto it = std::find(jobs_.begin(), jobs_.end(), &job); it != jobs_.end()) jobs_.erase(it);
-  // While workers finish its last tasks, this thread works on other jobs (nested ones, whose
+  // While workers finish its last tasks, this thread works on later jobs (nested ones, whose
   // threads would otherwise run them alone), then sleeps.
   while (job.finished != n || job.helpers != 0) {
-    if (!help(lock)) done_.wait(lock);
+    if (!help(lock, job.order)) done_.wait(lock);
   }
 }
 
-bool ThreadPool::help(std::unique_lock<std::mutex>& lock) {
+bool ThreadPool::help(std::unique_lock<std::mutex>& lock, std::uint64_t after) {
   while (!jobs_.empty() && jobs_.front()->next.load() >= jobs_.front()->n) jobs_.pop_front();
-  if (jobs_.empty()) return false;
-  Job& other = *jobs_.front();
+  auto it = std::find_if(jobs_.begin(), jobs_.end(),
+                         [&](const Job* j) { return j->order > after && j->next.load() < j->n; });
+  if (it == jobs_.end()) return false;
+  Job& other = **it;
   ++other.helpers;
   lock.unlock();
   const std::size_t ran = work(other);
@@ -76,7 +79,7 @@ void ThreadPool::loop() {
   for (;;) {
     wake_.wait(lock, [&] { return stop_ || !jobs_.empty(); });
     if (stop_) return;
-    help(lock);
+    if (!help(lock, 0)) jobs_.clear();  // every queued job is exhausted
   }
 }
 

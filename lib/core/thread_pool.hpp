@@ -10,6 +10,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <mutex>
@@ -42,20 +43,25 @@ class ThreadPool {
   struct Job {
     const std::function<void(std::size_t)>* task;
     std::size_t n;
+    std::uint64_t order = 0;  // when it was started, in jobs_'s order; guarded by mutex_
     std::atomic<std::size_t> next{0};
     std::size_t finished = 0;  // guarded by mutex_
     int helpers = 0;           // workers inside work(); guarded by mutex_
   };
   // Runs the job's tasks until none is left; returns how many it ran.
   static std::size_t work(Job& job);
-  // Works on the first queued job with tasks left (dropping the exhausted ones before it), the
-  // lock released meanwhile; false when there is none. `lock` holds mutex_.
-  bool help(std::unique_lock<std::mutex>& lock);
+  // Works on the first queued job started after job `after` (0: any) with tasks left
+  // (dropping the exhausted ones before it), the lock released meanwhile; false when there is
+  // none. A thread that waits for its job helps only later ones: those nested in its tasks,
+  // or other threads' since. An earlier job may be the one whose task it is inside, and such
+  // a task may hold a lock another of its tasks takes (MeshCache's entries).
+  bool help(std::unique_lock<std::mutex>& lock, std::uint64_t after);
   void loop();
 
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  std::deque<Job*> jobs_;  // started, with tasks left to hand out
+  std::deque<Job*> jobs_;  // started, with tasks left to hand out, in order
+  std::uint64_t started_ = 0;
   bool stop_ = false;
   std::vector<std::thread> workers_;  // last: started once the members above exist
 };

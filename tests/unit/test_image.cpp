@@ -13,6 +13,8 @@
 #include <png.h>
 #include <zlib.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +23,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -28,6 +31,7 @@
 #include "core/image.hpp"
 #include "core/image_plugin.hpp"
 #include "core/image_pool.hpp"
+#include "core/thread_pool.hpp"
 #include "support/scratch.hpp"
 
 namespace ibr {
@@ -709,6 +713,31 @@ TEST(BigBuffer, BigBlocksAreHugePageAlignedMappingsSmallOnesComeFromNew) {
   BigVector<std::uint32_t> grown;
   for (std::uint32_t k = 0; k < (1u << 19); ++k) grown.push_back(k);
   for (std::uint32_t k = 0; k < (1u << 19); k += 4099) ASSERT_EQ(grown[k], k);
+}
+
+// The pool (core/thread_pool.hpp): every task runs once, whatever the size; jobs nested in
+// tasks finish; and a thread waiting for its nested job never takes another task of the job
+// it is inside (one that takes a lock its task holds, as MeshCache's entries do: it would
+// deadlock, and ctest's timeout would fail the test).
+TEST(ThreadPool, RunsEveryTaskOnceAndNestsWithoutDeadlock) {
+  for (int size : {1, 2, 3, 8}) {
+    ThreadPool pool(size);
+    EXPECT_EQ(pool.size(), size);
+    std::vector<std::atomic<int>> ran(1000);
+    pool.run(ran.size(), [&](std::size_t k) { ++ran[k]; });
+    for (const auto& r : ran) ASSERT_EQ(r.load(), 1) << size;
+    std::atomic<int> inner{0};
+    std::mutex shared;  // every fourth outer task holds it across its nested job
+    pool.run(16, [&](std::size_t k) {
+      std::unique_lock lock(shared, std::defer_lock);
+      if (k % 4 == 0) lock.lock();
+      pool.run(64, [&](std::size_t) {
+        ++inner;
+        std::this_thread::sleep_for(std::chrono::microseconds(50));
+      });
+    });
+    EXPECT_EQ(inner.load(), 16 * 64) << size;
+  }
 }
 
 // core/image_pool.hpp: take() hands back a given image of the asked size (its storage, not
