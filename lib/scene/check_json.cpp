@@ -6,15 +6,20 @@ namespace ibr {
 Json check_lines_json(const std::vector<ComponentCheck>& checks, const std::string& units) {
   Json out = Json::array();
   for (const ComponentCheck& c : checks) {
-    out.push_back({{"name", c.name},
-                   {"width", c.width},
-                   {"height", c.height},
-                   {"depth_kind", depth_kind_name(c.depth_kind)},
-                   {"valid_fraction", c.valid_fraction},
-                   {"sky_fraction", c.sky_fraction},
-                   {"depth_min", c.depth_min},
-                   {"depth_max", c.depth_max},
-                   {"units", units}});
+    Json j{{"name", c.name},
+           {"width", c.width},
+           {"height", c.height},
+           {"depth_kind", depth_kind_name(c.depth_kind)},
+           {"valid_fraction", c.valid_fraction},
+           {"sky_fraction", c.sky_fraction},
+           {"depth_min", c.depth_min},
+           {"depth_max", c.depth_max},
+           {"units", units}};
+    if (!c.estimated.exact()) {  // what the manifest's "depth_uncertainty" would say
+      const DepthUncertainty& u = c.estimated;
+      j["depth_uncertainty_estimated"] = Json{{"sigma", {u.a, u.b, u.c}}, {"step", u.step}};
+    }
+    out.push_back(std::move(j));
   }
   return out;
 }

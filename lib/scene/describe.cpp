@@ -9,6 +9,7 @@
 #include "core/file_io.hpp"
 #include "core/parallel.hpp"
 #include "core/thumbnails.hpp"
+#include "scene/depth_noise_estimate.hpp"
 #include "scene/pack.hpp"
 
 namespace ibr {
@@ -44,9 +45,26 @@ Result<std::vector<ComponentCheck>> check_scene(const Scene& scene) {
     c.sky_fraction = double(data->sky_pixels) / (double(c.width) * c.height);
     c.depth_min = data->depth_min;
     c.depth_max = data->depth_max;
+    c.estimated = estimate_depth_uncertainty(data->disparity);
+    c.declared = info.uncertainty;
     out.push_back(c);
   }
   return out;
+}
+
+// "0.25% z", "1.5e-03 z^2", "0.001 + 0.25% z + 1.5e-03 z^2" (the terms that are not 0).
+std::string sigma_text(const DepthUncertainty& u) {
+  std::string s;
+  char buf[48];
+  auto term = [&](double v, const char* fmt) {
+    if (v == 0) return;
+    std::snprintf(buf, sizeof buf, fmt, v);
+    s += (s.empty() ? "" : " + ") + std::string(buf);
+  };
+  term(u.a, "%.3g");
+  term(100 * u.b, "%.3g%% z");
+  term(u.c, "%.2e z^2");
+  return s.empty() ? "0" : s;
 }
 
 std::string format_check_line(const ComponentCheck& c, const std::string& units) {
@@ -55,7 +73,11 @@ std::string format_check_line(const ComponentCheck& c, const std::string& units)
   std::snprintf(buf, sizeof buf, "%s  %dx%d  %s  valid %.2f%%%s  depth %.6g .. %.6g %s",
                 c.name.c_str(), c.width, c.height, depth_kind_name(c.depth_kind),
                 100.0 * c.valid_fraction, sky, c.depth_min, c.depth_max, units.c_str());
-  return buf;
+  std::string line = buf;
+  if (!c.estimated.exact()) line += "  noise sigma " + sigma_text(c.estimated);
+  if (!c.declared.exact() && c.declared != c.estimated)
+    line += " (declared " + sigma_text(c.declared) + ")";
+  return line;
 }
 
 Json describe_scene(const Scene& scene) {

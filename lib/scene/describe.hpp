@@ -21,6 +21,9 @@ struct ComponentCheck {
   double valid_fraction = 0;            // valid depth pixels but sky / all pixels
   double sky_fraction = 0;              // sky pixels (core/conventions.hpp) / all pixels
   double depth_min = 0, depth_max = 0;  // scene units, over valid pixels but sky
+  // The depth noise the depth itself shows (scene/depth_noise_estimate.hpp), and the model
+  // the manifest declares.
+  DepthUncertainty estimated, declared;
 };
 
 // Loads every component's pixels (color, depth) and validates them; the first failure is
@@ -28,7 +31,9 @@ struct ComponentCheck {
 Result<std::vector<ComponentCheck>> check_scene(const Scene& scene);
 
 // One line per component: "NAME  WxH  z  valid 97.31%  depth 1.2 .. 8.5 m", with
-// "  sky 9.30%" after the valid part where the component has sky.
+// "  sky 9.30%" after the valid part where the component has sky, and "  noise sigma 0.25% z"
+// (or "1.5e-03 z^2") where the depth shows noise (estimated), "(declared 0.25% z)" after it
+// where the manifest declares another model.
 std::string format_check_line(const ComponentCheck& c, const std::string& units);
 
 // Header-level summary (no pixels read): scene name, units, per component files, size,

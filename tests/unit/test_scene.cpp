@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 
 #include "core/file_io.hpp"
+#include "scene/depth_noise_estimate.hpp"
 #include "scene/describe.hpp"
 #include "scene/scene.hpp"
 #include "scene/sky.hpp"
@@ -213,6 +215,54 @@ TEST_F(SceneTest, DepthUncertaintyIsReadAndChecked) {
   EXPECT_NE(load(m).error().message.find("depth_uncertainty.sigma"), std::string::npos);
   m["components"][1]["depth_uncertainty"] = Json{{"sigmas", {0.0, 0.0, 0.0}}};
   EXPECT_NE(load(m).error().message.find("unknown field \"sigmas\""), std::string::npos);
+}
+
+// estimate_depth_uncertainty: a slanted plane (z 1.5 .. 6) with a nearer box on it and a hole,
+// its depth noisy as sigma(z) says: exact depth is estimated exact; sigma = 0.25% z and
+// 1.5e-3 z² are told apart and their coefficient found within a factor of 1.5.
+TEST(DepthNoiseEstimate, FindsTheModelThatMadeTheNoise) {
+  const int w = 320, h = 240;
+  auto capture = [&](double b, double c) {
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n01;
+    Image d(w, h, 1);
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) {
+        double disp = 1 / 1.5 + (1 / 6.0 - 1 / 1.5) * i / (w - 1);  // a plane: affine
+        if (i > 100 && i < 160 && j > 80 && j < 140) disp *= 1.6;   // the box, nearer
+        if (i < 20 && j < 20) disp = 0;                             // no data
+        const double z = 1 / disp;
+        const double noisy = disp > 0 ? z + (b * z + c * z * z) * n01(rng) : 0;
+        d.pixels[std::size_t(j) * w + i] = noisy > 0 ? float(1 / noisy) : 0.f;
+      }
+    }
+    return d;
+  };
+  EXPECT_TRUE(estimate_depth_uncertainty(capture(0, 0)).exact());
+  const DepthUncertainty mvs = estimate_depth_uncertainty(capture(0.0025, 0));
+  EXPECT_EQ(mvs.c, 0);
+  EXPECT_GT(mvs.b, 0.0025 / 1.5);
+  EXPECT_LT(mvs.b, 0.0025 * 1.5);
+  const DepthUncertainty kinect = estimate_depth_uncertainty(capture(0, 1.5e-3));
+  EXPECT_EQ(kinect.b, 0);
+  EXPECT_GT(kinect.c, 1.5e-3 / 1.5);
+  EXPECT_LT(kinect.c, 1.5e-3 * 1.5);
+  EXPECT_TRUE(estimate_depth_uncertainty(Image(8, 8, 1)).exact());  // too few windows
+}
+
+// --check's line shows the noise the depth shows, and the declared model where it differs.
+TEST(DepthNoiseEstimate, CheckLineShowsIt) {
+  ComponentCheck c;
+  c.name = "ref0", c.width = 64, c.height = 48, c.valid_fraction = 1, c.depth_min = 1;
+  c.depth_max = 2;
+  const std::string plain = format_check_line(c, "m");
+  EXPECT_EQ(plain.find("noise"), std::string::npos) << plain;
+  c.estimated.b = 0.00251;
+  EXPECT_EQ(format_check_line(c, "m"), plain + "  noise sigma 0.251% z");
+  c.declared.c = 1.5e-3;
+  EXPECT_EQ(format_check_line(c, "m"), plain + "  noise sigma 0.251% z (declared 1.50e-03 z^2)");
+  c.declared = c.estimated;
+  EXPECT_EQ(format_check_line(c, "m"), plain + "  noise sigma 0.251% z");
 }
 
 // XXH64 of the reference implementation (seed 0): empty, short, and one 32-byte stripe + tail.
