@@ -12,10 +12,7 @@ int hardware_threads() {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-ThreadPool::ThreadPool(int threads) {
-  if (threads <= 0) threads = hardware_threads();
-  for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { loop(); });
-}
+ThreadPool::ThreadPool(int threads) : size_(threads <= 0 ? hardware_threads() : threads) {}
 
 ThreadPool::~ThreadPool() {
   {
@@ -34,13 +31,16 @@ std::size_t ThreadPool::work(Job& job) {
 
 void ThreadPool::run(std::size_t n, const std::function<void(std::size_t)>& task) {
   if (n == 0) return;
-  if (workers_.empty() || n == 1) {
+  if (size_ == 1 || n == 1) {
     for (std::size_t k = 0; k < n; ++k) task(k);
     return;
   }
   Job job{&task, n};
   {
     std::lock_guard lock(mutex_);
+    if (workers_.empty()) {  // the first job: the workers start (they wait for mutex_)
+      for (int t = 1; t < size_; ++t) workers_.emplace_back([this] { loop(); });
+    }
     job.order = ++started_;
     jobs_.push_back(&job);
   }

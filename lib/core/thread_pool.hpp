@@ -24,7 +24,8 @@ int hardware_threads();
 
 class ThreadPool {
  public:
-  // A pool of `threads` threads, the caller's included (threads - 1 workers; <= 0: the
+  // A pool of `threads` threads, the caller's included (threads - 1 workers, started by the
+  // first job that can use them, so a process that never runs one starts none; <= 0: the
   // hardware's count).
   explicit ThreadPool(int threads = 0);
   ~ThreadPool();  // joins the workers (no job may be running)
@@ -32,7 +33,7 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   // The thread count: the most a job runs on at once.
-  int size() const { return int(workers_.size()) + 1; }
+  int size() const { return size_; }
 
   // Calls task(k) for every k in [0, n) and returns once all have returned. Tasks are handed
   // out one at a time, in order, to the calling thread and the idle workers, so uneven tasks
@@ -62,8 +63,9 @@ class ThreadPool {
   std::condition_variable wake_, done_;
   std::deque<Job*> jobs_;  // started, with tasks left to hand out, in order
   std::uint64_t started_ = 0;
+  int size_;
   bool stop_ = false;
-  std::vector<std::thread> workers_;  // last: started once the members above exist
+  std::vector<std::thread> workers_;  // started by the first job that can use them
 };
 
 }  // namespace ibr

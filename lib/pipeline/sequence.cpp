@@ -136,7 +136,7 @@ Status render_sequence(RenderContext& ctx, std::span<const Scene> scenes, const 
         return written;
       });
     }
-    ctx.drop_unused_topologies();  // the block's references go
+    ctx.meshes.drop_unused();  // the block's references go
     if (with_list) {
       IBR_CHECK(writer.wait());
       if (!displays.empty()) ++stats.frames;

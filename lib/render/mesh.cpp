@@ -563,7 +563,6 @@ const ItemTopology* MeshCache::obtain(const DrawItem& item, double threshold, bo
       ++loads_;
     } else {
       t = build_topology(item, threshold, merge, split, pool);
-      t.content_key = k;
       folder->store_topology(k, t);
     }
   } else {

@@ -11,8 +11,8 @@
 // Everything cached is keyed by content (render/content_key.hpp), never by address, so the
 // caches may outlive any item, draw list or scene: a value is found again only where what it
 // was made from is the same. Each render keeps what it used and drops the GL objects and
-// pruning covers it did not (about one frame's worth); topologies are dropped by
-// drop_unused_topologies() (render_sequence, between blocks of frames).
+// pruning covers it did not (about one frame's worth); render_sequence drops the topologies a
+// block of frames did not use (meshes.drop_unused()) after it.
 #pragma once
 
 #include <filesystem>
@@ -65,9 +65,6 @@ class RenderContext {
   std::shared_ptr<ImagePool> images = std::make_shared<ImagePool>();
   // The GL context's objects and the second context of the split (render/gl_cache.hpp).
   gl_cache::Lanes& lanes();
-
-  // Deletes the topologies not asked for since the last call.
-  void drop_unused_topologies() { meshes.drop_unused(); }
 
  private:
   ThreadPool pool_;

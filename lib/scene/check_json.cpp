@@ -15,10 +15,8 @@ Json check_lines_json(const std::vector<ComponentCheck>& checks, const std::stri
            {"depth_min", c.depth_min},
            {"depth_max", c.depth_max},
            {"units", units}};
-    if (!c.estimated.exact()) {  // what the manifest's "depth_uncertainty" would say
-      const DepthUncertainty& u = c.estimated;
-      j["depth_uncertainty_estimated"] = Json{{"sigma", {u.a, u.b, u.c}}, {"step", u.step}};
-    }
+    // What the manifest's "depth_uncertainty" would say.
+    if (!c.estimated.exact()) j["depth_uncertainty_estimated"] = uncertainty_json(c.estimated);
     out.push_back(std::move(j));
   }
   return out;

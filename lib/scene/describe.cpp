@@ -96,10 +96,7 @@ Json describe_scene(const Scene& scene) {
               {"depth_kind", depth_kind_name(c.depth_kind)},
               {"depth_scale", c.depth_scale},
               {"camera", cam}};
-    if (!c.uncertainty.exact()) {
-      const DepthUncertainty& u = c.uncertainty;
-      comp["depth_uncertainty"] = Json{{"sigma", {u.a, u.b, u.c}}, {"step", u.step}};
-    }
+    if (!c.uncertainty.exact()) comp["depth_uncertainty"] = uncertainty_json(c.uncertainty);
     comps.push_back(std::move(comp));
   }
   return Json{{"name", scene.name},

@@ -134,6 +134,14 @@ DepthUncertainty parse_uncertainty(const JsonField& f) {
   return u;
 }
 
+}  // namespace
+
+Json uncertainty_json(const DepthUncertainty& u) {
+  return Json{{"sigma", {u.a, u.b, u.c}}, {"step", u.step}};
+}
+
+namespace {
+
 ComponentInfo parse_component(const JsonField& f, const fs::path& base,
                               const std::set<std::string>& skip) {
   f.require_object();

@@ -44,6 +44,9 @@ struct ComponentInfo {
   bool packed() const { return !packed_path.empty(); }
 };
 
+// A manifest's "depth_uncertainty" of `u`: {"sigma": [a, b, c], "step": s}.
+Json uncertainty_json(const DepthUncertainty& u);
+
 struct Scene {
   std::filesystem::path manifest_path;
   SceneFingerprint fingerprint;  // load_scene: fingerprint_scene (scene/fingerprint.hpp)
