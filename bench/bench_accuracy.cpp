@@ -37,7 +37,7 @@ struct Setting {
 };
 
 std::vector<Setting> settings() {
-  auto make = [](RenderMode m, int point, int ss, BlendMode b, bool fill) {
+  auto make = [](RenderMode m, int point, int ss, BlendMode b, HoleFill fill) {
     RenderSettings s;
     s.mode = m, s.point_size = point, s.supersample = ss, s.blend = b, s.fill_holes = fill;
     s.aovs.component = s.aovs.source = true;
@@ -49,15 +49,19 @@ std::vector<Setting> settings() {
     return s;
   };
   const auto Z = BlendMode::kZBuffer, W = BlendMode::kWeighted;
-  return {{"point-1", make(RenderMode::kPoint, 1, 1, Z, false)},
-          {"point-2", make(RenderMode::kPoint, 2, 1, Z, false)},
-          {"point-3", make(RenderMode::kPoint, 3, 1, Z, false)},
-          {"line", make(RenderMode::kLine, 1, 1, Z, false)},
-          {"triangle", make(RenderMode::kTriangle, 1, 1, Z, false)},
-          {"triangle unpruned", unpruned(make(RenderMode::kTriangle, 1, 1, Z, false))},
-          {"triangle+ss2", make(RenderMode::kTriangle, 1, 2, Z, false)},
-          {"triangle+weighted", make(RenderMode::kTriangle, 1, 1, W, false)},
-          {"triangle+weighted+fill", make(RenderMode::kTriangle, 1, 1, W, true)}};
+  const auto none = HoleFill::kNone, near = HoleFill::kNear, all = HoleFill::kAll;
+  return {{"point-1", make(RenderMode::kPoint, 1, 1, Z, none)},
+          {"point-2", make(RenderMode::kPoint, 2, 1, Z, none)},
+          {"point-3", make(RenderMode::kPoint, 3, 1, Z, none)},
+          {"point-1+fill", make(RenderMode::kPoint, 1, 1, Z, near)},
+          {"line", make(RenderMode::kLine, 1, 1, Z, none)},
+          {"triangle", make(RenderMode::kTriangle, 1, 1, Z, none)},
+          {"triangle unpruned", unpruned(make(RenderMode::kTriangle, 1, 1, Z, none))},
+          {"triangle+fill", make(RenderMode::kTriangle, 1, 1, Z, near)},
+          {"triangle+fill all", make(RenderMode::kTriangle, 1, 1, Z, all)},
+          {"triangle+ss2", make(RenderMode::kTriangle, 1, 2, Z, none)},
+          {"triangle+weighted", make(RenderMode::kTriangle, 1, 1, W, none)},
+          {"triangle+weighted+fill", make(RenderMode::kTriangle, 1, 1, W, near)}};
 }
 
 using ibr::bench::median;

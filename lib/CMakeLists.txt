@@ -72,7 +72,8 @@ endif()
 
 add_library(ibr_scene STATIC scene/scene.cpp scene/proxy.cpp scene/pack.cpp scene/import_transforms.cpp
                              scene/import_colmap.cpp scene/import_list.cpp
-                             scene/describe.cpp scene/fingerprint.cpp scene/check_json.cpp scene/sky.cpp scene/depth_noise_estimate.cpp)
+                             scene/describe.cpp scene/fingerprint.cpp scene/check_json.cpp scene/sky.cpp scene/depth_noise_estimate.cpp
+                             scene/depth_fusion.cpp)
 # Packed scenes are read with OpenEXRCore (scene/pack.cpp).
 target_link_libraries(ibr_scene PUBLIC ibr_warp OpenEXR::OpenEXRCore)
 

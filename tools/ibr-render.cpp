@@ -19,7 +19,7 @@ struct Options {
   std::string scene_path, state_path, view, output, mode = "triangle", blend = "zbuffer", aov_list;
   int point_size = 1, supersample = 1;
   double threshold = ibr::kDefaultSkinThreshold;
-  bool fill_holes = false, shade = false, stats = false, no_prune = false;
+  bool fill_holes = false, no_fill = false, shade = false, stats = false, no_prune = false;
   std::vector<std::string> disabled;
   ibr::tool::DisplayArgs shown;
   std::string references;
@@ -50,7 +50,10 @@ static void add_options(CLI::App& app, Options& o) {
   app.add_flag("--no-prune", o.no_prune,
                "triangle mode: draw every reference whole, where otherwise a reference leaves "
                "out what one nearer the display draws too");
-  app.add_flag("--fill-holes", o.fill_holes, "fill holes from the nearest background pixels");
+  auto* fill = app.add_flag("--fill-holes", o.fill_holes,
+                            "fill every hole from the background side; without it, only those "
+                            "within 1% of the image size of what a reference saw");
+  app.add_flag("--no-fill", o.no_fill, "leave every hole empty (alpha 0)")->excludes(fill);
   app.add_flag("--shade-components", o.shade, "color each component with its own hue");
   app.add_option("--disable", o.disabled, "component names not to draw (not read from disk)")
       ->delimiter(',');
@@ -72,7 +75,9 @@ static ibr::RenderSettings settings(const Options& o) {
   s.skin_threshold = o.threshold;
   s.point_size = o.point_size;
   s.supersample = o.supersample;
-  s.fill_holes = o.fill_holes;
+  s.fill_holes = o.fill_holes ? ibr::HoleFill::kAll
+                 : o.no_fill  ? ibr::HoleFill::kNone
+                              : ibr::HoleFill::kNear;
   s.shade_components = o.shade;
   s.prune = !o.no_prune;
   return s;

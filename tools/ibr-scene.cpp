@@ -15,7 +15,7 @@
 struct Options {
   std::string transforms, colmap, list, check, pack, output, depth_dir, image_dir;
   double depth_scale = 1.0, depth_max = 0;
-  bool as_json = false;
+  bool as_json = false, stored_depth = false;
   CLI::Option* dmax = nullptr;  // --depth-max, to tell whether it was given
 };
 
@@ -32,6 +32,10 @@ static void add_options(CLI::App& app, Options& o) {
   auto* m5 = app.add_option("--pack", o.pack,
                             "manifest to pack into the folder -o: one tiled OpenEXR file per "
                             "component and a manifest naming them");
+  app.add_flag("--stored-depth", o.stored_depth,
+               "with --pack: pack the stored depth as it is, also where the manifest declares "
+               "depth noise; without it, such depth is fused across the references")
+      ->needs(m5);
   m1->excludes(m2, m3, m4, m5);
   m2->excludes(m3, m4, m5);
   m3->excludes(m4, m5);
@@ -101,13 +105,23 @@ static int run_pack(const std::string& tool, const Options& o, ibr::tool::Report
   auto scene = ibr::scene_from_json(*doc, o.pack);
   if (!scene) return ibr::tool::report(tool, scene.error());
   report.stage("load");
-  auto stats = ibr::pack_scene(*scene, *doc, output);
+  auto stats = ibr::pack_scene(*scene, *doc, output, 0,
+                               o.stored_depth ? ibr::PackDepth::kStored : ibr::PackDepth::kFused);
   if (!stats) return ibr::tool::report(tool, stats.error());
   report.stage("pack");
   char size[64];
   std::snprintf(size, sizeof size, "%.1f MB", double(stats->bytes) / 1e6);
   report.info("wrote " + output + " (" + std::to_string(stats->components) + " components, " +
               size + ")");
+  if (const ibr::FusionStats& f = stats->fusion; f.pixels > 0) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "fused depth: %zu pixels, %.1f%% supported by another view, %.2f%% dropped, "
+                  "%zu holes filled",
+                  f.pixels, 100.0 * double(f.supported) / double(f.pixels),
+                  100.0 * double(f.dropped) / double(f.pixels), f.filled);
+    report.info(line);
+  }
   return ibr::tool::kOk;
 }
 

@@ -265,7 +265,7 @@ Status render_frames(RenderContext& ctx, std::span<const Scene> scenes, const St
         z.pixels[p] = -1.f, ++sky;
     }
     stats.sky_pixels += sky;
-    if (options.fill_holes) fill_holes(r.color, r.z);
+    if (options.fill_holes) fill_holes(r.color, r.z, std::max(r.color.width, r.color.height));
     Image& color = r.color;
     for (std::size_t p = 0; p < n; ++p) {
       for (int c = 0; c < 3; ++c) color.pixels[3 * p + c] = color.pixels[4 * p + c];

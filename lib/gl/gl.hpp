@@ -90,6 +90,7 @@
   X(void, Uniform2f, (GLint location, GLfloat v0, GLfloat v1))                                     \
   X(void, Uniform2ui, (GLint location, GLuint v0, GLuint v1))                                      \
   X(void, Uniform3f, (GLint location, GLfloat v0, GLfloat v1, GLfloat v2))                         \
+  X(void, Uniform4f, (GLint location, GLfloat v0, GLfloat v1, GLfloat v2, GLfloat v3))             \
   X(void, UniformMatrix3fv,                                                                        \
     (GLint location, GLsizei count, GLboolean transpose, const GLfloat* value))                    \
   X(GLboolean, UnmapBuffer, (GLenum target))                                                       \
@@ -169,6 +170,7 @@ IBR_GL_FUNCTIONS(IBR_GL_DECLARE)
 #define glUniform2f ibr_glUniform2f
 #define glUniform2ui ibr_glUniform2ui
 #define glUniform3f ibr_glUniform3f
+#define glUniform4f ibr_glUniform4f
 #define glUniformMatrix3fv ibr_glUniformMatrix3fv
 #define glUnmapBuffer ibr_glUnmapBuffer
 #define glUseProgram ibr_glUseProgram

@@ -130,8 +130,8 @@ RenderResult render_points(const std::vector<DrawItem>& items, const Camera& dis
   const std::size_t n = zb.packed.size();
   out.color = take_cleared(images, display.width, display.height, 4);
   // z only where something reads it: the Z AOV, weighted blending, hole filling, supersampling.
-  const bool need_z =
-      s.aovs.z || s.blend == BlendMode::kWeighted || s.fill_holes || s.supersample > 1;
+  const bool need_z = s.aovs.z || s.blend == BlendMode::kWeighted ||
+                      s.fill_holes != HoleFill::kNone || s.supersample > 1;
   if (need_z) out.z = take_cleared(images, display.width, display.height, 1);
   if (s.aovs.ids()) out.ids.assign(4 * n, ~0u);
   // Per item: its first id, colors, color factor and ids; ids of one item are contiguous.

@@ -38,7 +38,7 @@ void downsample(int n, Image& color, Image& z, std::vector<std::uint32_t>& ids) 
   ids = std::move(out_ids);
 }
 
-void fill_holes(Image& color, Image& z) {
+void fill_holes(Image& color, Image& z, int max_fronts) {
   const int w = color.width, h = color.height;
   auto filled = [&](int i, int j) { return color.at(i, j, 3) > 0; };
   std::vector<int> front;
@@ -63,7 +63,7 @@ void fill_holes(Image& color, Image& z) {
     float z;
   };
   std::vector<Fill> fills;
-  while (!front.empty()) {
+  for (int fronts = 0; fronts < max_fronts && !front.empty(); ++fronts) {
     fills.clear();
     for (int k : front) {  // every fill of this front reads the state before the front
       int i = k % w, j = k / w, best = -1;

@@ -16,7 +16,9 @@ void downsample(int n, Image& color, Image& z, std::vector<std::uint32_t>& ids);
 // Nearest-background hole filling: holes (alpha 0) are filled front by front from their
 // filled 8-neighbours, each taking the color and z of the neighbour farthest from the
 // camera (largest z), so disocclusions are filled by what lies behind, not by the occluder.
-// Filled pixels get alpha 1. Deterministic.
-void fill_holes(Image& color, Image& z);
+// Filled pixels get alpha 1. Only the first `max_fronts` fronts are filled: a hole pixel
+// farther than that (in 8-neighbour steps) from every covered pixel stays a hole.
+// Deterministic.
+void fill_holes(Image& color, Image& z, int max_fronts);
 
 }  // namespace ibr

@@ -185,7 +185,14 @@ Result<RenderResult> render(RenderContext& ctx, const std::vector<DrawItem>& ite
   const auto t0 = Clock::now();
   // Holes are filled per sample, before the box filter, so every pixel's samples are all
   // covered: filled pixels end with alpha 1, supersampled or not.
-  if (s.fill_holes) fill_holes(out.color, out.z);
+  if (s.fill_holes != HoleFill::kNone) {
+    const int reach =
+        s.fill_holes == HoleFill::kAll
+            ? std::max(display.width, display.height)
+            : std::max(
+                  1, int(std::lround(kFillNearFraction * std::max(display.width, display.height))));
+    fill_holes(out.color, out.z, reach);
+  }
   if (s.supersample > 1) downsample(s.supersample, out.color, out.z, out.ids);
   out.stats.ms_post = ms_since(t0);
   if (!s.aovs.z) {

@@ -20,6 +20,14 @@ namespace ibr {
 
 enum class BlendMode { kZBuffer, kWeighted };
 
+// Hole filling after the render (render/post.hpp: fill_holes, from the background side):
+// none; the holes within kFillNearFraction of the display's larger side from a covered pixel
+// (cracks and disocclusions, ibr-render's default), so what no reference came near stays a
+// hole; or every hole. Filled pixels keep the ids of a hole (~0): the component, source and
+// layer AOVs tell what was filled from what a reference saw.
+enum class HoleFill { kNone, kNear, kAll };
+constexpr double kFillNearFraction = 0.01;
+
 // Skin test (thesis §4.7): a quad is dropped when an edge from its anchor pixel's 3D point
 // makes |cos| > threshold with the anchor's reference ray. 1 keeps every quad.
 constexpr double kDefaultSkinThreshold = 0.98;
@@ -27,6 +35,15 @@ constexpr double kDefaultSkinThreshold = 0.98;
 // within this many standard deviations of the two pixels' depth noise is not taken for a
 // skin, so noise on a surface does not make holes while real depth edges still do.
 constexpr double kSkinNoiseSigmas = 3;
+// Captured depth, line and triangle modes: two references' surfaces within this many of their
+// combined sigmas (sqrt(2) sigma(z)) are one surface. The z-test prefers, among them, the
+// reference whose ray is nearest the display's: each fragment's depth is tested as
+// z (1 + tau theta / (theta + kPreferAngle)), tau the band relative to z and theta the angle
+// between the two rays, so a reference's own view shows that reference and a nearer surface
+// beyond the band still wins; the weighted blend blends what lies within the band (or within
+// kBlendAgreement, the larger). Exact depth: tau = 0, the plain z-test.
+constexpr double kAgreeSigmas = 3;
+constexpr double kPreferAngle = 0.1;  // radians
 
 // Color factor of inactive layers when the state asks to dim them (thesis §3.5).
 constexpr float kDimFactor = 0.35f;
@@ -42,7 +59,7 @@ struct RenderSettings {
   int point_size = 1;   // point mode: square splat of N x N display pixels
   int supersample = 1;  // render at N x the size, box-filter down
   BlendMode blend = BlendMode::kZBuffer;
-  bool fill_holes = false;        // nearest-background fill of the holes after rendering
+  HoleFill fill_holes = HoleFill::kNone;  // background-side fill of the holes after rendering
   bool shade_components = false;  // one hue per component (thesis §3.4)
   Aovs aovs;
   bool keep_meshes = false;  // line/triangle: return each item's culled mesh (RenderResult)

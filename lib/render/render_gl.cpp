@@ -195,6 +195,32 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
   return d;
 }
 
+// The depth the z-test takes for a fragment of `item` (render.hpp: kAgreeSigmas), as the
+// shaders' prefer_scale: z (1 + tau theta / (theta + kPreferAngle)); z itself for exact depth.
+class NearRayPreference {
+ public:
+  NearRayPreference(const DrawItem& item, const Camera& display) : P_(display.P) {
+    const DepthUncertainty& u = item.info->uncertainty;
+    const double k = kAgreeSigmas * std::sqrt(2.0);
+    a_ = k * (u.a + u.step / std::sqrt(12.0)), b_ = k * u.b, c_ = k * u.c;
+    eye_ =
+        glm::dvec3(item.world_from_object * glm::dvec4(item.info->camera.eyep, 1.0)) - display.eyep;
+  }
+  float tested_z(double x, double y, double z) const {
+    if ((a_ == 0 && b_ == 0 && c_ == 0) || !(z > 0)) return float(z);
+    const glm::dvec3 p = P_ * glm::dvec3(x, y, 1.0) * z;
+    const double cosine = glm::dot(glm::normalize(p - eye_), glm::normalize(p));
+    const double theta = std::acos(std::clamp(cosine, -1.0, 1.0));
+    const double tau = (a_ + z * (b_ + z * c_)) / z;
+    return float(z * (1 + tau * theta / (theta + kPreferAngle)));
+  }
+
+ private:
+  glm::dmat3 P_;
+  glm::dvec3 eye_;
+  double a_ = 0, b_ = 0, c_ = 0;
+};
+
 // Thesis §4.6's lone points drawn on the CPU into a read-back z-buffer render (llvmpipe
 // costs about as much per 1-pixel point as per triangle, and they were a sixth of a frame's
 // raster): each covers the display pixel it falls in, as a GL point of size 1 does (and point
@@ -204,18 +230,19 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
 // the other way: the triangle keeps the pixel. Colors as the fragment shader's for points:
 // the reference pixel's, clamped, shaded, dimmed; ids (component, pixel, layer, ~0).
 void splat_lone_points(const std::vector<DrawItem>& items, const std::vector<PartDraw>& draws,
-                       const RenderSettings& s, RenderResult& out) {
+                       const Camera& display, const RenderSettings& s, RenderResult& out) {
   const int W = out.z.width, H = out.z.height;
   for (const PartDraw& d : draws) {
     const DrawItem& item = items[d.item];
+    const NearRayPreference prefer(item, display);
     const float* colors = item.colors().pixels.data();
     const glm::vec3 tint = component_hue(item.component);
     for (const LonePoint& pt : d.points) {
       if (!(pt.z > 0 && pt.x >= 0 && pt.x < float(W) && pt.y >= 0 && pt.y < float(H))) continue;
       const std::size_t p = std::size_t(int(pt.y)) * W + std::size_t(int(pt.x));
-      const float zb = out.z.pixels[p];
-      if (zb > 0 && !(pt.z < zb)) continue;
-      out.z.pixels[p] = pt.z;
+      const float zb = out.z.pixels[p], z = prefer.tested_z(pt.x, pt.y, pt.z);
+      if (zb > 0 && !(z < zb)) continue;
+      out.z.pixels[p] = z;
       const float* src = colors + 3 * std::size_t(pt.pixel);
       glm::vec3 c(std::clamp(src[0], 0.f, 1.f), std::clamp(src[1], 0.f, 1.f),
                   std::clamp(src[2], 0.f, 1.f));
@@ -330,6 +357,11 @@ void draw_group(const gl::Program& p, bool seams, const Draws& draws,
     glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
     glUniform2ui(p.uniform("ids"), item.component, item.layer);
     glUniform1f(p.uniform("dim"), item.dim);
+    // Two references' depth noise together: sqrt(2) sigma; the step's as a uniform's, s / sqrt(12).
+    const DepthUncertainty& u = item.info->uncertainty;
+    const double k = kAgreeSigmas * std::sqrt(2.0);
+    glUniform4f(p.uniform("agree_noise"), float(k * u.a), float(k * u.b), float(k * u.c),
+                float(k * u.step / std::sqrt(12.0)));
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, b.color_texture);
     glActiveTexture(GL_TEXTURE3);
@@ -412,8 +444,9 @@ Result<RenderResult> render_on(const std::vector<DrawItem>& items,
   RenderResult out;
   RenderStats& stats = out.stats;
   const bool weighted = s.blend == BlendMode::kWeighted, cpu_points = !weighted;
-  char near_z[64];
-  std::snprintf(near_z, sizeof near_z, "#define NEAR_Z %.9e\n", double(gl::kNearZ));
+  char near_z[96];
+  std::snprintf(near_z, sizeof near_z, "#define NEAR_Z %.9e\n#define PREFER_ANGLE %.9e\n",
+                double(gl::kNearZ), kPreferAngle);
   const std::string defines = near_z;
   IBR_TRY(target, lane.target(0, display.width, display.height, s.aovs.ids()));
   gl::Framebuffer& fb = *target;
@@ -441,7 +474,7 @@ Result<RenderResult> render_on(const std::vector<DrawItem>& items,
   if (merge_draws) {
     out.z = fb.read_depth_values(&images);  // for the merge
     stats.aov_readbacks += s.aovs.z;
-  } else if (cpu_points || s.aovs.z || s.fill_holes || s.supersample > 1) {
+  } else if (cpu_points || s.aovs.z || s.fill_holes != HoleFill::kNone || s.supersample > 1) {
     out.z = fb.read_depth(&images);  // for the Z AOV, or needed inside (points, fill, downsample)
     stats.aov_readbacks += s.aovs.z;
   }
@@ -452,7 +485,7 @@ Result<RenderResult> render_on(const std::vector<DrawItem>& items,
   if (merge_draws) {
     *merge_draws = std::move(draws.parts);
   } else if (cpu_points) {
-    splat_lone_points(items, draws.parts, s, out);
+    splat_lone_points(items, draws.parts, display, s, out);
   }
   stats.ms_readback = ms_since(t0);
   glBindVertexArray(0);
@@ -523,7 +556,7 @@ Result<RenderResult> render_split(const std::vector<DrawItem>& items,
   }
   first_draws.insert(first_draws.end(), std::make_move_iterator(second_draws.begin()),
                      std::make_move_iterator(second_draws.end()));
-  splat_lone_points(items, first_draws, s, a);
+  splat_lone_points(items, first_draws, display, s, a);
   RenderStats& st = a.stats;
   const RenderStats& o = b.stats;
   st.points_drawn += o.points_drawn;

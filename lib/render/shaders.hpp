@@ -21,8 +21,11 @@ layout(location = 1) in vec3 q;
 // (rows from row0); the first corner of each of its triangles, so the GL's provoking vertex.
 layout(location = 2) in uvec4 block;
 uniform vec2 display_size;
-uniform mat3 display_P;          // weighted blend: the display's P (eye-relative rays)
-uniform vec3 ref_eye;            // weighted blend: reference eye, display-eye-relative
+uniform mat3 display_P;          // the display's P (eye-relative rays)
+uniform vec3 ref_eye;            // the reference's eye, display-eye-relative
+// Declared depth noise (render.hpp: kAgreeSigmas): the band in which two references' surfaces
+// are one, as (a, b, c, s) of tau(z) z = a + b z + c z² + s; all 0 for exact depth.
+uniform vec4 agree_noise;
 // Only the varyings a variant needs: llvmpipe sets up every one for every triangle.
 out vec3 v_q;
 flat out uvec4 v_block;
@@ -30,6 +33,18 @@ flat out uvec4 v_block;
 out float v_z;
 out float v_angle_weight;
 #endif
+// The ray angle between reference and display at the point (z x, z y, z) of the display.
+float ray_angle(vec2 xz_yz, float z) {
+  vec3 x = display_P * vec3(xz_yz, z);  // the point, relative to the display eye
+  return acos(clamp(dot(normalize(x - ref_eye), normalize(x)), -1.0, 1.0));
+}
+// The factor of the stored depth NEAR_Z / z that prefers near rays (main); 1 for exact depth.
+float prefer_scale(vec2 xz_yz, float z) {
+  if (!(agree_noise != vec4(0.0)) || !(z > 0.0)) return 1.0;
+  float tau = (agree_noise.x + z * (agree_noise.y + z * agree_noise.z) + agree_noise.w) / z;
+  float theta = ray_angle(xz_yz, z);
+  return 1.0 / (1.0 + tau * theta / (theta + PREFER_ANGLE));
+}
 void main() {
   float z = xzyzz.z;
   v_q = q;
@@ -37,13 +52,14 @@ void main() {
   gl_PointSize = 1.0;
 #ifdef WEIGHTED
   v_z = z;
-  vec3 x = display_P * vec3(xzyzz.xy, z);   // the point, relative to the display eye
-  float c = dot(normalize(x - ref_eye), normalize(x));
-  v_angle_weight = 1.0 / (0.01 + acos(clamp(c, -1.0, 1.0)));
+  v_angle_weight = 1.0 / (0.01 + ray_angle(xzyzz.xy, z));
 #endif
   // Image row 0 -> framebuffer bottom row: readback is top-down (gl/framebuffer.hpp).
-  // Clip (ndc z, NEAR_Z, z): depth = NEAR_Z / z (reversed z); z < NEAR_Z is clipped.
-  gl_Position = vec4(2.0 * xzyzz.xy / display_size - z, NEAR_Z, z);
+  // Clip (ndc z, NEAR_Z, z): depth = NEAR_Z / z (reversed z); z < NEAR_Z is clipped. With
+  // declared noise, the depth test takes z (1 + tau(z) theta / (theta + PREFER_ANGLE)), theta
+  // the angle between the reference's ray and the display's: of surfaces within the noise of
+  // each other, the reference seeing it most nearly as the display does wins (render.hpp).
+  gl_Position = vec4(2.0 * xzyzz.xy / display_size - z, NEAR_Z * prefer_scale(xzyzz.xy, z), z);
 }
 )";
 
@@ -65,13 +81,16 @@ uniform int row0;             // the first reference row in `colors`
 uniform sampler2D colors;     // linear reference colors of rows row0.., clamped to [0, 1]
 uniform sampler2D zbuffer;    // weighted blend: depth of the z-buffer pass (NEAR_Z / z)
 uniform float agree;          // weighted blend: relative depth tolerance
+uniform vec4 agree_noise;     // as the vertex shader's
 #ifdef SEAM
 uniform samplerBuffer seams;  // per seam: a point, (q / z, 1 / z) there, their gradients,
                               // its block
-#ifdef WEIGHTED
 uniform mat3 display_P;
 uniform vec3 ref_eye;
-#endif
+float ray_angle(float z) {  // the vertex shader's, at this fragment
+  vec3 x = display_P * vec3(gl_FragCoord.xy * z, z);
+  return acos(clamp(dot(normalize(x - ref_eye), normalize(x)), -1.0, 1.0));
+}
 #endif
 layout(location = 0) out vec4 out_color;
 #ifdef IDS
@@ -88,13 +107,17 @@ void main() {
            f.x * texelFetch(seams, 5 * gl_PrimitiveID + 2) +
            f.y * texelFetch(seams, 5 * gl_PrimitiveID + 3);
   vec4 block = texelFetch(seams, 5 * gl_PrimitiveID + 4);
-  gl_FragDepth = NEAR_Z * m.w;
+  float z = 1.0 / m.w;
+  float depth_scale = 1.0;  // the vertex shader's prefer_scale
+  if (agree_noise != vec4(0.0) && z > 0.0) {
+    float theta = ray_angle(z);
+    float tau = (agree_noise.x + z * (agree_noise.y + z * agree_noise.z) + agree_noise.w) / z;
+    depth_scale = 1.0 / (1.0 + tau * theta / (theta + PREFER_ANGLE));
+  }
+  gl_FragDepth = NEAR_Z * m.w * depth_scale;
   vec2 p = m.xy / m.z - 0.5;
 #ifdef WEIGHTED
-  float z = 1.0 / m.w;
-  vec3 x = display_P * vec3(gl_FragCoord.xy * z, z);  // as the vertex shader's
-  float angle_weight =
-      1.0 / (0.01 + acos(clamp(dot(normalize(x - ref_eye), normalize(x)), -1.0, 1.0)));
+  float angle_weight = 1.0 / (0.01 + ray_angle(z));
 #endif
 #else
   vec2 p = v_q.xy / v_q.z - 0.5;  // reference pixel coordinates, centers on integers
@@ -129,7 +152,8 @@ void main() {
   c *= dim;
 #ifdef WEIGHTED
   float zb = NEAR_Z / texelFetch(zbuffer, ivec2(gl_FragCoord.xy), 0).r;
-  if (!(abs(z - zb) <= agree * zb)) discard;
+  float noise = agree_noise.x + zb * (agree_noise.y + zb * agree_noise.z) + agree_noise.w;
+  if (!(abs(z - zb) <= max(agree * zb, noise))) discard;
   float w = angle_weight;
   // Reference pixels per display pixel: small for stretched (skin-like) triangles. Lone
   // points drawn with the triangles have no derivatives: weight 1.

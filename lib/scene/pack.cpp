@@ -25,12 +25,14 @@
 #include <exception>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "core/exr_io.hpp"
 #include "core/exr_memory.hpp"
 #include "core/file_io.hpp"
 #include "core/parallel.hpp"
+#include "scene/depth_fusion.hpp"
 #include "scene/fingerprint.hpp"
 #include "scene/scene_detail.hpp"
 
@@ -446,8 +448,23 @@ Result<Image> load_component_color(const ComponentInfo& info) {
   return color;
 }
 
+namespace {
+
+// The fused stored depths pack_scene writes: with kFused, of the components whose depth noise
+// is declared (scene/depth_fusion.hpp); none when there are none.
+Result<std::optional<SceneFusion>> fusion_for(const Scene& scene, PackDepth depth,
+                                              ThreadPool& pool) {
+  const bool noisy = std::any_of(scene.components.begin(), scene.components.end(),
+                                 [](const ComponentInfo& c) { return !c.uncertainty.exact(); });
+  if (depth != PackDepth::kFused || !noisy) return std::optional<SceneFusion>();
+  IBR_TRY(f, fuse_scene_depths(scene, pool));
+  return std::optional<SceneFusion>(std::move(f));
+}
+
+}  // namespace
+
 Result<PackStats> pack_scene(const Scene& scene, const Json& manifest, const fs::path& dir,
-                             int threads) {
+                             int threads, PackDepth depth) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec) || !fs::is_empty(dir, ec))
@@ -456,6 +473,10 @@ Result<PackStats> pack_scene(const Scene& scene, const Json& manifest, const fs:
   for (const ComponentInfo& c : scene.components) {
     if (c.skipped) return fail(c.name + ": a skipped component cannot be packed");
   }
+  ThreadPool pool(threads);
+  IBR_TRY(fusion, fusion_for(scene, depth, pool));
+  PackStats stats;
+  if (fusion) stats.fusion = fusion->stats;
   fs::path target = dir.lexically_normal();
   if (target.filename().empty()) target = target.parent_path();
   std::string temp_name = target.filename().string();
@@ -470,7 +491,6 @@ Result<PackStats> pack_scene(const Scene& scene, const Json& manifest, const fs:
     std::uintmax_t bytes = 0;
   };
   const std::size_t n = scene.components.size();
-  ThreadPool pool(threads);
   std::vector<Result<Packed>> done(n, fail(""));
   // File names: the component's name where it is a plain file name, else its index.
   auto file_name = [&](std::size_t k) {
@@ -500,6 +520,7 @@ Result<PackStats> pack_scene(const Scene& scene, const Json& manifest, const fs:
       color = std::move(*c);
       raw = std::move(*r);
     }
+    if (fusion && fusion->fused[k]) raw = std::move(fusion->stored[k]);
     auto d = detail::finish_component(info, color, raw, true);
     if (!d) {
       done[k] = std::unexpected(d.error());
@@ -526,7 +547,6 @@ Result<PackStats> pack_scene(const Scene& scene, const Json& manifest, const fs:
   });
   Json out = manifest;
   out["name"] = scene.name;
-  PackStats stats;
   std::set<std::string> files;
   for (std::size_t k = 0; k < n; ++k) {
     if (!done[k]) {

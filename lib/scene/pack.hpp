@@ -12,13 +12,15 @@
 // place of color, depth and depth_channel. A packed scene is an immutable product of --pack:
 // load_scene checks each file's size, not its bytes, and takes packed_identity as the file's
 // fingerprint. A packed component loads bit-identical to its source component, so every tool
-// gives the same bytes from either.
+// gives the same bytes from either, but for a component with declared depth noise, whose
+// depth --pack fuses by default (PackDepth).
 #pragma once
 
 #include <filesystem>
 
 #include "core/json_io.hpp"
 #include "core/result.hpp"
+#include "scene/depth_fusion.hpp"
 #include "scene/proxy.hpp"
 #include "scene/scene.hpp"
 
@@ -51,14 +53,22 @@ Result<Image> load_component_color(const ComponentInfo& info);
 struct PackStats {
   std::size_t components = 0;
   std::uintmax_t bytes = 0;  // all packed files together
+  FusionStats fusion;        // PackDepth::kFused: what fuse_depths did (all zero: nothing)
 };
 
-// Packs `scene` (loaded with no component skipped; `manifest` its parsed document) into the
-// folder `dir`, which must not exist or be empty: a folder beside it is written first and
-// renamed to `dir` at the end, so `dir` is complete or absent. Components are packed in parallel
-// on up to `threads` threads (0: the hardware's); the same bytes whatever the count. The source
-// is only read.
+// The depth --pack writes: kFused (the default) fuses the depth of the components whose
+// depth_uncertainty is not exact (scene/depth_fusion.hpp) and packs that, so a captured scene
+// is cleaned once, where it is packed; exact components, and every component with kStored,
+// pack their stored depth bit for bit.
+enum class PackDepth { kFused, kStored };
+
+// Packs `scene` (loaded with no component skipped; `manifest` its parsed document), its depth
+// as `depth` says, into the folder `dir`, which must not exist or be empty: a folder beside it is
+// written first and renamed to `dir` at the end, so `dir` is complete or absent. Components are
+// packed in parallel on up to `threads` threads (0: the hardware's); the same bytes whatever the
+// count. The source is only read.
 Result<PackStats> pack_scene(const Scene& scene, const Json& manifest,
-                             const std::filesystem::path& dir, int threads = 0);
+                             const std::filesystem::path& dir, int threads = 0,
+                             PackDepth depth = PackDepth::kFused);
 
 }  // namespace ibr

@@ -127,7 +127,7 @@ if [[ $case == nerfstudio ]]; then
   run_ok "ibr-scene --from-transforms" "$bin/ibr-scene" --from-transforms "$t" \
     -o "$dir/again.json"
   run_ok "ibr-render" "$bin/ibr-render" -s "$dir/again.json" --from-ref ref0 --references ref0 \
-    --mode point -o "$dir/again-ref0.png"
+    --mode point --no-fill -o "$dir/again-ref0.png"
   if command -v idiff >/dev/null && command -v oiiotool >/dev/null; then
     oiiotool "$dir/again-ref0.png" --ch R,G,B -o "$dir/again-ref0-rgb.png" ||
       fail "oiiotool failed"
@@ -165,7 +165,7 @@ elif [[ $case == colmap ]]; then
   run_ok "ibr-scene --from-colmap" "$bin/ibr-scene" --from-colmap "$sp" \
     --depth-dir "$col/stereo/depth_maps" -o "$dir/colmap-again.json"
   run_ok "ibr-render" "$bin/ibr-render" -s "$dir/colmap-again.json" --from-ref ref0 \
-    --references ref0 --mode point -o "$dir/colmap-ref0.png"
+    --references ref0 --mode point --no-fill -o "$dir/colmap-ref0.png"
   psnr_at_least 40 "$dir/colmap-ref0.png" "$col/images/ref0.png" "colmap round trip, ref0"
   run_ok "ibr-export colmap again" "$bin/ibr-export" -s "$src" -i "$dir/cut.json" \
     --format colmap -o "$dir/colmap2" -q

@@ -1082,7 +1082,7 @@ TEST_F(RenderTest, FilledHolesHaveAlphaOneAtEverySupersampling) {
       const Image plain = run(cs, display, s).color;
       for (std::size_t p = 0; p < plain.pixels.size(); p += 4) partial += plain.pixels[p + 3] < 1.f;
       EXPECT_GT(partial, 0u) << "no hole to fill: the case tests nothing";
-      s.fill_holes = true;
+      s.fill_holes = HoleFill::kAll;
       const Image filled = run(cs, display, s).color;
       std::size_t left = 0;
       for (std::size_t p = 0; p < filled.pixels.size(); p += 4) left += filled.pixels[p + 3] != 1.f;
@@ -1112,7 +1112,7 @@ TEST(Post, FillHolesTakesTheBackground) {
   };
   set(0, 1, 0, 1);
   set(4, 0, 1, 5);
-  fill_holes(color, z);
+  fill_holes(color, z, 5);
   for (int i = 1; i < 4; ++i) {
     EXPECT_EQ(color.at(i, 0, 3), 1.f);
   }
