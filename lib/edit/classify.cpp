@@ -44,8 +44,14 @@ Result<Hits> classify(RenderContext& ctx, const State& state, const DrawList& li
 namespace {
 
 // Per display pixel (j * W + i, the z-buffer `zb`'s size): the depth difference a hit may have
-// from zb, in display z; -1 where nothing is hit (not selected, the sky, no surface).
-std::vector<float> allowed_depth(const Image& zb, const Selection& sel, double tolerance) {
+// from zb, in display z; -1 where nothing is hit (not selected, the sky, no surface). With
+// declared depth noise `noise` (the widest of the drawn references'), the part of the slope
+// that two neighbours' noise explains (2 sigmas of their difference) is not counted: on noisy
+// depth it would take the table round a plate. The tolerance itself is not widened by the
+// noise: a plate's height on the table is within 2 sigmas of 0.8% noise, and widening to that
+// took 3.4% of the cut from the table (tests/unit/test_cut_captured.cpp, measured).
+std::vector<float> allowed_depth(const Image& zb, const Selection& sel, double tolerance,
+                                 const DepthUncertainty& noise) {
   const int W = zb.width, H = zb.height;
   std::vector<float> allow(std::size_t(W) * H, -1.f);
   for (int j = 0; j < H; ++j) {
@@ -67,7 +73,9 @@ std::vector<float> allowed_depth(const Image& zb, const Selection& sel, double t
         }
         if (std::isfinite(step)) slope = std::max(slope, step);
       }
-      allow[std::size_t(j) * W + i] = float(tolerance) * z + slope;
+      const double sigma = noise.exact() ? 0.0 : noise.sigma(z) + noise.step / std::sqrt(12.0);
+      const double surface_slope = std::max(0.0, slope - 2 * std::sqrt(2.0) * sigma);
+      allow[std::size_t(j) * W + i] = float(tolerance * z + surface_slope);
     }
   }
   return allow;
@@ -266,7 +274,13 @@ Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawLi
   const int W = display.width, H = display.height;
   if (zb.width != W || zb.height != H) return fail("z-buffer size differs from the display view");
   // Allowed depth difference per display pixel.
-  const std::vector<float> allow = allowed_depth(zb, sel, tolerance);
+  DepthUncertainty widest;
+  for (const DrawItem& item : list.items) {
+    const DepthUncertainty& u = item.info->uncertainty;
+    widest = {std::max(widest.a, u.a), std::max(widest.b, u.b), std::max(widest.c, u.c),
+              std::max(widest.step, u.step)};
+  }
+  const std::vector<float> allow = allowed_depth(zb, sel, tolerance, widest);
   const SelectionWindow window = selection_window(zb, allow);
   const Layer& layer = state.layers[state.active_layer];
   const std::vector<std::size_t> comps = components_to_classify(state, layer, list);

@@ -1,10 +1,12 @@
-// Classification (thesis §5.3.3, docs/design.md §6.3), the core of every edit: which reference pixels
-// of the active layer a display-space selection hits. The display view is rendered (all
+// Classification (thesis §5.3.3, docs/design.md §6.3), the core of every edit: which reference
+// pixels of the active layer a display-space selection hits. The display view is rendered (all
 // visible layers, the state's mode) for its z-buffer; every on-pixel of the active layer's
 // sublayers is warped into the display, and it is a hit when it lands in a selected pixel
 // and its depth matches the z-buffer there: |z - z_buffer| <= tolerance * z_buffer + slope,
 // slope = the largest z step from that pixel to its 4 neighbours (so grazing surfaces, whose
-// depth changes fast across a pixel, are hit without speckles). Only visible pixels are hit.
+// depth changes fast across a pixel, are hit without speckles); where the references declare
+// depth noise, less what that noise makes of a step, 2 sqrt(2) sigma(z_buffer) (the widest
+// declared; classify.cpp allowed_depth). Only visible pixels are hit.
 #pragma once
 
 #include <cstdint>

@@ -8,12 +8,15 @@
 #include <optional>
 
 #include "camera/camera_path.hpp"
+#include "core/file_io.hpp"
 #include "pipeline/scene_render.hpp"
 #include "render/render.hpp"
 #include "render/render_context.hpp"
+#include "scene/pack.hpp"
 #include "scene/scene.hpp"
 #include "support/scratch.hpp"
 #include "support/test_context.hpp"
+#include "synth/depth_noise.hpp"
 #include "synth/raster.hpp"
 #include "synth/synth.hpp"
 #include "synth/write.hpp"
@@ -170,6 +173,70 @@ TEST_F(DiningRoom, NoFragmentOnTheDisplaysNearPlaneAlongAnOrbit) {
     EXPECT_GT(covered, 40u * 200000);
     EXPECT_EQ(near, 0u) << prune;
   }
+}
+
+// Captured depth (docs/design.md §3) against exact depth: the room at 320x240 with ibr-synth's
+// mvs noise (sigma 0.25% of z) and with sigma 0.8% of z, each with flying pixels and holes at
+// depth edges, packed (which fuses the depth across the references) and rendered with
+// ibr-render's defaults (triangle mode, the holes near what a reference saw filled). Issue 30's
+// bounds: novel views within 1.5 and 3 dB of the exact depth's; a reference's own view near
+// the exact depth's; and the fusion wins on the unfused depth.
+TEST(CapturedDepth, NoisyCapturesRenderNearExactDepth) {
+  auto context = gl::create_context();
+  ASSERT_TRUE(context);
+  const synth::Scene room = *synth::make_scene("dining");
+  const fs::path dir = testdata::scratch("synth_render/captured");
+  auto write = [&](const std::string& name, const char* noise) {
+    auto n = synth::parse_depth_noise(noise);
+    EXPECT_TRUE(n);
+    EXPECT_TRUE(synth::write_scene("dining", dir / name, 5, 320, 240, synth::Layout::kFront,
+                                   gl::Backend::kAuto, *n));
+    return dir / name / "scene.json";
+  };
+  auto pack = [&](const fs::path& manifest, const std::string& name) {
+    const Json doc = *parse_json(*read_text_file(manifest, JsonLimits{}.max_bytes), manifest);
+    EXPECT_TRUE(pack_scene(*scene_from_json(doc, manifest), doc, dir / name));
+    return dir / name / "scene.json";
+  };
+  const std::vector<Camera> novel = {
+      *camera_from_look_at({{0.499, 1.75, 1.798}, {0, 0.9, -0.55}, {0, 1, 0}, 55.0}, 320, 240),
+      *camera_from_look_at({{-0.334, 1.70, 1.827}, {0, 0.9, -0.55}, {0, 1, 0}, 55.0}, 320, 240),
+      *camera_from_look_at({{0.1395, 1.6, 1.445}, {0, 0.9, -0.55}, {0, 1, 0}, 55.0}, 320, 240)};
+  RenderSettings s;  // ibr-render's defaults
+  s.fill_holes = HoleFill::kNear;
+  // Mean PSNR over the novel views, and of ref0's own view.
+  auto measure = [&](const fs::path& manifest) {
+    const Scene scene = *load_scene(manifest);
+    const DrawList list = *load_draw_list(testdata::pool(), scene, initial_state(scene));
+    double sum = 0;
+    for (const Camera& c : novel) {
+      auto r = render(testdata::context(), list.items, c, s);
+      EXPECT_TRUE(r);
+      sum += psnr_vs_truth(r->color, *synth::rasterize(room, c, **context));
+    }
+    const Camera& own = scene.components[0].camera;
+    auto r = render(testdata::context(), list.items, own, s);
+    EXPECT_TRUE(r);
+    return std::pair(sum / double(novel.size()),
+                     psnr_vs_truth(r->color, *synth::rasterize(room, own, **context)));
+  };
+  const auto exact = measure(write("exact", "none"));
+  const fs::path mvs = write("mvs", "mvs");
+  const auto raw = measure(mvs);
+  const auto fused = measure(pack(mvs, "mvs_packed"));
+  const auto wide = measure(pack(write("wide", "0,0.008,0"), "wide_packed"));
+  std::printf(
+      "novel / own view dB: exact %.2f / %.2f, mvs unfused %.2f / %.2f, fused %.2f / %.2f, "
+      "0.8%% fused %.2f / %.2f\n",
+      exact.first, exact.second, raw.first, raw.second, fused.first, fused.second, wide.first,
+      wide.second);
+  EXPECT_GE(fused.first, exact.first - 1.5);
+  EXPECT_GE(wide.first, exact.first - 3.0);
+  // The own view: 30 dB or more at 640x480 (scripts/accuracy-vs-time); at this size the exact
+  // depth's is 30.3 dB, and the noisy ones stay within 1 dB of it.
+  EXPECT_GE(fused.second, exact.second - 1.0);
+  EXPECT_GE(wide.second, exact.second - 1.0);
+  EXPECT_GE(fused.first, raw.first + 0.5);
 }
 
 }  // namespace

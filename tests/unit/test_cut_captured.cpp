@@ -1,0 +1,94 @@
+// Cutting on captured depth (edit/classify.hpp, docs/design.md §3): the plate on the dining
+// room's table, selected by its ground-truth mask in ref0's view, cut from the room with exact
+// depth and from the room with ibr-synth's noisy depth (sigma 0.25% and 0.8% of z, flying
+// pixels and holes at edges), packed as ibr-scene --pack packs it (fused). The cut must take
+// the plate (residue: the plate's pixels with depth left in ref0, which sees it whole) and
+// leave the table (collateral: of the pixels taken, over every reference, those of anything
+// else), no worse than with exact depth at 0.25% (at 0.8%: issue 30, open).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/file_io.hpp"
+#include "edit/classify.hpp"
+#include "pipeline/scene_render.hpp"
+#include "scene/pack.hpp"
+#include "support/scratch.hpp"
+#include "support/test_context.hpp"
+#include "synth/depth_noise.hpp"
+#include "synth/raster.hpp"
+#include "synth/write.hpp"
+
+namespace ibr {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CutScore {
+  double residue = 0, collateral = 0;
+};
+
+// The plate cut from the scene `manifest` (the room's references; `room` their ground truth).
+CutScore cut_plate(const fs::path& manifest, const synth::Scene& room, gl::Context& gl) {
+  const Scene scene = *load_scene(manifest);
+  const State state = initial_state(scene);
+  const DrawList list = *load_draw_list(testdata::pool(), scene, state);
+  float plate = 0;
+  for (const synth::Object& o : room.objects) plate = o.name == "plate0" ? o.id : plate;
+  const DisplayView& view = state.views[0];  // ref0's camera
+  const synth::Raster gt = *synth::rasterize(room, view.camera, gl);
+  Selection sel{view.camera.width, view.camera.height,
+                std::vector<std::uint8_t>(gt.object.pixels.size())};
+  for (std::size_t p = 0; p < sel.selected.size(); ++p)
+    sel.selected[p] = gt.object.pixels[p] == plate;
+  auto hits = classify(testdata::context(), state, list, view, sel, kDefaultTolerance);
+  EXPECT_TRUE(hits) << hits.error().message;
+  std::uint64_t own_plate = 0, own_left = 0, taken = 0, wrong = 0;
+  for (std::size_t c = 0; c < scene.components.size(); ++c) {
+    const Image objects = synth::rasterize(room, scene.components[c].camera, gl)->object;
+    const ComponentData d = *load_component(scene.components[c]);
+    const Mask& hit = hits->masks[0][c];
+    for (std::size_t p = 0; p < objects.pixels.size(); ++p) {
+      if (!(d.disparity.pixels[p] > 0)) continue;
+      const bool is_plate = objects.pixels[p] == plate, h = !hit.empty() && hit[p];
+      taken += h, wrong += h && !is_plate;
+      if (c == 0 && is_plate) ++own_plate, own_left += !h;
+    }
+  }
+  EXPECT_GT(own_plate, 400u);
+  return {double(own_left) / double(own_plate),
+          double(wrong) / double(std::max<std::uint64_t>(taken, 1))};
+}
+
+TEST(CutCaptured, NoisyDepthTakesThePlateAndLeavesTheTable) {
+  auto gl = gl::create_context();
+  ASSERT_TRUE(gl);
+  const synth::Scene room = *synth::make_scene("dining");
+  const fs::path dir = testdata::scratch("cut_captured");
+  auto write = [&](const std::string& name, const char* noise) {
+    EXPECT_TRUE(synth::write_scene("dining", dir / name, 3, 320, 240, synth::Layout::kFront,
+                                   gl::Backend::kAuto, *synth::parse_depth_noise(noise)));
+    const fs::path manifest = dir / name / "scene.json";
+    if (std::string(noise) == "none") return manifest;
+    const Json doc = *parse_json(*read_text_file(manifest, JsonLimits{}.max_bytes), manifest);
+    EXPECT_TRUE(pack_scene(*scene_from_json(doc, manifest), doc, dir / (name + "_packed")));
+    return dir / (name + "_packed") / "scene.json";
+  };
+  const CutScore exact = cut_plate(write("exact", "none"), room, **gl);
+  for (const char* noise : {"mvs", "0,0.008,0"}) {
+    const CutScore noisy = cut_plate(write(noise[0] == 'm' ? "mvs" : "wide", noise), room, **gl);
+    std::printf("%s: residue %.2f%% (exact %.2f%%), collateral %.2f%% (exact %.2f%%)\n", noise,
+                100 * noisy.residue, 100 * exact.residue, 100 * noisy.collateral,
+                100 * exact.collateral);
+    // Measured: residue 0 at every level; collateral 0.51% exact, 0.15% at 0.25%, 1.11% at
+    // 0.8% (the plate's height, 1-2 cm, is within the noise there: 2.4 cm at 3 m before the
+    // fusion, about 1 cm after). Before the slope term left out the noise: 1.10% and 2.24%.
+    EXPECT_LE(noisy.residue, exact.residue + 0.005) << noise;
+    const double allowed = noise[0] == 'm' ? exact.collateral : 0.015;
+    EXPECT_LE(noisy.collateral, allowed) << noise;
+  }
+}
+
+}  // namespace
+}  // namespace ibr
