@@ -5,6 +5,7 @@
 #include "common/tool.hpp"
 #include "core/file_io.hpp"
 #include "scene/check_json.hpp"
+#include "scene/depth_noise_estimate.hpp"
 #include "scene/describe.hpp"
 #include "scene/importers.hpp"
 #include "scene/pack.hpp"
@@ -15,7 +16,7 @@
 struct Options {
   std::string transforms, colmap, list, check, pack, output, depth_dir, image_dir;
   double depth_scale = 1.0, depth_max = 0;
-  bool as_json = false, stored_depth = false;
+  bool as_json = false, stored_depth = false, exact_depth = false;
   CLI::Option* dmax = nullptr;  // --depth-max, to tell whether it was given
 };
 
@@ -54,6 +55,9 @@ static void add_options(CLI::App& app, Options& o) {
                ->check(ibr::tool::positive_finite());
   app.add_option("-o,--output", o.output,
                  "output manifest (conversions; '-' = stdout), or folder (--pack)");
+  app.add_flag("--exact-depth", o.exact_depth,
+               "conversions: declare no depth noise; without it, each reference's noise is "
+               "estimated from its depth and declared where it shows");
   app.add_flag("--json", o.as_json,
                "with --check: print one JSON array, an object per component (see the man page)");
 }
@@ -64,6 +68,8 @@ static std::string validate(const Options& o) {
   if (o.as_json) return "--json goes with --check";
   if (o.dmax->count() && (!o.check.empty() || !o.pack.empty()))
     return "--depth-max goes with a conversion (--from-...)";
+  if (o.exact_depth && (!o.check.empty() || !o.pack.empty()))
+    return "--exact-depth goes with a conversion (--from-...)";
   if (!o.pack.empty()) {
     if (o.output.empty() || o.output == "-") return "--pack needs -o/--output FOLDER";
     return {};
@@ -152,6 +158,15 @@ static int run_convert(const std::string& tool, const Options& o, ibr::tool::Rep
   report.stage("sky");
   if (!o.dmax->count() && sky->components > 0)
     std::cerr << tool << ": warning: " << ibr::sky_warning(*sky) << "\n";
+  if (!o.exact_depth) {
+    auto noisy = ibr::declare_depth_noise(*manifest, out_path);
+    if (!noisy) return ibr::tool::report(tool, noisy.error());
+    report.stage("noise");
+    if (*noisy > 0) {
+      std::cerr << tool << ": warning: depth noise estimated from the depth of " << *noisy
+                << " components and declared as depth_uncertainty (--exact-depth: none)\n";
+    }
+  }
   if (auto w = ibr::write_manifest(output, *manifest); !w)
     return ibr::tool::report(tool, w.error());
   report.stage("write");

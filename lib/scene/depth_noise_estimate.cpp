@@ -6,6 +6,9 @@
 #include <utility>
 #include <vector>
 
+#include "scene/pack.hpp"
+#include "scene/scene.hpp"
+
 namespace ibr {
 namespace {
 
@@ -83,6 +86,21 @@ DepthUncertainty estimate_depth_uncertainty(const Image& disparity) {
   const double coefficient = median(k) / kChi6Median;
   (power == 1 ? u.b : u.c) = coefficient;
   return u;
+}
+
+Result<int> declare_depth_noise(Json& manifest, const std::filesystem::path& manifest_path) {
+  IBR_TRY(scene, scene_from_json(manifest, manifest_path));
+  int set = 0;
+  for (std::size_t k = 0; k < scene.components.size(); ++k) {
+    Json& c = manifest["components"][k];
+    if (c.contains("depth_uncertainty")) continue;
+    IBR_TRY(d, load_component_parts(scene.components[k], {false, nullptr}));
+    const DepthUncertainty u = estimate_depth_uncertainty(d.disparity);
+    if (u.exact()) continue;
+    c["depth_uncertainty"] = uncertainty_json(u);
+    ++set;
+  }
+  return set;
 }
 
 }  // namespace ibr

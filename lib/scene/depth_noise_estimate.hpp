@@ -11,7 +11,11 @@
 // curvature to the residuals (a slight overestimate); quantization steps are not estimated.
 #pragma once
 
+#include <filesystem>
+
 #include "core/image.hpp"
+#include "core/json_io.hpp"
+#include "core/result.hpp"
 #include "warp/warp.hpp"
 
 namespace ibr {
@@ -19,5 +23,12 @@ namespace ibr {
 // The estimate of `disparity` (1 channel, 1 / z-depth, 0 = no data): exact (all zero) where
 // fewer than 50 smooth windows are found or their noise is below 1e-5 of their depth.
 DepthUncertainty estimate_depth_uncertainty(const Image& disparity);
+
+// Sets "depth_uncertainty" on the components of `manifest` (a manifest document whose paths
+// resolve against `manifest_path`'s folder, as the importers return it, its sky declared) that
+// declare none and whose depth shows noise (estimate_depth_uncertainty; reads every such
+// depth file). Returns how many it set. Errors: the manifest's, or a depth file that does not
+// read.
+Result<int> declare_depth_noise(Json& manifest, const std::filesystem::path& manifest_path);
 
 }  // namespace ibr

@@ -424,6 +424,8 @@ ibr_cli_render_error(usage.unknown_flag 2 [[not expected: --bogus]] @OUT@/out.pn
                      --bogus -o @OUT@/out.png)
 ibr_cli_error(render.usage.no_scene ibr-render 2 [[--scene is required]] @OUT@/out.png
               -o @OUT@/out.png)
+ibr_cli_error(render.usage.fill_and_no_fill ibr-render 2 [[--fill-holes excludes --no-fill]]
+              @OUT@/out.png -s synth/dining/scene.json --fill-holes --no-fill -o @OUT@/out.png)
 ibr_cli_render_error(error.camera_width_zero 1
                      [[synth/cam/width_zero\.json: width and height must be in 1\.\.65536, got 0x120]]
                      @OUT@/out.png --camera synth/cam/width_zero.json -o @OUT@/out.png)
@@ -1059,6 +1061,11 @@ foreach(case render cut oiiotool)
 endforeach()
 ibr_cli_error(scene.usage.pack_no_output ibr-scene 2 [[--pack needs -o/--output FOLDER]] -
               --pack synth/dining/scene.json)
+ibr_cli_error(scene.usage.exact_depth_with_pack ibr-scene 2
+              [[--exact-depth goes with a conversion]] @OUT@/p
+              --pack synth/dining/scene.json --exact-depth -o @OUT@/p)
+ibr_cli_error(scene.usage.stored_depth_without_pack ibr-scene 2 [[--stored-depth requires --pack]]
+              - --check synth/dining/scene.json --stored-depth)
 ibr_cli_error(scene.error.pack_missing_scene ibr-scene 1 [[nope/scene.json]] @OUT@/p
               --pack nope/scene.json -o @OUT@/p)
 ibr_cli_error(scene.error.pack_invalid_scene ibr-scene 1 [[unsupported manifest version 2]] @OUT@/p

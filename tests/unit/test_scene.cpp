@@ -325,6 +325,39 @@ TEST_F(SceneTest, FingerprintIsOfTheContentAndNamesWhatChanged) {
             d->fingerprint.components[2].depth);
 }
 
+// A conversion declares the noise it finds (ibr-scene --from-..., without --exact-depth): on a
+// reference whose depth carries 0.25% of z, the model within a factor of 1.5 of that; none on
+// exact depth; a declared model is kept.
+TEST_F(SceneTest, DeclareDepthNoiseSetsWhatTheDepthShows) {
+  auto s = load_scene(kDir / "native" / "scene.json");
+  ASSERT_TRUE(s);
+  Json m = manifest();
+  const std::size_t exr = 1;  // a z-depth EXR component of the fixture
+  ASSERT_EQ(m["components"][exr]["depth"].get<std::string>().find(".exr") != std::string::npos,
+            true);
+  auto ref = load_component(s->components[exr]);
+  ASSERT_TRUE(ref);
+  Image noisy = ref->depth;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01;
+  for (float& z : noisy.pixels) z = z > 0 ? float(z * (1 + 0.0025 * n01(rng))) : z;
+  ASSERT_TRUE(write_image(kDir / "native" / "noisy.exr", noisy));
+  m["components"][exr]["depth"] = "noisy.exr";
+  m["components"][exr].erase("depth_channel");
+  m["components"][0]["depth_uncertainty"] = uncertainty_json({0.001, 0, 0, 0});
+  auto set = declare_depth_noise(m, kDir / "native" / "t.json");
+  ASSERT_TRUE(set) << set.error().message;
+  EXPECT_EQ(*set, 1);
+  for (std::size_t k = 0; k < m["components"].size(); ++k)
+    EXPECT_EQ(m["components"][k].contains("depth_uncertainty"), k == 0 || k == exr) << k;
+  EXPECT_EQ(m["components"][0]["depth_uncertainty"], uncertainty_json({0.001, 0, 0, 0}));
+  auto loaded = load(m);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const DepthUncertainty u = loaded->components[exr].uncertainty;
+  EXPECT_GT(u.b, 0.0025 / 1.5);
+  EXPECT_LT(u.b, 0.0025 * 1.5);
+}
+
 TEST_F(SceneTest, AllInvalidDepthIsRefusedOnLoad) {
   Image zeros(64, 48, 1);
   ASSERT_TRUE(write_image(kDir / "native" / "zeros.exr", zeros));
