@@ -88,7 +88,7 @@ target_link_libraries(ibr_render PUBLIC ibr_state ibr_gl)
 # The caches' keys (render/content_key.hpp) carry a hash of the code that makes the values
 # it keeps, so a folder kept across any change of that code misses instead of serving a stale
 # value; a change of these files configures again.
-set(ibr_cache_code render/mesh.cpp render/mesh.hpp render/prune.cpp render/prune.hpp
+set(ibr_cache_code render/mesh.cpp render/mesh.hpp render/prune.cpp render/prune.hpp render/render.hpp
                    render/disk_cache.cpp render/content_key.cpp warp/warp.hpp warp/warp.cpp)
 set(ibr_cache_text "")
 foreach(f IN LISTS ibr_cache_code)

@@ -72,9 +72,21 @@ PairCover pair_cover(const DrawItem& a, const InnerQuads& inner_a, const DrawIte
   // b's pixels into a's image: both at the same transform, so it cancels.
   const glm::dmat4 M = warp_matrix(b.info->camera, glm::dmat4(1.0), a.info->camera);
   const float* d = da.pixels.data();
+  // Declared depth noise (render.hpp: kAgreeSigmas): surfaces of a and b within the band the
+  // z-test takes for one surface are one here too, in disparity (d disparity = dz / z²).
+  const DepthUncertainty &ua = a.info->uncertainty, &ub = b.info->uncertainty;
+  const bool noisy = !ua.exact() || !ub.exact();
+  auto band = [&](double z) {
+    auto var = [](const DepthUncertainty& u, double zz) {
+      const double s = u.sigma(zz);
+      return s * s + u.step * u.step / 12;
+    };
+    return kAgreeSigmas * std::sqrt(var(ua, z) + var(ub, z));
+  };
   // Pixel (i, j) of b lands in front of a, in an inner quad of a, at a disparity that agrees
   // with a's mesh there (interpolated on the quad's triangle, split top-right to bottom-left as
-  // mesh.hpp draws it) within kPruneTolerance; (u, v): a's quad coordinates of it.
+  // mesh.hpp draws it) within kPruneTolerance, or the declared noise's band; (u, v): a's quad
+  // coordinates of it.
   auto lands = [&](int i, int j, double& u, double& v) {
     const double own = db.pixels[std::size_t(j) * wb + i];
     if (!(own > 0)) return false;
@@ -90,7 +102,9 @@ PairCover pair_cover(const DrawItem& a, const InnerQuads& inner_a, const DrawIte
     const double tl = d[q], tr = d[q + 1], bl = d[q + wa], br = d[q + wa + 1];
     const double at = fx + fy <= 1 ? tl + fx * (tr - tl) + fy * (bl - tl)
                                    : br + (1 - fx) * (bl - br) + (1 - fy) * (tr - br);
-    return std::abs(at - disp) <= kPruneTolerance * disp;
+    const double tolerance = kPruneTolerance * disp;
+    return std::abs(at - disp) <=
+           (noisy ? std::max(tolerance, band(1 / disp) * disp * disp) : tolerance);
   };
   // A quad or merged block of b (pixels [i0, i1] x [j0, j1], planar) is covered when its four
   // corners land (lands) and every quad of a in the box of where they land is inner: b's block

@@ -34,8 +34,10 @@
 
 namespace ibr {
 
-// Relative disparity agreement of a covered pixel: 1e-4 of its depth (0.2 mm at 2 m). Thin
-// layers (a plate on a table) stay apart; captured depth noisier than this is never pruned.
+// Relative disparity agreement of a covered pixel: 1e-4 of its depth (0.2 mm at 2 m), so thin
+// layers (a plate on a table) stay apart; where the two references declare depth noise, the
+// band in which the z-test takes their surfaces for one (render.hpp: kAgreeSigmas) if wider,
+// so noisy captures are pruned too and what shows stays what the z-test would show.
 constexpr double kPruneTolerance = 1e-4;
 
 // What A covers of B, per topology part of B: a byte per triangle (nonzero = covered), in

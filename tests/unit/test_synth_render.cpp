@@ -237,6 +237,19 @@ TEST(CapturedDepth, NoisyCapturesRenderNearExactDepth) {
   EXPECT_GE(fused.second, exact.second - 1.0);
   EXPECT_GE(wide.second, exact.second - 1.0);
   EXPECT_GE(fused.first, raw.first + 0.5);
+
+  // Pruning takes the noise's band (render/prune.hpp): the noisy references are pruned as
+  // exact ones are, for what the z-test would show anyway.
+  const Scene packed = *load_scene(dir / "mvs_packed" / "scene.json");
+  const DrawList list = *load_draw_list(testdata::pool(), packed, initial_state(packed));
+  auto pruned = render(testdata::context(), list.items, novel[0], s);
+  RenderSettings whole = s;
+  whole.prune = false;
+  auto unpruned = render(testdata::context(), list.items, novel[0], whole);
+  ASSERT_TRUE(pruned && unpruned);
+  EXPECT_GT(pruned->stats.triangles_pruned * 3, pruned->stats.triangles_built);
+  const synth::Raster gt = *synth::rasterize(room, novel[0], **context);
+  EXPECT_NEAR(psnr_vs_truth(pruned->color, gt), psnr_vs_truth(unpruned->color, gt), 0.15);
 }
 
 }  // namespace
