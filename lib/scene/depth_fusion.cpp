@@ -122,8 +122,8 @@ double color_gap(const Image& color, const float* c, const int (*at)[2], const i
 // One front of the fill of `in` into `out` (rows [j0, j1)); returns how many holes it filled.
 // A hole takes the mean depth of its surface neighbours on the background side (within tol of
 // the farthest), or, with `color`, of those on the front side (within tol of the nearest) where
-// its color is nearer theirs by half (a pixel of the object in front, whose depth a sensor
-// missed at the object's edge).
+// its color is nearer theirs (a pixel of the object in front, whose depth a sensor missed at
+// the object's edge).
 std::size_t fill_front_rows(const Image& in, const Image* color, const DepthUncertainty& u, int j0,
                             int j1, Image& out) {
   std::size_t filled = 0;

@@ -17,8 +17,8 @@
 // kFusionFillFronts fronts, each hole pixel with at least 2 surface 8-neighbours taking the
 // mean of those on the background side (within tolerance of the farthest), so a hole at a depth
 // edge joins the surface behind rather than smearing the one in front, unless its color is
-// much nearer that of the front side's (then it is the front object's pixel: it takes the
-// front side's depth, as a joint bilateral fill would); larger holes stay.
+// nearer that of the front side's (then it is the front object's pixel: it takes the front
+// side's depth, as a joint bilateral fill would); larger holes stay.
 // Every output pixel reads only the inputs: the result does not depend on the thread count.
 #pragma once
 
