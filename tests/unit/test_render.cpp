@@ -1091,6 +1091,49 @@ TEST_F(RenderTest, FilledHolesHaveAlphaOneAtEverySupersampling) {
   }
 }
 
+// ibr-render's default fill (HoleFill::kNear): holes near what a reference saw are filled,
+// holes farther than 1% of the display's larger side stay; filled pixels keep a hole's ids,
+// so the component AOV tells them from what a reference saw.
+TEST(Post, NearFillLeavesFarHolesAndMarksWhatItFilled) {
+  // A 200 x 10 display covered in its left 100 columns (z = 2) but for a 1-pixel crack at
+  // column 50: the crack is filled, the right half is filled only 2 pixels deep (1% of 200).
+  Image color(200, 10, 4), z(200, 10, 1);
+  std::vector<std::uint32_t> ids(4 * 200 * 10, ~0u);
+  for (int j = 0; j < 10; ++j) {
+    for (int i = 0; i < 100; ++i) {
+      if (i == 50) continue;
+      color.at(i, j, 0) = 0.5f, color.at(i, j, 3) = 1.f, z.at(i, j) = 2.f;
+      ids[4 * (std::size_t(j) * 200 + i)] = 7;
+    }
+  }
+  fill_holes(color, z, 2);
+  for (int j = 0; j < 10; ++j) {
+    EXPECT_EQ(color.at(50, j, 3), 1.f);
+    EXPECT_EQ(color.at(101, j, 3), 1.f);
+    EXPECT_EQ(color.at(102, j, 3), 0.f) << "filled beyond the reach";
+    EXPECT_EQ(color.at(199, j, 3), 0.f);
+    EXPECT_EQ(ids[4 * (std::size_t(j) * 200 + 50)], ~0u);  // fill_holes leaves the ids
+  }
+}
+
+// Through render(): with the near fill, the pixels it filled have alpha 1 and a hole's ids.
+TEST_F(RenderTest, NearFillMarksFilledPixelsInTheIds) {
+  std::vector<Component> cs = {analytic_component(testdata::view(1), 160, 120, DepthKind::kRange)};
+  const Camera display = *camera_from_look_at(testdata::view(0), 96, 72);
+  RenderSettings s;
+  s.aovs.component = true;
+  auto marked = [&](HoleFill fill) {
+    s.fill_holes = fill;
+    const RenderResult r = run(cs, display, s);
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < r.ids.size() / 4; ++p)
+      n += r.color.pixels[4 * p + 3] == 1.f && r.ids[4 * p] == ~0u;
+    return n;
+  };
+  EXPECT_EQ(marked(HoleFill::kNone), 0u);
+  EXPECT_GT(marked(HoleFill::kNear), 0u);
+}
+
 TEST_F(RenderTest, MagnifyCentersTheRegion) {
   Camera d = *camera_from_look_at(testdata::view(0), 200, 100);
   auto m = magnified(d, 50, 30, 4.0, 80, 60);
