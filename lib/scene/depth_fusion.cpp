@@ -28,14 +28,15 @@ struct Counts {
 };
 
 // What view j says of a point at z-depth `zj_point` projected to (x, y) in it: the supporting
-// depth along view i's ray (z_i * z_j / zj_point) and its weight, or a violation.
+// depth along view i's ray (z_i * z_j / zj_point) and its weight, or a violation. `color_i`:
+// the point's color in view i (null: no color test).
 struct Evidence {
   bool support = false, violation = false;
   double z = 0, weight = 0;
 };
 
 Evidence evidence(const FusionView& vj, const FusionView& vi, double x, double y, double zj_point,
-                  double zi) {
+                  double zi, const float* color_i) {
   Evidence e;
   const Image& d = *vj.disparity;
   if (!(x >= 0 && y >= 0 && x < d.width && y < d.height)) return e;
@@ -47,6 +48,7 @@ Evidence evidence(const FusionView& vj, const FusionView& vi, double x, double y
   const int i1 = std::min(i0 + 1, d.width - 1), j1 = std::min(j0 + 1, d.height - 1);
   const double u = std::clamp(fx - i0, 0.0, 1.0), v = std::clamp(fy - j0, 0.0, 1.0);
   const float around[4] = {d.at(i0, j0), d.at(i1, j0), d.at(i0, j1), d.at(i1, j1)};
+  const int at[4][2] = {{i0, j0}, {i1, j0}, {i0, j1}, {i1, j1}};
   // (+1e-6: a pixel on the far edge of the footprint still counts when it alone agrees)
   const double bilinear[4] = {(1 - u) * (1 - v) + 1e-6, u * (1 - v) + 1e-6, (1 - u) * v + 1e-6,
                               u * v + 1e-6};
@@ -55,15 +57,31 @@ Evidence evidence(const FusionView& vj, const FusionView& vi, double x, double y
   // The view's depth there: the bilinear mean of those of the 4 within tol of the point (the
   // nearest alone would pull the estimate toward the point's own noise).
   bool any = false, all_behind = true;
-  double sum = 0, sum_w = 0;
+  double sum = 0, sum_w = 0, rgb[3] = {0, 0, 0};
   for (int k = 0; k < 4; ++k) {
     const float delta = around[k];
     if (!(delta > 0)) continue;  // no data there: says nothing
     any = true;
     if (!is_surface(delta)) continue;  // sky: nothing in front of the point there
     const double zj = 1.0 / delta;
-    if (std::abs(zj - zj_point) <= tol) sum += bilinear[k] * zj, sum_w += bilinear[k];
+    if (std::abs(zj - zj_point) <= tol) {
+      sum += bilinear[k] * zj, sum_w += bilinear[k];
+      if (vj.color) {
+        const float* c = &vj.color->pixels[vj.color->index(at[k][0], at[k][1])];
+        for (int ch = 0; ch < 3; ++ch) rgb[ch] += bilinear[k] * c[ch];
+      }
+    }
     all_behind = all_behind && zj > zj_point + tol;
+  }
+  // Photometric consistency (as COLMAP's fusion): agreeing depth of another color is another
+  // surface within the noise (the plate's rim over the table behind it), and says nothing.
+  if (sum_w > 0 && color_i && vj.color) {
+    double gap = 0;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double g = rgb[ch] / sum_w - color_i[ch];
+      gap += g * g;
+    }
+    if (gap > kFusionColorGap * kFusionColorGap) return e;
   }
   if (sum_w > 0) {
     const double zj = sum / sum_w;
@@ -93,7 +111,8 @@ void test_rows(std::span<const FusionView> views, std::size_t v,
       for (std::size_t n = 0; n < others.size(); ++n) {
         const Projected q = project_h(to_other[n], p);
         if (!q.in_front) continue;
-        const Evidence e = evidence(views[others[n]], vi, q.x, q.y, q.z, zi);
+        const Evidence e = evidence(views[others[n]], vi, q.x, q.y, q.z, zi,
+                                    vi.color ? &vi.color->pixels[vi.color->index(i, j)] : nullptr);
         if (e.support) ++supports, sum += e.z * e.weight, sum_w += e.weight;
         if (e.violation) ++violations;
       }
@@ -101,8 +120,7 @@ void test_rows(std::span<const FusionView> views, std::size_t v,
         out.at(i, j) = 0.f;
         ++c.dropped;
       } else {
-        out.at(i, j) = static_cast<float>(sum_w / sum);
-        if (supports > 0) ++c.supported;
+        if (supports > 0) out.at(i, j) = static_cast<float>(sum_w / sum), ++c.supported;
       }
     }
   }

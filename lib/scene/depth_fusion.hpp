@@ -5,10 +5,12 @@
 //   another view sees through is a free-space violation);
 //   J. L. Schönberger et al., "Pixelwise View Selection for Unstructured Multi-View Stereo",
 //   ECCV 2016 (COLMAP's fusion: a point is kept where other views agree with it).
-// Per reference pixel with depth (not sky), its 3D point is projected into every other
-// reference. There, of the 2 x 2 pixels around the projection, the nearest whose depth lies
-// within kFusionSigmas of the two depths' combined sigma agrees: the view supports the point
-// and adds its depth along the pixel's ray (weight 1 / sigma²). When the point lies in front
+// Per reference pixel with depth (not sky), its 3D point is projected into its neighbouring
+// references. There, the 2 x 2 pixels around the projection whose depth lies within
+// kFusionSigmas of the two depths' combined sigma agree: where their color is the point's too
+// (kFusionColorGap), the view supports the point and adds their bilinear mean depth along the
+// pixel's ray (weight 1 / sigma²); another color is another surface within the noise (a
+// plate's rim over the table behind it), which says nothing. When the point lies in front
 // of all of them by more than that (or they are sky), the view sees through it: a violation.
 // Behind them, the point is occluded there and the view says nothing. A pixel with more
 // violations than supports (a flying pixel between two surfaces, an outlier) loses its depth;
@@ -37,6 +39,9 @@ namespace ibr {
 
 constexpr double kFusionSigmas = 2;   // agreement: within this many combined sigmas
 constexpr int kFusionFillFronts = 2;  // holes filled up to this many pixels from a surface
+// With colors, a view's agreeing pixels support a point only where their (bilinear mean)
+// linear RGB lies within this distance of the point's own color.
+constexpr double kFusionColorGap = 0.2;
 // Each view is tested against at most this many others: those looking the same way (axes
 // within 90 degrees), nearest eyes first (ties: lower index), so the work grows linearly with
 // the reference count.
@@ -45,7 +50,8 @@ constexpr std::size_t kFusionNeighbours = 6;
 // One reference: its camera (sized), its disparity map (1 channel, 1 / z-depth, 0 = no data,
 // sky = kSkyDisparity; camera-sized) and its depth's uncertainty. Exact references (all zero)
 // take part as evidence with a sigma of 1e-6 of their depth and keep their depth unchanged.
-// `color` (RGB, camera-sized; may be null) guides the fill at depth edges.
+// `color` (linear RGB, camera-sized; may be null: no color test) is the supports' photometric
+// test and guides the fill at depth edges.
 struct FusionView {
   const Camera* camera = nullptr;
   const Image* disparity = nullptr;

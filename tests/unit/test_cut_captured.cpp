@@ -4,7 +4,7 @@
 // pixels and holes at edges), packed as ibr-scene --pack packs it (fused). The cut must take
 // the plate (residue: the plate's pixels with depth left in ref0, which sees it whole) and
 // leave the table (collateral: of the pixels taken, over every reference, those of anything
-// else), no worse than with exact depth at 0.25% (at 0.8%: issue 30, open).
+// else), no worse than with exact depth at 0.25%, within 0.2% of it at 0.8%.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -81,11 +81,12 @@ TEST(CutCaptured, NoisyDepthTakesThePlateAndLeavesTheTable) {
     std::printf("%s: residue %.2f%% (exact %.2f%%), collateral %.2f%% (exact %.2f%%)\n", noise,
                 100 * noisy.residue, 100 * exact.residue, 100 * noisy.collateral,
                 100 * exact.collateral);
-    // Measured: residue 0 at every level; collateral 0.51% exact, 0.15% at 0.25%, 1.11% at
-    // 0.8% (the plate's height, 1-2 cm, is within the noise there: 2.4 cm at 3 m before the
-    // fusion, about 1 cm after). Before the slope term left out the noise: 1.10% and 2.24%.
+    // Measured: residue 0 at every level; collateral 0.51% exact, 0.15% at 0.25%, 0.56% at
+    // 0.8% (the plate's rim, 1-2 cm above the table, is within the noise there: 2.4 cm at 3 m
+    // before the fusion, about 1 cm after). Before the slope term left out the noise: 1.10%
+    // and 2.24%; before the fusion's color test, 0.15% and 1.11%.
     EXPECT_LE(noisy.residue, exact.residue + 0.005) << noise;
-    const double allowed = noise[0] == 'm' ? exact.collateral : 0.015;
+    const double allowed = exact.collateral + (noise[0] == 'm' ? 0.0 : 0.002);
     EXPECT_LE(noisy.collateral, allowed) << noise;
   }
 }

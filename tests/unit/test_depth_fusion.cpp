@@ -147,5 +147,29 @@ TEST(DepthFusion, AveragesAgreeingViewsAndKeepsExactOnes) {
   EXPECT_NE(m[1].pixels, v.disp[1].pixels);
 }
 
+// A view agrees only in the point's color: where the other views show another color at an
+// agreeing depth (another surface within the noise), they do not support it, and its depth
+// stays its own; in the same color they average it.
+TEST(DepthFusion, SupportsNeedThePointsColor) {
+  Views v;
+  for (int k = 0; k < 3; ++k) v.disp[k] = noisy(exact_disparity(v.cams[k]), k);
+  const Image grey(kW, kH, 3, 0.2f), white(kW, kH, 3, 0.9f);
+  std::vector<FusionView> views = v.views(kMvs);
+  views[0].color = &white, views[1].color = &grey, views[2].color = &white;
+  FusionStats stats;
+  const std::vector<Image> other = fuse_depths(views, pool(), &stats);
+  views[1].color = &white;
+  const std::vector<Image> same = fuse_depths(views, pool());
+  std::size_t kept = 0, averaged = 0;
+  for (std::size_t p = 0; p < v.disp[1].pixels.size(); ++p) {
+    kept += other[1].pixels[p] == v.disp[1].pixels[p];
+    averaged += same[1].pixels[p] != v.disp[1].pixels[p];
+  }
+  // (The few others: noise that the other views see through, dropped and filled again.)
+  const std::size_t n = v.disp[1].pixels.size();
+  EXPECT_GT(kept, n * 98 / 100) << "grey pixels took white pixels' depth";
+  EXPECT_GT(averaged, n * 9 / 10);
+}
+
 }  // namespace
 }  // namespace ibr
