@@ -132,12 +132,10 @@ struct SkinRow {
 void skin_noise(const float* d, const DepthUncertainty& u, SkinRow& r) {
   const std::size_t w = r.rx.size();
   r.noise2.resize(w);
-  const double q2 = u.step * u.step / 12.0;  // a uniform rounding's variance
   for (std::size_t i = 0; i < w; ++i) {
     const double z = d[i] > 0 ? 1.0 / double(d[i]) : 0.0;
-    const double s = u.sigma(z);
     const double rr = r.rx[i] * r.rx[i] + r.ry[i] * r.ry[i] + r.rz[i] * r.rz[i];
-    r.noise2[i] = kSkinNoiseSigmas * kSkinNoiseSigmas * (s * s + q2) * rr;
+    r.noise2[i] = kSkinNoiseSigmas * kSkinNoiseSigmas * u.variance(z) * rr;
   }
 }
 

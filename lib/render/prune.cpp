@@ -76,13 +76,7 @@ PairCover pair_cover(const DrawItem& a, const InnerQuads& inner_a, const DrawIte
   // z-test takes for one surface are one here too, in disparity (d disparity = dz / z²).
   const DepthUncertainty &ua = a.info->uncertainty, &ub = b.info->uncertainty;
   const bool noisy = !ua.exact() || !ub.exact();
-  auto band = [&](double z) {
-    auto var = [](const DepthUncertainty& u, double zz) {
-      const double s = u.sigma(zz);
-      return s * s + u.step * u.step / 12;
-    };
-    return kAgreeSigmas * std::sqrt(var(ua, z) + var(ub, z));
-  };
+  auto band = [&](double z) { return kAgreeSigmas * std::sqrt(ua.variance(z) + ub.variance(z)); };
   // Pixel (i, j) of b lands in front of a, in an inner quad of a, at a disparity that agrees
   // with a's mesh there (interpolated on the quad's triangle, split top-right to bottom-left as
   // mesh.hpp draws it) within kPruneTolerance, or the declared noise's band; (u, v): a's quad

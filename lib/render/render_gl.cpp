@@ -195,14 +195,21 @@ PartDraw fill(gl_cache::PartBuffers& b, const DrawItem& item, std::size_t k,
   return d;
 }
 
+// The band in which two references' surfaces are one (render.hpp: kAgreeSigmas), as the
+// shaders' agree_noise (a, b, c, s): tau(z) z = a + b z + c z² + s, from two references' noise
+// together (sqrt(2) sigma), the step's as a uniform rounding's (step / sqrt(12)).
+std::array<double, 4> agree_noise(const DepthUncertainty& u) {
+  const double k = kAgreeSigmas * std::sqrt(2.0);
+  return {k * u.a, k * u.b, k * u.c, k * u.step / std::sqrt(12.0)};
+}
+
 // The depth the z-test takes for a fragment of `item` (render.hpp: kAgreeSigmas), as the
 // shaders' prefer_scale: z (1 + tau theta / (theta + kPreferAngle)); z itself for exact depth.
 class NearRayPreference {
  public:
   NearRayPreference(const DrawItem& item, const Camera& display) : P_(display.P) {
-    const DepthUncertainty& u = item.info->uncertainty;
-    const double k = kAgreeSigmas * std::sqrt(2.0);
-    a_ = k * (u.a + u.step / std::sqrt(12.0)), b_ = k * u.b, c_ = k * u.c;
+    const std::array<double, 4> n = agree_noise(item.info->uncertainty);
+    a_ = n[0] + n[3], b_ = n[1], c_ = n[2];
     eye_ =
         glm::dvec3(item.world_from_object * glm::dvec4(item.info->camera.eyep, 1.0)) - display.eyep;
   }
@@ -357,11 +364,9 @@ void draw_group(const gl::Program& p, bool seams, const Draws& draws,
     glUniform3f(p.uniform("tint"), tint.x, tint.y, tint.z);
     glUniform2ui(p.uniform("ids"), item.component, item.layer);
     glUniform1f(p.uniform("dim"), item.dim);
-    // Two references' depth noise together: sqrt(2) sigma; the step's as a uniform's, s / sqrt(12).
-    const DepthUncertainty& u = item.info->uncertainty;
-    const double k = kAgreeSigmas * std::sqrt(2.0);
-    glUniform4f(p.uniform("agree_noise"), float(k * u.a), float(k * u.b), float(k * u.c),
-                float(k * u.step / std::sqrt(12.0)));
+    const std::array<double, 4> band = agree_noise(item.info->uncertainty);
+    glUniform4f(p.uniform("agree_noise"), float(band[0]), float(band[1]), float(band[2]),
+                float(band[3]));
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, b.color_texture);
     glActiveTexture(GL_TEXTURE3);

@@ -11,12 +11,10 @@
 namespace ibr {
 namespace {
 
-// The variance of a depth z of a view with uncertainty u (scene units²): sigma² plus the
-// quantization's step² / 12; an exact view's, (1e-6 z)².
+// The variance of a depth z of a view with uncertainty u (DepthUncertainty::variance); an
+// exact view's, (1e-6 z)².
 double variance(const DepthUncertainty& u, double z) {
-  if (u.exact()) return 1e-12 * z * z;
-  const double s = u.sigma(z);
-  return s * s + u.step * u.step / 12;
+  return u.exact() ? 1e-12 * z * z : u.variance(z);
 }
 
 bool is_surface(float disparity) {

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "scene/pack.hpp"
+#include "core/parallel.hpp"
 #include "scene/scene.hpp"
 
 namespace ibr {
@@ -89,15 +89,37 @@ DepthUncertainty estimate_depth_uncertainty(const Image& disparity) {
 }
 
 Result<int> declare_depth_noise(Json& manifest, const std::filesystem::path& manifest_path) {
-  IBR_TRY(scene, scene_from_json(manifest, manifest_path));
+  if (!manifest.contains("components") || !manifest["components"].is_array()) return 0;
+  Json& components = manifest["components"];
+  const std::filesystem::path base = manifest_path.parent_path();
+  // Each component's depth file alone (no color, no fingerprint), on the hardware's threads.
+  std::vector<Result<DepthUncertainty>> found(components.size(), DepthUncertainty{});
+  ThreadPool pool;
+  for_each_task(pool, components.size(), [&](std::size_t k) {
+    const Json& c = components[k];
+    if (c.contains("depth_uncertainty") || !c.contains("depth") || !c["depth"].is_string()) return;
+    auto depth = read_depth_file(base / c["depth"].get<std::string>(),
+                                 c.value("depth_channel", std::string()));
+    if (!depth) {
+      found[k] = std::unexpected(depth.error());
+      return;
+    }
+    auto cam = camera_from_json(c.value("camera", Json()), depth->width, depth->height,
+                                c.value("name", std::string("component")));
+    if (!cam) {
+      found[k] = std::unexpected(cam.error());
+      return;
+    }
+    const DepthKind kind =
+        c.value("depth_kind", std::string()) == "range" ? DepthKind::kRange : DepthKind::kZ;
+    found[k] = estimate_depth_uncertainty(
+        disparity_map(*cam, *depth, kind, c.value("depth_scale", 1.0), c.value("depth_max", 0.0)));
+  });
   int set = 0;
-  for (std::size_t k = 0; k < scene.components.size(); ++k) {
-    Json& c = manifest["components"][k];
-    if (c.contains("depth_uncertainty")) continue;
-    IBR_TRY(d, load_component_parts(scene.components[k], {false, nullptr}));
-    const DepthUncertainty u = estimate_depth_uncertainty(d.disparity);
+  for (std::size_t k = 0; k < components.size(); ++k) {
+    IBR_TRY(u, std::move(found[k]));
     if (u.exact()) continue;
-    c["depth_uncertainty"] = uncertainty_json(u);
+    components[k]["depth_uncertainty"] = uncertainty_json(u);
     ++set;
   }
   return set;

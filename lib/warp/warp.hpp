@@ -34,6 +34,11 @@ enum class DepthKind { kRange, kZ };
 struct DepthUncertainty {
   double a = 0, b = 0, c = 0, step = 0;
   double sigma(double z) const { return a + z * (b + z * c); }
+  // sigma(z)² plus the variance of the rounding to `step` (step² / 12): scene units².
+  double variance(double z) const {
+    const double s = sigma(z);
+    return s * s + step * step / 12;
+  }
   bool exact() const { return a == 0 && b == 0 && c == 0 && step == 0; }
   bool operator==(const DepthUncertainty&) const = default;
 };
