@@ -104,7 +104,7 @@ set_source_files_properties(render/content_key.cpp PROPERTIES COMPILE_DEFINITION
 # Edit operations: classification, cut / copy / paste, layers, views, painting, and the
 # tools' operations (view_ops, paint_op, relight_op, extent, export: each tool's main parses its
 # command line and calls one of these).
-add_library(ibr_edit STATIC edit/classify.cpp edit/reach.cpp edit/cut.cpp edit/layers.cpp edit/import.cpp
+add_library(ibr_edit STATIC edit/classify.cpp edit/removal_zbuffer.cpp edit/grow.cpp edit/take.cpp edit/reach.cpp edit/cut.cpp edit/layers.cpp edit/import.cpp
                             edit/paint.cpp edit/view_ops.cpp edit/paint_op.cpp edit/relight_op.cpp
                             edit/extent.cpp edit/export.cpp
                             edit/export_frames.cpp edit/export_ply.cpp edit/export_colmap.cpp

@@ -12,6 +12,7 @@
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
 #include "edit/cut.hpp"
+#include "edit/take.hpp"
 #include "raster/scissors.hpp"
 #include "raster/selection.hpp"
 #include "state/workspace.hpp"
@@ -24,12 +25,25 @@ int main(int argc, char** argv) {
   ibr::tool::add_threads_option(app);
   std::string scene_path, state_path, output, view, save_path;
   ibr::tool::SelectionArgs select;
-  bool copy = false, more = false, allow_empty = false;
-  double tolerance = ibr::kDefaultTolerance;
+  bool copy = false, more = false, allow_empty = false, whole = false;
+  double tolerance = ibr::kDefaultTolerance, whole_limit = -1;
+  std::string from_ref;
+  std::vector<std::string> ref_masks;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_output_state_option(app, output);
-  ibr::tool::add_view_option(app, view, "the selection is drawn in");
+  auto* view_opt = ibr::tool::add_view_option(app, view, "the selection is drawn in");
+  ibr::tool::add_from_ref_option(app, from_ref, view_opt, "the selection is drawn in");
   select.add_to(app);
+  app.add_option("--ref-mask", ref_masks,
+                 "NAME=PATH: select the nonzero pixels of a mask of reference NAME's own size "
+                 "(repeatable)");
+  app.add_flag("--whole", whole,
+               "take the whole objects the selection hits, from every reference (design.md "
+               "\"Whole objects\")");
+  app.add_option("--whole-limit", whole_limit,
+                 "with --whole: scene units an object reaches beyond the box of its seeds "
+                 "(default: the box's largest side)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--copy", copy, "copy to the clipboard; the active layer keeps its pixels");
   app.add_flag("--more", more, "add to the clipboard instead of replacing it");
   ibr::tool::add_tolerance_option(app, tolerance);
@@ -42,10 +56,18 @@ int main(int argc, char** argv) {
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
   const auto choice = ibr::tool::parse_references_option(references);
   if (!choice) return ibr::tool::usage_error(tool, choice.error().message);
-  if (!select.given()) {
+  if (!select.given() && ref_masks.empty()) {
     return ibr::tool::usage_error(
-        tool, "give a selection: --box, --ellipse, --polygon, --mask or --scissors");
+        tool, "give a selection: --box, --ellipse, --polygon, --mask, --scissors or --ref-mask");
   }
+  if (app.count("--whole-limit") && !whole)
+    return ibr::tool::usage_error(tool, "--whole-limit needs --whole");
+  for (const std::string& m : ref_masks) {
+    if (m.find('=') == std::string::npos || m.front() == '=' || m.back() == '=')
+      return ibr::tool::usage_error(tool, "--ref-mask " + m + ": give NAME=PATH");
+  }
+  if (!save_path.empty() && !select.given())
+    return ibr::tool::usage_error(tool, "--save-selection needs a display selection");
   if (std::string e = select.parse(); !e.empty()) return ibr::tool::usage_error(tool, e);
   if (!save_path.empty() && std::filesystem::path(save_path).extension() != ".png") {
     return ibr::tool::usage_error(tool, "--save-selection must end in .png");
@@ -55,20 +77,33 @@ int main(int argc, char** argv) {
     if (auto w = ibr::check_writable_target(out); !w) return ibr::tool::report(tool, w.error());
   }
 
-  auto opened = ibr::tool::open_and_render(scene_path, state_path, view, *choice);
+  auto opened =
+      ibr::tool::open_and_render(scene_path, state_path, view, *choice, from_ref, select.given());
   if (!opened) return ibr::tool::report(tool, opened.error());
   ibr::tool::ShownView& o = **opened;
   ibr::State& state = o.work.state;
   report.record("load", o.ms_load);
   report.record("render", o.ms_render);
-  auto sel = select.build(*o.view, o.shown.color);
-  if (!sel) return ibr::tool::report(tool, sel.error());
-  if (sel->count() == 0 && !allow_empty)
-    return ibr::tool::report(tool, ibr::Error{select.empty_message()});
-
-  auto hits = ibr::classify_against(o.ctx.pool(), state, o.list, *o.view, *sel, tolerance,
-                                    o.shown.z, false);
-  if (!hits) return ibr::tool::report(tool, hits.error());
+  ibr::TakeRequest request;
+  request.tolerance = tolerance, request.whole = whole, request.whole_limit = whole_limit;
+  ibr::Selection sel;
+  if (select.given()) {
+    auto built = select.build(*o.view, o.shown.color);
+    if (!built) return ibr::tool::report(tool, built.error());
+    sel = std::move(*built);
+    if (sel.count() == 0 && !allow_empty)
+      return ibr::tool::report(tool, ibr::Error{select.empty_message()});
+    request.view = o.view, request.selection = &sel, request.zbuffer = &o.shown.z;
+    request.shown = &o.shown.color;
+  }
+  for (const std::string& m : ref_masks) {
+    auto mask = ibr::tool::read_ref_mask(o.work, m);
+    if (!mask) return ibr::tool::report(tool, mask.error());
+    request.ref_masks.push_back(std::move(*mask));
+  }
+  auto taken = ibr::take(o.ctx, state, o.list, request);
+  if (!taken) return ibr::tool::report(tool, taken.error());
+  ibr::Hits* hits = &taken->hits;
   hits->render = o.shown.stats;
   if (hits->count == 0 && !allow_empty) {
     return ibr::tool::report(tool, ibr::Error{"the selection hits no pixel of the active layer \"" +
@@ -77,19 +112,24 @@ int main(int argc, char** argv) {
   ibr::apply_cut(state, *hits, {copy, more});
   report.stage("cut");
   if (!save_path.empty()) {
-    if (auto s = ibr::save_selection(save_path, *sel); !s)
-      return ibr::tool::report(tool, s.error());
+    if (auto s = ibr::save_selection(save_path, sel); !s) return ibr::tool::report(tool, s.error());
   }
   if (auto w = ibr::write_state(output, state); !w) return ibr::tool::report(tool, w.error());
   report.stage("write");
-  report.counters = {{"selected_pixels", sel->count()},
+  report.counters = {{"selected_pixels", sel.count()},
                      {"pixels_tested", hits->pixels_tested},
                      {"hits", hits->count},
                      {"components_selected", o.list.data.size()},
                      {"references_tested", hits->references_tested},
                      {"references_reached", hits->references_reached},
                      {"tiles_reached", hits->tiles_reached},
-                     {"triangles_drawn", hits->render.triangles_drawn}};
+                     {"triangles_drawn", hits->render.triangles_drawn},
+                     {"removed_pixels_drawn", taken->removed_drawn},
+                     {"whole_seeds", taken->grow.seeds},
+                     {"whole_grown", taken->grow.grown},
+                     {"whole_carried", taken->grow.carried},
+                     {"whole_rounds", taken->grow.rounds},
+                     {"whole_references", taken->grow.references}};
   report.print_stats();
   return ibr::tool::kOk;
 }

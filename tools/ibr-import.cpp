@@ -33,7 +33,9 @@ int main(int argc, char** argv) {
   auto* t = app.add_option("--transform", transform,
                            "explicit placement: 16 numbers (spaces or commas between), row-major "
                            "world_from_object (base world from the imported world)");
-  ibr::tool::add_view_option(app, view, "for --place view");
+  std::string from_ref;
+  auto* view_opt = ibr::tool::add_view_option(app, view, "for --place view");
+  ibr::tool::add_from_ref_option(app, from_ref, view_opt, "for --place view");
   app.add_flag("--keep-layers", keep_layers,
                "one new layer per imported layer (default: one layer for the whole import)");
   ibr::tool::Report report(tool);
@@ -81,9 +83,9 @@ int main(int argc, char** argv) {
   if (!other) return ibr::tool::report(tool, other.error());
   report.stage("load");
   const std::size_t layers_before = base->state.layers.size();
-  auto v = ibr::find_view_by(base->state, view);
+  auto v = ibr::view_or_reference(base->scenes, base->state, view, from_ref);
   if (!v) return ibr::tool::report(tool, v.error());
-  auto r = ibr::apply_import(*base, *other, **v, opt);
+  auto r = ibr::apply_import(*base, *other, *v, opt);
   if (!r) return ibr::tool::report(tool, r.error());
   report.stage("import");
   if (auto w = ibr::write_state(output, base->state); !w) return ibr::tool::report(tool, w.error());

@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
   std::string scene_path, state_path, output, view;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_output_state_option(app, output, "list");
-  ibr::tool::add_view_option(app, view, "whose axes a move is typed in");
+  std::string from_ref;
+  auto* view_opt = ibr::tool::add_view_option(app, view, "whose axes a move is typed in");
+  ibr::tool::add_from_ref_option(app, from_ref, view_opt, "whose axes a move is typed in");
   std::string which, name, onoff;
   std::vector<std::string> several;
   bool as_json = false;
@@ -84,9 +86,9 @@ int main(int argc, char** argv) {
   } else if (dim->parsed()) {
     state.render.dim_inactive = onoff == "on";
   } else {  // move, scale: in the view's camera
-    auto v = ibr::find_view_by(state, view);
+    auto v = ibr::view_or_reference(scenes, state, view, from_ref);
     if (!v) return fail(v.error());
-    auto m = hand.transform(scenes, state, (*v)->camera);
+    auto m = hand.transform(scenes, state, v->camera);
     if (!m) return fail(m.error());
     ibr::transform_layer(state, state.active_layer, *m);
   }

@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   ibr::tool::PaintArgs paint;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_output_state_option(app, output);
-  ibr::tool::add_view_option(app, view, "painted in");
+  std::string from_ref;
+  auto* view_opt = ibr::tool::add_view_option(app, view, "painted in");
+  ibr::tool::add_from_ref_option(app, from_ref, view_opt, "painted in");
   paint.add_to(app);
   ibr::tool::add_tolerance_option(app, tolerance);
   std::string references;
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
     if (auto w = ibr::check_writable_target(out); !w) return ibr::tool::report(tool, w.error());
   }
 
-  auto opened = ibr::tool::open_and_render(scene_path, state_path, view, *choice);
+  auto opened = ibr::tool::open_and_render(scene_path, state_path, view, *choice, from_ref);
   if (!opened) return ibr::tool::report(tool, opened.error());
   ibr::tool::ShownView& o = **opened;
   ibr::State& state = o.work.state;

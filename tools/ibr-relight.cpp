@@ -32,7 +32,9 @@ int main(int argc, char** argv) {
   ibr::tool::SelectionArgs select;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_output_state_option(app, output);
-  ibr::tool::add_view_option(app, view, "lit in");
+  std::string from_ref;
+  auto* view_opt = ibr::tool::add_view_option(app, view, "lit in");
+  ibr::tool::add_from_ref_option(app, from_ref, view_opt, "lit in");
   app.add_flag("--add", add, "add light");
   app.add_flag("--subtract", subtract, "remove light");
   app.add_option("--light-color", light_text,
@@ -106,7 +108,7 @@ int main(int argc, char** argv) {
     if (auto w = ibr::check_writable_target(out); !w) return ibr::tool::report(tool, w.error());
   }
 
-  auto opened = ibr::tool::open_and_render(scene_path, state_path, view, *choice);
+  auto opened = ibr::tool::open_and_render(scene_path, state_path, view, *choice, from_ref);
   if (!opened) return ibr::tool::report(tool, opened.error());
   ibr::tool::ShownView& o = **opened;
   report.record("load", o.ms_load);

@@ -23,7 +23,9 @@ int main(int argc, char** argv) {
   double threshold = 0, tolerance = ibr::kDefaultTolerance;
   ibr::tool::add_scene_state_options(app, scene_path, state_path);
   ibr::tool::add_output_state_option(app, output);
-  ibr::tool::add_view_option(app, view, "the scalpel is drawn in");
+  std::string from_ref;
+  auto* view_opt = ibr::tool::add_view_option(app, view, "the scalpel is drawn in");
+  ibr::tool::add_from_ref_option(app, from_ref, view_opt, "the scalpel is drawn in");
   auto* t = app.add_option("--threshold", threshold,
                            "the Threshold lever in (0, 1]: drop quads whose edges run this close "
                            "to the reference ray (cosine); 1 keeps every quad");
@@ -52,18 +54,18 @@ int main(int argc, char** argv) {
   std::uint64_t cut = 0;
   if (t->count()) state.render.skin_threshold = threshold;
   if (!line.empty()) {
-    auto v = ibr::find_view_by(state, view);
+    auto v = ibr::view_or_reference(scenes, state, view, from_ref);
     if (!v) return ibr::tool::report(tool, v.error());
-    const ibr::Camera& cam = (*v)->camera;
+    const ibr::Camera& cam = v->camera;
     ibr::Selection sel{cam.width, cam.height,
                        std::vector<std::uint8_t>(std::size_t(cam.width) * cam.height, 0)};
     if (ibr::outside(sel, line)) {
       return ibr::tool::report(
-          tool, ibr::outside_view_error("--scalpel", cam.width, cam.height, (*v)->name));
+          tool, ibr::outside_view_error("--scalpel", cam.width, cam.height, v->name));
     }
     ibr::add_polyline(sel, line);
     ibr::RenderContext ctx(ibr::tool::context_options());
-    auto hits = ibr::classify_view(ctx, scenes, state, **v, sel, tolerance);
+    auto hits = ibr::classify_view(ctx, scenes, state, *v, sel, tolerance);
     if (!hits) return ibr::tool::report(tool, hits.error());
     ibr::CutOptions o;
     o.discard = true;

@@ -36,7 +36,7 @@ constexpr Motion kMotions[] = {
 
 // The command line (add_options): the options, and the subcommands that tell which one ran.
 struct Options {
-  std::string scene_path, state_path, output, view, arg, pivot, from, camera_path, name;
+  std::string scene_path, state_path, output, view, arg, pivot, from, from_ref, camera_path, name;
   bool as_json = false;
   std::vector<CLI::App*> moves;  // kMotions' subcommands
   CLI::App *reset = nullptr, *add = nullptr, *remove = nullptr, *activate = nullptr,
@@ -63,6 +63,8 @@ static void add_options(CLI::App& app, Options& o) {
   o.add->add_option("NAME", o.name, "view name (not empty, not all digits)")->required();
   o.add->add_option("--camera", o.camera_path, "camera file (a camera object plus width, height)");
   o.add->add_option("--from", o.from, "copy of this view (name or index)");
+  o.add->add_option("--from-ref", o.from_ref,
+                    "the camera of this reference, at its size (name or index)");
   o.remove = app.add_subcommand("remove", "remove a display view");
   o.remove->add_option("VIEW", o.name, "view name or index")->required();
   o.activate = app.add_subcommand("activate", "make a display view the active one");
@@ -82,8 +84,9 @@ static int check_usage(const std::string& tool, Options& o, ibr::ViewMove& move,
                        const CLI::App*& moving) {
   auto usage = [&](const std::string& m) { return ibr::tool::usage_error(tool, m); };
   if (!o.list->parsed() && o.output.empty()) return usage("-o/--output is required");
-  if (o.add->parsed() && o.camera_path.empty() == o.from.empty())
-    return usage("add needs exactly one of --camera, --from");
+  if (o.add->parsed() &&
+      int(!o.camera_path.empty()) + int(!o.from.empty()) + int(!o.from_ref.empty()) != 1)
+    return usage("add needs exactly one of --camera, --from, --from-ref");
   for (std::size_t k = 0; k < o.moves.size(); ++k) {
     if (!o.moves[k]->parsed()) continue;
     moving = o.moves[k];
@@ -113,6 +116,10 @@ static ibr::Status edit(const Options& o, const ibr::ViewMove& move, const CLI::
       auto c = ibr::read_camera_file(o.camera_path);
       if (!c) return std::unexpected(c.error());
       cam = *c;
+    } else if (!o.from_ref.empty()) {
+      auto v = ibr::reference_view(scenes, state, o.from_ref);
+      if (!v) return std::unexpected(v.error());
+      cam = v->camera;
     } else {
       auto k = ibr::find_view_index(state, o.from);
       if (!k) return std::unexpected(k.error());

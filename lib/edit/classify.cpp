@@ -30,27 +30,7 @@ Result<RenderResult> render_view(RenderContext& ctx, const State& state, const D
   return render(ctx, list.items, display, classify_settings(state));
 }
 
-Result<Hits> classify(RenderContext& ctx, const State& state, const DrawList& list,
-                      const DisplayView& view, const Selection& sel, double tolerance) {
-  if (sel.width != view.camera.width || sel.height != view.camera.height) {
-    return fail("selection size differs from the display view");
-  }
-  IBR_TRY(r, render(ctx, list.items, view.camera, classify_settings(state)));
-  IBR_TRY(hits, classify_against(ctx.pool(), state, list, view, sel, tolerance, r.z, false));
-  hits.render = r.stats;
-  return hits;
-}
-
-namespace {
-
-// Per display pixel (j * W + i, the z-buffer `zb`'s size): the depth difference a hit may have
-// from zb, in display z; -1 where nothing is hit (not selected, the sky, no surface). With
-// declared depth noise `noise` (the widest of the drawn references'), the part of the slope
-// that two neighbours' noise explains (2 sigmas of their difference) is not counted: on noisy
-// depth it would take the table round a plate. The tolerance itself is not widened by the
-// noise: a plate's height on the table is within 2 sigmas of 0.8% noise, and widening to that
-// took 3.4% of the cut from the table (tests/unit/test_cut_captured.cpp, measured).
-std::vector<float> allowed_depth(const Image& zb, const Selection& sel, double tolerance,
+std::vector<float> hit_allowance(const Image& zb, const Selection* sel, double tolerance,
                                  const DepthUncertainty& noise) {
   const int W = zb.width, H = zb.height;
   std::vector<float> allow(std::size_t(W) * H, -1.f);
@@ -58,7 +38,7 @@ std::vector<float> allowed_depth(const Image& zb, const Selection& sel, double t
     for (int i = 0; i < W; ++i) {
       const float z = zb.at(i, j);
       // Where the view shows the sky (core/conventions.hpp) nothing is hit: it is no surface.
-      if (!(z > 0) || z >= kSkyZ || !sel.selected[std::size_t(j) * W + i]) continue;
+      if (!(z > 0) || z >= kSkyZ || (sel && !sel->selected[std::size_t(j) * W + i])) continue;
       // Per axis, the smaller of the two one-sided z steps: on a grazing surface both are
       // the surface's step; at a silhouette one of them is the jump to the background, which
       // would let the background behind the outline pass (a one-pixel ghost in other views).
@@ -80,6 +60,29 @@ std::vector<float> allowed_depth(const Image& zb, const Selection& sel, double t
   }
   return allow;
 }
+
+DepthUncertainty widest_uncertainty(const DrawList& list) {
+  DepthUncertainty widest;
+  for (const DrawItem& item : list.items) {
+    const DepthUncertainty& u = item.info->uncertainty;
+    widest = {std::max(widest.a, u.a), std::max(widest.b, u.b), std::max(widest.c, u.c),
+              std::max(widest.step, u.step)};
+  }
+  return widest;
+}
+
+Result<Hits> classify(RenderContext& ctx, const State& state, const DrawList& list,
+                      const DisplayView& view, const Selection& sel, double tolerance) {
+  if (sel.width != view.camera.width || sel.height != view.camera.height) {
+    return fail("selection size differs from the display view");
+  }
+  IBR_TRY(r, render(ctx, list.items, view.camera, classify_settings(state)));
+  IBR_TRY(hits, classify_against(ctx.pool(), state, list, view, sel, tolerance, r.z, false));
+  hits.render = r.stats;
+  return hits;
+}
+
+namespace {
 
 // The components to classify (state indices, ascending): on in some sublayer of `layer` and
 // drawn by the state (not disabled), whatever the render's reference selection chose.
@@ -274,13 +277,7 @@ Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawLi
   const int W = display.width, H = display.height;
   if (zb.width != W || zb.height != H) return fail("z-buffer size differs from the display view");
   // Allowed depth difference per display pixel.
-  DepthUncertainty widest;
-  for (const DrawItem& item : list.items) {
-    const DepthUncertainty& u = item.info->uncertainty;
-    widest = {std::max(widest.a, u.a), std::max(widest.b, u.b), std::max(widest.c, u.c),
-              std::max(widest.step, u.step)};
-  }
-  const std::vector<float> allow = allowed_depth(zb, sel, tolerance, widest);
+  const std::vector<float> allow = hit_allowance(zb, &sel, tolerance, widest_uncertainty(list));
   const SelectionWindow window = selection_window(zb, allow);
   const Layer& layer = state.layers[state.active_layer];
   const std::vector<std::size_t> comps = components_to_classify(state, layer, list);

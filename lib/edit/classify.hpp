@@ -6,7 +6,7 @@
 // slope = the largest z step from that pixel to its 4 neighbours (so grazing surfaces, whose
 // depth changes fast across a pixel, are hit without speckles); where the references declare
 // depth noise, less what that noise makes of a step, 2 sqrt(2) sigma(z_buffer) (the widest
-// declared; classify.cpp allowed_depth). Only visible pixels are hit.
+// declared; hit_allowance). Only visible pixels are hit.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +39,27 @@ struct Hits {
   std::uint64_t references_tested = 0, references_reached = 0, tiles = 0, tiles_reached = 0;
   RenderStats render;               // of the z-buffer render
 };
+
+// Per pixel of the z-buffer `zb` (display z; 0: no surface, >= kSkyZ: the sky), the depth
+// difference a hit there may have from zb: tolerance * z + the slope term above, with the
+// declared noise `noise` (the widest of the drawn references': widest_uncertainty) taken off
+// the slope; -1 where nothing is hit (no surface, the sky, or outside `sel` when given). The
+// tolerance itself is not widened by the noise: a plate's height on the table is within 2
+// sigmas of 0.8% noise, and widening to that took 3.4% of the cut from the table
+// (tests/unit/test_cut_captured.cpp, measured).
+std::vector<float> hit_allowance(const Image& zb, const Selection* sel, double tolerance,
+                                 const DepthUncertainty& noise);
+DepthUncertainty widest_uncertainty(const DrawList& list);
+
+// The z-buffer a removal (cut, copy, more, the scalpel) classifies against: `zb` (the view as
+// drawn, classify_settings) with, where nearer, the surface of what earlier removals took from
+// the active layer and left in the clipboard only (in no layer, so not drawn): a selection
+// over the hole they opened hits what stood at their depth (the rest of the object), never
+// what the hole shows behind it (docs/design.md §6.3, "No tunnelling"). Only references of
+// `list` are drawn. `zb` itself when the clipboard holds no such pixel; `drawn` counts them.
+Result<Image> removal_zbuffer(RenderContext& ctx, const State& state, const DrawList& list,
+                              const Camera& display, const Image& zb,
+                              std::uint64_t* drawn = nullptr);
 
 // `list` is load_draw_list(scenes, state) (pipeline/scene_render.hpp): what the view shows, and
 // the loaded pixels. Every component the state draws (list.drawn) is classified, also those

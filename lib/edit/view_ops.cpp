@@ -76,6 +76,37 @@ Result<const DisplayView*> find_view_by(const State& state, const std::string& w
   return &state.views[k];
 }
 
+Result<std::size_t> find_reference(const State& state, const std::string& which) {
+  std::string known;
+  for (std::size_t c = 0; c < state.components.size() && c < 8; ++c)
+    known += (c ? ", " : "") + state.components[c].name;
+  if (state.components.size() > 8) known += ", ...";
+  if (all_digits(which)) {
+    const unsigned long long k = std::stoull(which.size() > 9 ? "999999999" : which);
+    if (k >= state.components.size())
+      return fail("reference " + which + " out of range (references 0.." +
+                  std::to_string(state.components.size() - 1) + ": " + known + ")");
+    return std::size_t(k);
+  }
+  for (std::size_t c = 0; c < state.components.size(); ++c) {
+    if (state.components[c].name == which) return c;
+  }
+  return fail("no reference \"" + which + "\" (references: " + known + ")");
+}
+
+Result<DisplayView> reference_view(std::span<const Scene> scenes, const State& state,
+                                   const std::string& which) {
+  IBR_TRY(c, find_reference(state, which));
+  return DisplayView{state.components[c].name, component_info(scenes, state, c).camera};
+}
+
+Result<DisplayView> view_or_reference(std::span<const Scene> scenes, const State& state,
+                                      const std::string& view, const std::string& from_ref) {
+  if (!from_ref.empty()) return reference_view(scenes, state, from_ref);
+  IBR_TRY(v, find_view_by(state, view));
+  return *v;
+}
+
 Status check_view_name(const State& state, const std::string& name) {
   if (name.empty()) return fail("a display view name must not be empty");
   if (all_digits(name))

@@ -25,6 +25,18 @@ Result<std::size_t> find_view_index(const State& state, const std::string& which
 // The same view itself (a pointer into state.views).
 Result<const DisplayView*> find_view_by(const State& state, const std::string& which);
 
+// The state component (a reference) `which` names: its name, or its index (all digits,
+// 0-based, in the state's component order); unknown names and indices are errors listing them.
+Result<std::size_t> find_reference(const State& state, const std::string& which);
+// The view from reference `which` (--from-ref): named after it, with its camera and size, so a
+// selection can be drawn on its own pixels. `scenes` as for load_draw_list.
+Result<DisplayView> reference_view(std::span<const Scene> scenes, const State& state,
+                                   const std::string& which);
+// The view a tool works in: reference `from_ref`'s own (reference_view) when not empty, else
+// view `view` of the state (find_view_by; "" = the active one); a copy.
+Result<DisplayView> view_or_reference(std::span<const Scene> scenes, const State& state,
+                                      const std::string& view, const std::string& from_ref);
+
 // View names are nonempty, not all digits (they would read as indices) and unique.
 Status check_view_name(const State& state, const std::string& name);
 

@@ -94,11 +94,11 @@ void add_polyline(Selection& s, const std::vector<double>& xy) {
   }
 }
 
-Status add_mask_file(Selection& s, const std::filesystem::path& path) {
+Status add_mask_file(Selection& s, const std::filesystem::path& path, const std::string& target) {
   IBR_TRY(img, read_image_raw(path));
   if (img.width != s.width || img.height != s.height) {
     return fail(path.string() + ": mask is " + std::to_string(img.width) + "x" +
-                std::to_string(img.height) + ", the display view is " + std::to_string(s.width) +
+                std::to_string(img.height) + ", " + target + " is " + std::to_string(s.width) +
                 "x" + std::to_string(s.height));
   }
   // Alpha (the last of 2 or 4 channels) does not select: a render used as a mask is opaque.

@@ -37,7 +37,9 @@ void add_polygon(Selection& s, const std::vector<double>& xy);
 // sampled at quarter-pixel steps along it.
 void add_polyline(Selection& s, const std::vector<double>& xy);
 // A mask image of the display's size: any nonzero color channel selects (alpha does not).
-Status add_mask_file(Selection& s, const std::filesystem::path& path);
+// Another size is an error: "m.png: mask is 64x48, <target> is 320x240".
+Status add_mask_file(Selection& s, const std::filesystem::path& path,
+                     const std::string& target = "the display view");
 
 // True when the shape's bounding box misses the display entirely (a likely mistake: the
 // tools refuse it with outside_view_error).

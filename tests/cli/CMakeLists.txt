@@ -518,6 +518,11 @@ ibr_cli_cut_error(usage.scissors_one_point 2 [[--scissors: needs at least 2 poin
 ibr_cli_cut_error(usage.ellipse_zero_radius 2 [[--ellipse: radii must be positive]]
                   --ellipse 1,2,0,3)
 ibr_cli_cut_error(usage.tolerance_zero 2 [[--tolerance]] --box 40,40,100,90 --tolerance 0)
+ibr_cli_cut_error(usage.ref_mask_no_path 2 [[--ref-mask ref1: give NAME=PATH]] --ref-mask ref1)
+ibr_cli_cut_error(usage.whole_limit_alone 2 [[--whole-limit needs --whole]]
+                  --box 40,40,100,90 --whole-limit 1)
+ibr_cli_cut_error(usage.view_and_from_ref 2 [[--view excludes --from-ref]]
+                  --box 40,40,100,90 --view main --from-ref ref0)
 # Failures (exit 1).
 ibr_cli_cut_error(error.other_scene 1
                   [[edit/teapot\.json: scenes\[0\]: the state was made from scene synth/teapot/scene\.json, not from synth/dining/scene\.json]]
@@ -531,6 +536,10 @@ ibr_cli_cut_error(error.mask_short 1
 ibr_cli_cut_error(error.mask_base64 1
                   [[edit/mask_base64\.json: layers\[0\]\.sublayers\[0\]\.masks\.ref1: .*base64]]
                   -i edit/mask_base64.json --box 40,40,100,90)
+ibr_cli_cut_error(error.ref_mask_unknown 1 [[--ref-mask: no reference "refx" \(references: ref0]]
+                  --ref-mask refx=edit/zero.png)
+ibr_cli_cut_error(error.from_ref_unknown 1 [[no reference "refx" \(references: ref0]]
+                  --box 40,40,100,90 --from-ref refx)
 ibr_cli_cut_error(error.box_outside 1 [[--box lies outside the 160x120 display view "main"]]
                   --box 1000,1000,2000,2000)
 ibr_cli_cut_error(error.ellipse_outside 1 [[--ellipse lies outside the 160x120 display view "main"]]

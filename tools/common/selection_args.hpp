@@ -8,9 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "edit/take.hpp"
+#include "edit/view_ops.hpp"
 #include "raster/scissors.hpp"
 #include "raster/selection.hpp"
 #include "state/state.hpp"
+#include "state/workspace.hpp"
 
 namespace ibr::tool {
 
@@ -98,5 +101,18 @@ struct SelectionArgs {
     return sel;
   }
 };
+
+// A --ref-mask NAME=PATH (checked for its '=' by the caller): the mask of reference NAME (or
+// INDEX), the nonzero pixels of PATH, an image of the reference's size.
+inline Result<RefMask> read_ref_mask(const Workspace& work, const std::string& spec) {
+  const std::size_t eq = spec.find('=');
+  const std::string name = spec.substr(0, eq), path = spec.substr(eq + 1);
+  auto c = find_reference(work.state, name);
+  if (!c) return fail_with("--ref-mask", c.error());
+  const ComponentRef& cr = work.state.components[*c];
+  Selection sel{cr.width, cr.height, std::vector<std::uint8_t>(std::size_t(cr.width) * cr.height)};
+  IBR_CHECK(add_mask_file(sel, path, "reference \"" + cr.name + "\""));
+  return RefMask{*c, std::move(sel.selected)};
+}
 
 }  // namespace ibr::tool

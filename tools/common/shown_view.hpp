@@ -20,7 +20,8 @@ using ibr::ms_since;  // core/timer.hpp
 struct ShownView {
   RenderContext ctx{context_options()};  // the tool's (--threads, --gl)
   Workspace work;
-  const DisplayView* view = nullptr;  // in work.state
+  const DisplayView* view = nullptr;  // in work.state, or from_ref
+  DisplayView from_ref;               // the view of --from-ref
   DrawList list;                      // points into work
   RenderResult shown;                 // colors the user sees, and the z-buffer
   double ms_load = 0, ms_render = 0;
@@ -29,21 +30,30 @@ struct ShownView {
 // Heap-allocated: the draw list points into the workspace, which must not move. The draw list
 // and the z-buffer are those of the references --references auto chooses for the view (what
 // every edit classifies against, so a state never depends on --references); with another
-// `references`, the colors shown (and followed by the scissors) are drawn by that choice.
-inline Result<std::unique_ptr<ShownView>> open_and_render(const std::string& scene_path,
-                                                          const std::string& state_path,
-                                                          const std::string& view,
-                                                          const ReferenceChoice& references) {
+// `references`, the colors shown (and followed by the scissors) are drawn by that choice. With
+// `from_ref` (not empty) the view is that reference's own (reference_view); without `draw`,
+// nothing is rendered (`shown` stays empty).
+inline Result<std::unique_ptr<ShownView>> open_and_render(
+    const std::string& scene_path, const std::string& state_path, const std::string& view,
+    const ReferenceChoice& references, const std::string& from_ref = {}, bool draw = true) {
   auto t0 = std::chrono::steady_clock::now();
   auto s = std::make_unique<ShownView>();
   IBR_TRY(work, open_workspace(scene_path, state_path));
   s->work = std::move(work);
-  IBR_TRY(v, find_view_by(s->work.state, view));
-  s->view = v;
+  if (from_ref.empty()) {
+    IBR_TRY(v, find_view_by(s->work.state, view));
+    s->view = v;
+  } else {
+    IBR_TRY(v, reference_view(s->work.scenes, s->work.state, from_ref));
+    s->from_ref = std::move(v);
+    s->view = &s->from_ref;
+  }
+  const DisplayView* v = s->view;
   const DrawSelection best{v->camera, {}};
   IBR_TRY(list, load_draw_list(s->ctx.pool(), s->work.scenes, s->work.state, {}, &best));
   s->list = std::move(list);
   s->ms_load = ms_since(t0);
+  if (!draw) return s;
   t0 = std::chrono::steady_clock::now();
   IBR_TRY(shown, render_view(s->ctx, s->work.state, s->list, v->camera));
   s->shown = std::move(shown);

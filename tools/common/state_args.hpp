@@ -34,6 +34,17 @@ inline CLI::Option* add_view_option(CLI::App& app, std::string& view, const std:
                         "display view " + role + " (name or index; default: the active one)");
 }
 
+// --from-ref: the view is reference NAME|INDEX's own (edit/view_ops.hpp: reference_view), so a
+// selection is drawn on its pixels without a camera file; excludes --view.
+inline CLI::Option* add_from_ref_option(CLI::App& app, std::string& from_ref, CLI::Option* view,
+                                        const std::string& role) {
+  return app
+      .add_option(
+          "--from-ref", from_ref,
+          "reference NAME|INDEX whose own camera is the view " + role + " (not with --view)")
+      ->excludes(view);
+}
+
 // --tolerance of a hit (edit/classify.hpp; default kDefaultTolerance), positive and finite.
 inline CLI::Option* add_tolerance_option(CLI::App& app, double& tolerance) {
   return app

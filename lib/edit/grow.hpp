@@ -1,0 +1,85 @@
+// Whole objects from a selection (ibr-cut --whole; docs/design.md §6.3, "Whole objects"): the
+// hits of a selection seed an object, which grows over each reference's pixels where the
+// surface goes on and is carried between references where their depths agree, so that one
+// selection in one view takes the object from every reference, its back included.
+//   Region growing over the pixel graph of range images (Besl & Jain, "Segmentation through
+//   variable-order surface fitting", PAMI 1988; Hoover et al., "An experimental comparison of
+//   range image segmentation algorithms", PAMI 1996), bounded by depth and color edges; the
+//   references are tied together by the depth agreement of multi-view fusion (Merrell et al.
+//   2007, as scene/depth_fusion.hpp).
+// Two neighbours (4-neighbourhood) of a reference are one surface when
+//   - the edge between them is no skin: the render's own test (render/mesh.hpp, thesis §4.7:
+//     the edge does not run along the ray, within the state's skin threshold, with the declared
+//     depth noise taken off) — what the render draws as one surface, the grow follows; and
+//   - their colors are alike, and so are those of the pixels beyond them (a 4-pixel span, so a
+//     blurred edge does not pass in two small steps): kGrowColorGap.
+// An object resting on a support meets it without a depth edge; the color edge between them
+// bounds the grow. Pixels a guard view sees outside its selection are never taken (the user
+// saw them and did not select them), nor are pixels beyond `limit` of the seeds.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "camera/camera.hpp"
+#include "core/image.hpp"
+#include "core/thread_pool.hpp"
+#include "edit/classify.hpp"
+#include "raster/selection.hpp"
+
+namespace ibr {
+
+// Largest relative color difference of two neighbours of one surface: the largest of |a - b|
+// over RGB, over the largest channel of a and b (at least 0.05; linear RGB). Shading and texture
+// change less per pixel; the edge of a white plate on a wooden table changes 0.8.
+constexpr double kGrowColorGap = 0.3;
+// The measure of kGrowColorGap: of the first three channels of two linear RGB(A) colors.
+double color_gap(const float* a, const float* b);
+// A pixel carried into another reference must have its color there within this (the
+// photometric test of scene/depth_fusion.hpp's kFusionColorGap, relative as above).
+constexpr double kCarryColorGap = 0.35;
+// Display pixels within this distance of a guard view's selection are not guarded: a
+// reference's pixel lands up to half a pixel off, and the selection's outline is drawn by hand.
+constexpr int kGuardMargin = 2;
+// How deep the outline a grow leaves (mixed pixels, highlights, silhouettes) joins the object:
+// pixels.
+constexpr int kOutlinePasses = 4;
+// Rounds of grow-then-carry at most (each carries what the round before grew).
+constexpr int kMaxGrowRounds = 16;
+
+// A view a selection was drawn in: pixels of the active layer it shows (within the hit
+// tolerance of its z-buffer) outside `selection` grown by kGuardMargin are never taken.
+struct GuardView {
+  Camera camera;
+  Image zbuffer;        // z per pixel of `camera` (0: nothing, >= kSkyZ: the sky)
+  Selection selection;  // camera size
+};
+
+struct GrowOptions {
+  double tolerance = kDefaultTolerance;  // as classify's: depth agreement when carrying
+  // Scene units the object may reach beyond the box of its seeds; < 0: the box's largest side.
+  double limit = -1;
+};
+
+struct GrowStats {
+  std::uint64_t seeds = 0;              // hits that seed (all 4 neighbours hit too)
+  std::uint64_t grown = 0;              // pixels added to the hits
+  std::uint64_t carried = 0;            // of them, seeded from another reference
+  std::uint64_t rounds = 0;             // of grow-then-carry
+  std::uint64_t references = 0;         // references that may see the object (grown over)
+  std::uint64_t references_loaded = 0;  // of them, read here (the draw list lacked them)
+};
+
+// Grows `hits` (classify's, or reference masks', for the active layer of `state`) to whole
+// objects, in place: masks and count. Per sublayer of the active layer: the seeds are the
+// pixels of `seeds` (hits' shape: [sublayer][component], empty: none) whose 4 neighbours are
+// seeds too; the references grown over are the components drawn by the
+// state (list.drawn) and on in the sublayer whose camera sees the seeds' box grown by the
+// limit; those `list` lacks are read here (color and depth). Deterministic: the result is a
+// fixed point of monotone steps, the same whatever the threads and their order.
+Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawList& list,
+                             std::span<const GuardView> guards, const GrowOptions& options,
+                             const std::vector<std::vector<Mask>>& seeds, Hits& hits);
+
+}  // namespace ibr

@@ -1,0 +1,237 @@
+// ibr-cut --whole (edit/grow.hpp, edit/take.hpp, docs/design.md §6.3 "Whole objects"), on
+// ibr-synth's dining room, whose object ids are the ground truth: an object selected by its
+// ground-truth mask in one view is taken from every reference (object pixels left per
+// reference), its support keeps its pixels (other pixels taken per reference), and a second
+// selection through the hole the cut opened takes nothing behind it (removal_zbuffer).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "edit/cut.hpp"
+#include "edit/take.hpp"
+#include "pipeline/scene_render.hpp"
+#include "support/scratch.hpp"
+#include "support/test_context.hpp"
+#include "synth/raster.hpp"
+#include "synth/write.hpp"
+
+namespace ibr {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Per reference: the object's pixels (with depth) and those still on in the active layer; the
+// other pixels and those the clipboard took.
+struct RefScore {
+  std::uint64_t object = 0, left = 0, other = 0, wrong = 0;
+  double left_fraction() const { return object ? double(left) / double(object) : 0.0; }
+  double wrong_fraction() const { return other ? double(wrong) / double(other) : 0.0; }
+};
+
+struct Room {
+  synth::Scene truth;
+  Scene scene;
+  std::vector<Image> ids;  // per reference, object ids
+};
+
+Room make_room(const fs::path& dir, synth::Layout layout, int views, gl::Context& gl) {
+  EXPECT_TRUE(synth::write_scene("dining", dir, views, 320, 240, layout));
+  Room room{*synth::make_scene("dining"), *load_scene(dir / "scene.json"), {}};
+  for (const ComponentInfo& c : room.scene.components)
+    room.ids.push_back(synth::rasterize(room.truth, c.camera, gl)->object);
+  return room;
+}
+
+float object_id(const Room& room, const std::string& name) {
+  for (const synth::Object& o : room.truth.objects) {
+    if (o.name == name) return o.id;
+  }
+  ADD_FAILURE() << "no object " << name;
+  return -1;
+}
+
+// The ground-truth mask of `id` in `view`.
+Selection truth_selection(const Room& room, const Camera& view, float id, gl::Context& gl) {
+  const Image ids = synth::rasterize(room.truth, view, gl)->object;
+  Selection sel{view.width, view.height, std::vector<std::uint8_t>(ids.pixels.size())};
+  for (std::size_t p = 0; p < ids.pixels.size(); ++p) sel.selected[p] = ids.pixels[p] == id;
+  return sel;
+}
+
+std::vector<RefScore> score(const Room& room, const State& state, float id) {
+  std::vector<RefScore> out;
+  for (std::size_t c = 0; c < room.scene.components.size(); ++c) {
+    const ComponentData d = *load_component(room.scene.components[c]);
+    const ComponentRef& cr = state.components[c];
+    const Mask on = *decode_mask(state.layers[0].sublayers[0].masks[c], cr.width, cr.height);
+    RefScore s;
+    for (std::size_t p = 0; p < on.size(); ++p) {
+      if (!(d.disparity.pixels[p] > 0) || is_sky(d.disparity.pixels[p])) continue;
+      const bool is_object = room.ids[c].pixels[p] == id;
+      (is_object ? s.object : s.other) += 1;
+      if (is_object && on[p]) ++s.left;
+      if (!is_object && !on[p]) ++s.wrong;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Cuts object `id` selected by its ground-truth mask in `view`; `whole` or not.
+State cut_object(const Room& room, State state, const DisplayView& view, float id, bool whole,
+                 bool more, gl::Context& gl) {
+  const DrawSelection best{view.camera, {}};
+  const DrawList list = *load_draw_list(testdata::pool(), room.scene, state, {}, &best);
+  const RenderResult shown = *render_view(testdata::context(), state, list, view.camera);
+  const Selection sel = truth_selection(room, view.camera, id, gl);
+  TakeRequest request;
+  request.view = &view, request.selection = &sel, request.zbuffer = &shown.z;
+  request.whole = whole, request.shown = &shown.color;
+  auto t = take(testdata::context(), state, list, request);
+  EXPECT_TRUE(t) << t.error().message;
+  apply_cut(state, t->hits, {false, more});
+  return state;
+}
+
+void print(const char* what, const std::vector<RefScore>& s) {
+  std::printf("%-14s", what);
+  for (const RefScore& r : s)
+    std::printf(" | left %5.2f%% other %5.3f%%", 100 * r.left_fraction(), 100 * r.wrong_fraction());
+  std::printf("\n");
+}
+
+class CutWhole : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    gl_ = gl::create_context()->release();
+    room_ = new Room(make_room(testdata::scratch("cut_whole"), synth::Layout::kArc, 5, *gl_));
+  }
+  static gl::Context* gl_;
+  static Room* room_;
+};
+gl::Context* CutWhole::gl_ = nullptr;
+Room* CutWhole::room_ = nullptr;
+
+// Measured (320x240, 5 views): object left per reference, whole (plain): teapot <= 3.8%
+// (72%), plate0 <= 2.4% (4.5%), vase <= 5.9% (79%); other pixels taken <= 0.23% (the plain
+// cut's own 0.20%: the table the plate's outline hits). Without the guard views the plate's
+// grow runs over the table (4% of it); without core pixels, over mixed outlines (1.2-4%).
+TEST_F(CutWhole, OneSelectionTakesTheObjectFromEveryReference) {
+  const State start = initial_state(room_->scene);
+  for (const char* name : {"teapot", "plate0", "vase"}) {
+    const float id = object_id(*room_, name);
+    const auto plain =
+        score(*room_, cut_object(*room_, start, start.views[0], id, false, false, *gl_), id);
+    const auto whole =
+        score(*room_, cut_object(*room_, start, start.views[0], id, true, false, *gl_), id);
+    print((std::string(name) + " plain").c_str(), plain);
+    print((std::string(name) + " whole").c_str(), whole);
+    double left_plain = 0, left_whole = 0;
+    for (std::size_t c = 0; c < whole.size(); ++c) {
+      EXPECT_GT(whole[c].object, 100u) << name << " ref" << c;
+      EXPECT_LE(whole[c].left_fraction(), 0.065) << name << " ref" << c;
+      EXPECT_LE(whole[c].wrong_fraction(), 0.003) << name << " ref" << c;
+      left_plain += plain[c].left_fraction(), left_whole += whole[c].left_fraction();
+    }
+    EXPECT_LE(left_whole, left_plain / 2) << name;
+  }
+}
+
+// The README recipe: cut the teapot in one view, then select it again from another view with
+// --more. The first cut leaves the teapot's back in the other references and opens a hole in
+// the second view where the wall, floor and table behind show; the second selection must take
+// the rest of the teapot and nothing behind it. Measured: 0 other pixels (without
+// removal_zbuffer: 0.6-1.7% of each reference's other pixels, the wall and the table).
+TEST_F(CutWhole, MoreThroughTheHoleTakesNothingBehindIt) {
+  const State start = initial_state(room_->scene);
+  const float id = object_id(*room_, "teapot");
+  const State first = cut_object(*room_, start, start.views[0], id, false, false, *gl_);
+  const DisplayView second{"ref3", room_->scene.components[3].camera};
+  for (bool guard : {true, false}) {
+    const DrawSelection best{second.camera, {}};
+    const DrawList list = *load_draw_list(testdata::pool(), room_->scene, first, {}, &best);
+    const RenderResult shown = *render_view(testdata::context(), first, list, second.camera);
+    const Selection sel = truth_selection(*room_, second.camera, id, *gl_);
+    TakeRequest request;
+    request.view = &second, request.selection = &sel, request.zbuffer = &shown.z;
+    request.removal = guard;
+    auto t = take(testdata::context(), first, list, request);
+    ASSERT_TRUE(t) << t.error().message;
+    State more = first;
+    apply_cut(more, t->hits, {false, true});
+    const auto before = score(*room_, first, id), after = score(*room_, more, id);
+    print(guard ? "more guarded" : "more unguarded", after);
+    double most = 0, left_before = 0, left_after = 0;
+    for (std::size_t c = 0; c < after.size(); ++c) {
+      most = std::max(most, after[c].wrong_fraction());
+      left_before += double(before[c].left), left_after += double(after[c].left);
+    }
+    if (guard) {
+      EXPECT_GT(t->removed_drawn, 1000u);
+      EXPECT_LE(most, 0.001);
+      EXPECT_LT(left_after, 0.8 * left_before);  // the rest of the teapot goes
+    } else {
+      EXPECT_GT(most, 0.003);  // the pitfall the guard removes
+    }
+  }
+}
+
+// --ref-mask: a reference's own pixels, the teapot's in ref2. Alone it takes exactly the
+// mask's pixels that are on; with whole it takes the teapot from every reference (measured:
+// 1.8-19.9% of it left in the other references, against 100% without whole).
+TEST_F(CutWhole, ReferenceMasksSelectTheirOwnPixels) {
+  const State start = initial_state(room_->scene);
+  const float id = object_id(*room_, "teapot");
+  const DrawList list = *load_draw_list(testdata::pool(), room_->scene, start);
+  RefMask mask{2, Mask(room_->ids[2].pixels.size())};
+  for (std::size_t p = 0; p < mask.mask.size(); ++p) mask.mask[p] = room_->ids[2].pixels[p] == id;
+  for (bool whole : {false, true}) {
+    TakeRequest request;
+    request.ref_masks = {mask};
+    request.whole = whole;
+    auto t = take(testdata::context(), start, list, request);
+    ASSERT_TRUE(t) << t.error().message;
+    State cut = start;
+    apply_cut(cut, t->hits, {});
+    const auto s = score(*room_, cut, id);
+    print(whole ? "ref2 whole" : "ref2 mask", s);
+    for (std::size_t c = 0; c < s.size(); ++c) {
+      EXPECT_LE(s[c].wrong_fraction(), 0.003) << c;
+      if (!whole && c != 2) {
+        EXPECT_EQ(s[c].left, s[c].object) << c;
+      } else {
+        EXPECT_LE(s[c].left_fraction(), 0.22) << c;  // measured <= 19.9% (ref0)
+      }
+    }
+    EXPECT_EQ(s[2].left, 0u);
+    EXPECT_EQ(s[2].wrong, 0u);
+  }
+}
+
+// The grow is a fixed point of monotone steps: the same masks on 1 thread as on 4.
+TEST_F(CutWhole, SameHitsAtAnyThreadCount) {
+  const State start = initial_state(room_->scene);
+  const float id = object_id(*room_, "vase");
+  const DisplayView& view = start.views[0];
+  const DrawList list = *load_draw_list(testdata::pool(), room_->scene, start);
+  const RenderResult shown = *render_view(testdata::context(), start, list, view.camera);
+  const Selection sel = truth_selection(*room_, view.camera, id, *gl_);
+  const Hits hits = *classify_against(testdata::pool(), start, list, view, sel, kDefaultTolerance,
+                                      shown.z, false);
+  const GuardView guard{view.camera, shown.z, sel};
+  std::vector<Hits> out;
+  for (int threads : {1, 4}) {
+    ThreadPool pool(threads);
+    Hits h = hits;
+    ASSERT_TRUE(grow_whole(pool, start, list, std::span(&guard, 1), {}, hits.masks, h));
+    out.push_back(std::move(h));
+  }
+  EXPECT_GT(out[0].count, hits.count + 500);
+  EXPECT_EQ(out[0].count, out[1].count);
+  EXPECT_EQ(out[0].masks, out[1].masks);
+}
+
+}  // namespace
+}  // namespace ibr
