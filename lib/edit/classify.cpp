@@ -105,12 +105,14 @@ struct HitTest {
   const std::vector<float>& allow;
   const SelectionWindow& window;
   bool landing;
+  double behind;  // classify_against's
 };
 
 // One component's task result (classify_against), merged in component order.
 struct ComponentHits {
   Status status;
   std::vector<Mask> masks;                     // per sublayer; empty: no hit
+  std::vector<Mask> behind;                    // per sublayer, as Hits::behind
   std::vector<std::vector<std::uint32_t>> at;  // with landing: per sublayer, as Hits::landing
   std::uint64_t count = 0, tested = 0, tiles = 0, tiles_reached = 0;
   bool reached = false;
@@ -170,9 +172,9 @@ Status sublayer_hits(const HitTest& t, const Layer& layer, std::size_t q, std::s
   const Image& disparity = *px.disparity;
   const DepthProxy& proxy = px.proxy;
   const bool landing = t.landing;
-  Mask hit(mask.size(), 0);
+  Mask hit(mask.size(), 0), behind(t.behind > 0 ? mask.size() : 0, 0);
   std::vector<std::uint32_t> at(landing ? mask.size() : 0, ~0u);
-  std::uint64_t n = 0;
+  std::uint64_t n = 0, nb = 0;
   const int w = disparity.width, h = disparity.height;
   // A pixel on in the mask (not the sky) is tested: it hits where it lands within the allowed
   // depth difference of its display pixel.
@@ -184,7 +186,12 @@ Status sublayer_hits(const HitTest& t, const Layer& layer, std::size_t q, std::s
     const std::size_t kk = std::size_t(int(y)) * W + std::size_t(int(x));
     const float a = t.allow[kk];
     if (a < 0) return;
-    if (std::abs(1.0 / disp - t.zb.pixels[kk]) > a) return;
+    const double dz = 1.0 / disp - t.zb.pixels[kk];
+    if (std::abs(dz) > a) {
+      if (dz > 0 && dz <= t.behind * t.zb.pixels[kk])
+        behind[p] = 1, at[p] = std::uint32_t(kk), ++nb;
+      return;
+    }
     hit[p] = 1, ++n;
     if (landing) at[p] = std::uint32_t(kk);
   };
@@ -195,11 +202,10 @@ Status sublayer_hits(const HitTest& t, const Layer& layer, std::size_t q, std::s
                             tj * kBoundsTile, std::min(h, (tj + 1) * kBoundsTile), test_pixel);
     }
   }
-  if (n) {
-    o.masks[q] = std::move(hit);
-    if (landing) o.at[q] = std::move(at);
-    o.count += n;
-  }
+  if (n) o.masks[q] = std::move(hit);
+  if (nb) o.behind[q] = std::move(behind);
+  if (landing && (n || nb)) o.at[q] = std::move(at);
+  o.count += n;
   return {};
 }
 
@@ -209,6 +215,7 @@ Status classify_component(const State& state, const DrawList& list, const HitTes
                           ComponentHits& o) {
   const Layer& layer = state.layers[state.active_layer];
   o.masks.resize(layer.sublayers.size());
+  o.behind.resize(layer.sublayers.size());
   if (t.landing) o.at.resize(layer.sublayers.size());
   const ComponentInfo& info = component_info(list.scenes, state, c);
   const ComponentData* data = nullptr;
@@ -245,6 +252,7 @@ Result<Hits> merge_hits(const State& state, const Layer& layer,
                         bool landing) {
   Hits hits;
   hits.masks.assign(layer.sublayers.size(), std::vector<Mask>(state.components.size()));
+  hits.behind = hits.masks;
   if (landing)
     hits.landing.assign(layer.sublayers.size(),
                         std::vector<std::vector<std::uint32_t>>(state.components.size()));
@@ -253,6 +261,7 @@ Result<Hits> merge_hits(const State& state, const Layer& layer,
     if (!o.status) return std::unexpected(o.status.error());
     for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
       hits.masks[q][comps[k]] = std::move(o.masks[q]);
+      hits.behind[q][comps[k]] = std::move(o.behind[q]);
       if (landing) hits.landing[q][comps[k]] = std::move(o.at[q]);
     }
     hits.count += o.count;
@@ -269,8 +278,9 @@ Result<Hits> merge_hits(const State& state, const Layer& layer,
 
 Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawList& list,
                               const DisplayView& view, const Selection& sel, double tolerance,
-                              const Image& zb, bool landing) {
+                              const Image& zb, bool landing, double behind) {
   const Camera& display = view.camera;
+  if (behind > 0 && !landing) return fail("classify_against: behind needs landing");
   if (sel.width != display.width || sel.height != display.height) {
     return fail("selection size differs from the display view");
   }
@@ -278,12 +288,16 @@ Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawLi
   if (zb.width != W || zb.height != H) return fail("z-buffer size differs from the display view");
   // Allowed depth difference per display pixel.
   const std::vector<float> allow = hit_allowance(zb, &sel, tolerance, widest_uncertainty(list));
-  const SelectionWindow window = selection_window(zb, allow);
+  std::vector<float> reach = allow;  // the depth range the tiles are tested for
+  for (std::size_t k = 0; k < reach.size(); ++k) {
+    if (reach[k] >= 0) reach[k] = std::max(reach[k], float(behind * zb.pixels[k]));
+  }
+  const SelectionWindow window = selection_window(zb, reach);
   const Layer& layer = state.layers[state.active_layer];
   const std::vector<std::size_t> comps = components_to_classify(state, layer, list);
   // One task per component: its pixels (the draw list's, or its depth read here), then every
   // sublayer's hits. Results are merged in component order: the same whatever the threads.
-  const HitTest test{display, zb, allow, window, landing};
+  const HitTest test{display, zb, allow, window, landing, behind};
   std::vector<ComponentHits> outs(comps.size());
   for_each_task(pool, comps.size(), [&](std::size_t k) {
     outs[k].status = classify_component(state, list, test, comps[k], outs[k]);

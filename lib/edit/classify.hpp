@@ -31,6 +31,10 @@ struct Hits {
   // With `landing`: [sublayer][component] the display pixel index (y * width + x) each hit
   // reference pixel landed on (~0 elsewhere); empty where masks is.
   std::vector<std::vector<std::vector<std::uint32_t>>> landing;
+  // With classify_against's `behind`: [sublayer][component] the pixels that landed in a
+  // selected pixel behind the z-buffer's surface by more than the allowance and at most
+  // behind x z_buffer (their landing too); not hits, not counted. Empty elsewhere.
+  std::vector<std::vector<Mask>> behind;
   std::uint64_t count = 0;          // hit reference pixels
   std::uint64_t pixels_tested = 0;  // on-pixels of the active layer warped
   // References on in the active layer and drawn by the state; those of them with a tile that
@@ -78,11 +82,12 @@ Result<RenderResult> render_view(RenderContext& ctx, const State& state, const D
                                  const Camera& display);
 
 // classify against a z-buffer already rendered with classify_settings (no render); with
-// `landing`, also where each hit landed; the components are classified in parallel on the
-// pool. `render` stats are left empty.
+// `landing`, also where each hit landed, and with `behind` > 0 (needs landing) the pixels
+// just behind what the view shows (Hits::behind: the back of a thin object, edit/grow.hpp);
+// the components are classified in parallel on the pool. `render` stats are left empty.
 Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawList& list,
                               const DisplayView& view, const Selection& selection, double tolerance,
-                              const Image& zbuffer, bool landing);
+                              const Image& zbuffer, bool landing, double behind = 0);
 
 // The same for a tool: loads the state's draw list with the references --references auto
 // chooses for the view (the display every edit classifies against, whatever a tool shows:

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <unordered_map>
 
 #include "core/parallel.hpp"
 #include "render/render.hpp"
@@ -24,13 +25,23 @@ struct Box {
 
 }  // namespace
 
+double chroma_gap(const float* a, const float* b) {
+  const double sa = std::max(double(a[0]) + a[1] + a[2], kChromaFloor);
+  const double sb = std::max(double(b[0]) + b[1] + b[2], kChromaFloor);
+  double gap = 0;
+  for (int k = 0; k < 3; ++k) gap = std::max(gap, std::abs(double(a[k]) / sa - double(b[k]) / sb));
+  return kChromaWeight * gap;
+}
+
 double color_gap(const float* a, const float* b) {
   double gap = 0, bright = 0.05;
   for (int k = 0; k < 3; ++k) {
     gap = std::max(gap, std::abs(double(a[k]) - double(b[k])));
     bright = std::max({bright, double(a[k]), double(b[k])});
   }
-  return gap / bright;
+  // Hue: shading scales a color, which keeps its chromaticity (rgb / (r + g + b)); a red cup
+  // on a brown table differs more there (dark pixels, whose chromaticity is noise, count less).
+  return std::max(gap / bright, chroma_gap(a, b));
 }
 
 namespace {
@@ -72,6 +83,7 @@ struct Ref {
   const ComponentData* data = nullptr;
   Mask on;                             // the sublayer's mask
   Mask object;                         // the object so far (the hits to start with)
+  Mask reached;                        // grown from: seeds, and pixels grown or carried to
   std::vector<std::uint8_t> usable;    // per pixel: 0 not known yet, 1 may be taken, 2 not
   std::vector<std::uint8_t> core;      // per pixel: 0 not known yet, 1 core (core()), 2 not
   std::vector<glm::dmat4> to_guard;    // warp into each guard view
@@ -168,10 +180,11 @@ void grow(const Grow& g, Ref& r) {
     for (int s = 0; s < 4; ++s) {
       if (!inside[s]) continue;
       const std::size_t n = std::size_t(std::ptrdiff_t(p) + steps[s]);
-      if (r.object[n] || !may_take(g, r, n) || !core(r, n) || !no_skin(g, r, p, n) ||
+      if (r.reached[n] || !may_take(g, r, n) || !core(r, n) || !no_skin(g, r, p, n) ||
           color_gap(r.color(p), r.color(n)) > kGrowColorGap)
         continue;
-      r.object[n] = 1, ++r.grown;
+      r.grown += !r.object[n];
+      r.object[n] = 1, r.reached[n] = 1;
       queue.push_back(std::uint32_t(n));
     }
   }
@@ -187,36 +200,50 @@ void grow(const Grow& g, Ref& r) {
 // sees only the pixels before it.
 void attach_outline(const Grow& g, Ref& r) {
   const int w = r.w(), h = r.h();
-  for (int pass = 0; pass < kOutlinePasses; ++pass) {
-    std::vector<std::uint32_t> join;
-    for (int j = 0; j < h; ++j) {
-      for (int i = 0; i < w; ++i) {
-        const std::size_t p = std::size_t(j) * w + i;
-        if (r.object[p]) continue;
-        const std::ptrdiff_t steps[4] = {-1, 1, -w, w};
-        const bool inside[4] = {i > 0, i + 1 < w, j > 0, j + 1 < h};
-        bool touches = false;
-        for (int s = 0; s < 4; ++s)
-          touches = touches || (inside[s] && r.object[std::size_t(std::ptrdiff_t(p) + steps[s])]);
-        if (!touches || !may_take(g, r, p)) continue;
-        // Per side (0 out, 1 in): the nearest depth and the nearest color among the neighbours.
-        double dz[2] = {HUGE_VAL, HUGE_VAL}, gap[2] = {HUGE_VAL, HUGE_VAL};
-        const double z = 1.0 / r.disparity(p);
-        for (int s = 0; s < 4; ++s) {
-          if (!inside[s]) continue;
-          const std::size_t n = std::size_t(std::ptrdiff_t(p) + steps[s]);
-          const float d = r.disparity(n);
-          if (!(d > 0) || is_sky(d)) continue;
-          const int side = r.object[n] ? 1 : 0;
-          dz[side] = std::min(dz[side], std::abs(1.0 / d - z));
+  // The pixels to decide: those not in the object next to it (then next to what joined).
+  std::vector<std::uint32_t> next;
+  const auto around = [&](std::size_t p, std::vector<std::uint32_t>& out) {
+    const int i = int(p % w), j = int(p / w);
+    if (i > 0 && !r.object[p - 1]) out.push_back(std::uint32_t(p - 1));
+    if (i + 1 < w && !r.object[p + 1]) out.push_back(std::uint32_t(p + 1));
+    if (j > 0 && !r.object[p - w]) out.push_back(std::uint32_t(p - w));
+    if (j + 1 < h && !r.object[p + w]) out.push_back(std::uint32_t(p + w));
+  };
+  for (std::size_t p = 0; p < r.object.size(); ++p) {
+    if (r.object[p]) around(p, next);
+  }
+  for (int pass = 0; pass < kOutlinePasses && !next.empty(); ++pass) {
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    std::vector<std::uint32_t> join, keep;
+    for (const std::uint32_t p : next) {
+      if (!may_take(g, r, p)) continue;
+      const int i = int(p % w), j = int(p / w);
+      const std::ptrdiff_t steps[4] = {-1, 1, -w, w};
+      const bool inside[4] = {i > 0, i + 1 < w, j > 0, j + 1 < h};
+      // Per side (0 out, 1 in): the nearest depth and the nearest color among the neighbours.
+      double dz[2] = {HUGE_VAL, HUGE_VAL}, gap[2] = {HUGE_VAL, HUGE_VAL};
+      const double z = 1.0 / r.disparity(p);
+      for (int s = 0; s < 4; ++s) {
+        if (!inside[s]) continue;
+        const std::size_t n = std::size_t(std::ptrdiff_t(p) + steps[s]);
+        const float d = r.disparity(n);
+        if (!(d > 0) || is_sky(d)) continue;
+        const int side = r.object[n] ? 1 : 0;
+        dz[side] = std::min(dz[side], std::abs(1.0 / d - z));
+        // Colors of settled pixels only: the object's, and other surfaces' core pixels (an
+        // outline pixel not joined yet may be the object's still).
+        if (side == 1 || core(r, n))
           gap[side] = std::min(gap[side], color_gap(r.color(p), r.color(n)));
-        }
-        const bool by_depth = 4 * dz[1] < dz[0], not_by_depth = 4 * dz[0] < dz[1];
-        if (by_depth || (!not_by_depth && gap[1] <= gap[0])) join.push_back(std::uint32_t(p));
       }
+      const bool by_depth = 4 * dz[1] < dz[0], not_by_depth = 4 * dz[0] < dz[1];
+      const bool joins = by_depth || (!not_by_depth && gap[1] <= gap[0]);
+      (joins ? join : keep).push_back(p);
     }
     for (const std::uint32_t p : join) r.object[p] = 1;
     r.grown += join.size();
+    next = std::move(keep);
+    for (const std::uint32_t p : join) around(p, next);
   }
 }
 
@@ -242,7 +269,7 @@ void carry(const Grow& g, const std::vector<Ref>& refs, Ref& to) {
       if (!q.in_front || !(q.x >= 0 && q.x < w && q.y >= 0 && q.y < h)) continue;
       const int i = int(q.x), j = int(q.y);
       const std::size_t t = std::size_t(j) * w + i;
-      if (to.object[t] || !may_take(g, to, t) || !core(to, t)) continue;
+      if (to.reached[t] || !may_take(g, to, t) || !core(to, t)) continue;
       const double z = z_at(i, j);
       double slope = 0;  // as hit_allowance's: per axis the smaller one-sided step
       for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{0, 1}}) {
@@ -257,10 +284,64 @@ void carry(const Grow& g, const std::vector<Ref>& refs, Ref& to) {
       const double noise = kSkinNoiseSigmas * std::sqrt(2 * u.variance(z));
       if (std::abs(q.z - z) > g.tolerance * z + slope + noise) continue;
       if (color_gap(from.color(p), to.color(t)) > kCarryColorGap) continue;
-      to.object[t] = 1, ++to.carried;
+      to.carried += !to.object[t];
+      to.object[t] = 1, to.reached[t] = 1;
       to.seeds.push_back(std::uint32_t(t));
     }
   }
+}
+
+// Seeds, in every reference, the core pixels that may be taken, are not grown from yet and lie
+// within `eps` (scene units) of a pixel some reference grew from, of their hue (chroma_gap
+// within kCarryColorGap): parts of the object that no reference sees together with the rest
+// (a chair's legs under the table) join by their 3D nearness. The grown pixels are hashed in
+// cells of size eps; the result does not depend on the order of anything.
+bool link_3d(const Grow& g, ThreadPool& pool, std::vector<Ref>& refs, double eps) {
+  struct Point {
+    glm::dvec3 at;
+    const float* color;
+  };
+  const auto key = [&](const glm::dvec3& p, int dx, int dy, int dz) {
+    const auto cell = [&](double v, int d) {
+      return std::uint64_t(std::int64_t(std::floor(v / eps)) + d) & 0x1fffff;
+    };
+    return cell(p.x, dx) << 42 | cell(p.y, dy) << 21 | cell(p.z, dz);
+  };
+  std::unordered_map<std::uint64_t, std::vector<Point>> cells;
+  for (const Ref& r : refs) {
+    for (std::size_t p = 0; p < r.reached.size(); ++p) {
+      if (!r.reached[p]) continue;
+      const glm::dvec3 at = world_point(r.info->camera, pixel_center(int(p % r.w())),
+                                        pixel_center(int(p / r.w())), r.disparity(p));
+      cells[key(at, 0, 0, 0)].push_back({at, r.color(p)});
+    }
+  }
+  for_each_task(pool, refs.size(), [&](std::size_t k) {
+    Ref& r = refs[k];
+    for (std::size_t p = 0; p < r.reached.size(); ++p) {
+      const float d = r.disparity(p);
+      if (r.reached[p] || !r.on[p] || !(d > 0) || is_sky(d)) continue;
+      const glm::dvec3 at = world_point(r.info->camera, pixel_center(int(p % r.w())),
+                                        pixel_center(int(p / r.w())), d);
+      if (!g.limit.contains(at)) continue;
+      bool near = false;
+      for (int n = 0; n < 27 && !near; ++n) {
+        const auto it = cells.find(key(at, n % 3 - 1, n / 3 % 3 - 1, n / 9 - 1));
+        if (it == cells.end()) continue;
+        for (const Point& q : it->second) {
+          near = near || (glm::distance(q.at, at) <= eps &&
+                          chroma_gap(q.color, r.color(p)) <= kCarryColorGap);
+        }
+      }
+      if (!near || !core(r, p) || !may_take(g, r, p)) continue;
+      r.carried += !r.object[p];
+      r.object[p] = 1, r.reached[p] = 1;
+      r.seeds.push_back(std::uint32_t(p));
+    }
+  });
+  bool any = false;
+  for (const Ref& r : refs) any = any || !r.seeds.empty();
+  return any;
 }
 
 }  // namespace
@@ -313,14 +394,15 @@ bool may_see(const Camera& cam, const Box& box) {
 
 Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawList& list,
                              std::span<const GuardView> guard_views, const GrowOptions& options,
-                             const std::vector<std::vector<Mask>>& given, Hits& hits) {
+                             const std::vector<std::vector<Mask>>& given,
+                             std::vector<const ComponentData*> data, Hits& hits) {
   GrowStats stats;
   const Layer& layer = state.layers[state.active_layer];
   const DepthUncertainty noise = widest_uncertainty(list);
   std::vector<Guard> guards;
   for (const GuardView& v : guard_views) guards.push_back(make_guard(v, options.tolerance, noise));
   // Components' pixels: the draw list's, or read here (owned), when a sublayer needs them.
-  std::vector<const ComponentData*> data(state.components.size(), nullptr);
+  data.resize(state.components.size(), nullptr);
   for (const DrawItem& it : list.items) data[it.component] = it.data;
   std::vector<std::unique_ptr<ComponentData>> owned;
   for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
@@ -372,22 +454,29 @@ Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawLis
       r.core.assign(n, 0);
       for (const Guard& g : guards)
         r.to_guard.push_back(warp_matrix(r.info->camera, sub.world_from_object, g.view->camera));
+      r.reached.assign(n, 0);
       for (const std::uint32_t p : seeds[r.c]) {
-        if (core(r, p)) r.seeds.push_back(p);
+        if (core(r, p)) r.seeds.push_back(p), r.reached[p] = 1;
       }
       stats.seeds += r.seeds.size();
     }
     stats.references += refs.size();
     const Grow g{guards, box, state.render.skin_threshold * state.render.skin_threshold,
                  options.tolerance};
-    for (int round = 0; round < kMaxGrowRounds; ++round) {
-      ++stats.rounds;
-      for_each_task(pool, refs.size(), [&](std::size_t k) { grow(g, refs[k]); });
-
-      for_each_task(pool, refs.size(), [&](std::size_t k) { carry(g, refs, refs[k]); });
-      bool more = false;
-      for (const Ref& r : refs) more = more || !r.seeds.empty();
-      if (!more) break;
+    // Grow and carry until nothing changes, link what lies near in 3D and grow again, then
+    // attach the outline. (Letting the outline grow on joined a cup's handle, and ran every
+    // object over the table: 1-6%.)
+    const double eps = kLinkFraction * std::max({size.x, size.y, size.z});
+    for (int link = 0; link <= kLinkRounds; ++link) {
+      if (link > 0 && !link_3d(g, pool, refs, eps)) break;
+      for (int round = 0; round < kMaxGrowRounds; ++round) {
+        ++stats.rounds;
+        for_each_task(pool, refs.size(), [&](std::size_t k) { grow(g, refs[k]); });
+        for_each_task(pool, refs.size(), [&](std::size_t k) { carry(g, refs, refs[k]); });
+        bool more = false;
+        for (const Ref& r : refs) more = more || !r.seeds.empty();
+        if (!more) break;
+      }
     }
     for_each_task(pool, refs.size(), [&](std::size_t k) { attach_outline(g, refs[k]); });
     for (Ref& r : refs) {

@@ -30,12 +30,17 @@
 
 namespace ibr {
 
-// Largest relative color difference of two neighbours of one surface: the largest of |a - b|
-// over RGB, over the largest channel of a and b (at least 0.05; linear RGB). Shading and texture
+// Largest color difference of two neighbours of one surface (linear RGB): the larger of the
+// largest |a - b| over RGB relative to the largest channel of a and b (at least 0.05), and
+// kChromaWeight times the largest difference of their chromaticities rgb / (r + g + b) (the
+// sums at least kChromaFloor). Shading and texture
 // change less per pixel; the edge of a white plate on a wooden table changes 0.8.
 constexpr double kGrowColorGap = 0.3;
+constexpr double kChromaWeight = 3, kChromaFloor = 0.15;
 // The measure of kGrowColorGap: of the first three channels of two linear RGB(A) colors.
 double color_gap(const float* a, const float* b);
+// Its chromaticity term alone: what shading leaves alike (two faces of one chair, one lit).
+double chroma_gap(const float* a, const float* b);
 // A pixel carried into another reference must have its color there within this (the
 // photometric test of scene/depth_fusion.hpp's kFusionColorGap, relative as above).
 constexpr double kCarryColorGap = 0.35;
@@ -44,7 +49,15 @@ constexpr double kCarryColorGap = 0.35;
 constexpr int kGuardMargin = 2;
 // How deep the outline a grow leaves (mixed pixels, highlights, silhouettes) joins the object:
 // pixels.
-constexpr int kOutlinePasses = 4;
+constexpr int kOutlinePasses = 8;
+// With a display selection, pixels that land in it at most this fraction of the view's depth
+// behind the surface it shows, and have its color there, seed too (edit/take.hpp): the back of
+// a chair's backrest, never seen with its front by any reference, is carried by nothing else.
+constexpr double kWholeBehind = 0.1;
+// 3D links (edit/grow.cpp, link_3d): pixels within this fraction of the hits' box's largest
+// side of the grown object, of its hue, join it; at most kLinkRounds times.
+constexpr double kLinkFraction = 0.1;
+constexpr int kLinkRounds = 2;
 // Rounds of grow-then-carry at most (each carries what the round before grew).
 constexpr int kMaxGrowRounds = 16;
 
@@ -74,12 +87,14 @@ struct GrowStats {
 // Grows `hits` (classify's, or reference masks', for the active layer of `state`) to whole
 // objects, in place: masks and count. Per sublayer of the active layer: the seeds are the
 // pixels of `seeds` (hits' shape: [sublayer][component], empty: none) whose 4 neighbours are
-// seeds too; the references grown over are the components drawn by the
-// state (list.drawn) and on in the sublayer whose camera sees the seeds' box grown by the
-// limit; those `list` lacks are read here (color and depth). Deterministic: the result is a
-// fixed point of monotone steps, the same whatever the threads and their order.
+// seeds too, and core pixels. The references grown over are the components drawn by the state
+// (list.drawn) and on in the sublayer whose camera sees the hits' box grown by the limit; their
+// pixels are `data`'s (per state component; null: the draw list's, else read here, color and
+// depth). Deterministic: the result is a fixed point of monotone steps, the same whatever the
+// threads and their order.
 Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawList& list,
                              std::span<const GuardView> guards, const GrowOptions& options,
-                             const std::vector<std::vector<Mask>>& seeds, Hits& hits);
+                             const std::vector<std::vector<Mask>>& seeds,
+                             std::vector<const ComponentData*> data, Hits& hits);
 
 }  // namespace ibr

@@ -37,7 +37,7 @@ struct Room {
 };
 
 Room make_room(const fs::path& dir, synth::Layout layout, int views, gl::Context& gl) {
-  EXPECT_TRUE(synth::write_scene("dining", dir, views, 320, 240, layout));
+  EXPECT_TRUE(synth::write_scene("dining", dir, views, 640, 480, layout));
   Room room{*synth::make_scene("dining"), *load_scene(dir / "scene.json"), {}};
   for (const ComponentInfo& c : room.scene.components)
     room.ids.push_back(synth::rasterize(room.truth, c.camera, gl)->object);
@@ -96,7 +96,7 @@ State cut_object(const Room& room, State state, const DisplayView& view, float i
 }
 
 void print(const char* what, const std::vector<RefScore>& s) {
-  std::printf("%-14s", what);
+  std::printf("%-24s", what);
   for (const RefScore& r : s)
     std::printf(" | left %5.2f%% other %5.3f%%", 100 * r.left_fraction(), 100 * r.wrong_fraction());
   std::printf("\n");
@@ -114,36 +114,42 @@ class CutWhole : public ::testing::Test {
 gl::Context* CutWhole::gl_ = nullptr;
 Room* CutWhole::room_ = nullptr;
 
-// Measured (320x240, 5 views): object left per reference, whole (plain): teapot <= 3.8%
-// (72%), plate0 <= 2.4% (4.5%), vase <= 5.9% (79%); other pixels taken <= 0.23% (the plain
-// cut's own 0.20%: the table the plate's outline hits). Without the guard views the plate's
-// grow runs over the table (4% of it); without core pixels, over mixed outlines (1.2-4%).
+// Each object selected by its ground-truth mask in one reference's view (640x480, 5 views).
+// Measured, object left per reference with --whole (plain cut): from ref0's view teapot
+// <= 0.30% (71%), plate0 <= 0.19% (4.3%), vase 0 (80%), cup <= 0.61% (44%); from ref3's,
+// teapot <= 0.55% (64%), chair2 <= 2.2% (75%); other pixels taken <= 0.084% (the plain
+// cut's own: the table the plate's outline hits). Without the guard views the plate's grow runs
+// over the table (4% of it); without core pixels, over mixed outlines (1.2-4%); without the hue
+// term the cup runs over the table.
 TEST_F(CutWhole, OneSelectionTakesTheObjectFromEveryReference) {
   const State start = initial_state(room_->scene);
-  for (const char* name : {"teapot", "plate0", "vase"}) {
-    const float id = object_id(*room_, name);
-    const auto plain =
-        score(*room_, cut_object(*room_, start, start.views[0], id, false, false, *gl_), id);
-    const auto whole =
-        score(*room_, cut_object(*room_, start, start.views[0], id, true, false, *gl_), id);
-    print((std::string(name) + " plain").c_str(), plain);
-    print((std::string(name) + " whole").c_str(), whole);
-    double left_plain = 0, left_whole = 0;
+  struct Case {
+    const char* name;
+    std::size_t view;
+    double left;
+  };
+  for (const Case& k : {Case{"teapot", 0, 0.01}, Case{"plate0", 0, 0.01}, Case{"vase", 0, 0.01},
+                        Case{"cup", 0, 0.01}, Case{"teapot", 3, 0.01}, Case{"chair2", 3, 0.03}}) {
+    const float id = object_id(*room_, k.name);
+    const DisplayView view{"view", room_->scene.components[k.view].camera};
+    const auto plain = score(*room_, cut_object(*room_, start, view, id, false, false, *gl_), id);
+    const auto whole = score(*room_, cut_object(*room_, start, view, id, true, false, *gl_), id);
+    const std::string what = std::string(k.name) + " from ref" + std::to_string(k.view);
+    print((what + " plain").c_str(), plain);
+    print((what + " whole").c_str(), whole);
     for (std::size_t c = 0; c < whole.size(); ++c) {
-      EXPECT_GT(whole[c].object, 100u) << name << " ref" << c;
-      EXPECT_LE(whole[c].left_fraction(), 0.065) << name << " ref" << c;
-      EXPECT_LE(whole[c].wrong_fraction(), 0.003) << name << " ref" << c;
-      left_plain += plain[c].left_fraction(), left_whole += whole[c].left_fraction();
+      if (whole[c].object < 200) continue;  // a sliver at the image's edge
+      EXPECT_LE(whole[c].left_fraction(), k.left) << what << ": ref" << c;
+      EXPECT_LE(whole[c].wrong_fraction(), 0.003) << what << ": ref" << c;
     }
-    EXPECT_LE(left_whole, left_plain / 2) << name;
   }
 }
 
 // The README recipe: cut the teapot in one view, then select it again from another view with
 // --more. The first cut leaves the teapot's back in the other references and opens a hole in
 // the second view where the wall, floor and table behind show; the second selection must take
-// the rest of the teapot and nothing behind it. Measured: 0 other pixels (without
-// removal_zbuffer: 0.6-1.7% of each reference's other pixels, the wall and the table).
+// the rest of the teapot and nothing behind it. Measured: <= 0.008% of each reference's
+// other pixels (without removal_zbuffer: 0.33-0.62%, the wall and the table).
 TEST_F(CutWhole, MoreThroughTheHoleTakesNothingBehindIt) {
   const State start = initial_state(room_->scene);
   const float id = object_id(*room_, "teapot");
@@ -180,7 +186,7 @@ TEST_F(CutWhole, MoreThroughTheHoleTakesNothingBehindIt) {
 
 // --ref-mask: a reference's own pixels, the teapot's in ref2. Alone it takes exactly the
 // mask's pixels that are on; with whole it takes the teapot from every reference (measured:
-// 1.8-19.9% of it left in the other references, against 100% without whole).
+// 0.68-1.02% of it left in the other references, against 100% without whole).
 TEST_F(CutWhole, ReferenceMasksSelectTheirOwnPixels) {
   const State start = initial_state(room_->scene);
   const float id = object_id(*room_, "teapot");
@@ -202,7 +208,7 @@ TEST_F(CutWhole, ReferenceMasksSelectTheirOwnPixels) {
       if (!whole && c != 2) {
         EXPECT_EQ(s[c].left, s[c].object) << c;
       } else {
-        EXPECT_LE(s[c].left_fraction(), 0.22) << c;  // measured <= 19.9% (ref0)
+        EXPECT_LE(s[c].left_fraction(), 0.015) << c;  // measured <= 1.02%
       }
     }
     EXPECT_EQ(s[2].left, 0u);
@@ -225,7 +231,7 @@ TEST_F(CutWhole, SameHitsAtAnyThreadCount) {
   for (int threads : {1, 4}) {
     ThreadPool pool(threads);
     Hits h = hits;
-    ASSERT_TRUE(grow_whole(pool, start, list, std::span(&guard, 1), {}, hits.masks, h));
+    ASSERT_TRUE(grow_whole(pool, start, list, std::span(&guard, 1), {}, hits.masks, {}, h));
     out.push_back(std::move(h));
   }
   EXPECT_GT(out[0].count, hits.count + 500);
