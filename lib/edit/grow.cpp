@@ -292,30 +292,34 @@ void carry(const Grow& g, const std::vector<Ref>& refs, Ref& to) {
 }
 
 // Seeds, in every reference, the core pixels that may be taken, are not grown from yet and lie
-// within `eps` (scene units) of a pixel some reference grew from, of their hue (chroma_gap
-// within kCarryColorGap): parts of the object that no reference sees together with the rest
-// (a chair's legs under the table) join by their 3D nearness. The grown pixels are hashed in
-// cells of size eps; the result does not depend on the order of anything.
+// near a pixel some reference grew from, of their hue (chroma_gap within kCarryColorGap): parts
+// of the object that no reference sees together with the rest (a chair's legs under the table)
+// join by their 3D nearness. Near: in the 3x3x3 cells of size `eps` (scene units) around it.
+// Per cell a few hues of the grown pixels in it are kept (kLinkHues, the first ones unlike those
+// before them, in reference and pixel order), so the result does not depend on the threads.
 bool link_3d(const Grow& g, ThreadPool& pool, std::vector<Ref>& refs, double eps) {
-  struct Point {
-    glm::dvec3 at;
-    const float* color;
+  const auto cell = [&](const glm::dvec3& p) { return glm::i64vec3(glm::floor(p / eps)); };
+  const auto key = [](const glm::i64vec3& c) {
+    return std::uint64_t(c.x & 0x1fffff) << 42 | std::uint64_t(c.y & 0x1fffff) << 21 |
+           std::uint64_t(c.z & 0x1fffff);
   };
-  const auto key = [&](const glm::dvec3& p, int dx, int dy, int dz) {
-    const auto cell = [&](double v, int d) {
-      return std::uint64_t(std::int64_t(std::floor(v / eps)) + d) & 0x1fffff;
-    };
-    return cell(p.x, dx) << 42 | cell(p.y, dy) << 21 | cell(p.z, dz);
-  };
-  std::unordered_map<std::uint64_t, std::vector<Point>> cells;
+  std::unordered_map<std::uint64_t, std::vector<const float*>> hues;
+  Box grown;
   for (const Ref& r : refs) {
     for (std::size_t p = 0; p < r.reached.size(); ++p) {
       if (!r.reached[p]) continue;
       const glm::dvec3 at = world_point(r.info->camera, pixel_center(int(p % r.w())),
                                         pixel_center(int(p / r.w())), r.disparity(p));
-      cells[key(at, 0, 0, 0)].push_back({at, r.color(p)});
+      grown.add(at);
+      std::vector<const float*>& h = hues[key(cell(at))];
+      if (h.size() >= kLinkHues) continue;
+      bool known = false;
+      for (const float* c : h) known = known || chroma_gap(c, r.color(p)) <= kCarryColorGap / 2;
+      if (!known) h.push_back(r.color(p));
     }
   }
+  if (grown.empty()) return false;
+  grown.lo -= glm::dvec3(eps), grown.hi += glm::dvec3(eps);
   for_each_task(pool, refs.size(), [&](std::size_t k) {
     Ref& r = refs[k];
     for (std::size_t p = 0; p < r.reached.size(); ++p) {
@@ -323,15 +327,14 @@ bool link_3d(const Grow& g, ThreadPool& pool, std::vector<Ref>& refs, double eps
       if (r.reached[p] || !r.on[p] || !(d > 0) || is_sky(d)) continue;
       const glm::dvec3 at = world_point(r.info->camera, pixel_center(int(p % r.w())),
                                         pixel_center(int(p / r.w())), d);
-      if (!g.limit.contains(at)) continue;
+      if (!grown.contains(at) || !g.limit.contains(at)) continue;
+      const glm::i64vec3 c = cell(at);
       bool near = false;
       for (int n = 0; n < 27 && !near; ++n) {
-        const auto it = cells.find(key(at, n % 3 - 1, n / 3 % 3 - 1, n / 9 - 1));
-        if (it == cells.end()) continue;
-        for (const Point& q : it->second) {
-          near = near || (glm::distance(q.at, at) <= eps &&
-                          chroma_gap(q.color, r.color(p)) <= kCarryColorGap);
-        }
+        const auto it = hues.find(key(c + glm::i64vec3(n % 3 - 1, n / 3 % 3 - 1, n / 9 - 1)));
+        if (it == hues.end()) continue;
+        for (const float* h : it->second)
+          near = near || chroma_gap(h, r.color(p)) <= kCarryColorGap;
       }
       if (!near || !core(r, p) || !may_take(g, r, p)) continue;
       r.carried += !r.object[p];

@@ -54,9 +54,11 @@ constexpr int kOutlinePasses = 8;
 // behind the surface it shows, and have its color there, seed too (edit/take.hpp): the back of
 // a chair's backrest, never seen with its front by any reference, is carried by nothing else.
 constexpr double kWholeBehind = 0.1;
-// 3D links (edit/grow.cpp, link_3d): pixels within this fraction of the hits' box's largest
-// side of the grown object, of its hue, join it; at most kLinkRounds times.
-constexpr double kLinkFraction = 0.1;
+// 3D links (edit/grow.cpp, link_3d): pixels in the cells next to the grown object's, of its hue,
+// join it; cells of this fraction of the hits' box's largest side, kLinkHues hues kept per
+// cell; at most kLinkRounds times.
+constexpr double kLinkFraction = 0.07;
+constexpr std::size_t kLinkHues = 4;
 constexpr int kLinkRounds = 2;
 // Rounds of grow-then-carry at most (each carries what the round before grew).
 constexpr int kMaxGrowRounds = 16;
