@@ -113,6 +113,7 @@ struct ComponentHits {
   Status status;
   std::vector<Mask> masks;                     // per sublayer; empty: no hit
   std::vector<Mask> behind;                    // per sublayer, as Hits::behind
+  Image read;                                  // as Hits::read
   std::vector<std::vector<std::uint32_t>> at;  // with landing: per sublayer, as Hits::landing
   std::uint64_t count = 0, tested = 0, tiles = 0, tiles_reached = 0;
   bool reached = false;
@@ -242,6 +243,7 @@ Status classify_component(const State& state, const DrawList& list, const HitTes
     if (layer.sublayers[q].masks[c] == "none") continue;
     IBR_CHECK(sublayer_hits(t, layer, q, c, info, px, reach[q], o));
   }
+  if (t.behind > 0 && px.disparity == &px.own) o.read = std::move(px.own);
   return {};
 }
 
@@ -253,6 +255,7 @@ Result<Hits> merge_hits(const State& state, const Layer& layer,
   Hits hits;
   hits.masks.assign(layer.sublayers.size(), std::vector<Mask>(state.components.size()));
   hits.behind = hits.masks;
+  hits.read.resize(state.components.size());
   if (landing)
     hits.landing.assign(layer.sublayers.size(),
                         std::vector<std::vector<std::uint32_t>>(state.components.size()));
@@ -262,6 +265,7 @@ Result<Hits> merge_hits(const State& state, const Layer& layer,
     for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
       hits.masks[q][comps[k]] = std::move(o.masks[q]);
       hits.behind[q][comps[k]] = std::move(o.behind[q]);
+      hits.read[comps[k]] = std::move(o.read);
       if (landing) hits.landing[q][comps[k]] = std::move(o.at[q]);
     }
     hits.count += o.count;

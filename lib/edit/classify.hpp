@@ -35,6 +35,10 @@ struct Hits {
   // selected pixel behind the z-buffer's surface by more than the allowance and at most
   // behind x z_buffer (their landing too); not hits, not counted. Empty elsewhere.
   std::vector<std::vector<Mask>> behind;
+  // With `behind`: per state component, the disparity classify read whole (an unpacked component
+  // the draw list lacks), so whoever reads the component next need not decode it again; empty
+  // (0 x 0) elsewhere.
+  std::vector<Image> read;
   std::uint64_t count = 0;          // hit reference pixels
   std::uint64_t pixels_tested = 0;  // on-pixels of the active layer warped
   // References on in the active layer and drawn by the state; those of them with a tile that

@@ -249,7 +249,8 @@ void attach_outline(const Grow& g, Ref& r) {
 
 // Seeds `to` with the pixels of the other references' sources that land on its core pixels of
 // the same surface: the pixel they land in, whose depth agrees (the hit tolerance, its own slope
-// and 3 sigmas of the two depths' declared noise) and whose color is the source's (kCarryColorGap).
+// and 3 sigmas of the two depths' declared noise) and whose color is the source's (kCarryColorGap);
+// the sources on a grid of kCarryStride pixels only.
 void carry(const Grow& g, const std::vector<Ref>& refs, Ref& to) {
   const Camera& cam = to.info->camera;
   const int w = to.w(), h = to.h();
@@ -261,8 +262,11 @@ void carry(const Grow& g, const std::vector<Ref>& refs, Ref& to) {
   for (const Ref& from : refs) {
     if (&from == &to || from.sources.empty()) continue;
     const glm::dmat4 A = warp_matrix(from.info->camera, glm::dmat4(1.0), cam);
+    const int fw = from.w();
     for (const std::uint32_t p : from.sources) {
-      const int fw = from.w();
+      // Every other pixel on both axes: a carried pixel seeds a grow, which fills the rest, and
+      // carrying was half the time of a 64-view grow.
+      if ((p % fw) % kCarryStride || (p / fw) % kCarryStride) continue;
       const Projected q = project_h(
           A,
           glm::dvec4(pixel_center(int(p % fw)), pixel_center(int(p / fw)), 1.0, from.disparity(p)));
@@ -352,25 +356,25 @@ bool link_3d(const Grow& g, ThreadPool& pool, std::vector<Ref>& refs, double eps
 namespace {
 
 // The seeds of sublayer q per component: the pixels of `given` whose 4 neighbours are in it
-// too (empty where none); returns the box of the hits `hit`, in the scene's frame (the
+// too (empty where none); returns the box of all of `given`, in the scene's frame (the
 // references').
 Box seed_box(const State& state, const DrawList& list, const std::vector<Mask>& given,
-             const std::vector<Mask>& hit, std::vector<std::vector<std::uint32_t>>& seeds,
+             std::vector<std::vector<std::uint32_t>>& seeds,
              const std::vector<const ComponentData*>& data) {
   Box box;
   seeds.assign(state.components.size(), {});
   for (std::size_t c = 0; c < state.components.size(); ++c) {
-    if (hit[c].empty() || !data[c]) continue;
     const Mask& seed = given[c];
+    if (seed.empty() || !data[c]) continue;
     const ComponentInfo& info = component_info(list.scenes, state, c);
     const int w = info.camera.width, h = info.camera.height;
     for (int j = 0; j < h; ++j) {
       for (int i = 0; i < w; ++i) {
         const std::size_t p = std::size_t(j) * w + i;
-        if (!hit[c][p]) continue;
+        if (!seed[p]) continue;
         const float d = data[c]->disparity.pixels[p];
         box.add(world_point(info.camera, pixel_center(i), pixel_center(j), d));
-        if (seed.empty() || i == 0 || j == 0 || i + 1 == w || j + 1 == h) continue;
+        if (i == 0 || j == 0 || i + 1 == w || j + 1 == h) continue;
         if (seed[p] && seed[p - 1] && seed[p + 1] && seed[p - w] && seed[p + w])
           seeds[c].push_back(std::uint32_t(p));
       }
@@ -413,7 +417,7 @@ Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawLis
     // Hits of components the list lacks: read them first, for the seeds' box.
     std::vector<std::size_t> wanted;
     for (std::size_t c = 0; c < state.components.size(); ++c) {
-      if (!data[c] && !hits.masks[q][c].empty()) wanted.push_back(c);
+      if (!data[c] && !given[q][c].empty()) wanted.push_back(c);
     }
     const auto read = [&](const std::vector<std::size_t>& cs) -> Status {
       std::vector<const ComponentInfo*> infos;
@@ -429,7 +433,7 @@ Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawLis
     };
     IBR_CHECK(read(wanted));
     std::vector<std::vector<std::uint32_t>> seeds;
-    Box box = seed_box(state, list, given[q], hits.masks[q], seeds, data);
+    Box box = seed_box(state, list, given[q], seeds, data);
     if (box.empty()) continue;
     const glm::dvec3 size = box.hi - box.lo;
     const double reach = options.limit >= 0 ? options.limit : std::max({size.x, size.y, size.z});
@@ -445,7 +449,7 @@ Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawLis
     }
     IBR_CHECK(read(wanted));
     std::vector<Ref> refs(comps.size());
-    for (std::size_t k = 0; k < comps.size(); ++k) {
+    for_each_task(pool, comps.size(), [&](std::size_t k) {
       Ref& r = refs[k];
       r.c = comps[k];
       r.info = &component_info(list.scenes, state, r.c);
@@ -461,8 +465,8 @@ Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawLis
       for (const std::uint32_t p : seeds[r.c]) {
         if (core(r, p)) r.seeds.push_back(p), r.reached[p] = 1;
       }
-      stats.seeds += r.seeds.size();
-    }
+    });
+    for (const Ref& r : refs) stats.seeds += r.seeds.size();
     stats.references += refs.size();
     const Grow g{guards, box, state.render.skin_threshold * state.render.skin_threshold,
                  options.tolerance};

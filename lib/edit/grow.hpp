@@ -44,6 +44,8 @@ double chroma_gap(const float* a, const float* b);
 // A pixel carried into another reference must have its color there within this (the
 // photometric test of scene/depth_fusion.hpp's kFusionColorGap, relative as above).
 constexpr double kCarryColorGap = 0.35;
+// Of a grow's pixels, those on a grid of this step are carried to the other references.
+constexpr int kCarryStride = 2;
 // Display pixels within this distance of a guard view's selection are not guarded: a
 // reference's pixel lands up to half a pixel off, and the selection's outline is drawn by hand.
 constexpr int kGuardMargin = 2;
@@ -55,11 +57,16 @@ constexpr int kOutlinePasses = 8;
 // a chair's backrest, never seen with its front by any reference, is carried by nothing else.
 constexpr double kWholeBehind = 0.1;
 // 3D links (edit/grow.cpp, link_3d): pixels in the cells next to the grown object's, of its hue,
-// join it; cells of this fraction of the hits' box's largest side, kLinkHues hues kept per
+// join it; cells of this fraction of the seeds' box's largest side, kLinkHues hues kept per
 // cell; at most kLinkRounds times.
 constexpr double kLinkFraction = 0.07;
 constexpr std::size_t kLinkHues = 4;
 constexpr int kLinkRounds = 2;
+// A surface of the selecting view seeds only when at least this fraction of its pixels is
+// selected (edit/take.cpp, held_surfaces): what the selection holds, not what it grazes.
+constexpr double kHeldFraction = 0.5;
+// ... and when its mean depth is at most this fraction behind the largest such surface's.
+constexpr double kHeldDepthReach = 0.2;
 // Rounds of grow-then-carry at most (each carries what the round before grew).
 constexpr int kMaxGrowRounds = 16;
 
@@ -90,7 +97,7 @@ struct GrowStats {
 // objects, in place: masks and count. Per sublayer of the active layer: the seeds are the
 // pixels of `seeds` (hits' shape: [sublayer][component], empty: none) whose 4 neighbours are
 // seeds too, and core pixels. The references grown over are the components drawn by the state
-// (list.drawn) and on in the sublayer whose camera sees the hits' box grown by the limit; their
+// (list.drawn) and on in the sublayer whose camera sees the seeds' box grown by the limit; their
 // pixels are `data`'s (per state component; null: the draw list's, else read here, color and
 // depth). Deterministic: the result is a fixed point of monotone steps, the same whatever the
 // threads and their order.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <memory>
 
+#include "core/parallel.hpp"
+#include "scene/pack.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"
 
@@ -25,6 +27,43 @@ struct Pixels {
     owned.push_back(std::make_unique<ComponentData>(std::move(*loaded)));
     return data[c] = owned.back().get();
   }
+  // Every component with a mask in `masks` ([sublayer][component]) read, in parallel; where
+  // `read` (Hits::read) holds its disparity already, only its colors are read.
+  Status get_all(const State& state, const DrawList& list,
+                 const std::vector<std::vector<Mask>>& masks, std::vector<Image>& read,
+                 ThreadPool& pool) {
+    std::vector<std::size_t> wanted;
+    for (std::size_t c = 0; c < data.size(); ++c) {
+      bool any = false;
+      for (const auto& sub : masks) any = any || !sub[c].empty();
+      if (any && !data[c]) wanted.push_back(c);
+    }
+    std::vector<const ComponentInfo*> whole, colors;
+    std::vector<std::size_t> whole_c, colors_c;
+    for (std::size_t c : wanted) {
+      const bool has = c < read.size() && read[c].width > 0;
+      (has ? colors : whole).push_back(&component_info(list.scenes, state, c));
+      (has ? colors_c : whole_c).push_back(c);
+    }
+    auto loaded = load_components(whole, pool.size(), false);
+    for (std::size_t k = 0; k < whole.size(); ++k) {
+      if (!loaded[k]) return fail_with(state.components[whole_c[k]].name, loaded[k].error());
+      owned.push_back(std::make_unique<ComponentData>(std::move(*loaded[k])));
+      data[whole_c[k]] = owned.back().get();
+    }
+    std::vector<Result<Image>> color(colors.size());
+    for_each_task(pool, colors.size(),
+                  [&](std::size_t k) { color[k] = load_component_color(*colors[k]); });
+    for (std::size_t k = 0; k < colors.size(); ++k) {
+      if (!color[k]) return fail_with(state.components[colors_c[k]].name, color[k].error());
+      auto d = std::make_unique<ComponentData>();
+      d->color = std::move(*color[k]);
+      d->disparity = std::move(read[colors_c[k]]);
+      owned.push_back(std::move(d));
+      data[colors_c[k]] = owned.back().get();
+    }
+    return {};
+  }
 };
 
 // The reference's own view of its pixels as a guard: its camera, its z (0: no data; the sky
@@ -40,18 +79,83 @@ GuardView reference_guard(const ComponentInfo& info, const Image& disparity, con
   return g;
 }
 
+// The surfaces a selection holds: the view's pixels (`zb` its z, `shown` its colors) grouped
+// into surfaces, 4-neighbours whose depths agree within the hit allowance and whose colors are
+// within kGrowColorGap, and of them those with at least kHeldFraction of their pixels selected
+// and not farther than kHeldDepthReach behind the largest of them (by mean depth). Per view
+// pixel, 1 where held: the teapot a selection outlines is held; the wall and the table a loose
+// outline grazes, and the wall seen through the teapot's handle, are not.
+Mask held_surfaces(const Image& zb, const Image& shown, const Selection& sel, double tolerance,
+                   const DepthUncertainty& noise) {
+  const int W = zb.width, H = zb.height;
+  const std::vector<float> allow = hit_allowance(zb, nullptr, tolerance, noise);
+  std::vector<std::uint32_t> parent(std::size_t(W) * H);
+  for (std::size_t p = 0; p < parent.size(); ++p) parent[p] = std::uint32_t(p);
+  const auto root = [&](std::uint32_t p) {
+    while (parent[p] != p) p = parent[p] = parent[parent[p]];
+    return p;
+  };
+  const auto color = [&](std::size_t p) { return shown.pixels.data() + p * shown.channels; };
+  const auto join = [&](std::size_t a, std::size_t b) {
+    if (allow[a] < 0 || allow[b] < 0) return;
+    if (std::abs(zb.pixels[a] - zb.pixels[b]) > std::max(allow[a], allow[b])) return;
+    if (color_gap(color(a), color(b)) > kGrowColorGap) return;
+    const std::uint32_t ra = root(std::uint32_t(a)), rb = root(std::uint32_t(b));
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  };
+  for (int j = 0; j < H; ++j) {
+    for (int i = 0; i < W; ++i) {
+      const std::size_t p = std::size_t(j) * W + i;
+      if (i + 1 < W) join(p, p + 1);
+      if (j + 1 < H) join(p, p + W);
+    }
+  }
+  std::vector<std::uint32_t> total(parent.size(), 0), selected(parent.size(), 0);
+  std::vector<double> depth(parent.size(), 0.0);  // per surface, the sum of its z
+  for (std::size_t p = 0; p < parent.size(); ++p) {
+    const std::uint32_t r = root(std::uint32_t(p));
+    ++total[r], selected[r] += sel.selected[p] != 0, depth[r] += allow[p] < 0 ? 0 : zb.pixels[p];
+  }
+  const auto is_held = [&](std::uint32_t r) {
+    return allow[r] >= 0 && selected[r] && selected[r] >= kHeldFraction * total[r];
+  };
+  // The largest held surface's mean depth: held surfaces much farther (the wall seen between a
+  // teapot's lid and handle) are background the outline holds, not the object.
+  std::uint32_t largest = 0;
+  for (std::uint32_t r = 0; r < parent.size(); ++r) {
+    if (parent[r] == r && is_held(r) && selected[r] > selected[largest]) largest = r;
+  }
+  const double far =
+      (1 + kHeldDepthReach) * depth[largest] / std::max<std::uint32_t>(total[largest], 1);
+  Mask held(parent.size(), 0);
+  std::size_t count = 0, selection = 0;
+  for (std::size_t p = 0; p < parent.size(); ++p) {
+    const std::uint32_t r = root(std::uint32_t(p));
+    held[p] = sel.selected[p] && is_held(r) && depth[r] / total[r] <= far;
+    count += held[p], selection += sel.selected[p] != 0;
+  }
+  // Surfaces that hold less than half the selection: the object runs into its support in the
+  // view's colors (a dark cup's foot on a dark table); the selection itself is the object.
+  if (2 * count < selection) {
+    for (std::size_t p = 0; p < parent.size(); ++p) held[p] = sel.selected[p] != 0;
+  }
+  return held;
+}
+
 // The hits (with landing) that seed an object: those that land inside the selection `sel`
 // (their display pixel's 3x3 neighbourhood selected: a hit on the outline may be the table
-// round a plate) where the color of the reference pixel is the color the view shows there
-// (`shown`, the view's size; within kCarryColorGap): a hit may be a surface the view does not
-// show, the table just behind a plate's rim within the hit tolerance.
-Result<std::vector<std::vector<Mask>>> shown_seeds(const State& state, const DrawList& list,
-                                                   Pixels& px, const Hits& hits,
-                                                   const Selection& sel, const Image& shown,
+// round a plate) on a surface it holds (`held`), where the color of the reference pixel is the
+// color the view shows there (`shown`, the view's size; within kCarryColorGap): a hit may be a
+// surface the view does not show, the table just behind a plate's rim within the tolerance.
+Result<std::vector<std::vector<Mask>>> shown_seeds(ThreadPool& pool, const State& state,
+                                                   const DrawList& list, Pixels& px,
+                                                   const Hits& hits, const Selection& sel,
+                                                   const Mask& held, const Image& shown,
                                                    bool chroma_only = false) {
   std::vector<std::vector<Mask>> seeds = hits.masks;
   const int W = sel.width, H = sel.height;
   const auto inside = [&](std::uint32_t k) {
+    if (!held[k]) return false;
     const int x = int(k % W), y = int(k / W);
     for (int j = std::max(0, y - 1); j <= std::min(H - 1, y + 1); ++j) {
       for (int i = std::max(0, x - 1); i <= std::min(W - 1, x + 1); ++i) {
@@ -62,9 +166,13 @@ Result<std::vector<std::vector<Mask>>> shown_seeds(const State& state, const Dra
   };
   for (std::size_t q = 0; q < seeds.size(); ++q) {
     for (std::size_t c = 0; c < seeds[q].size(); ++c) {
+      if (!seeds[q][c].empty()) IBR_CHECK(px.get(state, list, c));  // read: get_all
+    }
+    // Per component, in parallel: each task writes its own mask.
+    for_each_task(pool, seeds[q].size(), [&](std::size_t c) {
       Mask& seed = seeds[q][c];
-      if (seed.empty()) continue;
-      IBR_TRY(data, px.get(state, list, c));
+      if (seed.empty()) return;
+      const ComponentData* data = px.data[c];
       const std::vector<std::uint32_t>& at = hits.landing[q][c];
       for (std::size_t p = 0; p < seed.size(); ++p) {
         if (!seed[p] || !inside(at[p])) {
@@ -75,7 +183,7 @@ Result<std::vector<std::vector<Mask>>> shown_seeds(const State& state, const Dra
         const float* b = shown.pixels.data() + std::size_t(at[p]) * shown.channels;
         seed[p] = (chroma_only ? chroma_gap(a, b) : color_gap(a, b)) <= kCarryColorGap;
       }
-    }
+    });
   }
   return seeds;
 }
@@ -106,14 +214,19 @@ Result<Taken> take(RenderContext& ctx, const State& state, const DrawList& list,
     IBR_TRY(hits, classify_against(ctx.pool(), state, list, *r.view, *r.selection, r.tolerance, zb,
                                    r.whole, r.whole ? kWholeBehind : 0.0));
     if (r.whole) {
+      IBR_CHECK(px.get_all(state, list, hits.masks, hits.read, ctx.pool()));
+      IBR_CHECK(px.get_all(state, list, hits.behind, hits.read, ctx.pool()));
       if (r.shown) {
-        IBR_TRY(s, shown_seeds(state, list, px, hits, *r.selection, *r.shown));
+        const Mask held =
+            held_surfaces(zb, *r.shown, *r.selection, r.tolerance, widest_uncertainty(list));
+        IBR_TRY(s, shown_seeds(ctx.pool(), state, list, px, hits, *r.selection, held, *r.shown));
         seeds = std::move(s);
         // What lies just behind the surface the view shows and has its hue (the other face of a
         // chair's backrest, lit otherwise) seeds and is taken too.
         Hits back;
         back.masks = std::move(hits.behind), back.landing = hits.landing;
-        IBR_TRY(b, shown_seeds(state, list, px, back, *r.selection, *r.shown, true));
+        IBR_TRY(b,
+                shown_seeds(ctx.pool(), state, list, px, back, *r.selection, held, *r.shown, true));
         for (std::size_t q = 0; q < subs; ++q) {
           for (std::size_t c = 0; c < comps; ++c) {
             if (b[q][c].empty()) continue;
@@ -152,7 +265,11 @@ Result<Taken> take(RenderContext& ctx, const State& state, const DrawList& list,
     const DisplayView view{cr.name, info.camera};
     IBR_TRY(hits, classify_against(ctx.pool(), state, list, view, guard.selection, r.tolerance,
                                    guard.zbuffer, true));
-    IBR_TRY(more, shown_seeds(state, list, px, hits, guard.selection, data->color));
+    IBR_CHECK(px.get_all(state, list, hits.masks, hits.read, ctx.pool()));
+    const Mask held =
+        held_surfaces(guard.zbuffer, data->color, guard.selection, r.tolerance, info.uncertainty);
+    IBR_TRY(more,
+            shown_seeds(ctx.pool(), state, list, px, hits, guard.selection, held, data->color));
     for (std::size_t q = 0; q < subs; ++q) {
       for (std::size_t c = 0; c < comps; ++c) {
         if (more[q][c].empty()) continue;
