@@ -131,7 +131,7 @@ Mask held_surfaces(const Image& zb, const Image& shown, const Selection& sel, do
   std::size_t count = 0, selection = 0;
   for (std::size_t p = 0; p < parent.size(); ++p) {
     const std::uint32_t r = root(std::uint32_t(p));
-    held[p] = sel.selected[p] && is_held(r) && depth[r] / total[r] <= far;
+    held[p] = sel.selected[p] && is_held(r) && depth[r] / total[r] <= far && zb.pixels[p] <= far;
     count += held[p], selection += sel.selected[p] != 0;
   }
   // Surfaces that hold less than half the selection: the object runs into its support in the

@@ -484,7 +484,7 @@ set_tests_properties(cli.cut.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_edit
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_edit)
 
 foreach(case box copy more stats selection_png shapes deterministic inputs_unchanged keeps_output
-             render)
+             render whole)
   ibr_cli_test(cut.${case} check-cut.sh $<TARGET_FILE:ibr-cut> $<TARGET_FILE:ibr-paste>
                $<TARGET_FILE:ibr-render> ${case})
 endforeach()

@@ -25,6 +25,11 @@
 #   inputs_unchanged  the -i state, the scene's files and the --mask image keep their md5sums
 #   keeps_output      failed cuts and pastes leave an existing state and selection PNG alone
 #   render            ibr-render -i of the cut state differs from the initial state's render
+#   whole             --whole takes at least the plain cut's pixels and more (whole_grown > 0
+#                     in --stats), the same bytes at --threads 1 and 2; --from-ref ref0 is the
+#                     main view's camera (the same state as --view main); --ref-mask ref1=M
+#                     alone takes pixels of ref1 and nothing of ref0; a --more through the
+#                     hole a cut opened classifies against the removed pixels
 # ibr-paste cases (ctest cli.paste.NAME runs CASE paste_NAME):
 #   paste_layers      a new layer (default name layer1; --name), made active, with the
 #                     clipboard's masks; layer0 and the clipboard as they were; pasting again
@@ -421,6 +426,27 @@ case $case in
     render --mode point -o "$dir/initial_point.png"
     render --mode point -i edit/paste.json -o "$dir/paste_point.png"
     same "$dir/paste_point.png" "$dir/initial_point.png" "point mode: render of cut + paste vs the initial state"
+    ;;
+  whole)
+    cut_ --box "$box" -o "$dir/plain.json" --stats
+    plain=$(stat hits)
+    cut_ --box "$box" --whole -o "$dir/whole.json" --stats
+    whole=$(stat hits)
+    grown=$(stat whole_grown)
+    ((grown > 0 && whole >= plain)) || fail "--whole: hits $whole (plain $plain), grown $grown"
+    cut_ --box "$box" --whole --threads 1 -o "$dir/t1.json"
+    cut_ --box "$box" --whole --threads 2 -o "$dir/t2.json"
+    same "$dir/t1.json" "$dir/t2.json" "--whole at --threads 1 and 2"
+    cut_ --box "$box" --from-ref ref0 -o "$dir/ref0.json"
+    same "$dir/ref0.json" "$dir/plain.json" "--from-ref ref0 vs --view main"
+    cut_ --ref-mask ref1=edit/sel.png -o "$dir/refmask.json" --stats
+    [[ $(stat hits) -gt 0 ]] || fail "--ref-mask: no hit"
+    [[ $(masks "$dir/refmask.json" clipboard | awk '$1 == "ref0" { print $2 }') == none ]] ||
+      fail "--ref-mask ref1 took pixels of ref0"
+    # A second cut through the hole: what lies behind the cut pixels is not hit.
+    "$ibr_cut" -s "$scene" -i "$dir/whole.json" --box "$box" --more --allow-empty \
+      -o "$dir/more.json" --stats 2>"$scratch/stderr" || fail "--more through the hole failed"
+    [[ $(stat removed_pixels_drawn) -gt 0 ]] || fail "--more: the removed pixels were not drawn"
     ;;
   *) fail "unknown case $case" ;;
 esac
