@@ -88,7 +88,7 @@ struct Ref {
   std::vector<std::uint8_t> core;      // per pixel: 0 not known yet, 1 core (core()), 2 not
   std::vector<glm::dmat4> to_guard;    // warp into each guard view
   std::vector<std::uint32_t> seeds;    // this round's, already in `object`
-  std::vector<std::uint32_t> sources;  // this round's pixels to carry (interior)
+  std::vector<std::uint32_t> sources;  // this round's pixels to carry
   std::uint64_t grown = 0, carried = 0;
 
   int w() const { return info->camera.width; }

@@ -7,15 +7,21 @@
 //   range image segmentation algorithms", PAMI 1996), bounded by depth and color edges; the
 //   references are tied together by the depth agreement of multi-view fusion (Merrell et al.
 //   2007, as scene/depth_fusion.hpp).
-// Two neighbours (4-neighbourhood) of a reference are one surface when
-//   - the edge between them is no skin: the render's own test (render/mesh.hpp, thesis §4.7:
-//     the edge does not run along the ray, within the state's skin threshold, with the declared
-//     depth noise taken off) — what the render draws as one surface, the grow follows; and
-//   - their colors are alike, and so are those of the pixels beyond them (a 4-pixel span, so a
-//     blurred edge does not pass in two small steps): kGrowColorGap.
-// An object resting on a support meets it without a depth edge; the color edge between them
-// bounds the grow. Pixels a guard view sees outside its selection are never taken (the user
-// saw them and did not select them), nor are pixels beyond `limit` of the seeds.
+// The steps (each monotone: the result is their fixed point, whatever the threads):
+//   - seeds: the selection's hits (edit/take.hpp says which);
+//   - grow: from core pixel to core pixel of a reference (a core pixel's 8 neighbours are all
+//     within kGrowColorGap of its color: mixed outline pixels are not, so no chain of them
+//     bridges a plate and its table), 4-neighbours whose edge is no skin by the render's own
+//     test (render/mesh.hpp, thesis §4.7, with the declared depth noise taken off) and whose
+//     colors are alike: what the render draws as one surface, the grow follows, and the color
+//     edge where an object rests on its support bounds it;
+//   - carry: the grown pixels (on a kCarryStride grid) seed the other references where they
+//     land on a core pixel of the same depth and color;
+//   - 3D links: pixels near the grown object in 3D, of its hue, join it (kLinkFraction);
+//   - outline: mixed and silhouette pixels next to the object join the side their depth is
+//     on, else the side of the nearest color (kOutlinePasses deep).
+// Pixels a guard view sees outside its selection are never taken (the user saw them and did
+// not select them), nor are pixels beyond `limit` of the seeds.
 #pragma once
 
 #include <cstdint>
@@ -33,8 +39,8 @@ namespace ibr {
 // Largest color difference of two neighbours of one surface (linear RGB): the larger of the
 // largest |a - b| over RGB relative to the largest channel of a and b (at least 0.05), and
 // kChromaWeight times the largest difference of their chromaticities rgb / (r + g + b) (the
-// sums at least kChromaFloor). Shading and texture
-// change less per pixel; the edge of a white plate on a wooden table changes 0.8.
+// sums at least kChromaFloor). Shading and texture change less per pixel; the edge of a white
+// plate on a wooden table changes 0.8.
 constexpr double kGrowColorGap = 0.3;
 constexpr double kChromaWeight = 3, kChromaFloor = 0.15;
 // The measure of kGrowColorGap: of the first three channels of two linear RGB(A) colors.
@@ -53,7 +59,7 @@ constexpr int kGuardMargin = 2;
 // pixels.
 constexpr int kOutlinePasses = 8;
 // With a display selection, pixels that land in it at most this fraction of the view's depth
-// behind the surface it shows, and have its color there, seed too (edit/take.hpp): the back of
+// behind the surface it shows, and have its hue there, seed too (edit/take.hpp): the back of
 // a chair's backrest, never seen with its front by any reference, is carried by nothing else.
 constexpr double kWholeBehind = 0.1;
 // 3D links (edit/grow.cpp, link_3d): pixels in the cells next to the grown object's, of its hue,
@@ -87,7 +93,7 @@ struct GrowOptions {
 struct GrowStats {
   std::uint64_t seeds = 0;              // hits that seed (all 4 neighbours hit too)
   std::uint64_t grown = 0;              // pixels added to the hits
-  std::uint64_t carried = 0;            // of them, seeded from another reference
+  std::uint64_t carried = 0;            // of them, seeded from another reference or a 3D link
   std::uint64_t rounds = 0;             // of grow-then-carry
   std::uint64_t references = 0;         // references that may see the object (grown over)
   std::uint64_t references_loaded = 0;  // of them, read here (the draw list lacked them)
