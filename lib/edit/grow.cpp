@@ -46,6 +46,26 @@ double color_gap(const float* a, const float* b) {
 
 namespace {
 
+// The pixel rectangle [x0, x1) x [y0, y1) of `cam`'s image that may see points of `box`: the
+// corners' image rectangle, a pixel wider, clamped to the image; the whole image when a corner
+// lies behind the eye; empty (x0 >= x1) when the box is out of the image.
+struct Rect {
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+};
+Rect image_rect(const Camera& cam, const Box& box) {
+  double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec3 p{k & 1 ? box.hi.x : box.lo.x, k & 2 ? box.hi.y : box.lo.y,
+                       k & 4 ? box.hi.z : box.lo.z};
+    const Projected q = project(cam, p);
+    if (!q.in_front) return {0, cam.width, 0, cam.height};
+    x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+  }
+  const auto clamp = [](double v, int n) { return int(std::clamp(v, 0.0, double(n))); };
+  return {clamp(std::floor(x0) - 1, cam.width), clamp(std::ceil(x1) + 1, cam.width),
+          clamp(std::floor(y0) - 1, cam.height), clamp(std::ceil(y1) + 1, cam.height)};
+}
+
 // A guard view made ready: its hit allowance everywhere, and its selection grown by kGuardMargin.
 struct Guard {
   const GuardView* view;
@@ -326,24 +346,27 @@ bool link_3d(const Grow& g, ThreadPool& pool, std::vector<Ref>& refs, double eps
   grown.lo -= glm::dvec3(eps), grown.hi += glm::dvec3(eps);
   for_each_task(pool, refs.size(), [&](std::size_t k) {
     Ref& r = refs[k];
-    for (std::size_t p = 0; p < r.reached.size(); ++p) {
-      const float d = r.disparity(p);
-      if (r.reached[p] || !r.on[p] || !(d > 0) || is_sky(d)) continue;
-      const glm::dvec3 at = world_point(r.info->camera, pixel_center(int(p % r.w())),
-                                        pixel_center(int(p / r.w())), d);
-      if (!grown.contains(at) || !g.limit.contains(at)) continue;
-      const glm::i64vec3 c = cell(at);
-      bool near = false;
-      for (int n = 0; n < 27 && !near; ++n) {
-        const auto it = hues.find(key(c + glm::i64vec3(n % 3 - 1, n / 3 % 3 - 1, n / 9 - 1)));
-        if (it == hues.end()) continue;
-        for (const float* h : it->second)
-          near = near || chroma_gap(h, r.color(p)) <= kCarryColorGap;
+    const Rect rect = image_rect(r.info->camera, grown);
+    for (int j = rect.y0; j < rect.y1; ++j) {
+      for (int i = rect.x0; i < rect.x1; ++i) {
+        const std::size_t p = std::size_t(j) * r.w() + i;
+        const float d = r.disparity(p);
+        if (r.reached[p] || !r.on[p] || !(d > 0) || is_sky(d)) continue;
+        const glm::dvec3 at = world_point(r.info->camera, pixel_center(i), pixel_center(j), d);
+        if (!grown.contains(at) || !g.limit.contains(at)) continue;
+        const glm::i64vec3 c = cell(at);
+        bool near = false;
+        for (int n = 0; n < 27 && !near; ++n) {
+          const auto it = hues.find(key(c + glm::i64vec3(n % 3 - 1, n / 3 % 3 - 1, n / 9 - 1)));
+          if (it == hues.end()) continue;
+          for (const float* h : it->second)
+            near = near || chroma_gap(h, r.color(p)) <= kCarryColorGap;
+        }
+        if (!near || !core(r, p) || !may_take(g, r, p)) continue;
+        r.carried += !r.object[p];
+        r.object[p] = 1, r.reached[p] = 1;
+        r.seeds.push_back(std::uint32_t(p));
       }
-      if (!near || !core(r, p) || !may_take(g, r, p)) continue;
-      r.carried += !r.object[p];
-      r.object[p] = 1, r.reached[p] = 1;
-      r.seeds.push_back(std::uint32_t(p));
     }
   });
   bool any = false;
@@ -383,18 +406,10 @@ Box seed_box(const State& state, const DrawList& list, const std::vector<Mask>& 
   return box;
 }
 
-// Whether `cam` may see some point of `box`: a corner behind the eye (conservative), or the
-// corners' image rectangle meets the image.
+// Whether `cam` may see some point of `box`.
 bool may_see(const Camera& cam, const Box& box) {
-  double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
-  for (int k = 0; k < 8; ++k) {
-    const glm::dvec3 p{k & 1 ? box.hi.x : box.lo.x, k & 2 ? box.hi.y : box.lo.y,
-                       k & 4 ? box.hi.z : box.lo.z};
-    const Projected q = project(cam, p);
-    if (!q.in_front) return true;
-    x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
-  }
-  return x1 >= 0 && x0 <= cam.width && y1 >= 0 && y0 <= cam.height;
+  const Rect r = image_rect(cam, box);
+  return r.x0 < r.x1 && r.y0 < r.y1;
 }
 
 }  // namespace
