@@ -51,7 +51,7 @@ double chroma_gap(const float* a, const float* b);
 // photometric test of scene/depth_fusion.hpp's kFusionColorGap, relative as above).
 constexpr double kCarryColorGap = 0.35;
 // Of a grow's pixels, those on a grid of this step are carried to the other references.
-constexpr int kCarryStride = 2;
+constexpr int kCarryStride = 3;
 // Display pixels within this distance of a guard view's selection are not guarded: a
 // reference's pixel lands up to half a pixel off, and the selection's outline is drawn by hand.
 constexpr int kGuardMargin = 2;
