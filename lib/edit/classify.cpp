@@ -105,7 +105,8 @@ struct HitTest {
   const std::vector<float>& allow;
   const SelectionWindow& window;
   bool landing;
-  double behind;  // classify_against's
+  double behind;   // classify_against's
+  bool keep_read;  // classify_against's
 };
 
 // One component's task result (classify_against), merged in component order.
@@ -243,7 +244,7 @@ Status classify_component(const State& state, const DrawList& list, const HitTes
     if (layer.sublayers[q].masks[c] == "none") continue;
     IBR_CHECK(sublayer_hits(t, layer, q, c, info, px, reach[q], o));
   }
-  if (t.behind > 0 && px.disparity == &px.own) o.read = std::move(px.own);
+  if (t.keep_read && px.disparity == &px.own) o.read = std::move(px.own);
   return {};
 }
 
@@ -282,7 +283,7 @@ Result<Hits> merge_hits(const State& state, const Layer& layer,
 
 Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawList& list,
                               const DisplayView& view, const Selection& sel, double tolerance,
-                              const Image& zb, bool landing, double behind) {
+                              const Image& zb, bool landing, double behind, bool keep_read) {
   const Camera& display = view.camera;
   if (behind > 0 && !landing) return fail("classify_against: behind needs landing");
   if (sel.width != display.width || sel.height != display.height) {
@@ -301,7 +302,7 @@ Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawLi
   const std::vector<std::size_t> comps = components_to_classify(state, layer, list);
   // One task per component: its pixels (the draw list's, or its depth read here), then every
   // sublayer's hits. Results are merged in component order: the same whatever the threads.
-  const HitTest test{display, zb, allow, window, landing, behind};
+  const HitTest test{display, zb, allow, window, landing, behind, keep_read};
   std::vector<ComponentHits> outs(comps.size());
   for_each_task(pool, comps.size(), [&](std::size_t k) {
     outs[k].status = classify_component(state, list, test, comps[k], outs[k]);

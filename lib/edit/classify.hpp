@@ -35,7 +35,7 @@ struct Hits {
   // selected pixel behind the z-buffer's surface by more than the allowance and at most
   // behind x z_buffer (their landing too); not hits, not counted. Empty elsewhere.
   std::vector<std::vector<Mask>> behind;
-  // With `behind`: per state component, the disparity classify read whole (an unpacked component
+  // With `keep_read`: per state component, the disparity classify read whole (an unpacked component
   // the draw list lacks), so whoever reads the component next need not decode it again; empty
   // (0 x 0) elsewhere.
   std::vector<Image> read;
@@ -88,10 +88,12 @@ Result<RenderResult> render_view(RenderContext& ctx, const State& state, const D
 // classify against a z-buffer already rendered with classify_settings (no render); with
 // `landing`, also where each hit landed, and with `behind` > 0 (needs landing) the pixels
 // just behind what the view shows (Hits::behind: the back of a thin object, edit/grow.hpp);
+// with `keep_read`, the disparities it read whole (Hits::read);
 // the components are classified in parallel on the pool. `render` stats are left empty.
 Result<Hits> classify_against(ThreadPool& pool, const State& state, const DrawList& list,
                               const DisplayView& view, const Selection& selection, double tolerance,
-                              const Image& zbuffer, bool landing, double behind = 0);
+                              const Image& zbuffer, bool landing, double behind = 0,
+                              bool keep_read = false);
 
 // The same for a tool: loads the state's draw list with the references --references auto
 // chooses for the view (the display every edit classifies against, whatever a tool shows:

@@ -188,6 +188,28 @@ Result<std::vector<std::vector<Mask>>> shown_seeds(ThreadPool& pool, const State
   return seeds;
 }
 
+// Drops the hits (with landing, their components in `px`) whose hue is not the one the view
+// shows where they land (chroma_gap above kCarryColorGap). On captured depth the table just
+// behind a plate's rim lies within the noise of the plate's depth, and only its hue tells it
+// from the plate (tests/unit/test_cut_captured.cpp: at 0.8% noise the cut took 0.56% of its
+// pixels from the table, 0 with this test; exact depth is classified by depth alone).
+void drop_other_hues(ThreadPool& pool, const Pixels& px, Hits& hits, const Image& shown) {
+  for (std::size_t q = 0; q < hits.masks.size(); ++q) {
+    for_each_task(pool, hits.masks[q].size(), [&](std::size_t c) {
+      Mask& hit = hits.masks[q][c];
+      if (hit.empty()) return;
+      const ComponentData& data = *px.data[c];
+      const std::vector<std::uint32_t>& at = hits.landing[q][c];
+      for (std::size_t p = 0; p < hit.size(); ++p) {
+        if (!hit[p]) continue;
+        const float* a = data.color.pixels.data() + p * data.color.channels;
+        const float* b = shown.pixels.data() + std::size_t(at[p]) * shown.channels;
+        hit[p] = chroma_gap(a, b) <= kCarryColorGap;
+      }
+    });
+  }
+}
+
 // a |= b, where b is not empty (a sized to it when empty).
 void add_mask(Mask& a, const Mask& b) {
   if (a.empty()) a.assign(b.size(), 0);
@@ -211,8 +233,15 @@ Result<Taken> take(RenderContext& ctx, const State& state, const DrawList& list,
       IBR_TRY(z, removal_zbuffer(ctx, state, list, r.view->camera, *r.zbuffer, &out.removed_drawn));
       zb = std::move(z);
     }
+    // On captured depth a hit must also have the hue the view shows (drop_other_hues).
+    const bool hue = r.shown && !widest_uncertainty(list).exact();
+    const bool landing = r.whole || hue;
     IBR_TRY(hits, classify_against(ctx.pool(), state, list, *r.view, *r.selection, r.tolerance, zb,
-                                   r.whole, r.whole ? kWholeBehind : 0.0));
+                                   landing, r.whole ? kWholeBehind : 0.0, landing));
+    if (hue) {
+      IBR_CHECK(px.get_all(state, list, hits.masks, hits.read, ctx.pool()));
+      drop_other_hues(ctx.pool(), px, hits, *r.shown);
+    }
     if (r.whole) {
       IBR_CHECK(px.get_all(state, list, hits.masks, hits.read, ctx.pool()));
       IBR_CHECK(px.get_all(state, list, hits.behind, hits.read, ctx.pool()));

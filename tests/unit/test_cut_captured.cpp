@@ -4,7 +4,7 @@
 // pixels and holes at edges), packed as ibr-scene --pack packs it (fused). The cut must take
 // the plate (residue: the plate's pixels with depth left in ref0, which sees it whole) and
 // leave the table (collateral: of the pixels taken, over every reference, those of anything
-// else), no worse than with exact depth at 0.25%, within 0.2% of it at 0.8%.
+// else), no worse than with exact depth at both levels. Cut as ibr-cut cuts (edit/take.hpp).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,6 +12,7 @@
 
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
+#include "edit/take.hpp"
 #include "pipeline/scene_render.hpp"
 #include "scene/pack.hpp"
 #include "support/scratch.hpp"
@@ -42,8 +43,14 @@ CutScore cut_plate(const fs::path& manifest, const synth::Scene& room, gl::Conte
                 std::vector<std::uint8_t>(gt.object.pixels.size())};
   for (std::size_t p = 0; p < sel.selected.size(); ++p)
     sel.selected[p] = gt.object.pixels[p] == plate;
-  auto hits = classify(testdata::context(), state, list, view, sel, kDefaultTolerance);
-  EXPECT_TRUE(hits) << hits.error().message;
+  // As ibr-cut takes it (edit/take.hpp): on captured depth a hit also has the hue shown.
+  const RenderResult shown = *render_view(testdata::context(), state, list, view.camera);
+  TakeRequest request;
+  request.view = &view, request.selection = &sel, request.zbuffer = &shown.z;
+  request.shown = &shown.color;
+  auto result = take(testdata::context(), state, list, request);
+  EXPECT_TRUE(result) << result.error().message;
+  const Hits* hits = &result->hits;
   std::uint64_t own_plate = 0, own_left = 0, taken = 0, wrong = 0;
   for (std::size_t c = 0; c < scene.components.size(); ++c) {
     const Image objects = synth::rasterize(room, scene.components[c].camera, gl)->object;
@@ -81,13 +88,12 @@ TEST(CutCaptured, NoisyDepthTakesThePlateAndLeavesTheTable) {
     std::printf("%s: residue %.2f%% (exact %.2f%%), collateral %.2f%% (exact %.2f%%)\n", noise,
                 100 * noisy.residue, 100 * exact.residue, 100 * noisy.collateral,
                 100 * exact.collateral);
-    // Measured: residue 0 at every level; collateral 0.51% exact, 0.15% at 0.25%, 0.56% at
-    // 0.8% (the plate's rim, 1-2 cm above the table, is within the noise there: 2.4 cm at 3 m
-    // before the fusion, about 1 cm after). Before the slope term left out the noise: 1.10%
-    // and 2.24%; before the fusion's color test, 0.15% and 1.11%.
+    // Measured: residue 0 at every level; collateral 0.51% exact, 0 at 0.25% and 0.8% (the
+    // plate's rim, 1-2 cm above the table, is within the noise there: by depth alone the cut
+    // took 0.15% and 0.56%; the hue test leaves that table). Before the slope term left out
+    // the noise: 1.10% and 2.24%; before the fusion's color test, 0.15% and 1.11%.
     EXPECT_LE(noisy.residue, exact.residue + 0.005) << noise;
-    const double allowed = exact.collateral + (noise[0] == 'm' ? 0.0 : 0.002);
-    EXPECT_LE(noisy.collateral, allowed) << noise;
+    EXPECT_LE(noisy.collateral, exact.collateral) << noise;
   }
 }
 
