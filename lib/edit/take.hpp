@@ -22,9 +22,11 @@ struct TakeRequest {
   const DisplayView* view = nullptr;
   const Selection* selection = nullptr;
   const Image* zbuffer = nullptr;
-  // The colors of the view as drawn (the tools' ShownView::shown.color): with whole, a display
-  // hit seeds only where its color is the one shown where it lands (kCarryColorGap), so the
-  // table a plate's outline hits does not seed the plate. Null: every hit seeds.
+  // The colors of the view as drawn (the tools' ShownView::shown.color). Where the references
+  // declare depth noise, a hit must have the hue shown where it lands (the table just behind a
+  // plate's rim is within the noise of its depth); with whole, a display hit seeds only where
+  // its color is the one shown (kCarryColorGap), on a surface the selection holds. Null: depth
+  // alone decides, and every hit seeds.
   const Image* shown = nullptr;
   std::vector<RefMask> ref_masks;
   double tolerance = kDefaultTolerance;
