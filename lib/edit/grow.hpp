@@ -61,7 +61,7 @@ constexpr int kOutlinePasses = 8;
 // With a display selection, pixels that land in it at most this fraction of the view's depth
 // behind the surface it shows, and have its hue there, seed too (edit/take.hpp): the back of
 // a chair's backrest, never seen with its front by any reference, is carried by nothing else.
-constexpr double kWholeBehind = 0.1;
+constexpr double kWholeBehind = 0.15;
 // 3D links (edit/grow.cpp, link_3d): pixels in the cells next to the grown object's, of its hue,
 // join it; cells of this fraction of the seeds' box's largest side, kLinkHues hues kept per
 // cell; at most kLinkRounds times.

@@ -116,8 +116,8 @@ Room* CutWhole::room_ = nullptr;
 
 // Each object selected by its ground-truth mask in one reference's view (640x480, 5 views).
 // Measured, object left per reference with --whole (plain cut): from ref0's view teapot
-// <= 0.30% (71%), plate0 <= 0.19% (4.3%), vase 0 (80%), cup <= 0.61% (44%); from ref3's,
-// teapot <= 0.62% (64%), chair2 <= 2.2% (75%); other pixels taken <= 0.084% (the plain
+// <= 0.10% (71%), plate0 <= 0.19% (4.3%), vase 0 (80%), cup <= 0.61% (44%); from ref3's,
+// teapot <= 0.58% (64%), chair2 <= 2.2% (75%); other pixels taken <= 0.084% (the plain
 // cut's own: the table the plate's outline hits). Without the guard views the plate's grow runs
 // over the table (4% of it); without core pixels, over mixed outlines (1.2-4%); without the hue
 // term the cup runs over the table.
