@@ -26,7 +26,8 @@
 #   keeps_output      failed cuts and pastes leave an existing state and selection PNG alone
 #   render            ibr-render -i of the cut state differs from the initial state's render
 #   whole             --whole takes at least the plain cut's pixels and more (whole_grown > 0
-#                     in --stats), the same bytes at --threads 1 and 2; --from-ref ref0 is the
+#                     in --stats), no more with --whole-limit 0, the same bytes at --threads 1
+#                     and 2; --from-ref ref0 is the
 #                     main view's camera (the same state as --view main); --ref-mask ref1=M
 #                     alone takes pixels of ref1 and nothing of ref0; a --more through the
 #                     hole a cut opened classifies against the removed pixels
@@ -434,6 +435,8 @@ case $case in
     whole=$(stat hits)
     grown=$(stat whole_grown)
     ((grown > 0 && whole >= plain)) || fail "--whole: hits $whole (plain $plain), grown $grown"
+    cut_ --box "$box" --whole --whole-limit 0 -o "$dir/limit0.json" --stats
+    (($(stat whole_grown) <= grown)) || fail "--whole-limit 0 grew more than the default"
     cut_ --box "$box" --whole --threads 1 -o "$dir/t1.json"
     cut_ --box "$box" --whole --threads 2 -o "$dir/t2.json"
     same "$dir/t1.json" "$dir/t2.json" "--whole at --threads 1 and 2"
