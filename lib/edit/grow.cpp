@@ -293,7 +293,7 @@ void carry(const Grow& g, const std::vector<Ref>& refs, Ref& to) {
       if (!q.in_front || !(q.x >= 0 && q.x < w && q.y >= 0 && q.y < h)) continue;
       const int i = int(q.x), j = int(q.y);
       const std::size_t t = std::size_t(j) * w + i;
-      if (to.reached[t] || !may_take(g, to, t)) continue;
+      if (to.reached[t] || !may_take(g, to, t) || !core(to, t)) continue;
       const double z = z_at(i, j);
       double slope = 0;  // as hit_allowance's: per axis the smaller one-sided step
       for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{0, 1}}) {
@@ -310,8 +310,7 @@ void carry(const Grow& g, const std::vector<Ref>& refs, Ref& to) {
       if (color_gap(from.color(p), to.color(t)) > kCarryColorGap) continue;
       to.carried += !to.object[t];
       to.object[t] = 1, to.reached[t] = 1;
-      // A core pixel grows on; another (a thin pole, an outline) is taken, and grows nothing.
-      if (core(to, t)) to.seeds.push_back(std::uint32_t(t));
+      to.seeds.push_back(std::uint32_t(t));
     }
   }
 }
