@@ -1,6 +1,7 @@
 // ibr-paint: paint on surfaces in display space and commit the paint to every reference pixel
 // seen under it (thesis §6.2, docs/design.md §6.8); --erase-paint removes paint under a selection.
 // The drawing is edit/paint_op.hpp's draw_paint, the commit edit/paint.hpp's.
+#include <algorithm>
 #include <iostream>
 
 #include "common/paint_args.hpp"
@@ -12,6 +13,7 @@
 #include "edit/classify.hpp"
 #include "edit/paint.hpp"
 #include "edit/paint_op.hpp"
+#include "edit/take.hpp"
 #include "state/workspace.hpp"
 
 int main(int argc, char** argv) {
@@ -33,11 +35,17 @@ int main(int argc, char** argv) {
   std::string references;
   ibr::tool::add_references_option(app, references);
   app.add_option("--save-canvas", canvas_path, "write the painted display as a PNG");
+  bool whole = false;
+  app.add_flag("--whole", whole,
+               "paint (or with --erase-paint, unpaint) the whole objects the paint hits, from "
+               "every reference, in one color (not with --ops)");
   ibr::tool::Report report(tool);
   report.add_to(app);
   if (int rc = ibr::tool::parse(app, argc, argv); rc >= 0) return rc;
   const auto choice = ibr::tool::parse_references_option(references);
   if (!choice) return ibr::tool::usage_error(tool, choice.error().message);
+  if (whole && !paint.ops_path.empty())
+    return ibr::tool::usage_error(tool, "--whole paints one color: not with --ops");
   if (int rc = paint.build(tool, state_path == "-", !canvas_path.empty()); rc >= 0) return rc;
   if (!canvas_path.empty() && std::filesystem::path(canvas_path).extension() != ".png")
     return ibr::tool::usage_error(tool, "--save-canvas must end in .png");
@@ -66,11 +74,24 @@ int main(int argc, char** argv) {
     sel = {canvas.width, canvas.height, canvas.painted};
   }
   report.stage("draw");
-  auto hits = ibr::classify_against(o.ctx.pool(), state, o.list, *o.view, sel, tolerance, o.shown.z,
-                                    !erase);
+  // --whole: the objects the paint hits (edit/take.hpp), in the canvas' one color.
+  ibr::TakeRequest request;
+  request.view = o.view, request.selection = &sel, request.zbuffer = &o.shown.z;
+  request.shown = &o.shown.color, request.tolerance = tolerance;
+  request.removal = false, request.whole = true;
+  auto taken = whole ? ibr::take(o.ctx, state, o.list, request) : ibr::Result<ibr::Taken>{};
+  if (!taken) return ibr::tool::report(tool, taken.error());
+  auto hits = whole ? ibr::Result<ibr::Hits>(std::move(taken->hits))
+                    : ibr::classify_against(o.ctx.pool(), state, o.list, *o.view, sel, tolerance,
+                                            o.shown.z, !erase);
   if (!hits) return ibr::tool::report(tool, hits.error());
   if (erase) {
     ibr::erase_paint(state, *hits);
+  } else if (whole) {
+    const auto first = std::find(canvas.painted.begin(), canvas.painted.end(), 1);
+    if (first != canvas.painted.end())
+      ibr::commit_flat_paint(state, *hits,
+                             canvas.color[std::size_t(first - canvas.painted.begin())]);
   } else {
     ibr::commit_paint(state, *hits, canvas.color);
   }

@@ -114,8 +114,9 @@ struct Ref {
   int w() const { return info->camera.width; }
   int h() const { return info->camera.height; }
   float disparity(std::size_t p) const { return data->disparity.pixels[p]; }
+  const Image* colors = nullptr;  // what it shows (paint applied)
   const float* color(std::size_t p) const {
-    return data->color.pixels.data() + p * std::size_t(data->color.channels);
+    return colors->pixels.data() + p * std::size_t(colors->channels);
   }
 };
 
@@ -417,7 +418,8 @@ bool may_see(const Camera& cam, const Box& box) {
 Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawList& list,
                              std::span<const GuardView> guard_views, const GrowOptions& options,
                              const std::vector<std::vector<Mask>>& given,
-                             std::vector<const ComponentData*> data, Hits& hits) {
+                             std::vector<const ComponentData*> data,
+                             std::vector<const Image*> colors, Hits& hits) {
   GrowStats stats;
   const Layer& layer = state.layers[state.active_layer];
   const DepthUncertainty noise = widest_uncertainty(list);
@@ -469,6 +471,7 @@ Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawLis
       r.c = comps[k];
       r.info = &component_info(list.scenes, state, r.c);
       r.data = data[r.c];
+      r.colors = r.c < colors.size() && colors[r.c] ? colors[r.c] : &r.data->color;
       const std::size_t n = std::size_t(r.w()) * r.h();
       r.on = *decode_mask(sub.masks[r.c], r.w(), r.h());  // valid: checked on read
       r.object = hits.masks[q][r.c].empty() ? Mask(n, 0) : hits.masks[q][r.c];

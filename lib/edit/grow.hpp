@@ -105,11 +105,13 @@ struct GrowStats {
 // seeds too, and core pixels. The references grown over are the components drawn by the state
 // (list.drawn) and on in the sublayer whose camera sees the seeds' box grown by the limit; their
 // pixels are `data`'s (per state component; null: the draw list's, else read here, color and
-// depth). Deterministic: the result is a fixed point of monotone steps, the same whatever the
-// threads and their order.
+// depth), and the colors they show `colors`'s (the paint over them; null: data's own colors;
+// paint on what is read here is not applied). Deterministic: the result is a fixed point of
+// monotone steps, the same whatever the threads and their order.
 Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawList& list,
                              std::span<const GuardView> guards, const GrowOptions& options,
                              const std::vector<std::vector<Mask>>& seeds,
-                             std::vector<const ComponentData*> data, Hits& hits);
+                             std::vector<const ComponentData*> data,
+                             std::vector<const Image*> colors, Hits& hits);
 
 }  // namespace ibr

@@ -54,6 +54,15 @@ void commit_paint(State& state, const Hits& hits, const std::vector<glm::vec3>& 
       });
 }
 
+void commit_flat_paint(State& state, const Hits& hits, const glm::vec3& color) {
+  for_each_hit_paint(
+      state, hits, [&](Paint& p, std::size_t, const Mask& hit, const std::vector<std::uint32_t>&) {
+        for (std::size_t k = 0; k < hit.size(); ++k) {
+          if (hit[k]) p.painted[k] = 1, p.color[k] = color;
+        }
+      });
+}
+
 void erase_paint(State& state, const Hits& hits) {
   for_each_hit_paint(
       state, hits, [&](Paint& p, std::size_t, const Mask& hit, const std::vector<std::uint32_t>&) {

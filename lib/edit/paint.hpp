@@ -17,6 +17,10 @@ namespace ibr {
 // width * height linear RGB of the view; `hits` from classify_against with landing).
 void commit_paint(State& state, const Hits& hits, const std::vector<glm::vec3>& display);
 
+// Every hit pixel's paint color becomes `color` (linear RGB): ibr-paint --whole, whose grown
+// pixels landed nowhere in the view.
+void commit_flat_paint(State& state, const Hits& hits, const glm::vec3& color);
+
 // Hit pixels lose their paint color; their reference colors come back.
 void erase_paint(State& state, const Hits& hits);
 

@@ -5,20 +5,59 @@
 
 #include "core/parallel.hpp"
 #include "scene/pack.hpp"
+#include "state/paint.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"
 
 namespace ibr {
 namespace {
 
+// The colors a component shows: its own with the state's paint over them (every layer's, on
+// the pixels each sublayer has on); null when nothing of it is painted.
+std::unique_ptr<Image> painted_colors(const State& state, std::size_t c, const Image& own) {
+  std::unique_ptr<Image> out;
+  const ComponentRef& cr = state.components[c];
+  for (const Layer& layer : state.layers) {
+    for (const Sublayer& sub : layer.sublayers) {
+      const auto it = sub.paint.find(std::uint32_t(c));
+      if (it == sub.paint.end()) continue;
+      const Paint paint = *decode_paint(it->second, cr.width, cr.height);  // valid: read checked
+      const Mask on = *decode_mask(sub.masks[c], cr.width, cr.height);
+      if (!out) out = std::make_unique<Image>(own);
+      for (std::size_t k = 0; k < on.size(); ++k) {
+        if (!paint.painted[k] || !on[k]) continue;
+        for (int ch = 0; ch < 3; ++ch) out->pixels[k * out->channels + ch] = paint.color[k][ch];
+      }
+    }
+  }
+  return out;
+}
+
 // The pixels of the components a take reads: the draw list's, or read here once (color and
-// depth) when a selection's hits or a reference mask need them.
+// depth) when a selection's hits or a reference mask need them; and the colors they show.
 struct Pixels {
   std::vector<const ComponentData*> data;  // per state component; null: not read
   std::vector<std::unique_ptr<ComponentData>> owned;
+  std::vector<const Image*> colors;  // per component read: what it shows (painted_colors)
+  std::vector<std::unique_ptr<Image>> painted;
 
-  Pixels(const State& state, const DrawList& list) : data(state.components.size(), nullptr) {
+  Pixels(const State& state, const DrawList& list)
+      : data(state.components.size(), nullptr), colors(state.components.size(), nullptr) {
     for (const DrawItem& it : list.items) data[it.component] = it.data;
+  }
+  // The colors component c (read) shows.
+  const Image& shows(const State& state, std::size_t c) {
+    if (colors[c]) return *colors[c];
+    auto p = painted_colors(state, c, data[c]->color);
+    if (!p) return *(colors[c] = &data[c]->color);
+    painted.push_back(std::move(p));
+    return *(colors[c] = painted.back().get());
+  }
+  // shows() for every component read, so that tasks only read `colors`.
+  void show_all(const State& state) {
+    for (std::size_t c = 0; c < data.size(); ++c) {
+      if (data[c]) shows(state, c);
+    }
   }
   Result<const ComponentData*> get(const State& state, const DrawList& list, std::size_t c) {
     if (data[c]) return data[c];
@@ -38,12 +77,12 @@ struct Pixels {
       for (const auto& sub : masks) any = any || !sub[c].empty();
       if (any && !data[c]) wanted.push_back(c);
     }
-    std::vector<const ComponentInfo*> whole, colors;
-    std::vector<std::size_t> whole_c, colors_c;
+    std::vector<const ComponentInfo*> whole, color_only;
+    std::vector<std::size_t> whole_c, color_only_c;
     for (std::size_t c : wanted) {
       const bool has = c < read.size() && read[c].width > 0;
-      (has ? colors : whole).push_back(&component_info(list.scenes, state, c));
-      (has ? colors_c : whole_c).push_back(c);
+      (has ? color_only : whole).push_back(&component_info(list.scenes, state, c));
+      (has ? color_only_c : whole_c).push_back(c);
     }
     auto loaded = load_components(whole, pool.size(), false);
     for (std::size_t k = 0; k < whole.size(); ++k) {
@@ -51,16 +90,16 @@ struct Pixels {
       owned.push_back(std::make_unique<ComponentData>(std::move(*loaded[k])));
       data[whole_c[k]] = owned.back().get();
     }
-    std::vector<Result<Image>> color(colors.size());
-    for_each_task(pool, colors.size(),
-                  [&](std::size_t k) { color[k] = load_component_color(*colors[k]); });
-    for (std::size_t k = 0; k < colors.size(); ++k) {
-      if (!color[k]) return fail_with(state.components[colors_c[k]].name, color[k].error());
+    std::vector<Result<Image>> color(color_only.size());
+    for_each_task(pool, color_only.size(),
+                  [&](std::size_t k) { color[k] = load_component_color(*color_only[k]); });
+    for (std::size_t k = 0; k < color_only.size(); ++k) {
+      if (!color[k]) return fail_with(state.components[color_only_c[k]].name, color[k].error());
       auto d = std::make_unique<ComponentData>();
       d->color = std::move(*color[k]);
-      d->disparity = std::move(read[colors_c[k]]);
+      d->disparity = std::move(read[color_only_c[k]]);
       owned.push_back(std::move(d));
-      data[colors_c[k]] = owned.back().get();
+      data[color_only_c[k]] = owned.back().get();
     }
     return {};
   }
@@ -168,18 +207,19 @@ Result<std::vector<std::vector<Mask>>> shown_seeds(ThreadPool& pool, const State
     for (std::size_t c = 0; c < seeds[q].size(); ++c) {
       if (!seeds[q][c].empty()) IBR_CHECK(px.get(state, list, c));  // read: get_all
     }
+    px.show_all(state);
     // Per component, in parallel: each task writes its own mask.
     for_each_task(pool, seeds[q].size(), [&](std::size_t c) {
       Mask& seed = seeds[q][c];
       if (seed.empty()) return;
-      const ComponentData* data = px.data[c];
+      const Image& color = *px.colors[c];
       const std::vector<std::uint32_t>& at = hits.landing[q][c];
       for (std::size_t p = 0; p < seed.size(); ++p) {
         if (!seed[p] || !inside(at[p])) {
           seed[p] = 0;
           continue;
         }
-        const float* a = data->color.pixels.data() + p * data->color.channels;
+        const float* a = color.pixels.data() + p * color.channels;
         const float* b = shown.pixels.data() + std::size_t(at[p]) * shown.channels;
         seed[p] = (chroma_only ? chroma_gap(a, b) : color_gap(a, b)) <= kCarryColorGap;
       }
@@ -193,16 +233,18 @@ Result<std::vector<std::vector<Mask>>> shown_seeds(ThreadPool& pool, const State
 // behind a plate's rim lies within the noise of the plate's depth, and only its hue tells it
 // from the plate (tests/unit/test_cut_captured.cpp: at 0.8% noise the cut took 0.56% of its
 // pixels from the table, 0 with this test; exact depth is classified by depth alone).
-void drop_other_hues(ThreadPool& pool, const Pixels& px, Hits& hits, const Image& shown) {
+void drop_other_hues(ThreadPool& pool, const State& state, Pixels& px, Hits& hits,
+                     const Image& shown) {
+  px.show_all(state);
   for (std::size_t q = 0; q < hits.masks.size(); ++q) {
     for_each_task(pool, hits.masks[q].size(), [&](std::size_t c) {
       Mask& hit = hits.masks[q][c];
       if (hit.empty()) return;
-      const ComponentData& data = *px.data[c];
+      const Image& color = *px.colors[c];
       const std::vector<std::uint32_t>& at = hits.landing[q][c];
       for (std::size_t p = 0; p < hit.size(); ++p) {
         if (!hit[p]) continue;
-        const float* a = data.color.pixels.data() + p * data.color.channels;
+        const float* a = color.pixels.data() + p * color.channels;
         const float* b = shown.pixels.data() + std::size_t(at[p]) * shown.channels;
         hit[p] = chroma_gap(a, b) <= kCarryColorGap;
       }
@@ -234,13 +276,13 @@ Result<Taken> take(RenderContext& ctx, const State& state, const DrawList& list,
       zb = std::move(z);
     }
     // On captured depth a hit must also have the hue the view shows (drop_other_hues).
-    const bool hue = r.shown && !widest_uncertainty(list).exact();
+    const bool hue = r.removal && r.shown && !widest_uncertainty(list).exact();
     const bool landing = r.whole || hue;
     IBR_TRY(hits, classify_against(ctx.pool(), state, list, *r.view, *r.selection, r.tolerance, zb,
                                    landing, r.whole ? kWholeBehind : 0.0, landing));
     if (hue) {
       IBR_CHECK(px.get_all(state, list, hits.masks, hits.read, ctx.pool()));
-      drop_other_hues(ctx.pool(), px, hits, *r.shown);
+      drop_other_hues(ctx.pool(), state, px, hits, *r.shown);
     }
     if (r.whole) {
       IBR_CHECK(px.get_all(state, list, hits.masks, hits.read, ctx.pool()));
@@ -314,8 +356,9 @@ Result<Taken> take(RenderContext& ctx, const State& state, const DrawList& list,
       out.hits.count += std::uint64_t(std::count_if(m.begin(), m.end(), [](auto b) { return b; }));
   }
   if (r.whole && out.hits.count) {
+    px.show_all(state);
     IBR_TRY(stats, grow_whole(ctx.pool(), state, list, guards, {r.tolerance, r.whole_limit}, seeds,
-                              px.data, out.hits));
+                              px.data, px.colors, out.hits));
     out.grow = stats;
   }
   return out;

@@ -22,15 +22,16 @@ struct TakeRequest {
   const DisplayView* view = nullptr;
   const Selection* selection = nullptr;
   const Image* zbuffer = nullptr;
-  // The colors of the view as drawn (the tools' ShownView::shown.color). Where the references
-  // declare depth noise, a hit must have the hue shown where it lands (the table just behind a
-  // plate's rim is within the noise of its depth); with whole, a display hit seeds only where
-  // its color is the one shown (kCarryColorGap), on a surface the selection holds. Null: depth
-  // alone decides, and every hit seeds.
+  // The colors of the view as drawn (the tools' ShownView::shown.color). For a removal where the
+  // references declare depth noise, a hit must have the hue shown where it lands (the table just
+  // behind a plate's rim is within the noise of its depth); with whole, a display hit seeds only
+  // where its color is the one shown (kCarryColorGap), on a surface the selection holds. Null:
+  // depth alone decides, and every hit seeds.
   const Image* shown = nullptr;
   std::vector<RefMask> ref_masks;
   double tolerance = kDefaultTolerance;
-  // A removal (cut, copy, more): the display selection classifies against removal_zbuffer.
+  // A removal (cut, copy, more): the display selection classifies against removal_zbuffer,
+  // and on captured depth a hit must have the hue shown (`shown`). Paint is no removal.
   bool removal = true;
   bool whole = false;       // grow the hits to whole objects (grow_whole), every selection a guard
   double whole_limit = -1;  // GrowOptions::limit

@@ -813,7 +813,7 @@ set_tests_properties(cli.paint.fixture.data PROPERTIES FIXTURES_SETUP ibr_cli_pa
                      FIXTURES_REQUIRED "ibr_cli_data;ibr_cli_synth" TIMEOUT 300 LABELS cli)
 set(IBR_CLI_FIXTURES ibr_cli_data ibr_cli_synth ibr_cli_paint)
 
-foreach(case holds erase_restores eraser_ops ops_and_cmdline bucket deterministic inputs_unchanged
+foreach(case holds erase_restores eraser_ops ops_and_cmdline bucket whole deterministic inputs_unchanged
              stats)
   ibr_cli_test(paint.${case} check-paint.sh $<TARGET_FILE:ibr-paint> $<TARGET_FILE:ibr-relight>
                $<TARGET_FILE:ibr-render> $<TARGET_FILE:ibr-info> ${case})
@@ -837,6 +837,8 @@ function(ibr_cli_relight_error name code regex)
 endfunction()
 set(IBR_CLI_BOX 60,55,100,80)
 # Usage errors (exit 2), found before any file is read.
+ibr_cli_paint_error(usage.whole_ops 2 [[--whole paints one color: not with --ops]]
+                    --whole --ops paint/ops.json)
 ibr_cli_paint_error(usage.no_drawing 2
                     [[give drawing operations \(--stroke, --line, --box, .*--ops\) or --erase-paint with a selection]])
 ibr_cli_paint_error(usage.erase_with_stroke 2 [[--erase-paint takes a selection, not drawing operations]]

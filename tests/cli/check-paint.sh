@@ -24,6 +24,9 @@
 #                     painted box then a stroke elsewhere paints the picked color (whatever
 #                     --color says), wherever --eyedrop stands on the command line, and the
 #                     same as the ops [eyedrop, stroke]
+#   whole             --whole paints more than the box alone, as many pixels as its hits, and
+#                     --erase-paint --whole with the same box leaves less paint than the box
+#                     alone, at most a tenth
 #   bucket            an --outline ellipse, then a bucket fill inside it (a second command, or
 #                     one --ops list): the fill adds paint, and all paint stays within a filled
 #                     ellipse slightly larger than the outline, while the same bucket without
@@ -467,6 +470,24 @@ case $case in
       fail "ibr-relight: $(painted "$dir/l.json") painted pixels, $(stat hits) hits"
     relight -i "$views" --add --direction 0,1,0 --stroke "40,60;120,60" -o "$dir/l_plain.json"
     same "$dir/l.json" "$dir/l_plain.json" "ibr-relight with and without --stats"
+    ;;
+
+  whole)
+    # --whole paints the whole objects the box hits, in its one color: more pixels than the
+    # box alone; --erase-paint --whole with the same box takes most of that paint back (it
+    # grows over the painted colors, which differ from those the paint grew over).
+    paint -i "$views" --box "$box" --color "$green" --stats -o "$dir/box.json"
+    plain=$(painted "$dir/box.json")
+    paint -i "$views" --box "$box" --color "$green" --whole --stats -o "$dir/whole.json"
+    whole=$(painted "$dir/whole.json")
+    ((whole > plain)) || fail "--whole painted $whole pixels, the box alone $plain"
+    [[ $(painted "$dir/whole.json") -eq $(stat hits) ]] ||
+      fail "--whole: $(painted "$dir/whole.json") painted pixels, $(stat hits) hits"
+    paint -i "$dir/whole.json" --erase-paint --box "$box" -o "$dir/erased-box.json"
+    paint -i "$dir/whole.json" --erase-paint --box "$box" --whole -o "$dir/erased.json"
+    left=$(painted "$dir/erased.json")
+    ((left < $(painted "$dir/erased-box.json") && 10 * left <= whole)) ||
+      fail "--erase-paint --whole left $left of $whole painted pixels (the box alone $(painted "$dir/erased-box.json"))"
     ;;
 
   relight_add_subtract)

@@ -12,6 +12,7 @@
 
 #include "core/file_io.hpp"
 #include "edit/classify.hpp"
+#include "edit/paint.hpp"
 #include "edit/take.hpp"
 #include "pipeline/scene_render.hpp"
 #include "scene/pack.hpp"
@@ -30,27 +31,35 @@ struct CutScore {
   double residue = 0, collateral = 0;
 };
 
-// The plate cut from the scene `manifest` (the room's references; `room` their ground truth).
-CutScore cut_plate(const fs::path& manifest, const synth::Scene& room, gl::Context& gl) {
+// The plate cut from the scene `manifest` (the room's references; `room` their ground truth);
+// with `painted`, from the state where that cut's pixels were painted blue first (the hue test
+// compares what the state shows: the paint).
+CutScore cut_plate(const fs::path& manifest, const synth::Scene& room, gl::Context& gl,
+                   bool painted = false) {
   const Scene scene = *load_scene(manifest);
-  const State state = initial_state(scene);
-  const DrawList list = *load_draw_list(testdata::pool(), scene, state);
+  State state = initial_state(scene);
   float plate = 0;
   for (const synth::Object& o : room.objects) plate = o.name == "plate0" ? o.id : plate;
-  const DisplayView& view = state.views[0];  // ref0's camera
+  const DisplayView view = state.views[0];  // ref0's camera
   const synth::Raster gt = *synth::rasterize(room, view.camera, gl);
   Selection sel{view.camera.width, view.camera.height,
                 std::vector<std::uint8_t>(gt.object.pixels.size())};
   for (std::size_t p = 0; p < sel.selected.size(); ++p)
     sel.selected[p] = gt.object.pixels[p] == plate;
   // As ibr-cut takes it (edit/take.hpp): on captured depth a hit also has the hue shown.
-  const RenderResult shown = *render_view(testdata::context(), state, list, view.camera);
-  TakeRequest request;
-  request.view = &view, request.selection = &sel, request.zbuffer = &shown.z;
-  request.shown = &shown.color;
-  auto result = take(testdata::context(), state, list, request);
-  EXPECT_TRUE(result) << result.error().message;
-  const Hits* hits = &result->hits;
+  const auto take_plate = [&](const State& s) {
+    const DrawList list = *load_draw_list(testdata::pool(), scene, s);
+    const RenderResult shown = *render_view(testdata::context(), s, list, view.camera);
+    TakeRequest request;
+    request.view = &view, request.selection = &sel, request.zbuffer = &shown.z;
+    request.shown = &shown.color;
+    auto result = take(testdata::context(), s, list, request);
+    EXPECT_TRUE(result) << result.error().message;
+    return std::move(result->hits);
+  };
+  if (painted) commit_flat_paint(state, take_plate(state), glm::vec3(0.1f, 0.2f, 0.9f));
+  const Hits cut = take_plate(state);
+  const Hits* hits = &cut;
   std::uint64_t own_plate = 0, own_left = 0, taken = 0, wrong = 0;
   for (std::size_t c = 0; c < scene.components.size(); ++c) {
     const Image objects = synth::rasterize(room, scene.components[c].camera, gl)->object;
@@ -95,6 +104,12 @@ TEST(CutCaptured, NoisyDepthTakesThePlateAndLeavesTheTable) {
     EXPECT_LE(noisy.residue, exact.residue + 0.005) << noise;
     EXPECT_LE(noisy.collateral, exact.collateral) << noise;
   }
+  // A painted plate is cut as well: the hue the state shows is the paint's.
+  const CutScore painted = cut_plate(dir / "mvs_packed" / "scene.json", room, **gl, true);
+  std::printf("painted mvs: residue %.2f%%, collateral %.2f%%\n", 100 * painted.residue,
+              100 * painted.collateral);
+  EXPECT_LE(painted.residue, exact.residue + 0.005);
+  EXPECT_LE(painted.collateral, exact.collateral);
 }
 
 }  // namespace

@@ -231,7 +231,7 @@ TEST_F(CutWhole, SameHitsAtAnyThreadCount) {
   for (int threads : {1, 4}) {
     ThreadPool pool(threads);
     Hits h = hits;
-    ASSERT_TRUE(grow_whole(pool, start, list, std::span(&guard, 1), {}, hits.masks, {}, h));
+    ASSERT_TRUE(grow_whole(pool, start, list, std::span(&guard, 1), {}, hits.masks, {}, {}, h));
     out.push_back(std::move(h));
   }
   EXPECT_GT(out[0].count, hits.count + 500);
