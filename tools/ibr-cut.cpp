@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
                  "NAME=PATH: select the nonzero pixels of a mask of reference NAME's own size "
                  "(repeatable)");
   app.add_flag("--whole", whole,
-               "take the whole objects the selection hits, from every reference (design.md "
-               "\"Whole objects\")");
+               "take the whole objects the selection hits, from every reference (man ibr-cut, "
+               "Whole objects)");
   app.add_option("--whole-limit", whole_limit,
                  "with --whole: scene units an object reaches beyond the box of its seeds "
                  "(default: the box's largest side)")

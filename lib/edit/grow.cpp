@@ -444,7 +444,6 @@ Result<GrowStats> grow_whole(ThreadPool& pool, const State& state, const DrawLis
         if (!loaded[k]) return fail_with(state.components[cs[k]].name, loaded[k].error());
         owned.push_back(std::make_unique<ComponentData>(std::move(*loaded[k])));
         data[cs[k]] = owned.back().get();
-        ++stats.references_loaded;
       }
       return {};
     };

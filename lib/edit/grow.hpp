@@ -96,7 +96,6 @@ struct GrowStats {
   std::uint64_t carried = 0;            // of them, seeded from another reference or a 3D link
   std::uint64_t rounds = 0;             // of grow-then-carry
   std::uint64_t references = 0;         // references that may see the object (grown over)
-  std::uint64_t references_loaded = 0;  // of them, read here (the draw list lacked them)
 };
 
 // Grows `hits` (classify's, or reference masks', for the active layer of `state`) to whole

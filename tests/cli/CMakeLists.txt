@@ -538,6 +538,8 @@ ibr_cli_cut_error(error.mask_base64 1
                   -i edit/mask_base64.json --box 40,40,100,90)
 ibr_cli_cut_error(error.ref_mask_unknown 1 [[--ref-mask: no reference "refx" \(references: ref0]]
                   --ref-mask refx=edit/zero.png)
+ibr_cli_cut_error(error.ref_mask_size 1 [[edit/small\.png: mask is 80x60, reference "ref1" is 160x120]]
+                  --ref-mask ref1=edit/small.png)
 ibr_cli_cut_error(error.from_ref_unknown 1 [[no reference "refx" \(references: ref0]]
                   --box 40,40,100,90 --from-ref refx)
 ibr_cli_cut_error(error.box_outside 1 [[--box lies outside the 160x120 display view "main"]]

@@ -29,7 +29,8 @@
 #                     in --stats), no more with --whole-limit 0, the same bytes at --threads 1
 #                     and 2; --from-ref ref0 is the
 #                     main view's camera (the same state as --view main); --ref-mask ref1=M
-#                     alone takes pixels of ref1 and nothing of ref0; a --more through the
+#                     alone takes pixels of ref1 and nothing of ref0 (of a reference the
+#                     state disables: exit 1, nothing written); a --more through the
 #                     hole a cut opened classifies against the removed pixels
 # ibr-paste cases (ctest cli.paste.NAME runs CASE paste_NAME):
 #   paste_layers      a new layer (default name layer1; --name), made active, with the
@@ -446,6 +447,14 @@ case $case in
     [[ $(stat hits) -gt 0 ]] || fail "--ref-mask: no hit"
     [[ $(masks "$dir/refmask.json" clipboard | awk '$1 == "ref0" { print $2 }') == none ]] ||
       fail "--ref-mask ref1 took pixels of ref0"
+    # A mask of a reference the state disables takes nothing: an error, no state written.
+    sed 's/"disabled": \[\]/"disabled": ["ref1"]/' "$dir/plain.json" >"$dir/disabled.json"
+    run_capture "$scratch" "$ibr_cut" -s "$scene" -i "$dir/disabled.json" \
+      --ref-mask ref1=edit/sel.png -o "$dir/never.json"
+    expect_rc 1 "$scratch" "--ref-mask of a disabled reference"
+    grep -q 'reference "ref1" is disabled in the state' "$scratch/stderr" ||
+      { show "$scratch" >&2; fail "--ref-mask of a disabled reference: no clear message"; }
+    [[ ! -e $dir/never.json ]] || fail "--ref-mask of a disabled reference wrote a state"
     # A second cut through the hole: what lies behind the cut pixels is not hit.
     "$ibr_cut" -s "$scene" -i "$dir/whole.json" --box "$box" --more --allow-empty \
       -o "$dir/more.json" --stats 2>"$scratch/stderr" || fail "--more through the hole failed"

@@ -9,11 +9,14 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/file_io.hpp"
 #include "edit/cut.hpp"
 #include "edit/take.hpp"
 #include "pipeline/scene_render.hpp"
+#include "scene/pack.hpp"
 #include "support/scratch.hpp"
 #include "support/test_context.hpp"
+#include "synth/depth_noise.hpp"
 #include "synth/raster.hpp"
 #include "synth/write.hpp"
 
@@ -36,9 +39,19 @@ struct Room {
   std::vector<Image> ids;  // per reference, object ids
 };
 
-Room make_room(const fs::path& dir, synth::Layout layout, int views, gl::Context& gl) {
-  EXPECT_TRUE(synth::write_scene("dining", dir, views, 640, 480, layout));
-  Room room{*synth::make_scene("dining"), *load_scene(dir / "scene.json"), {}};
+// The dining room's `views` references of 640x480; with `noise` (synth/depth_noise.hpp), its
+// depth degraded as a capture's and packed as ibr-scene --pack packs it (fused).
+Room make_room(const fs::path& dir, synth::Layout layout, int views, gl::Context& gl,
+               const char* noise = "none") {
+  EXPECT_TRUE(synth::write_scene("dining", dir, views, 640, 480, layout, gl::Backend::kAuto,
+                                 *synth::parse_depth_noise(noise)));
+  fs::path manifest = dir / "scene.json";
+  if (std::string(noise) != "none") {
+    const Json doc = *parse_json(*read_text_file(manifest, JsonLimits{}.max_bytes), manifest);
+    EXPECT_TRUE(pack_scene(*scene_from_json(doc, manifest), doc, dir / "packed"));
+    manifest = dir / "packed" / "scene.json";
+  }
+  Room room{*synth::make_scene("dining"), *load_scene(manifest), {}};
   for (const ComponentInfo& c : room.scene.components)
     room.ids.push_back(synth::rasterize(room.truth, c.camera, gl)->object);
   return room;
@@ -141,6 +154,27 @@ TEST_F(CutWhole, OneSelectionTakesTheObjectFromEveryReference) {
       if (whole[c].object < 200) continue;  // a sliver at the image's edge
       EXPECT_LE(whole[c].left_fraction(), k.left) << what << ": ref" << c;
       EXPECT_LE(whole[c].wrong_fraction(), 0.003) << what << ": ref" << c;
+    }
+  }
+}
+
+// The same on captured depth: the room with ibr-synth's mvs noise (sigma 0.25% of z, flying
+// pixels and holes at edges), fused and packed. Measured, left per reference: teapot <= 0.58%,
+// plate0 <= 0.43%, vase <= 0.84% (from ref0's view); other pixels taken <= 0.010%. (Not met
+// there: the cup leaves up to 2.0%; the teapot selected from ref3's view takes 0.5% of the
+// others, the white plate next to it, which the noise joins to it.)
+TEST_F(CutWhole, CapturedDepthTakesTheObjectFromEveryReference) {
+  const Room noisy =
+      make_room(testdata::scratch("cut_whole_mvs"), synth::Layout::kArc, 5, *gl_, "mvs");
+  const State start = initial_state(noisy.scene);
+  for (const char* name : {"teapot", "plate0", "vase"}) {
+    const float id = object_id(noisy, name);
+    const auto whole =
+        score(noisy, cut_object(noisy, start, start.views[0], id, true, false, *gl_), id);
+    print((std::string(name) + " mvs whole").c_str(), whole);
+    for (std::size_t c = 0; c < whole.size(); ++c) {
+      EXPECT_LE(whole[c].left_fraction(), 0.01) << name << ": ref" << c;
+      EXPECT_LE(whole[c].wrong_fraction(), 0.003) << name << ": ref" << c;
     }
   }
 }
