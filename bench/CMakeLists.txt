@@ -15,5 +15,7 @@ add_executable(bench-pack EXCLUDE_FROM_ALL bench_pack.cpp)
 target_link_libraries(bench-pack PRIVATE ibr_scene)
 add_executable(bench-png EXCLUDE_FROM_ALL bench_png.cpp)
 target_link_libraries(bench-png PRIVATE ibr_core)
+add_executable(bench-fill EXCLUDE_FROM_ALL bench_fill.cpp)
+target_link_libraries(bench-fill PRIVATE ibr_evaluate)
 add_custom_target(ibr-benchmarks DEPENDS bench-warp bench-render bench-accuracy bench-skins
-                                         bench-normals bench-pack bench-png)
+                                         bench-normals bench-pack bench-png bench-fill)

@@ -77,7 +77,7 @@ add_library(ibr_scene STATIC scene/scene.cpp scene/proxy.cpp scene/pack.cpp scen
 # Packed scenes are read with OpenEXRCore (scene/pack.cpp).
 target_link_libraries(ibr_scene PUBLIC ibr_warp OpenEXR::OpenEXRCore)
 
-add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/state.cpp state/check.cpp
+add_library(ibr_state STATIC state/mask.cpp state/paint.cpp state/surface.cpp state/state.cpp state/check.cpp
                             state/bind.cpp state/describe.cpp state/workspace.cpp)
 target_link_libraries(ibr_state PUBLIC ibr_scene)
 
@@ -106,7 +106,8 @@ set_source_files_properties(render/content_key.cpp PROPERTIES COMPILE_DEFINITION
 # command line and calls one of these).
 add_library(ibr_edit STATIC edit/classify.cpp edit/removal_zbuffer.cpp edit/grow.cpp edit/take.cpp edit/reach.cpp edit/cut.cpp edit/layers.cpp edit/import.cpp
                             edit/paint.cpp edit/view_ops.cpp edit/paint_op.cpp edit/relight_op.cpp
-                            edit/extent.cpp edit/export.cpp
+                            edit/extent.cpp edit/fill.cpp edit/rim_depth.cpp edit/inpaint.cpp
+                            edit/export.cpp
                             edit/export_frames.cpp edit/export_ply.cpp edit/export_colmap.cpp
                             edit/export_scene.cpp)
 # The scene pipeline over the renderer: draw lists (what a state draws, loaded), reference

@@ -20,7 +20,7 @@ target_link_libraries(ibr-synth PRIVATE ibr_synth ibr_tool)
 
 # The editing tools.
 foreach(t ibr-cut ibr-paste ibr-layer ibr-skin ibr-view ibr-import ibr-paint ibr-relight
-          ibr-export)
+          ibr-fill ibr-export)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE ibr_edit ibr_tool)
 endforeach()

@@ -16,6 +16,7 @@ struct Options {
   std::string scene_path, state_path, format, output, depth = "png", layers;
   std::vector<std::string> cameras = {"references"};
   bool fill_holes = false, force = false, normals = false, ply_too = false, linear = false;
+  bool mask_filled = false;
   double voxel = 0;
   std::string references;
   std::string progress_mode = "auto";
@@ -44,6 +45,9 @@ static void add_options(CLI::App& app, Options& args) {
   ibr::tool::add_references_option(app, args.references);
   ibr::tool::add_progress_option(app, args.progress_mode);
   app.add_flag("--fill-holes", args.fill_holes, "nerfstudio, colmap: fill the colors of holes");
+  app.add_flag("--mask-filled", args.mask_filled,
+               "nerfstudio: the masks leave out (0) the pixels ibr-fill made, so training sees "
+               "only photographed pixels");
   app.add_flag("--force", args.force, "folders: replace an existing non-empty output folder");
   app.add_flag("--ply", args.ply_too,
                "nerfstudio: also the drawn points as sparse_pc.ply (transforms.json's "
@@ -78,7 +82,7 @@ static std::string validate(const CLI::App& app, const Options& args) {
   for (const std::string& e :
        {only_for({"--cameras", "--references", "--fill-holes", "--progress"}, frames,
                  "nerfstudio and colmap"),
-        only_for({"--depth", "--ply"}, args.format == "nerfstudio", "nerfstudio"),
+        only_for({"--depth", "--ply", "--mask-filled"}, args.format == "nerfstudio", "nerfstudio"),
         only_for({"--force"}, !ply, "the folder formats (nerfstudio, colmap, scene)"),
         only_for({"--layers"}, ply, "ply"),
         only_for({"--normals", "--voxel", "--linear-colors"}, ply || args.ply_too,
@@ -123,6 +127,7 @@ static ibr::Result<ibr::ExportStats> export_format(ibr::RenderContext& ctx, cons
   o.ply_options.voxel = args.voxel;
   o.depth_exr = args.depth == "exr";
   o.fill_holes = args.fill_holes;
+  o.mask_filled = args.mask_filled;
   o.references = choice;
   o.force = args.force;
   o.inputs = inputs;

@@ -1,6 +1,7 @@
 #include "edit/cut.hpp"
 
 #include "edit/layers.hpp"
+#include "state/surface.hpp"
 
 namespace ibr {
 namespace {
@@ -42,7 +43,7 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
   for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
     Sublayer& sub = layer.sublayers[q];
     Sublayer clip{
-        sub.world_from_object, std::vector<std::string>(state.components.size(), "none"), {}};
+        sub.world_from_object, std::vector<std::string>(state.components.size(), "none"), {}, {}};
     bool any = false;
     for (std::size_t c = 0; c < state.components.size(); ++c) {
       const Mask& hit = hits.masks[q][c];
@@ -55,6 +56,11 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
         std::string p = paint_where(painted->second, hit, true, cr.width, cr.height);
         if (!p.empty()) clip.paint[std::uint32_t(c)] = std::move(p);
       }
+      auto made = sub.surface.find(std::uint32_t(c));
+      if (made != sub.surface.end()) {  // so do the disparities ibr-fill made
+        std::string d = surface_where(made->second, hit, true, cr.width, cr.height);
+        if (!d.empty()) clip.surface[std::uint32_t(c)] = std::move(d);
+      }
       if (!o.copy) {
         Mask m = *decode_mask(sub.masks[c], cr.width, cr.height);
         for (std::size_t p = 0; p < m.size(); ++p) m[p] = m[p] && !hit[p];
@@ -65,6 +71,14 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
             sub.paint.erase(painted);
           } else {
             painted->second = std::move(rest);
+          }
+        }
+        if (made != sub.surface.end()) {
+          std::string rest = surface_where(made->second, hit, false, cr.width, cr.height);
+          if (rest.empty()) {
+            sub.surface.erase(made);
+          } else {
+            made->second = std::move(rest);
           }
         }
       }
@@ -89,10 +103,14 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
       const ComponentRef& cr = state.components[c];
       same->masks[c] = or_masks(same->masks[c], *decode_mask(t.masks[c], cr.width, cr.height),
                                 cr.width, cr.height);
-      auto tp = t.paint.find(std::uint32_t(c));
-      if (tp == t.paint.end()) continue;
-      std::string& into = same->paint[std::uint32_t(c)];
-      into = merged_paint(into, tp->second, cr.width, cr.height);
+      if (auto tp = t.paint.find(std::uint32_t(c)); tp != t.paint.end()) {
+        std::string& into = same->paint[std::uint32_t(c)];
+        into = merged_paint(into, tp->second, cr.width, cr.height);
+      }
+      if (auto ts = t.surface.find(std::uint32_t(c)); ts != t.surface.end()) {
+        std::string& into = same->surface[std::uint32_t(c)];
+        into = merged_surface(into, ts->second, cr.width, cr.height);
+      }
     }
   }
 }

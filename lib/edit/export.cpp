@@ -38,7 +38,9 @@ Result<ExportStats> export_nerfstudio(RenderContext& ctx, std::span<const Scene>
     for (std::size_t p = 0; p < depth.pixels.size(); ++p) {
       const float z = depth.pixels[p];
       if (z == 0) continue;
-      mask.pixels[p] = 1.f;  // the sky's colors are trained on too; its depth is 0 (none)
+      // The sky's colors are trained on too (its depth is 0: none); with mask_filled, not what
+      // a fill made.
+      mask.pixels[p] = im.filled.empty() || !im.filled[p] ? 1.f : 0.f;
       if (z < 0) {
         depth.pixels[p] = 0.f;
         continue;

@@ -31,6 +31,9 @@ struct FrameOptions {
   Cameras cameras = Cameras::kReferences;
   std::vector<std::filesystem::path> camera_files;
   bool fill_holes = false;  // colors of holes filled (render/post.hpp); their depth stays 0
+  // Frames know which pixels a fill (ibr-fill: state/surface.hpp) drew (FrameImages::filled);
+  // nerfstudio's masks leave them out.
+  bool mask_filled = false;
   bool force = false;       // replace an existing non-empty output folder
   // Files besides the scenes' own and the camera files that the output folder must not hold
   // (the state file): start_folder refuses such a folder.
@@ -88,9 +91,9 @@ struct ExportStats {
 // file_path images/NAME.png, depth_file_path depth/NAME.png|.exr, mask_path masks/NAME.png,
 // transform_matrix camera-to-world with OpenGL axes, fl_x fl_y cx cy w h). Colors 8-bit sRGB
 // RGB (holes black unless filled); masks 8-bit, 255 where a reference pixel landed, 0 in
-// holes. NAME is the component's or view's name where it is a plain file name, else
-// "frame<k>". Also refused: a 16-bit PNG depth out of 0.5 mm .. 65.535 m (naming the frame
-// and its depth range).
+// holes (and, with mask_filled, where the pixel drawn is one ibr-fill made). NAME is the
+// component's or view's name where it is a plain file name, else "frame<k>". Also refused: a 16-bit
+// PNG depth out of 0.5 mm .. 65.535 m (naming the frame and its depth range).
 Result<ExportStats> export_nerfstudio(RenderContext& ctx, std::span<const Scene> scenes,
                                       const State& state, const std::filesystem::path& out_dir,
                                       const NerfstudioOptions& options);

@@ -21,6 +21,7 @@
 #include "edit/view_ops.hpp"
 #include "pipeline/sequence.hpp"
 #include "render/post.hpp"
+#include "state/surface.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr::export_detail {
@@ -235,6 +236,27 @@ Result<FrameExport> start_frame_export(std::span<const Scene> scenes, const Stat
   return FrameExport{std::move(frames), std::move(pinholes), std::move(folder)};
 }
 
+namespace {
+
+// Per state component, the pixels that some sublayer draws with a disparity of its own (empty
+// for a component with none).
+std::vector<Mask> surfaced_pixels(const State& state) {
+  std::vector<Mask> out(state.components.size());
+  for (const Layer& l : state.layers) {
+    for (const Sublayer& sub : l.sublayers) {
+      for (const auto& [c, text] : sub.surface) {
+        const ComponentRef& cr = state.components[c];
+        const Mask mine = surfaced_pixels(sub, c, cr.width, cr.height);
+        if (out[c].empty()) out[c].assign(mine.size(), 0);
+        for (std::size_t p = 0; p < mine.size(); ++p) out[c][p] |= mine[p];
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Status render_frames(RenderContext& ctx, std::span<const Scene> scenes, const State& state,
                      std::span<const Frame> frames, const FrameOptions& options,
                      const std::function<Status(std::size_t, FrameImages&)>& sink,
@@ -243,6 +265,8 @@ Status render_frames(RenderContext& ctx, std::span<const Scene> scenes, const St
   seq.settings.mode = state.render.mode;
   seq.settings.skin_threshold = state.render.skin_threshold;
   seq.settings.aovs.z = true;
+  seq.settings.aovs.component = seq.settings.aovs.source = options.mask_filled;
+  const std::vector<Mask> made = options.mask_filled ? surfaced_pixels(state) : std::vector<Mask>();
   seq.references = options.references;
   std::vector<Clock::time_point> started(frames.size());
   seq.before = [&](std::size_t k, std::size_t n) {
@@ -272,7 +296,14 @@ Status render_frames(RenderContext& ctx, std::span<const Scene> scenes, const St
     }
     color.channels = 3;
     color.pixels.resize(3 * n);
-    FrameImages out{std::move(color), std::move(z)};
+    FrameImages out{std::move(color), std::move(z), {}};
+    if (options.mask_filled) {
+      out.filled.assign(n, 0);
+      for (std::size_t p = 0; p < n; ++p) {
+        const std::uint32_t c = r.ids[4 * p], source = r.ids[4 * p + 1];
+        out.filled[p] = c != ~0u && !made[c].empty() && made[c][source];
+      }
+    }
     IBR_CHECK(sink(k, out));
     if (options.written)
       options.written(k, frames.size(), "images/" + frames[k].stem + ".png", ms_since(started[k]));

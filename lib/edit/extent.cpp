@@ -8,6 +8,7 @@
 
 #include "core/conventions.hpp"
 #include "state/mask.hpp"
+#include "state/surface.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"
 
@@ -75,10 +76,12 @@ Result<SceneExtents> scene_extents(std::span<const Scene> scenes, const State& s
       for (const Sublayer& sub : state.layers[k].sublayers) {
         if (sub.masks[c] == "none") continue;
         IBR_TRY(mask, decode_mask(sub.masks[c], w, h));
+        IBR_TRY(made, surface_of(sub, c, w, h));  // what ibr-fill made draws at its own depth
         for (int j = 0; j < h; ++j) {
           for (int i = 0; i < w; ++i) {
             const std::size_t p = std::size_t(j) * w + i;
-            const float disp = d.disparity.pixels[p];
+            const float disp =
+                made.on.empty() || !made.on[p] ? d.disparity.pixels[p] : made.disparity[p];
             if (!(disp > 0) || is_sky(disp) || !mask[p]) continue;
             const glm::dvec3 o = world_point(info.camera, pixel_center(i), pixel_center(j), disp);
             const glm::dvec3 q(sub.world_from_object * glm::dvec4(o, 1.0));

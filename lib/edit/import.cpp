@@ -167,6 +167,9 @@ Result<ImportSummary> apply_import(Workspace& base, const Workspace& other,
     for (const auto& [c, text] : sub.paint) {  // paint comes with its pixels
       if (comp_map[c] >= 0) p.paint[std::uint32_t(comp_map[c])] = text;
     }
+    for (const auto& [c, text] : sub.surface) {  // and the disparities ibr-fill made
+      if (comp_map[c] >= 0) p.surface[std::uint32_t(comp_map[c])] = text;
+    }
     return p;
   };
   const std::uint32_t first = std::uint32_t(s.layers.size());

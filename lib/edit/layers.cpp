@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "state/surface.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"
 
@@ -105,10 +106,12 @@ Result<glm::dvec3> layer_centroid(std::span<const Scene> scenes, const State& s,
       if (info->skipped) continue;
       IBR_TRY(d, load_component(*info));
       IBR_TRY(mask, decode_mask(sub.masks[c], info->camera.width, info->camera.height));
+      IBR_TRY(made, surface_of(sub, c, info->camera.width, info->camera.height));
       for (int j = 0; j < d.disparity.height; ++j) {
         for (int i = 0; i < d.disparity.width; ++i) {
           const std::size_t p = std::size_t(j) * d.disparity.width + i;
-          const float disp = d.disparity.pixels[p];
+          const float disp =
+              made.on.empty() || !made.on[p] ? d.disparity.pixels[p] : made.disparity[p];
           if (!(disp > 0) || !mask[p]) continue;
           const glm::dvec3 w = world_point(info->camera, pixel_center(i), pixel_center(j), disp);
           sum += glm::dvec3(sub.world_from_object * glm::dvec4(w, 1.0));

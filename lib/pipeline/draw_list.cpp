@@ -2,6 +2,7 @@
 // component and transform, the references --references keeps (pipeline/select.hpp) and their
 // pixels, loaded in parallel, with masks and paint applied (docs/design.md §6.1, §7).
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <set>
 
@@ -11,7 +12,9 @@
 #include "render/content_key.hpp"
 #include "scene/pack.hpp"
 #include "scene/proxy.hpp"
+#include "state/surface.hpp"
 #include "state/workspace.hpp"
+#include "warp/warp.hpp"
 
 namespace ibr {
 
@@ -25,6 +28,7 @@ struct DrawGroup {
   bool dimmed;  // inactive while the state dims inactive layers: never merged with the active
   std::vector<const std::string*> masks;
   std::vector<const Sublayer*> subs;  // the sublayers of `masks`, for their paint
+  bool surfaced = false;              // a member has disparities of its own (state/surface.hpp)
 };
 // The candidates' proxies for the selection (pipeline/select.hpp). Packed: the stored proxy;
 // unpacked: from the component's depth, loaded whole and kept in `keep` for the load that
@@ -159,8 +163,35 @@ Result<std::vector<std::vector<std::uint8_t>>> choose_components(
   return out;
 }
 
+// surfaced_pixels (state/surface.hpp) of state component c.
+Mask surfaced_pixels(const State& state, const Sublayer& sub, std::size_t c) {
+  const ComponentRef& cr = state.components[c];
+  return surfaced_pixels(sub, c, cr.width, cr.height);
+}
+
+// Whether `sub` may be drawn in one item with group `g` (of component c): one mesh has one
+// disparity per pixel, so no pixel that a member draws with its own disparity may be on in
+// another member (a filled hole beside the surface around it merges; the same pixels pasted
+// back over their fill do not).
+bool can_merge(const State& state, const DrawGroup& g, const Sublayer& sub) {
+  const std::size_t c = g.component;
+  if (!g.surfaced && !sub.surface.count(std::uint32_t(c))) return true;
+  const ComponentRef& cr = state.components[c];
+  const Mask mine = surfaced_pixels(state, sub, c);
+  const Mask on = *decode_mask(sub.masks[c], cr.width, cr.height);
+  for (std::size_t q = 0; q < g.subs.size(); ++q) {
+    const Mask theirs = surfaced_pixels(state, *g.subs[q], c);
+    const Mask their_on = *decode_mask(*g.masks[q], cr.width, cr.height);
+    for (std::size_t p = 0; p < on.size(); ++p) {
+      if ((mine[p] && their_on[p]) || (theirs[p] && on[p])) return false;
+    }
+  }
+  return true;
+}
+
 // The sublayers the state draws, grouped by (component, transform, dimmed), in first-seen
-// order (layers, then sublayers, then components); masks "none" are no member.
+// order (layers, then sublayers, then components); masks "none" are no member. Sublayers with
+// disparities of their own join a group only where can_merge allows.
 std::vector<DrawGroup> group_sublayers(const State& state) {
   std::vector<DrawGroup> groups;
   for (std::size_t l = 0; l < state.layers.size(); ++l) {
@@ -171,7 +202,8 @@ std::vector<DrawGroup> group_sublayers(const State& state) {
         const bool dimmed = state.render.dim_inactive && l != state.active_layer;
         DrawGroup* g = nullptr;
         for (DrawGroup& e : groups) {
-          if (e.component == c && e.transform == sub.world_from_object && e.dimmed == dimmed)
+          if (e.component == c && e.transform == sub.world_from_object && e.dimmed == dimmed &&
+              can_merge(state, e, sub))
             g = &e;
         }
         if (!g) {
@@ -180,6 +212,7 @@ std::vector<DrawGroup> group_sublayers(const State& state) {
         }
         g->masks.push_back(&sub.masks[c]);
         g->subs.push_back(&sub);
+        g->surfaced = g->surfaced || sub.surface.count(std::uint32_t(c));
       }
     }
   }
@@ -229,6 +262,40 @@ std::uint64_t valid_on_pixels(const DrawItem& it) {
   return warped;
 }
 
+// A copy of `own` (component g.component's data) with the disparities g's members give their
+// pixels (state/surface.hpp), and its depth (when kept) the same surface in scene units (+Inf
+// for the sky), in list.surfaced.
+const ComponentData& surfaced_data(const State& state, const DrawGroup& g, const ComponentData& own,
+                                   DrawList& list) {
+  list.surfaced.push_back(own);
+  ComponentData& d = list.surfaced.back();
+  const ComponentInfo& info = component_info(list.scenes, state, g.component);
+  const int w = info.camera.width;
+  for (const Sublayer* sub : g.subs) {
+    const auto it = sub->surface.find(std::uint32_t(g.component));
+    if (it == sub->surface.end()) continue;
+    const Mask mine = surfaced_pixels(state, *sub, g.component);
+    const Surface made = *decode_surface(it->second, w, info.camera.height);  // checked on read
+    for (std::size_t p = 0; p < mine.size(); ++p) {
+      if (!mine[p]) continue;
+      const float before = d.disparity.pixels[p];
+      const float after = made.disparity[p];
+      d.valid_pixels += (before > 0 ? 0 : 1);
+      d.sky_pixels += std::size_t(is_sky(after)) - std::size_t(is_sky(before));
+      d.disparity.pixels[p] = after;
+      if (d.depth.pixels.empty()) continue;
+      const double x = pixel_center(int(p % w)), y = pixel_center(int(p / w));
+      const double scene_depth = depth_from_disparity(info.camera, x, y, after, info.depth_kind);
+      d.depth.pixels[p] = float(scene_depth);
+      if (std::isfinite(scene_depth)) {
+        d.depth_min = std::min(d.depth_min, scene_depth);
+        d.depth_max = std::max(d.depth_max, scene_depth);
+      }
+    }
+  }
+  return d;
+}
+
 // One item per group that `drawn` marks, into list.items (their masks' unions into list.masks),
 // on the data load_drawn loaded (`loaded`, per state component). Returns each item's group.
 Result<std::vector<const DrawGroup*>> make_items(std::span<const Scene> scenes, const State& state,
@@ -237,6 +304,7 @@ Result<std::vector<const DrawGroup*>> make_items(std::span<const Scene> scenes, 
                                                  const std::vector<int>& loaded, DrawList& list) {
   list.masks.reserve(groups.size());
   list.colors.reserve(groups.size());
+  list.surfaced.reserve(groups.size());
   std::vector<const DrawGroup*> group_of;  // each item's group
   for (const DrawGroup& g : groups) {
     if (!drawn[g.component]) continue;
@@ -260,6 +328,7 @@ Result<std::vector<const DrawGroup*>> make_items(std::span<const Scene> scenes, 
       list.masks.push_back(std::move(u));
       it.mask = &list.masks.back();
     }
+    if (g.surfaced) it.data = &surfaced_data(state, g, *it.data, list);
     list.pixels_warped += valid_on_pixels(it);
     list.items.push_back(it);
     group_of.push_back(&g);
@@ -292,27 +361,40 @@ Result<std::vector<Painting>> item_paintings(const DrawList& list,
   return paintings;
 }
 
-// The index in list.data of item k's data.
+// The index of item k's data: in list.data, or list.data.size() + its index in list.surfaced.
 std::size_t data_of(const DrawList& list, std::size_t k) {
-  return std::size_t(list.items[k].data - list.data.data());
+  const ComponentData* d = list.items[k].data;
+  if (!list.surfaced.empty() && d >= list.surfaced.data() &&
+      d < list.surfaced.data() + list.surfaced.size())
+    return list.data.size() + std::size_t(d - list.surfaced.data());
+  return std::size_t(d - list.data.data());
+}
+std::size_t entries(const DrawList& list) {
+  return list.data.size() + list.surfaced.size();
+}
+ComponentData& entry(DrawList& list, std::size_t d) {
+  return d < list.data.size() ? list.data[d] : list.surfaced[d - list.data.size()];
+}
+const ComponentData& entry(const DrawList& list, std::size_t d) {
+  return d < list.data.size() ? list.data[d] : list.surfaced[d - list.data.size()];
 }
 
-// Per list.data entry: 1 where its own color may take its items' paints, no painted pixel of
+// Per data entry (data_of): 1 where its own color may take its items' paints, no painted pixel of
 // theirs being drawn by two of its items (never, with needs.reference_colors).
 std::vector<std::uint8_t> paint_in_place(const DrawList& list,
                                          const std::vector<Painting>& paintings,
                                          const DrawListNeeds& needs) {
-  std::vector<std::uint8_t> in_place(list.data.size(), !needs.reference_colors);
+  std::vector<std::uint8_t> in_place(entries(list), !needs.reference_colors);
   if (needs.reference_colors || paintings.empty()) return in_place;
-  std::vector<Mask> drawers(list.data.size());  // per pixel: how many items draw it (to 2)
+  std::vector<Mask> drawers(entries(list));  // per pixel: how many items draw it (to 2)
   for (const Painting& pt : paintings) {
     const std::size_t d = data_of(list, pt.item);
     if (!drawers[d].empty()) continue;
-    drawers[d].assign(list.data[d].disparity.pixels.size(), 0);
+    drawers[d].assign(entry(list, d).disparity.pixels.size(), 0);
     std::uint8_t* count = drawers[d].data();
     const std::size_t n = drawers[d].size();
     for (const DrawItem& it : list.items) {
-      if (it.data != &list.data[d]) continue;
+      if (it.data != &entry(list, d)) continue;
       const std::uint8_t* on = it.mask ? it.mask->data() : nullptr;
       for (std::size_t p = 0; p < n; ++p) {
         const int c = count[p] + (!on || on[p] != 0);
@@ -333,8 +415,8 @@ std::vector<std::uint8_t> paint_in_place(const DrawList& list,
   return in_place;
 }
 
-// Draws `paintings` over their items' colors: the data's own where `in_place` (per list.data
-// entry) allows, else a copy in list.colors that the item then draws.
+// Draws `paintings` over their items' colors: the data's own where `in_place` (per data entry)
+// allows, else a copy in list.colors that the item then draws.
 void apply_paintings(DrawList& list, const std::vector<Painting>& paintings,
                      const std::vector<std::uint8_t>& in_place) {
   std::vector<Image*> color_of(list.items.size(), nullptr);
@@ -342,9 +424,9 @@ void apply_paintings(DrawList& list, const std::vector<Painting>& paintings,
     const std::size_t d = data_of(list, pt.item);
     Image*& color = color_of[pt.item];
     if (!color && in_place[d]) {
-      color = &list.data[d].color;
+      color = &entry(list, d).color;
     } else if (!color) {
-      list.colors.push_back(list.data[d].color);
+      list.colors.push_back(entry(list, d).color);
       color = &list.colors.back();
       list.items[pt.item].color = color;
     }
@@ -358,13 +440,17 @@ void apply_paintings(DrawList& list, const std::vector<Painting>& paintings,
 }
 
 // Keys every item (render/content_key.hpp) by its scene's fingerprint of its component (no
-// pixel read) and its mask; colors that paint changed, by their bytes.
+// pixel read) and its mask; colors that paint changed, and surfaced data, by their bytes.
 void key_items(std::span<const Scene> scenes, const State& state,
                const std::vector<Painting>& paintings, DrawList& list) {
-  std::vector<std::uint8_t> painted(list.data.size(), 0);
+  std::vector<std::uint8_t> painted(entries(list), 0);
   for (const Painting& pt : paintings) painted[data_of(list, pt.item)] = 1;
   for (std::size_t k = 0; k < list.items.size(); ++k) {
     DrawItem& it = list.items[k];
+    if (data_of(list, k) >= list.data.size()) {  // surfaced: keyed by its pixels' bytes
+      key_item(it, 0, false);
+      continue;
+    }
     const Scene& scene = scenes[state.components[it.component].scene];
     const std::size_t index = std::size_t(it.info - scene.components.data());
     const std::uint64_t component = index < scene.fingerprint.components.size()

@@ -6,6 +6,8 @@
 #include <set>
 #include <string>
 
+#include "state/surface.hpp"
+
 namespace ibr {
 
 Status check_world_from_object(const glm::dmat4& m) {
@@ -51,6 +53,13 @@ Status check_sublayers(const State& s, const std::vector<Sublayer>& subs, const 
       const ComponentRef& comp = s.components[c];
       if (auto p = decode_packed_paint(text, comp.width, comp.height); !p)
         return fail_with(where + ".paint." + comp.name, p.error());
+    }
+    for (const auto& [c, text] : sub.surface) {
+      if (c >= s.components.size())
+        return fail(where + ".disparity: no component " + std::to_string(c));
+      const ComponentRef& comp = s.components[c];
+      if (auto p = decode_packed_surface(text, comp.width, comp.height); !p)
+        return fail_with(where + ".disparity." + comp.name, p.error());
     }
   }
   return {};

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "state/state.hpp"
+#include "state/surface.hpp"
 
 namespace ibr {
 
@@ -25,9 +26,15 @@ Json describe_sublayers(const std::vector<Sublayer>& subs, const State& s) {
       // valid: checked on read
       painted[cr.name] = decode_packed_paint(text, cr.width, cr.height)->colors.size();
     }
+    Json made = Json::object();
+    for (const auto& [c, text] : sub.surface) {
+      const ComponentRef& cr = s.components[c];
+      made[cr.name] = decode_packed_surface(text, cr.width, cr.height)->disparity.size();
+    }
     const glm::dmat4& m = sub.world_from_object;
     out.push_back({{"on_pixels", on},
                    {"painted_pixels", painted},
+                   {"surface_pixels", made},
                    {"moved", m != glm::dmat4(1.0)},
                    {"translation", {m[3].x, m[3].y, m[3].z}}});
   }
@@ -76,6 +83,11 @@ std::string format_state(const Json& d) {
       const Json& painted = list[q]["painted_pixels"];
       for (auto it = painted.begin(); it != painted.end(); ++it) {
         out += (it == painted.begin() ? "; painted: " : ", ") + it.key() + " " +
+               std::to_string(it.value().get<std::uint64_t>());
+      }
+      const Json& made = list[q]["surface_pixels"];
+      for (auto it = made.begin(); it != made.end(); ++it) {
+        out += (it == made.begin() ? "; filled: " : ", ") + it.key() + " " +
                std::to_string(it.value().get<std::uint64_t>());
       }
       out += "\n";

@@ -23,6 +23,18 @@ std::string encode_paint(const Paint& p) {
   return encode_mask(p.painted) + ";" + to_base64(bytes);
 }
 
+std::string encode_packed_paint(const PackedPaint& p) {
+  std::string bytes;
+  bytes.reserve(12 * p.colors.size());
+  for (const glm::vec3& c : p.colors) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = std::bit_cast<std::uint32_t>(c[k]);
+      for (int b = 0; b < 4; ++b) bytes += char((u >> (8 * b)) & 0xff);
+    }
+  }
+  return encode_mask(p.painted) + ";" + to_base64(bytes);
+}
+
 Result<PackedPaint> decode_packed_paint(const std::string& text, int width, int height) {
   const std::size_t semi = text.find(';');
   if (semi == std::string::npos) return fail("paint: expected \"<mask>;<base64 colors>\"");

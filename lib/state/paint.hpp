@@ -33,6 +33,9 @@ struct PackedPaint {
   std::vector<glm::vec3> colors;  // one per painted pixel
 };
 
+// The text of a packed paint (the same text encode_paint gives for the same pixels and colors).
+std::string encode_packed_paint(const PackedPaint& paint);
+
 // Refuses bad masks or base64, a color count that differs from the painted count, and
 // non-finite colors.
 Result<PackedPaint> decode_packed_paint(const std::string& text, int width, int height);

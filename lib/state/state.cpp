@@ -32,12 +32,17 @@ Json sublayer_json(const Sublayer& sub, const State& s) {
     for (const auto& [c, text] : sub.paint) paint[s.components[c].name] = text;
     j["paint"] = paint;
   }
+  if (!sub.surface.empty()) {
+    Json disparity = Json::object();
+    for (const auto& [c, text] : sub.surface) disparity[s.components[c].name] = text;
+    j["disparity"] = disparity;
+  }
   return j;
 }
 
 Sublayer parse_sublayer(const JsonField& f, const State& s) {
   f.require_object();
-  f.allow_only({"world_from_object", "masks", "paint"});
+  f.allow_only({"world_from_object", "masks", "paint", "disparity"});
   Sublayer sub;
   sub.world_from_object = mat4_from_rows(f.at("world_from_object").matrix(4, 4));
   JsonField masks = f.at("masks");
@@ -49,18 +54,35 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
     JsonField mf = masks.at(c.name);
     sub.masks.push_back(mf.string());
   }
-  if (f.has("paint")) {
-    JsonField paint = f.at("paint");
-    paint.require_object();
-    for (auto it = paint.json().begin(); it != paint.json().end(); ++it) {
+  for (const char* key : {"paint", "disparity"}) {
+    if (!f.has(key)) continue;
+    JsonField per = f.at(key);
+    per.require_object();
+    auto& into = std::string(key) == "paint" ? sub.paint : sub.surface;
+    for (auto it = per.json().begin(); it != per.json().end(); ++it) {
       std::uint32_t c = 0;
       while (c < s.components.size() && s.components[c].name != it.key()) ++c;
-      JsonField pf = paint.at(it.key());
+      JsonField pf = per.at(it.key());
       if (c == s.components.size()) pf.error("no component \"" + it.key() + "\"");
-      sub.paint[c] = pf.string();
+      into[c] = pf.string();
     }
   }
   return sub;
+}
+
+// Whether any sublayer (of a layer or the clipboard) has disparities: a version 2 state.
+bool holds_surfaces(const State& s) {
+  for (const Layer& l : s.layers) {
+    for (const Sublayer& sub : l.sublayers) {
+      if (!sub.surface.empty()) return true;
+    }
+  }
+  if (s.clipboard) {
+    for (const Sublayer& sub : s.clipboard->sublayers) {
+      if (!sub.surface.empty()) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -91,7 +113,7 @@ Json state_to_json(const State& s, const std::filesystem::path& folder) {
     for (const Sublayer& sub : s.clipboard->sublayers) subs.push_back(sublayer_json(sub, s));
     clip = {{"source_layer", s.clipboard->source_layer}, {"sublayers", subs}};
   }
-  return Json{{"ibr_state", kStateVersion},
+  return Json{{"ibr_state", holds_surfaces(s) ? kStateVersion : kOldestStateVersion},
               {"scenes", scenes},
               {"components", comps},
               {"layers", layers},
@@ -114,10 +136,11 @@ Result<State> parse_state(const Json& j, const std::string& source,
     root.require_object();
     if (!root.has("ibr_state")) root.error("not an ibr state (no \"ibr_state\" field)");
     const long long version = root.at("ibr_state").integer();
-    if (version != kStateVersion) {
+    if (version < kOldestStateVersion || version > kStateVersion) {
       root.at("ibr_state")
           .error("unsupported state version " + std::to_string(version) + " (this ibr reads " +
-                 std::to_string(kStateVersion) + ")");
+                 std::to_string(kOldestStateVersion) + " to " + std::to_string(kStateVersion) +
+                 ")");
     }
     root.allow_only({"ibr_state", "scenes", "components", "layers", "active_layer", "views",
                      "active_view", "clipboard", "render"});

@@ -26,7 +26,11 @@
 
 namespace ibr {
 
-constexpr int kStateVersion = 1;
+// Version 2 added sublayers' "disparity" (state/surface.hpp, ibr-fill). A state is written as
+// version 1 unless it holds one, so older tools still read every state they can draw, and both
+// versions are read.
+constexpr int kStateVersion = 2;
+constexpr int kOldestStateVersion = 1;
 // What a state may hold (and kMaxComponents, scene/scene.hpp): beyond these counts a file is
 // refused, so a hostile one cannot make a tool allocate per component x sublayer without bound.
 constexpr std::size_t kMaxLayers = 65536;
@@ -51,6 +55,9 @@ struct Sublayer {
   std::vector<std::string> masks;  // encoded (state/mask.hpp), one per State::components
   // Paint colors (state/paint.hpp, encoded) by component index, only for painted components.
   std::map<std::uint32_t, std::string> paint;
+  // Disparities the pixels draw with instead of their reference's (state/surface.hpp, encoded)
+  // by component index, only for components that have them (what ibr-fill made).
+  std::map<std::uint32_t, std::string> surface;
 };
 
 struct Layer {

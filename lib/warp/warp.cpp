@@ -1,7 +1,9 @@
 #include "warp/warp.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <thread>
 
 #include "core/parallel.hpp"
@@ -12,6 +14,12 @@ double disparity_of(const Camera& cam, double x, double y, double depth, DepthKi
   if (!(depth > 0) || !std::isfinite(depth)) return 0.0;
   if (kind == DepthKind::kZ) return 1.0 / depth;  // n_hat . P x_hat == 1 (canonical P)
   return glm::length(cam.ray(x, y)) / depth;
+}
+
+double depth_from_disparity(const Camera& cam, double x, double y, double delta, DepthKind kind) {
+  if (is_sky(float(delta))) return std::numeric_limits<double>::infinity();
+  if (kind == DepthKind::kZ) return 1.0 / delta;
+  return glm::length(cam.ray(x, y)) / delta;
 }
 
 Image disparity_map(const Camera& cam, const Image& depth, DepthKind kind, double depth_scale,

@@ -48,6 +48,10 @@ struct DepthUncertainty {
 // a positive finite number.
 double disparity_of(const Camera& cam, double x, double y, double depth, DepthKind kind);
 
+// The inverse: the scene-unit depth of `kind` of continuous pixel (x, y) with disparity `delta`
+// (> 0); +Inf for the sky (is_sky).
+double depth_from_disparity(const Camera& cam, double x, double y, double delta, DepthKind kind);
+
 // The disparity of pixel (i, j) (its center) with stored depth `stored`: multiplied by
 // depth_scale first; values >= depth_max (when > 0; +Inf too) are sky, kSkyDisparity
 // (core/conventions.hpp); invalid values give 0 (no data).

@@ -56,7 +56,7 @@ endfunction()
 
 # --- help, version, man pages ---------------------------------------------------------------
 foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste ibr-layer ibr-skin
-             ibr-view ibr-import ibr-paint ibr-relight ibr-export)
+             ibr-view ibr-import ibr-paint ibr-relight ibr-fill ibr-export)
   string(REPLACE "ibr-" "" short ${tool})
   ibr_cli_test(${short}.help check-help.sh $<TARGET_FILE:${tool}> ${tool})
   ibr_cli_test(${short}.man_options check-man-options.sh $<TARGET_FILE:${tool}>
@@ -71,7 +71,7 @@ endforeach()
 # docs/cli.md, the consistency table: options and defaults as every --help prints them.
 set(ibr_cli_doc_tools)
 foreach(tool ibr-scene ibr-info ibr-render ibr-synth ibr-cut ibr-paste ibr-layer ibr-skin
-             ibr-view ibr-import ibr-paint ibr-relight ibr-export)
+             ibr-view ibr-import ibr-paint ibr-relight ibr-fill ibr-export)
   list(APPEND ibr_cli_doc_tools $<TARGET_FILE:${tool}>)
 endforeach()
 ibr_cli_test(cli_doc check-cli-doc.sh ${PROJECT_SOURCE_DIR}/docs/cli.md ${ibr_cli_doc_tools})
@@ -557,8 +557,8 @@ ibr_cli_cut_error(error.no_such_state 1 [[edit/nope\.json: no such file]]
 ibr_cli_cut_error(error.truncated_state 1 [[edit/truncated\.json:[0-9]+:[0-9]+: syntax error]]
                   -i edit/truncated.json --box 40,40,100,90)
 ibr_cli_cut_error(error.state_version 1
-                  [[edit/version_2\.json: ibr_state: unsupported state version 2 \(this ibr reads 1\)]]
-                  -i edit/version_2.json --box 40,40,100,90)
+                  [[edit/version_3\.json: ibr_state: unsupported state version 3 \(this ibr reads 1 to 2\)]]
+                  -i edit/version_3.json --box 40,40,100,90)
 ibr_cli_cut_error(error.state_is_folder 1 [[edit: is a folder, not a file]]
                   -i edit --box 40,40,100,90)
 ibr_cli_cut_error(error.unknown_view 1 [[no display view "side" \(views: main\)]]
@@ -804,6 +804,26 @@ ibr_cli_error(import.error.layer_imported_scene_changed ibr-layer 1
               @OUT@/state.json -s synth/dining/scene.json -i import/changed/state.json
               -o @OUT@/state.json activate 0)
 
+# --- ibr-fill: what a removal revealed (docs/design.md §6.11; cli/check-fill.sh makes its own
+# 3-reference room) -------------------------------------------------------------------------
+foreach(case basic deterministic layer twice export)
+  ibr_cli_test(fill.${case} check-fill.sh $<TARGET_FILE:ibr-synth> $<TARGET_FILE:ibr-cut>
+               $<TARGET_FILE:ibr-fill> $<TARGET_FILE:ibr-layer> $<TARGET_FILE:ibr-render>
+               $<TARGET_FILE:ibr-info> $<TARGET_FILE:ibr-export> ${case})
+endforeach()
+ibr_cli_error(fill.error.nothing_removed ibr-fill 1
+              [[nothing to fill: no reference pixel was removed \(cut or delete first\)]]
+              @OUT@/state.json -s synth/dining/scene.json -o @OUT@/state.json)
+ibr_cli_error(fill.error.empty_clipboard ibr-fill 1
+              [[nothing to fill: the clipboard holds no removed pixel with depth]]
+              @OUT@/state.json -s synth/dining/scene.json --clipboard -o @OUT@/state.json)
+ibr_cli_error(fill.error.digit_name ibr-fill 1 [[layer name "5" is all digits]]
+              @OUT@/state.json -s synth/dining/scene.json --name 5 -o @OUT@/state.json)
+ibr_cli_error(fill.usage.patch_even ibr-fill 2 [[--patch must be odd, from 3 to 31]]
+              @OUT@/state.json -s synth/dining/scene.json --patch 4 -o @OUT@/state.json)
+ibr_cli_error(fill.usage.no_output ibr-fill 2 [[--output is required]] -
+              -s synth/dining/scene.json)
+
 # --- ibr-paint, ibr-relight: paint and light committed to reference pixels (thesis §6.2-6.3,
 # docs/design.md §6.8-6.9) on synth/teapot. The fixture writes a state with the display views main,
 # side and small, their unpainted renders, a selection PNG and broken --ops files into paint/.
@@ -1041,7 +1061,7 @@ foreach(mode line triangle)
   ibr_cli_test(gl.render.${mode} check-gl.sh render $<TARGET_FILE:ibr-render> ${mode})
 endforeach()
 ibr_cli_test(gl.synth check-gl.sh synth $<TARGET_FILE:ibr-synth> $<TARGET_FILE:ibr-info>)
-foreach(tool ibr-render ibr-synth ibr-cut ibr-skin ibr-paint ibr-relight ibr-export)
+foreach(tool ibr-render ibr-synth ibr-cut ibr-skin ibr-paint ibr-relight ibr-fill ibr-export)
   string(REPLACE "ibr-" "" short ${tool})
   ibr_cli_error(${short}.usage.gl_bogus ${tool} 2
                 [[--gl: 'vulkan' is not an OpenGL backend \(auto, osmesa or egl\)]] - --gl vulkan)

@@ -16,7 +16,7 @@
 #   mask_base64.json         copy.json with layer0's ref1 mask "all" -> "rle:@@@"
 #   clipboard_base64.json    cut.json with the clipboard's ref0 mask -> "rle:@@@"
 #   truncated.json           the first half of cut.json's bytes
-#   version_2.json           cut.json with "ibr_state": 2
+#   version_3.json           cut.json with "ibr_state": 3 (a version this build does not read)
 #   small.png                an 80x60 render, a --mask of the wrong size
 #   zero.png                 a --mask of the view's size that selects no pixel (all zero)
 #   initial.png              ibr-render of the initial state (its main view); cut + paste
@@ -67,7 +67,7 @@ sed '/^  "layers": /,/^  "render": / s/"ref1": "all"/"ref1": "rle:@@@"/' copy.js
 sed '/^  "clipboard": /,/^  "components": / s/"ref0": "rle:[^"]*"/"ref0": "rle:@@@"/' cut.json \
   >clipboard_base64.json
 head -c $(($(stat -c %s cut.json) / 2)) cut.json >truncated.json
-sed 's/"ibr_state": 1,/"ibr_state": 2,/' cut.json >version_2.json
+sed 's/"ibr_state": 1,/"ibr_state": 3,/' cut.json >version_3.json
 
 # Sanity: the states are what the tests expect, and the edits above changed what they meant to.
 count() {
@@ -87,7 +87,7 @@ count '"rle:AQ"' mask_short.json 1
 count '"all"' mask_short.json 1
 count '"rle:@@@"' mask_base64.json 1
 count '"rle:@@@"' clipboard_base64.json 1
-count '"ibr_state": 2,' version_2.json 1
+count '"ibr_state": 3,' version_3.json 1
 [[ $(png_info small.png) == "80 60 "* ]] || fail "$dir/small.png is not 80x60"
 [[ $(png_info sel.png) == "160 120 "* ]] || fail "$dir/sel.png is not 160x120"
 [[ $(png_info initial.png) == "160 120 8 6" ]] || fail "$dir/initial.png is not a 160x120 RGBA PNG"

@@ -1,16 +1,19 @@
-// The edit state: mask and paint coding, deterministic bytes, size, refusals, and what a
-// state draws (sublayers with equal transforms render as one mesh; what is off is not read).
+// The edit state: mask, paint and surface coding (and the version a surface needs), deterministic
+// bytes, size, refusals, and what a state draws (sublayers with equal transforms render as one
+// mesh; what is off is not read).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <random>
 
+#include "core/conventions.hpp"
 #include "pipeline/scene_render.hpp"
 #include "state/check.hpp"
 #include "state/mask.hpp"
 #include "state/paint.hpp"
 #include "state/state.hpp"
+#include "state/surface.hpp"
 #include "support/analytic.hpp"
 #include "support/scratch.hpp"
 #include "support/test_context.hpp"
@@ -304,6 +307,143 @@ TEST_F(StateTest, DimInactiveLayersScalesTheirColors) {
     lit += plain->result.color.pixels[k + 3] > 0;
   }
   EXPECT_GT(lit, 5000u);
+}
+
+// A surface of a 7 x 5 component: every third pixel, disparities in (0, 1], the sky's included.
+Surface some_surface() {
+  Surface s{Mask(35, 0), std::vector<float>(35, 0.f)};
+  for (int k = 1; k < 35; k += 3) s.on[k] = 1, s.disparity[k] = 0.05f * float(k % 20 + 1);
+  s.disparity[4] = kSkyDisparity;
+  return s;
+}
+
+bool refused_naming_disparity(const Result<PackedSurface>& r) {
+  return !r && r.error().message.find("disparity") != std::string::npos;
+}
+
+// The text form round-trips byte for byte; the packed decoding holds the on pixels' values in
+// row-major order; a wrong value count, a non-positive or non-finite value and a missing ";" are
+// refused naming the disparity.
+TEST(Surface, RoundTripsAndRefusesBadValues) {
+  const Surface s = some_surface();
+  const std::string text = encode_surface(s);
+  auto full = decode_surface(text, 7, 5);
+  ASSERT_TRUE(full) << full.error().message;
+  EXPECT_EQ(full->on, s.on);
+  EXPECT_EQ(full->disparity, s.disparity);  // 0 where off
+  EXPECT_EQ(encode_surface(*full), text);
+  auto packed = decode_packed_surface(text, 7, 5);
+  ASSERT_TRUE(packed) << packed.error().message;
+  EXPECT_EQ(packed->on, s.on);
+  ASSERT_EQ(packed->disparity.size(), 12u);
+  EXPECT_EQ(packed->disparity[0], s.disparity[1]);
+  EXPECT_EQ(packed->disparity[1], kSkyDisparity);
+  EXPECT_EQ(packed->disparity[11], s.disparity[34]);
+  // The values of one pixel under the mask of twelve.
+  Surface one{Mask(35, 0), std::vector<float>(35, 0.f)};
+  one.on[0] = 1, one.disparity[0] = 0.5f;
+  const std::string one_text = encode_surface(one);
+  const std::string wrong = text.substr(0, text.find(';')) + one_text.substr(one_text.find(';'));
+  auto w = decode_packed_surface(wrong, 7, 5);
+  EXPECT_TRUE(refused_naming_disparity(w));
+  EXPECT_NE(w.error().message.find("for 12 pixels"), std::string::npos) << w.error().message;
+  for (const float bad : {0.f, -0.5f, std::nanf(""), HUGE_VALF, -HUGE_VALF}) {
+    one.disparity[0] = bad;
+    EXPECT_TRUE(refused_naming_disparity(decode_packed_surface(encode_surface(one), 7, 5))) << bad;
+    EXPECT_FALSE(decode_surface(encode_surface(one), 7, 5)) << bad;
+  }
+  EXPECT_TRUE(refused_naming_disparity(decode_packed_surface("all", 7, 5)));
+  EXPECT_FALSE(decode_packed_surface(text, 8, 5));  // the mask is of another size
+}
+
+// surface_where keeps the pixels where `keep` is (or is not) on, empty when none remains;
+// merged_surface lays `add` over `into`, `add`'s value where both have one.
+TEST(Surface, WhereAndMerged) {
+  const Surface s = some_surface();
+  const std::string text = encode_surface(s);
+  Mask left(35, 0);
+  for (int k = 0; k < 35; ++k) left[k] = k % 7 < 3;
+  for (const bool on : {true, false}) {
+    Surface expect = s;
+    for (int k = 0; k < 35; ++k) expect.on[k] = s.on[k] && bool(left[k]) == on;
+    EXPECT_EQ(surface_where(text, left, on, 7, 5), encode_surface(expect)) << on;
+  }
+  EXPECT_EQ(surface_where(text, Mask(35, 0), true, 7, 5), "");
+  EXPECT_EQ(surface_where(text, Mask(35, 7), false, 7, 5), "");
+  EXPECT_EQ(surface_where(text, Mask(35, 7), true, 7, 5), text);  // nonzero is on
+  // `add`: pixels 0 and 1 (1 is on in `into` too), 2.0 each.
+  Surface add{Mask(35, 0), std::vector<float>(35, 0.f)};
+  add.on[0] = add.on[1] = 1, add.disparity[0] = add.disparity[1] = 2.f;
+  const std::string add_text = encode_surface(add);
+  Surface both = s;
+  both.on[0] = both.on[1] = 1, both.disparity[0] = both.disparity[1] = 2.f;
+  EXPECT_EQ(merged_surface(text, add_text, 7, 5), encode_surface(both));
+  Surface under = s;  // `text` over `add`: pixel 1 keeps its own
+  under.on[0] = 1, under.disparity[0] = 2.f;
+  EXPECT_EQ(merged_surface(add_text, text, 7, 5), encode_surface(under));
+  EXPECT_EQ(merged_surface("", add_text, 7, 5), add_text);
+  EXPECT_EQ(merged_surface(text, "", 7, 5), text);
+}
+
+// A state is written as version 1 unless a sublayer (of a layer or the clipboard) holds a
+// surface, then as 2 with "disparity" keyed by component name; both read back to the same bytes.
+// Versions 0 and 3, a "disparity" of an unknown component and a bad one are refused.
+TEST_F(StateTest, SurfacesMakeAVersion2State) {
+  State plain = initial_state(*scene_);
+  EXPECT_EQ(state_to_json(plain)["ibr_state"], 1);
+  const ComponentRef& c1 = plain.components[1];
+  Surface surface{Mask(std::size_t(c1.width) * c1.height, 0), {}};
+  surface.disparity.assign(surface.on.size(), 0.f);
+  for (std::size_t p = 100; p < 400; p += 7) surface.on[p] = 1, surface.disparity[p] = 0.25f;
+  const std::string text = encode_surface(surface);
+  State with = plain;
+  with.layers[0].sublayers[0].surface[1] = text;
+  const Json j = state_to_json(with);
+  EXPECT_EQ(j["ibr_state"], 2);
+  EXPECT_EQ(j["layers"][0]["sublayers"][0]["disparity"], Json({{c1.name, text}}));
+  EXPECT_FALSE(state_to_json(plain)["layers"][0]["sublayers"][0].contains("disparity"));
+  const std::string a = dump_json(j);
+  auto back = state_from_json(Json::parse(a), "s.json", *scene_);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->layers[0].sublayers[0].surface,
+            (std::map<std::uint32_t, std::string>{{1, text}}));
+  EXPECT_EQ(dump_json(state_to_json(*back)), a);
+  State clip = plain;  // in the clipboard alone
+  clip.clipboard = Clipboard{0, {with.layers[0].sublayers[0]}};
+  EXPECT_EQ(state_to_json(clip)["ibr_state"], 2);
+  // A version 1 state as written reads with either version number; 0 and 3 are refused.
+  Json v = state_to_json(plain);
+  v["ibr_state"] = 2;
+  EXPECT_TRUE(state_from_json(v, "s.json", *scene_));
+  for (const int version : {0, 3}) {
+    v["ibr_state"] = version;
+    auto r = state_from_json(v, "s.json", *scene_);
+    ASSERT_FALSE(r) << version;
+    EXPECT_NE(r.error().message.find("unsupported state version " + std::to_string(version)),
+              std::string::npos)
+        << r.error().message;
+  }
+  Json unknown = j;
+  unknown["layers"][0]["sublayers"][0]["disparity"]["nope"] = text;
+  auto u = state_from_json(unknown, "s.json", *scene_);
+  ASSERT_FALSE(u);
+  EXPECT_NE(u.error().message.find("no component \"nope\""), std::string::npos)
+      << u.error().message;
+  Json bad = j;  // a 7 x 5 surface on a component of another size
+  bad["layers"][0]["sublayers"][0]["disparity"][c1.name] = encode_surface(some_surface());
+  auto b = state_from_json(bad, "s.json", *scene_);
+  ASSERT_FALSE(b);
+  EXPECT_NE(b.error().message.find("layers[0].sublayers[0].disparity." + c1.name + ": mask: "),
+            std::string::npos)
+      << b.error().message;
+  Json zero = j;  // a non-positive value
+  surface.disparity[100] = 0.f;
+  zero["layers"][0]["sublayers"][0]["disparity"][c1.name] = encode_surface(surface);
+  auto z = state_from_json(zero, "s.json", *scene_);
+  ASSERT_FALSE(z);
+  EXPECT_NE(z.error().message.find("layers[0].sublayers[0].disparity." + c1.name + ": disparity"),
+            std::string::npos)
+      << z.error().message;
 }
 
 }  // namespace

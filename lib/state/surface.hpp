@@ -1,0 +1,54 @@
+// Surfaces that an edit made (docs/design.md §6.11, docs/state.md "disparity"): per sublayer and
+// component, a generalized disparity (warp/warp.hpp, core/conventions.hpp: 1 / z for a
+// canonical P, kSkyDisparity for the sky) for some of its reference pixels, which they draw
+// with instead of the reference's own. ibr-fill makes them for the pixels a removal revealed;
+// like paint (state/paint.hpp) they travel with their pixels through cut, paste and import, and
+// a state grows with them, not with the pixel count.
+//
+// Text form: the mask of the pixels (state/mask.hpp), then ";", then base64 of little-endian
+// IEEE float32 disparities, one per pixel of the mask in row-major order. The encoding is
+// unique; decoding refuses a count that differs from the mask's and a disparity that is not a
+// positive finite number.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "state/mask.hpp"
+
+namespace ibr {
+
+struct Surface {
+  Mask on;                       // width * height, nonzero = the pixel has this disparity
+  std::vector<float> disparity;  // width * height, meaningful where on
+};
+
+// The packed form: `disparity[k]` is the k-th on pixel's, in row-major order.
+struct PackedSurface {
+  Mask on;
+  std::vector<float> disparity;
+};
+
+std::string encode_surface(const Surface& surface);
+// The same text from the packed form.
+std::string encode_packed_surface(const PackedSurface& surface);
+Result<PackedSurface> decode_packed_surface(const std::string& text, int width, int height);
+Result<Surface> decode_surface(const std::string& text, int width, int height);
+
+struct Sublayer;  // state/state.hpp
+// The surface sublayer `sub` gives component c (w x h), decoded; empty (no pixels) when none.
+Result<Surface> surface_of(const Sublayer& sub, std::size_t c, int width, int height);
+
+// The pixels of component c that `sub` draws with a disparity of its own: on in its mask and in
+// its surface (w x h); all off when it has none. The sublayer must be valid (a state's).
+Mask surfaced_pixels(const Sublayer& sub, std::size_t c, int width, int height);
+
+// The surface of `text` on the pixels where `keep` is `on` (nonzero == on); empty when none
+// remains. `text` must be valid (a state's, checked on read).
+std::string surface_where(const std::string& text, const Mask& keep, bool on, int width,
+                          int height);
+// `add` over `into` (either may be empty): where both have a pixel, `add`'s.
+std::string merged_surface(const std::string& into, const std::string& add, int width, int height);
+
+}  // namespace ibr
