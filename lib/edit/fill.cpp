@@ -17,7 +17,6 @@
 #include "edit/layers.hpp"
 #include "edit/rim_depth.hpp"
 #include "pipeline/scene_render.hpp"
-#include "state/paint.hpp"
 #include "state/surface.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"
@@ -251,28 +250,25 @@ void inpaint_rest(const FillOptions& o, RefFill& f, const std::vector<std::uint8
   }
 }
 
-// The fill layer: one identity sublayer with each reference's filled pixels, their colors
-// (paint) and disparities (surface).
+// The fill layer: one identity sublayer with each reference's filled pixels and their surface
+// (disparities and colors).
 Layer fill_layer(const State& state, const std::vector<Filled>& fills, const std::string& name) {
   Sublayer sub;
   sub.masks.assign(state.components.size(), "none");
   for (const Filled& f : fills) {
     const int w = f.info->camera.width, h = f.info->camera.height;
-    PackedPaint paint{Mask(std::size_t(w) * h, 0), {}};
-    PackedSurface surface{{}, {}};
-    for (int j = f.window[1]; j < f.window[3]; ++j) {  // row-major: the packed forms' order
+    PackedSurface surface{Mask(std::size_t(w) * h, 0), {}, {}};
+    for (int j = f.window[1]; j < f.window[3]; ++j) {  // row-major: the packed form's order
       for (int i = f.window[0]; i < f.window[2]; ++i) {
         const std::size_t at = std::size_t(f.at(i, j));
         if (f.from[at] == From::kNone) continue;
-        paint.painted[std::size_t(j) * w + i] = 1;
-        paint.colors.push_back(f.color[at]);
+        surface.on[std::size_t(j) * w + i] = 1;
+        surface.colors.push_back(f.color[at]);
         surface.disparity.push_back(f.disparity[at]);
       }
     }
-    if (paint.colors.empty()) continue;
-    sub.masks[f.c] = encode_mask(paint.painted);
-    sub.paint[std::uint32_t(f.c)] = encode_packed_paint(paint);
-    surface.on = std::move(paint.painted);
+    if (surface.colors.empty()) continue;
+    sub.masks[f.c] = encode_mask(surface.on);
     sub.surface[std::uint32_t(f.c)] = encode_packed_surface(surface);
   }
   return {name, {sub}};

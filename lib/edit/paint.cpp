@@ -7,14 +7,16 @@
 #include "edit/paint.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "scene/pack.hpp"
+#include "state/surface.hpp"
 #include "state/workspace.hpp"
 
 namespace ibr {
 namespace {
 
-// Calls f(paint, q, c, hit mask, landing) for every component hit in the active layer and
+// Calls f(paint, sublayer, c, hit mask, landing) for every component hit in the active layer and
 // stores the paint back (dropping it when nothing stays painted).
 template <typename F>
 void for_each_hit_paint(State& state, const Hits& hits, F&& f) {
@@ -30,7 +32,7 @@ void for_each_hit_paint(State& state, const Hits& hits, F&& f) {
                                       : *decode_paint(it->second, cr.width, cr.height);
       static const std::vector<std::uint32_t> kNone;
       const std::vector<std::uint32_t>& at = hits.landing.empty() ? kNone : hits.landing[q][c];
-      f(p, c, hit, at);
+      f(p, std::as_const(sub), c, hit, at);
       bool any = false;
       for (std::uint8_t v : p.painted) any = any || v;
       if (any) {
@@ -45,31 +47,33 @@ void for_each_hit_paint(State& state, const Hits& hits, F&& f) {
 }  // namespace
 
 void commit_paint(State& state, const Hits& hits, const std::vector<glm::vec3>& display) {
-  for_each_hit_paint(
-      state, hits,
-      [&](Paint& p, std::size_t, const Mask& hit, const std::vector<std::uint32_t>& at) {
-        for (std::size_t k = 0; k < hit.size(); ++k) {
-          if (hit[k]) p.painted[k] = 1, p.color[k] = display[at[k]];
-        }
-      });
+  for_each_hit_paint(state, hits,
+                     [&](Paint& p, const Sublayer&, std::size_t, const Mask& hit,
+                         const std::vector<std::uint32_t>& at) {
+                       for (std::size_t k = 0; k < hit.size(); ++k) {
+                         if (hit[k]) p.painted[k] = 1, p.color[k] = display[at[k]];
+                       }
+                     });
 }
 
 void commit_flat_paint(State& state, const Hits& hits, const glm::vec3& color) {
-  for_each_hit_paint(
-      state, hits, [&](Paint& p, std::size_t, const Mask& hit, const std::vector<std::uint32_t>&) {
-        for (std::size_t k = 0; k < hit.size(); ++k) {
-          if (hit[k]) p.painted[k] = 1, p.color[k] = color;
-        }
-      });
+  for_each_hit_paint(state, hits,
+                     [&](Paint& p, const Sublayer&, std::size_t, const Mask& hit,
+                         const std::vector<std::uint32_t>&) {
+                       for (std::size_t k = 0; k < hit.size(); ++k) {
+                         if (hit[k]) p.painted[k] = 1, p.color[k] = color;
+                       }
+                     });
 }
 
 void erase_paint(State& state, const Hits& hits) {
-  for_each_hit_paint(
-      state, hits, [&](Paint& p, std::size_t, const Mask& hit, const std::vector<std::uint32_t>&) {
-        for (std::size_t k = 0; k < hit.size(); ++k) {
-          if (hit[k]) p.painted[k] = 0, p.color[k] = glm::vec3(0.f);
-        }
-      });
+  for_each_hit_paint(state, hits,
+                     [&](Paint& p, const Sublayer&, std::size_t, const Mask& hit,
+                         const std::vector<std::uint32_t>&) {
+                       for (std::size_t k = 0; k < hit.size(); ++k) {
+                         if (hit[k]) p.painted[k] = 0, p.color[k] = glm::vec3(0.f);
+                       }
+                     });
 }
 
 Status apply_light(State& state, const Hits& hits, const DrawList& list,
@@ -93,15 +97,21 @@ Status apply_light(State& state, const Hits& hits, const DrawList& list,
   const double sign = light.subtract ? -1.0 : 1.0;
   for_each_hit_paint(
       state, hits,
-      [&](Paint& p, std::size_t c, const Mask& hit, const std::vector<std::uint32_t>& at) {
+      [&](Paint& p, const Sublayer& sub, std::size_t c, const Mask& hit,
+          const std::vector<std::uint32_t>& at) {
         const Image& ref = *reference[c];
+        // Where the sublayer draws a surface of its own (ibr-fill's), its color is the base.
+        const ComponentRef& cr = state.components[c];
+        const Surface made = *surface_of(sub, c, cr.width, cr.height);  // checked on read
         for (std::size_t k = 0; k < hit.size(); ++k) {
           if (!hit[k]) continue;
           const glm::dvec3 n(normals[at[k]]);
           const double nd = glm::dot(n, light.direction);
           const double f = nd > 0 ? std::pow(nd, light.exponent) : 0.0;
           const float* rgb = &ref.pixels[k * ref.channels];
-          glm::vec3 col = p.painted[k] ? p.color[k] : glm::vec3(rgb[0], rgb[1], rgb[2]);
+          glm::vec3 col = p.painted[k]                     ? p.color[k]
+                          : !made.on.empty() && made.on[k] ? made.color[k]
+                                                           : glm::vec3(rgb[0], rgb[1], rgb[2]);
           const glm::vec3 l = diffuse ? col : light.color;
           for (int ch = 0; ch < 3; ++ch)
             col[ch] = float(double(col[ch]) + sign * light.brightness * f * double(l[ch]));

@@ -262,9 +262,9 @@ std::uint64_t valid_on_pixels(const DrawItem& it) {
   return warped;
 }
 
-// A copy of `own` (component g.component's data) with the disparities g's members give their
-// pixels (state/surface.hpp), and its depth (when kept) the same surface in scene units (+Inf
-// for the sky), in list.surfaced.
+// A copy of `own` (component g.component's data) with the disparities and colors (when read)
+// g's members give their pixels (state/surface.hpp), and its depth (when kept) the same surface
+// in scene units (+Inf for the sky), in list.surfaced.
 const ComponentData& surfaced_data(const State& state, const DrawGroup& g, const ComponentData& own,
                                    DrawList& list) {
   list.surfaced.push_back(own);
@@ -283,6 +283,10 @@ const ComponentData& surfaced_data(const State& state, const DrawGroup& g, const
       d.valid_pixels += (before > 0 ? 0 : 1);
       d.sky_pixels += std::size_t(is_sky(after)) - std::size_t(is_sky(before));
       d.disparity.pixels[p] = after;
+      if (!d.color.pixels.empty()) {
+        for (int ch = 0; ch < 3; ++ch)
+          d.color.pixels[p * d.color.channels + ch] = made.color[p][ch];
+      }
       if (d.depth.pixels.empty()) continue;
       const double x = pixel_center(int(p % w)), y = pixel_center(int(p / w));
       const double scene_depth = depth_from_disparity(info.camera, x, y, after, info.depth_kind);

@@ -56,10 +56,10 @@ Status check_sublayers(const State& s, const std::vector<Sublayer>& subs, const 
     }
     for (const auto& [c, text] : sub.surface) {
       if (c >= s.components.size())
-        return fail(where + ".disparity: no component " + std::to_string(c));
+        return fail(where + ".surface: no component " + std::to_string(c));
       const ComponentRef& comp = s.components[c];
       if (auto p = decode_packed_surface(text, comp.width, comp.height); !p)
-        return fail_with(where + ".disparity." + comp.name, p.error());
+        return fail_with(where + ".surface." + comp.name, p.error());
     }
   }
   return {};

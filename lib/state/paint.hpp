@@ -1,7 +1,8 @@
 // Paint colors (thesis §6.2.2-6.2.4: the color array beside each mask's bit array; docs/design.md
 // §5.2, §6.8): per sublayer and component, a linear RGB color for the painted reference pixels
 // only, so a state grows with the paint, not with the pixel count. A painted pixel draws with its
-// paint color instead of the reference color; erasing paint brings the reference color back.
+// paint color instead of the reference color (or the color of a surface an edit made,
+// state/surface.hpp); erasing paint brings that color back.
 //
 // Text form: the mask of the painted pixels (state/mask.hpp), then ";", then base64 of
 // little-endian IEEE float32 r, g, b for each painted pixel in row-major order. float32 keeps

@@ -33,16 +33,16 @@ Json sublayer_json(const Sublayer& sub, const State& s) {
     j["paint"] = paint;
   }
   if (!sub.surface.empty()) {
-    Json disparity = Json::object();
-    for (const auto& [c, text] : sub.surface) disparity[s.components[c].name] = text;
-    j["disparity"] = disparity;
+    Json surface = Json::object();
+    for (const auto& [c, text] : sub.surface) surface[s.components[c].name] = text;
+    j["surface"] = surface;
   }
   return j;
 }
 
 Sublayer parse_sublayer(const JsonField& f, const State& s) {
   f.require_object();
-  f.allow_only({"world_from_object", "masks", "paint", "disparity"});
+  f.allow_only({"world_from_object", "masks", "paint", "surface"});
   Sublayer sub;
   sub.world_from_object = mat4_from_rows(f.at("world_from_object").matrix(4, 4));
   JsonField masks = f.at("masks");
@@ -54,7 +54,7 @@ Sublayer parse_sublayer(const JsonField& f, const State& s) {
     JsonField mf = masks.at(c.name);
     sub.masks.push_back(mf.string());
   }
-  for (const char* key : {"paint", "disparity"}) {
+  for (const char* key : {"paint", "surface"}) {
     if (!f.has(key)) continue;
     JsonField per = f.at(key);
     per.require_object();

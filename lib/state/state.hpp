@@ -26,7 +26,7 @@
 
 namespace ibr {
 
-// Version 2 added sublayers' "disparity" (state/surface.hpp, ibr-fill). A state is written as
+// Version 2 added sublayers' "surface" (state/surface.hpp, ibr-fill). A state is written as
 // version 1 unless it holds one, so older tools still read every state they can draw, and both
 // versions are read.
 constexpr int kStateVersion = 2;
@@ -55,8 +55,9 @@ struct Sublayer {
   std::vector<std::string> masks;  // encoded (state/mask.hpp), one per State::components
   // Paint colors (state/paint.hpp, encoded) by component index, only for painted components.
   std::map<std::uint32_t, std::string> paint;
-  // Disparities the pixels draw with instead of their reference's (state/surface.hpp, encoded)
-  // by component index, only for components that have them (what ibr-fill made).
+  // Disparities and colors the pixels draw with instead of their reference's
+  // (state/surface.hpp, encoded) by component index, only for components that have them (what
+  // ibr-fill made).
   std::map<std::uint32_t, std::string> surface;
 };
 

@@ -7,54 +7,84 @@
 #include "state/state.hpp"
 
 namespace ibr {
+namespace {
 
-std::string encode_surface(const Surface& s) {
-  std::string bytes;
+void put(std::string& bytes, float v) {
+  const std::uint32_t u = std::bit_cast<std::uint32_t>(v);
+  for (int b = 0; b < 4; ++b) bytes += char((u >> (8 * b)) & 0xff);
+}
+
+float get(const std::string& bytes, std::size_t& at) {
+  std::uint32_t u = 0;
+  for (int b = 0; b < 4; ++b) u |= std::uint32_t((unsigned char)bytes[at++]) << (8 * b);
+  return std::bit_cast<float>(u);
+}
+
+std::string text_of(const Mask& on, const std::string& disparities, const std::string& colors) {
+  return encode_mask(on) + ";" + to_base64(disparities) + ";" + to_base64(colors);
+}
+
+PackedSurface packed(const Surface& s) {
+  PackedSurface p{s.on, {}, {}};
   for (std::size_t k = 0; k < s.on.size(); ++k) {
     if (!s.on[k]) continue;
-    const std::uint32_t u = std::bit_cast<std::uint32_t>(s.disparity[k]);
-    for (int b = 0; b < 4; ++b) bytes += char((u >> (8 * b)) & 0xff);
+    p.disparity.push_back(s.disparity[k]);
+    p.colors.push_back(s.color[k]);
   }
-  return encode_mask(s.on) + ";" + to_base64(bytes);
+  return p;
+}
+
+}  // namespace
+
+std::string encode_surface(const Surface& s) {
+  return encode_packed_surface(packed(s));
 }
 
 std::string encode_packed_surface(const PackedSurface& s) {
-  std::string bytes;
-  bytes.reserve(4 * s.disparity.size());
-  for (float v : s.disparity) {
-    const std::uint32_t u = std::bit_cast<std::uint32_t>(v);
-    for (int b = 0; b < 4; ++b) bytes += char((u >> (8 * b)) & 0xff);
-  }
-  return encode_mask(s.on) + ";" + to_base64(bytes);
+  std::string disparities, colors;
+  disparities.reserve(4 * s.disparity.size());
+  colors.reserve(12 * s.colors.size());
+  for (float v : s.disparity) put(disparities, v);
+  for (const glm::vec3& c : s.colors) put(colors, c.r), put(colors, c.g), put(colors, c.b);
+  return text_of(s.on, disparities, colors);
 }
 
 Result<PackedSurface> decode_packed_surface(const std::string& text, int width, int height) {
   const std::size_t semi = text.find(';');
-  if (semi == std::string::npos) return fail("disparity: expected \"<mask>;<base64 disparities>\"");
+  const std::size_t semi2 = semi == std::string::npos ? semi : text.find(';', semi + 1);
+  if (semi2 == std::string::npos)
+    return fail("surface: expected \"<mask>;<base64 disparities>;<base64 colors>\"");
   IBR_TRY(on, decode_mask(text.substr(0, semi), width, height));
-  IBR_TRY(bytes, from_base64(text.substr(semi + 1), "disparity"));
+  IBR_TRY(disparities, from_base64(text.substr(semi + 1, semi2 - semi - 1), "surface"));
+  IBR_TRY(colors, from_base64(text.substr(semi2 + 1), "surface"));
   std::size_t n = 0;
   for (std::uint8_t v : on) n += v != 0;
-  if (bytes.size() != 4 * n) {
-    return fail("disparity: " + std::to_string(bytes.size() / 4.0) + " values for " +
-                std::to_string(n) + " pixels");
+  if (disparities.size() != 4 * n || colors.size() != 12 * n) {
+    return fail("surface: " + std::to_string(disparities.size() / 4.0) + " disparities and " +
+                std::to_string(colors.size() / 12.0) + " colors for " + std::to_string(n) +
+                " pixels");
   }
-  PackedSurface s{std::move(on), std::vector<float>(n)};
-  for (std::size_t k = 0, at = 0; k < n; ++k) {
-    std::uint32_t u = 0;
-    for (int b = 0; b < 4; ++b) u |= std::uint32_t((unsigned char)bytes[at++]) << (8 * b);
-    const float v = std::bit_cast<float>(u);
-    if (!(std::isfinite(v) && v > 0)) return fail("disparity: a value is not a positive number");
+  PackedSurface s{std::move(on), std::vector<float>(n), std::vector<glm::vec3>(n)};
+  for (std::size_t k = 0, at = 0, ac = 0; k < n; ++k) {
+    const float v = get(disparities, at);
+    if (!(std::isfinite(v) && v > 0)) return fail("surface: a disparity is not a positive number");
     s.disparity[k] = v;
+    for (int ch = 0; ch < 3; ++ch) {
+      s.colors[k][ch] = get(colors, ac);
+      if (!std::isfinite(s.colors[k][ch])) return fail("surface: a color is not finite");
+    }
   }
   return s;
 }
 
 Result<Surface> decode_surface(const std::string& text, int width, int height) {
-  IBR_TRY(packed, decode_packed_surface(text, width, height));
-  Surface s{std::move(packed.on), std::vector<float>(std::size_t(width) * height, 0.f)};
-  for (std::size_t k = 0, at = 0; k < s.on.size(); ++k) {
-    if (s.on[k]) s.disparity[k] = packed.disparity[at++];
+  IBR_TRY(p, decode_packed_surface(text, width, height));
+  const std::size_t n = std::size_t(width) * height;
+  Surface s{std::move(p.on), std::vector<float>(n, 0.f), std::vector<glm::vec3>(n, glm::vec3(0.f))};
+  for (std::size_t k = 0, at = 0; k < n; ++k) {
+    if (!s.on[k]) continue;
+    s.disparity[k] = p.disparity[at];
+    s.color[k] = p.colors[at++];
   }
   return s;
 }
@@ -92,7 +122,7 @@ std::string merged_surface(const std::string& into, const std::string& add, int 
   Surface a = *decode_surface(into, width, height);
   const Surface b = *decode_surface(add, width, height);
   for (std::size_t k = 0; k < a.on.size(); ++k) {
-    if (b.on[k]) a.on[k] = 1, a.disparity[k] = b.disparity[k];
+    if (b.on[k]) a.on[k] = 1, a.disparity[k] = b.disparity[k], a.color[k] = b.color[k];
   }
   return encode_surface(a);
 }

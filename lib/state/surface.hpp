@@ -1,16 +1,20 @@
-// Surfaces that an edit made (docs/design.md §6.11, docs/state.md "disparity"): per sublayer and
-// component, a generalized disparity (warp/warp.hpp, core/conventions.hpp: 1 / z for a
-// canonical P, kSkyDisparity for the sky) for some of its reference pixels, which they draw
-// with instead of the reference's own. ibr-fill makes them for the pixels a removal revealed;
-// like paint (state/paint.hpp) they travel with their pixels through cut, paste and import, and
-// a state grows with them, not with the pixel count.
+// Surfaces that an edit made (docs/design.md §6.11, docs/state.md "surface"): per sublayer and
+// component, for some of its reference pixels, a generalized disparity (warp/warp.hpp,
+// core/conventions.hpp: 1 / z for a canonical P, kSkyDisparity for the sky) and a linear RGB
+// color, which they draw with instead of the reference's own: what those pixels show in place
+// of what the reference photographed. ibr-fill makes them for the pixels a removal revealed.
+// Paint (state/paint.hpp) lies over a surface's color as over a reference's: erasing it brings
+// the surface's color back. Like paint they travel with their pixels through cut, paste and
+// import, and a state grows with them, not with the pixel count.
 //
-// Text form: the mask of the pixels (state/mask.hpp), then ";", then base64 of little-endian
-// IEEE float32 disparities, one per pixel of the mask in row-major order. The encoding is
-// unique; decoding refuses a count that differs from the mask's and a disparity that is not a
-// positive finite number.
+// Text form: the mask of the pixels (state/mask.hpp), ";", base64 of little-endian IEEE
+// float32 disparities, one per pixel of the mask in row-major order, ";", base64 of float32
+// r, g, b per pixel in the same order (paint's encoding). The encoding is unique; decoding
+// refuses counts that differ from the mask's, a disparity that is not a positive finite number
+// and a color that is not finite.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
@@ -20,14 +24,16 @@
 namespace ibr {
 
 struct Surface {
-  Mask on;                       // width * height, nonzero = the pixel has this disparity
+  Mask on;                       // width * height, nonzero = the pixel has this surface
   std::vector<float> disparity;  // width * height, meaningful where on
+  std::vector<glm::vec3> color;  // width * height, linear RGB, meaningful where on
 };
 
-// The packed form: `disparity[k]` is the k-th on pixel's, in row-major order.
+// The packed form: `disparity[k]` and `colors[k]` are the k-th on pixel's, in row-major order.
 struct PackedSurface {
   Mask on;
   std::vector<float> disparity;
+  std::vector<glm::vec3> colors;
 };
 
 std::string encode_surface(const Surface& surface);

@@ -809,7 +809,8 @@ ibr_cli_error(import.error.layer_imported_scene_changed ibr-layer 1
 foreach(case basic deterministic layer twice export)
   ibr_cli_test(fill.${case} check-fill.sh $<TARGET_FILE:ibr-synth> $<TARGET_FILE:ibr-cut>
                $<TARGET_FILE:ibr-fill> $<TARGET_FILE:ibr-layer> $<TARGET_FILE:ibr-render>
-               $<TARGET_FILE:ibr-info> $<TARGET_FILE:ibr-export> ${case})
+               $<TARGET_FILE:ibr-info> $<TARGET_FILE:ibr-export> $<TARGET_FILE:ibr-paint>
+               $<TARGET_FILE:ibr-relight> ${case})
 endforeach()
 ibr_cli_error(fill.error.nothing_removed ibr-fill 1
               [[nothing to fill: no reference pixel was removed \(cut or delete first\)]]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# check-fill.sh IBR_SYNTH IBR_CUT IBR_FILL IBR_LAYER IBR_RENDER IBR_INFO IBR_EXPORT CASE
+# check-fill.sh IBR_SYNTH IBR_CUT IBR_FILL IBR_LAYER IBR_RENDER IBR_INFO IBR_EXPORT IBR_PAINT IBR_RELIGHT CASE
 # ibr-fill (docs/design.md §6.11) on a dining room of 3 references of 160x120 whose teapot was
 # cut from every reference (ibr-cut --whole, one polygon in the main view), in out/fill-CASE:
 #   basic          a layer "fill" is appended (the active layer stays), the state is version 2,
@@ -8,7 +8,9 @@
 #                  only real pixels; ibr-info lists the filled pixels
 #   deterministic  the same bytes at --threads 1 and 2
 #   layer          deleting the fill layer renders the cut state byte for byte; the fill
-#                  changes the render
+#                  changes the render; paint on the active fill layer, then erased, gives back
+#                  the fill's render byte for byte (the fill's colors are its own, not paint);
+#                  light of brightness 0 on it commits the fill's colors, not the teapot's
 #   twice          a second fill fills only what the first left (nothing: exit 1, nothing
 #                  written); a layer name in use is refused; after a second cut, a second fill
 #                  makes "fill-2"
@@ -17,8 +19,8 @@
 set -uo pipefail
 source "$(dirname -- "$0")/lib.sh"
 
-[[ $# -eq 8 ]] || { echo "usage: check-fill.sh IBR_SYNTH IBR_CUT IBR_FILL IBR_LAYER IBR_RENDER IBR_INFO IBR_EXPORT CASE" >&2; exit 2; }
-ibr_synth=$1 ibr_cut=$2 ibr_fill=$3 ibr_layer=$4 ibr_render=$5 ibr_info=$6 ibr_export=$7 case=$8
+[[ $# -eq 10 ]] || { echo "usage: check-fill.sh IBR_SYNTH IBR_CUT IBR_FILL IBR_LAYER IBR_RENDER IBR_INFO IBR_EXPORT IBR_PAINT IBR_RELIGHT CASE" >&2; exit 2; }
+ibr_synth=$1 ibr_cut=$2 ibr_fill=$3 ibr_layer=$4 ibr_render=$5 ibr_info=$6 ibr_export=$7 ibr_paint=$8 ibr_relight=$9 case=${10}
 dir=out/fill-$case
 rm -rf -- "$dir"
 mkdir -p -- "$dir"
@@ -76,6 +78,17 @@ case $case in
     done
     cmp -- "$dir/deleted.png" "$dir/cut.png" >&2 || fail "without the fill layer, not the cut's render"
     ! cmp -s -- "$dir/filled.png" "$dir/cut.png" || fail "the fill changed nothing in the render"
+    # Paint over the filled teapot region on the active fill layer, then erase it.
+    run_ok "ibr-layer activate" "$ibr_layer" -s "$scene" -i "$dir/filled.json" -o "$dir/active.json" activate 1
+    run_ok "ibr-paint" "$ibr_paint" -s "$scene" -i "$dir/active.json" --polygon "$teapot" --color '#00ff00' -o "$dir/painted.json"
+    run_ok "ibr-paint --erase-paint" "$ibr_paint" -s "$scene" -i "$dir/painted.json" --polygon "$teapot" --erase-paint -o "$dir/erased.json"
+    run_ok "ibr-relight" "$ibr_relight" -s "$scene" -i "$dir/active.json" --polygon "$teapot" --add --brightness 0 --direction 0,0,-1 -o "$dir/relit.json"
+    for s in active painted erased relit; do
+      run_ok "ibr-render $s" "$ibr_render" -s "$scene" -i "$dir/$s.json" --from-ref ref1 -o "$dir/$s.png"
+    done
+    ! cmp -s -- "$dir/painted.png" "$dir/active.png" || fail "paint on the fill layer changed nothing"
+    cmp -- "$dir/erased.png" "$dir/active.png" >&2 || fail "erased paint on the fill layer: not the fill's render"
+    cmp -- "$dir/relit.png" "$dir/active.png" >&2 || fail "no light on the fill layer changed its render"
     ;;
   twice)
     fill_ -i "$dir/cut.json" -o "$dir/filled.json" --stats

@@ -177,17 +177,16 @@ TEST_F(Fill, TheSameFilledPointAgreesFromTwoReferences) {
   const Sublayer& sub = full.layers.back().sublayers[0];
   const auto colors = [&](std::size_t c) {
     const ComponentRef& cr = full.components[c];
-    return std::pair{*decode_paint(sub.paint.at(std::uint32_t(c)), cr.width, cr.height),
-                     *decode_surface(sub.surface.at(std::uint32_t(c)), cr.width, cr.height)};
+    return *decode_surface(sub.surface.at(std::uint32_t(c)), cr.width, cr.height);
   };
   const Camera& a = room_->scene.components[0].camera;
-  const auto [paint_a, surface_a] = colors(0);
+  const Surface surface_a = colors(0);
   std::size_t compared = 0;
   double worst = 0, sum = 0;
   for (std::size_t c = 1; c < full.components.size(); ++c) {
     if (!sub.surface.count(std::uint32_t(c))) continue;
     const Camera& b = room_->scene.components[c].camera;
-    const auto [paint_b, surface_b] = colors(c);
+    const Surface surface_b = colors(c);
     for (std::size_t p = 0; p < surface_a.on.size(); ++p) {
       if (!surface_a.on[p]) continue;
       const glm::dvec3 x = world_point(a, pixel_center(int(p % a.width)),
@@ -198,7 +197,7 @@ TEST_F(Fill, TheSameFilledPointAgreesFromTwoReferences) {
       const std::size_t at = std::size_t(j) * b.width + i;
       if (!surface_b.on[at] || std::abs(1.0 / surface_b.disparity[at] - q.z) > 0.005 * q.z)
         continue;
-      const glm::vec3 d = glm::abs(paint_a.color[p] - paint_b.color[at]);
+      const glm::vec3 d = glm::abs(surface_a.color[p] - surface_b.color[at]);
       const double e = std::max({d.r, d.g, d.b});
       worst = std::max(worst, e), sum += e, ++compared;
     }

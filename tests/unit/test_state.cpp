@@ -309,21 +309,30 @@ TEST_F(StateTest, DimInactiveLayersScalesTheirColors) {
   EXPECT_GT(lit, 5000u);
 }
 
-// A surface of a 7 x 5 component: every third pixel, disparities in (0, 1], the sky's included.
+// A surface of a 7 x 5 component: every third pixel, disparities in (0, 1], the sky's included,
+// and colors of their own.
+Surface no_surface() {
+  return Surface{Mask(35, 0), std::vector<float>(35, 0.f),
+                 std::vector<glm::vec3>(35, glm::vec3(0.f))};
+}
+
 Surface some_surface() {
-  Surface s{Mask(35, 0), std::vector<float>(35, 0.f)};
-  for (int k = 1; k < 35; k += 3) s.on[k] = 1, s.disparity[k] = 0.05f * float(k % 20 + 1);
+  Surface s = no_surface();
+  for (int k = 1; k < 35; k += 3) {
+    s.on[k] = 1, s.disparity[k] = 0.05f * float(k % 20 + 1);
+    s.color[k] = glm::vec3(0.01f * float(k), 0.5f, 2.f - 0.02f * float(k));
+  }
   s.disparity[4] = kSkyDisparity;
   return s;
 }
 
-bool refused_naming_disparity(const Result<PackedSurface>& r) {
-  return !r && r.error().message.find("disparity") != std::string::npos;
+bool refused_naming_surface(const Result<PackedSurface>& r) {
+  return !r && r.error().message.find("surface") != std::string::npos;
 }
 
 // The text form round-trips byte for byte; the packed decoding holds the on pixels' values in
-// row-major order; a wrong value count, a non-positive or non-finite value and a missing ";" are
-// refused naming the disparity.
+// row-major order; wrong value counts, a non-positive or non-finite disparity, a non-finite
+// color and a missing ";" are refused naming the surface.
 TEST(Surface, RoundTripsAndRefusesBadValues) {
   const Surface s = some_surface();
   const std::string text = encode_surface(s);
@@ -331,33 +340,51 @@ TEST(Surface, RoundTripsAndRefusesBadValues) {
   ASSERT_TRUE(full) << full.error().message;
   EXPECT_EQ(full->on, s.on);
   EXPECT_EQ(full->disparity, s.disparity);  // 0 where off
+  EXPECT_EQ(full->color, s.color);          // black where off
   EXPECT_EQ(encode_surface(*full), text);
   auto packed = decode_packed_surface(text, 7, 5);
   ASSERT_TRUE(packed) << packed.error().message;
   EXPECT_EQ(packed->on, s.on);
   ASSERT_EQ(packed->disparity.size(), 12u);
+  ASSERT_EQ(packed->colors.size(), 12u);
   EXPECT_EQ(packed->disparity[0], s.disparity[1]);
   EXPECT_EQ(packed->disparity[1], kSkyDisparity);
   EXPECT_EQ(packed->disparity[11], s.disparity[34]);
-  // The values of one pixel under the mask of twelve.
-  Surface one{Mask(35, 0), std::vector<float>(35, 0.f)};
-  one.on[0] = 1, one.disparity[0] = 0.5f;
+  EXPECT_EQ(packed->colors[0], s.color[1]);
+  EXPECT_EQ(packed->colors[11], s.color[34]);
+  EXPECT_EQ(encode_packed_surface(*packed), text);
+  // The values of one pixel under the mask of twelve, in either field.
+  Surface one = no_surface();
+  one.on[0] = 1, one.disparity[0] = 0.5f, one.color[0] = glm::vec3(1.f);
   const std::string one_text = encode_surface(one);
-  const std::string wrong = text.substr(0, text.find(';')) + one_text.substr(one_text.find(';'));
-  auto w = decode_packed_surface(wrong, 7, 5);
-  EXPECT_TRUE(refused_naming_disparity(w));
-  EXPECT_NE(w.error().message.find("for 12 pixels"), std::string::npos) << w.error().message;
+  const std::size_t semi = text.find(';'), one_semi = one_text.find(';');
+  const std::size_t semi2 = text.find(';', semi + 1), one_semi2 = one_text.find(';', one_semi + 1);
+  const std::string wrong = text.substr(0, semi) + one_text.substr(one_semi);
+  const std::string wrong_colors = text.substr(0, semi2) + one_text.substr(one_semi2);
+  for (const std::string& t : {wrong, wrong_colors}) {
+    auto w = decode_packed_surface(t, 7, 5);
+    EXPECT_TRUE(refused_naming_surface(w));
+    EXPECT_NE(w.error().message.find("for 12 pixels"), std::string::npos) << w.error().message;
+  }
   for (const float bad : {0.f, -0.5f, std::nanf(""), HUGE_VALF, -HUGE_VALF}) {
     one.disparity[0] = bad;
-    EXPECT_TRUE(refused_naming_disparity(decode_packed_surface(encode_surface(one), 7, 5))) << bad;
+    EXPECT_TRUE(refused_naming_surface(decode_packed_surface(encode_surface(one), 7, 5))) << bad;
     EXPECT_FALSE(decode_surface(encode_surface(one), 7, 5)) << bad;
   }
-  EXPECT_TRUE(refused_naming_disparity(decode_packed_surface("all", 7, 5)));
+  one.disparity[0] = 0.5f;
+  for (const float bad : {std::nanf(""), HUGE_VALF}) {
+    one.color[0] = glm::vec3(0.5f, bad, 0.5f);
+    auto r = decode_packed_surface(encode_surface(one), 7, 5);
+    EXPECT_TRUE(refused_naming_surface(r)) << bad;
+    EXPECT_NE(r.error().message.find("color"), std::string::npos) << r.error().message;
+  }
+  EXPECT_TRUE(refused_naming_surface(decode_packed_surface("all", 7, 5)));
+  EXPECT_TRUE(refused_naming_surface(decode_packed_surface(text.substr(0, semi2), 7, 5)));
   EXPECT_FALSE(decode_packed_surface(text, 8, 5));  // the mask is of another size
 }
 
 // surface_where keeps the pixels where `keep` is (or is not) on, empty when none remains;
-// merged_surface lays `add` over `into`, `add`'s value where both have one.
+// merged_surface lays `add` over `into`, `add`'s values where both have one.
 TEST(Surface, WhereAndMerged) {
   const Surface s = some_surface();
   const std::string text = encode_surface(s);
@@ -371,37 +398,41 @@ TEST(Surface, WhereAndMerged) {
   EXPECT_EQ(surface_where(text, Mask(35, 0), true, 7, 5), "");
   EXPECT_EQ(surface_where(text, Mask(35, 7), false, 7, 5), "");
   EXPECT_EQ(surface_where(text, Mask(35, 7), true, 7, 5), text);  // nonzero is on
-  // `add`: pixels 0 and 1 (1 is on in `into` too), 2.0 each.
-  Surface add{Mask(35, 0), std::vector<float>(35, 0.f)};
+  // `add`: pixels 0 and 1 (1 is on in `into` too), 2.0 and white each.
+  Surface add = no_surface();
   add.on[0] = add.on[1] = 1, add.disparity[0] = add.disparity[1] = 2.f;
+  add.color[0] = add.color[1] = glm::vec3(1.f);
   const std::string add_text = encode_surface(add);
   Surface both = s;
   both.on[0] = both.on[1] = 1, both.disparity[0] = both.disparity[1] = 2.f;
+  both.color[0] = both.color[1] = glm::vec3(1.f);
   EXPECT_EQ(merged_surface(text, add_text, 7, 5), encode_surface(both));
   Surface under = s;  // `text` over `add`: pixel 1 keeps its own
-  under.on[0] = 1, under.disparity[0] = 2.f;
+  under.on[0] = 1, under.disparity[0] = 2.f, under.color[0] = glm::vec3(1.f);
   EXPECT_EQ(merged_surface(add_text, text, 7, 5), encode_surface(under));
   EXPECT_EQ(merged_surface("", add_text, 7, 5), add_text);
   EXPECT_EQ(merged_surface(text, "", 7, 5), text);
 }
 
 // A state is written as version 1 unless a sublayer (of a layer or the clipboard) holds a
-// surface, then as 2 with "disparity" keyed by component name; both read back to the same bytes.
-// Versions 0 and 3, a "disparity" of an unknown component and a bad one are refused.
+// surface, then as 2 with "surface" keyed by component name; both read back to the same bytes.
+// Versions 0 and 3, a "surface" of an unknown component and a bad one are refused.
 TEST_F(StateTest, SurfacesMakeAVersion2State) {
   State plain = initial_state(*scene_);
   EXPECT_EQ(state_to_json(plain)["ibr_state"], 1);
   const ComponentRef& c1 = plain.components[1];
-  Surface surface{Mask(std::size_t(c1.width) * c1.height, 0), {}};
+  Surface surface{Mask(std::size_t(c1.width) * c1.height, 0), {}, {}};
   surface.disparity.assign(surface.on.size(), 0.f);
-  for (std::size_t p = 100; p < 400; p += 7) surface.on[p] = 1, surface.disparity[p] = 0.25f;
+  surface.color.assign(surface.on.size(), glm::vec3(0.f));
+  for (std::size_t p = 100; p < 400; p += 7)
+    surface.on[p] = 1, surface.disparity[p] = 0.25f, surface.color[p] = glm::vec3(0.3f);
   const std::string text = encode_surface(surface);
   State with = plain;
   with.layers[0].sublayers[0].surface[1] = text;
   const Json j = state_to_json(with);
   EXPECT_EQ(j["ibr_state"], 2);
-  EXPECT_EQ(j["layers"][0]["sublayers"][0]["disparity"], Json({{c1.name, text}}));
-  EXPECT_FALSE(state_to_json(plain)["layers"][0]["sublayers"][0].contains("disparity"));
+  EXPECT_EQ(j["layers"][0]["sublayers"][0]["surface"], Json({{c1.name, text}}));
+  EXPECT_FALSE(state_to_json(plain)["layers"][0]["sublayers"][0].contains("surface"));
   const std::string a = dump_json(j);
   auto back = state_from_json(Json::parse(a), "s.json", *scene_);
   ASSERT_TRUE(back) << back.error().message;
@@ -424,24 +455,25 @@ TEST_F(StateTest, SurfacesMakeAVersion2State) {
         << r.error().message;
   }
   Json unknown = j;
-  unknown["layers"][0]["sublayers"][0]["disparity"]["nope"] = text;
+  unknown["layers"][0]["sublayers"][0]["surface"]["nope"] = text;
   auto u = state_from_json(unknown, "s.json", *scene_);
   ASSERT_FALSE(u);
   EXPECT_NE(u.error().message.find("no component \"nope\""), std::string::npos)
       << u.error().message;
   Json bad = j;  // a 7 x 5 surface on a component of another size
-  bad["layers"][0]["sublayers"][0]["disparity"][c1.name] = encode_surface(some_surface());
+  bad["layers"][0]["sublayers"][0]["surface"][c1.name] = encode_surface(some_surface());
   auto b = state_from_json(bad, "s.json", *scene_);
   ASSERT_FALSE(b);
-  EXPECT_NE(b.error().message.find("layers[0].sublayers[0].disparity." + c1.name + ": mask: "),
+  EXPECT_NE(b.error().message.find("layers[0].sublayers[0].surface." + c1.name + ": mask: "),
             std::string::npos)
       << b.error().message;
   Json zero = j;  // a non-positive value
   surface.disparity[100] = 0.f;
-  zero["layers"][0]["sublayers"][0]["disparity"][c1.name] = encode_surface(surface);
+  zero["layers"][0]["sublayers"][0]["surface"][c1.name] = encode_surface(surface);
   auto z = state_from_json(zero, "s.json", *scene_);
   ASSERT_FALSE(z);
-  EXPECT_NE(z.error().message.find("layers[0].sublayers[0].disparity." + c1.name + ": disparity"),
+  EXPECT_NE(z.error().message.find("layers[0].sublayers[0].surface." + c1.name +
+                                   ": surface: a disparity"),
             std::string::npos)
       << z.error().message;
 }
