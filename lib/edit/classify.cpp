@@ -8,6 +8,7 @@
 #include "edit/reach.hpp"
 #include "pipeline/scene_render.hpp"
 #include "scene/pack.hpp"
+#include "state/surface.hpp"
 #include "state/workspace.hpp"
 #include "warp/warp.hpp"
 
@@ -161,18 +162,17 @@ struct ComponentPixels {
   }
 };
 
-// The hits of component c (camera `info`) in sublayer q of `layer`, on the tiles `tiles` of
-// its disparity `px`: o.masks[q] (and o.at[q], with landing) where any, counted in `o`.
+// The hits of component c (camera `info`) in sublayer q of `layer`, on the tiles `tiles` (of
+// `proxy`) of its disparity `disparity`: o.masks[q] (and o.at[q], with landing) where any,
+// counted in `o`.
 Status sublayer_hits(const HitTest& t, const Layer& layer, std::size_t q, std::size_t c,
-                     const ComponentInfo& info, const ComponentPixels& px, const TileSet& tiles,
-                     ComponentHits& o) {
+                     const ComponentInfo& info, const Image& disparity, const DepthProxy& proxy,
+                     const TileSet& tiles, ComponentHits& o) {
   const Sublayer& sub = layer.sublayers[q];
   const glm::dmat4 A = warp_matrix(info.camera, sub.world_from_object, t.display);
   if (std::find(tiles.begin(), tiles.end(), 1) == tiles.end()) return {};
   IBR_TRY(mask, decode_mask(sub.masks[c], info.camera.width, info.camera.height));
   const int W = t.display.width, H = t.display.height;
-  const Image& disparity = *px.disparity;
-  const DepthProxy& proxy = px.proxy;
   const bool landing = t.landing;
   Mask hit(mask.size(), 0), behind(t.behind > 0 ? mask.size() : 0, 0);
   std::vector<std::uint32_t> at(landing ? mask.size() : 0, ~0u);
@@ -227,13 +227,25 @@ Status classify_component(const State& state, const DrawList& list, const HitTes
   ComponentPixels px;
   IBR_CHECK(px.open(info, state.components[c].name, data));
   const DepthProxy& proxy = px.proxy;
-  // Per sublayer, the tiles that may reach the window.
+  // Per sublayer, the tiles that may reach the window. A sublayer's pixels with a surface of
+  // their own (state/surface.hpp: a fill) draw at its disparity, whatever the reference's
+  // (read here, or the draw list's data of another item): classified at it too, on every tile
+  // that holds one (the proxy bounds the reference's depth there, not the surface's).
+  const int w = info.camera.width;
   std::vector<TileSet> reach(layer.sublayers.size());
+  std::vector<Surface> made(layer.sublayers.size());
   TileSet wanted(std::size_t(proxy.tiles_x()) * proxy.tiles_y(), 0);
   for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
-    if (layer.sublayers[q].masks[c] == "none") continue;
-    const glm::dmat4 A = warp_matrix(info.camera, layer.sublayers[q].world_from_object, t.display);
+    const Sublayer& sub = layer.sublayers[q];
+    if (sub.masks[c] == "none") continue;
+    const glm::dmat4 A = warp_matrix(info.camera, sub.world_from_object, t.display);
     reach[q] = reachable_tiles(proxy, A, t.window, &o.tiles_reached);
+    made[q] = *surface_of(sub, c, w, info.camera.height);  // checked on read
+    for (std::size_t p = 0; p < made[q].on.size(); ++p) {
+      if (made[q].on[p])
+        reach[q][std::size_t(int(p / w) / kBoundsTile) * proxy.tiles_x() +
+                 int(p % w) / kBoundsTile] = 1;
+    }
     o.tiles += reach[q].size();
     for (std::size_t k = 0; k < wanted.size(); ++k) wanted[k] |= reach[q][k];
   }
@@ -242,7 +254,15 @@ Status classify_component(const State& state, const DrawList& list, const HitTes
   IBR_CHECK(px.read_tiles(info, state.components[c].name, wanted));
   for (std::size_t q = 0; q < layer.sublayers.size(); ++q) {
     if (layer.sublayers[q].masks[c] == "none") continue;
-    IBR_CHECK(sublayer_hits(t, layer, q, c, info, px, reach[q], o));
+    if (made[q].on.empty()) {
+      IBR_CHECK(sublayer_hits(t, layer, q, c, info, *px.disparity, proxy, reach[q], o));
+      continue;
+    }
+    Image surfaced = *px.disparity;
+    for (std::size_t p = 0; p < made[q].on.size(); ++p) {
+      if (made[q].on[p]) surfaced.pixels[p] = made[q].disparity[p];
+    }
+    IBR_CHECK(sublayer_hits(t, layer, q, c, info, surfaced, proxy, reach[q], o));
   }
   if (t.keep_read && px.disparity == &px.own) o.read = std::move(px.own);
   return {};

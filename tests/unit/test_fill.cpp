@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "edit/classify.hpp"
 #include "edit/cut.hpp"
 #include "edit/fill.hpp"
 #include "edit/layers.hpp"
@@ -257,6 +258,46 @@ TEST_F(Fill, SameBytesAtAnyThreadCount) {
     bytes[k] = state_to_json(s).dump();
   }
   EXPECT_EQ(bytes[0], bytes[1]);
+}
+
+// A selection over the filled region on the active fill layer hits each reference's filled
+// pixels where they lie, whether the view's draw list draws that reference (its surfaced data)
+// or not (its depth read from its file, the fill's disparities laid over it): the hits of a
+// list of one reference match those of a list of all of them.
+TEST_F(Fill, ASelectionHitsTheFillInReferencesTheViewDoesNotDraw) {
+  State s = filled({});
+  s.active_layer = std::uint32_t(s.layers.size() - 1);
+  const DisplayView& view = s.views[0];
+  const std::vector<std::uint8_t> in = region(view.camera);
+  Selection sel{view.camera.width, view.camera.height, in};
+  std::vector<Hits> hits;
+  for (const int count : {1, int(s.components.size())}) {
+    DrawSelection select{view.camera, {ReferenceChoice::Kind::kCount, count, {}}};
+    auto list = load_draw_list(testdata::context().pool(), room_->scene, s, {}, &select);
+    ASSERT_TRUE(list) << list.error().message;
+    auto h = classify(testdata::context(), s, *list, view, sel, 0.01);
+    ASSERT_TRUE(h) << h.error().message;
+    hits.push_back(std::move(*h));
+  }
+  std::size_t compared = 0;
+  for (std::size_t c = 0; c < s.components.size(); ++c) {
+    const Mask& one = hits[0].masks[0][c];
+    const Mask& all = hits[1].masks[0][c];
+    std::size_t n_one = 0, n_all = 0, both = 0;
+    for (std::size_t p = 0; p < all.size(); ++p) n_all += all[p] != 0;
+    for (std::size_t p = 0; p < one.size(); ++p) {
+      n_one += one[p] != 0;
+      both += one[p] && !all.empty() && all[p];
+    }
+    if (n_all == 0) continue;
+    ++compared;
+    std::printf(
+        "ref%zu: %zu filled pixels hit with every reference drawn, %zu with one (%zu both)\n", c,
+        n_all, n_one, both);
+    EXPECT_GE(double(both), 0.97 * double(n_all)) << "ref" << c;
+    EXPECT_LE(double(n_one), 1.03 * double(n_all)) << "ref" << c;
+  }
+  EXPECT_GE(compared, 4u);  // the selection reaches the fill of most references
 }
 
 }  // namespace
