@@ -65,7 +65,10 @@ constexpr double kWholeBehind = 0.15;
 // 3D links (edit/grow.cpp, link_3d): pixels in the cells next to the grown object's, of its hue,
 // join it; cells of this fraction of the seeds' box's largest side, kLinkHues hues kept per
 // cell; at most kLinkRounds times.
-constexpr double kLinkFraction = 0.07;
+// 0.1: a chair's back leg that ref0 of the 5-view room sees only below the seat, 8-10 cm from
+// any grown pixel, joins (chair2 left 2.2% -> 0.83% there; 0.07 left it; every other figure of
+// tests/unit/test_cut_whole.cpp the same at 5 and 64 views).
+constexpr double kLinkFraction = 0.1;
 constexpr std::size_t kLinkHues = 4;
 constexpr int kLinkRounds = 2;
 // A surface of the selecting view seeds only when at least this fraction of its pixels is

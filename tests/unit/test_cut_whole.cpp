@@ -81,7 +81,7 @@ Room* CutWhole::room_ = nullptr;
 // Each object selected by its ground-truth mask in one reference's view (640x480, 5 views).
 // Measured, object left per reference with --whole (plain cut): from ref0's view teapot
 // <= 0.10% (71%), plate0 <= 0.19% (4.3%), vase 0 (80%), cup <= 0.61% (44%); from ref3's,
-// teapot <= 0.58% (64%), chair2 <= 2.2% (75%); other pixels taken <= 0.084% (the plain
+// teapot <= 0.58% (64%), chair2 <= 0.83% (75%); other pixels taken <= 0.084% (the plain
 // cut's own: the table the plate's outline hits). Without the guard views the plate's grow runs
 // over the table (4% of it); without core pixels, over mixed outlines (1.2-4%); without the hue
 // term the cup runs over the table.
@@ -93,7 +93,7 @@ TEST_F(CutWhole, OneSelectionTakesTheObjectFromEveryReference) {
     double left;
   };
   for (const Case& k : {Case{"teapot", 0, 0.01}, Case{"plate0", 0, 0.01}, Case{"vase", 0, 0.01},
-                        Case{"cup", 0, 0.01}, Case{"teapot", 3, 0.01}, Case{"chair2", 3, 0.03}}) {
+                        Case{"cup", 0, 0.01}, Case{"teapot", 3, 0.01}, Case{"chair2", 3, 0.01}}) {
     const float id = object_id(*room_, k.name);
     const DisplayView view{"view", room_->scene.components[k.view].camera};
     const auto plain = score(*room_, cut_object(*room_, start, view, id, false, false, *gl_), id);
