@@ -217,8 +217,9 @@ void grow(const Grow& g, Ref& r) {
 // off), kOutlinePasses pixels deep: a pixel that may be taken, 4-adjacent to the object, joins
 // the side its depth is on (its depth within a quarter of the difference to the other side's
 // nearest neighbour), and where the depth does not tell (a contact: both sides continuous),
-// the side its color is nearest (a mixed pixel goes with the side it is most like). Each pass
-// sees only the pixels before it.
+// the side its color is nearest (a mixed pixel goes with the side it is most like); in the
+// first kColorOutlinePasses, also where its color is clearly the object's. Each pass sees only
+// the pixels before it.
 void attach_outline(const Grow& g, Ref& r) {
   const int w = r.w(), h = r.h();
   // The pixels to decide: those not in the object next to it (then next to what joined).
@@ -244,6 +245,7 @@ void attach_outline(const Grow& g, Ref& r) {
       const bool inside[4] = {i > 0, i + 1 < w, j > 0, j + 1 < h};
       // Per side (0 out, 1 in): the nearest depth and the nearest color among the neighbours.
       double dz[2] = {HUGE_VAL, HUGE_VAL}, gap[2] = {HUGE_VAL, HUGE_VAL};
+      double out_gap = HUGE_VAL;  // the nearest color outside, settled or not
       const double z = 1.0 / r.disparity(p);
       for (int s = 0; s < 4; ++s) {
         if (!inside[s]) continue;
@@ -254,11 +256,18 @@ void attach_outline(const Grow& g, Ref& r) {
         dz[side] = std::min(dz[side], std::abs(1.0 / d - z));
         // Colors of settled pixels only: the object's, and other surfaces' core pixels (an
         // outline pixel not joined yet may be the object's still).
-        if (side == 1 || core(r, n))
-          gap[side] = std::min(gap[side], color_gap(r.color(p), r.color(n)));
+        const double cg = color_gap(r.color(p), r.color(n));
+        if (side == 1 || core(r, n)) gap[side] = std::min(gap[side], cg);
+        if (side == 0) out_gap = std::min(out_gap, cg);
       }
       const bool by_depth = 4 * dz[1] < dz[0], not_by_depth = 4 * dz[0] < dz[1];
-      const bool joins = by_depth || (!not_by_depth && gap[1] <= gap[0]);
+      // The first kColorOutlinePasses: a pixel of the object's color, twice as near it as to any
+      // pixel outside, joins whatever its depth (a silhouette pixel whose depth is the
+      // background's, blended or filled in; a plate's pixel beside a white teapot, like the
+      // plate pixels around it, does not).
+      const bool by_color =
+          pass < kColorOutlinePasses && gap[1] <= kGrowColorGap && 2 * gap[1] < out_gap;
+      const bool joins = by_depth || by_color || (!not_by_depth && gap[1] <= gap[0]);
       (joins ? join : keep).push_back(p);
     }
     for (const std::uint32_t p : join) r.object[p] = 1;

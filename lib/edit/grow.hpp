@@ -19,7 +19,8 @@
 //     land on a core pixel of the same depth and color;
 //   - 3D links: pixels near the grown object in 3D, of its hue, join it (kLinkFraction);
 //   - outline: mixed and silhouette pixels next to the object join the side their depth is
-//     on, else the side of the nearest color (kOutlinePasses deep).
+//     on, else the side of the nearest color (kOutlinePasses deep; the first pixel also where
+//     its color is clearly the object's, kColorOutlinePasses).
 // Pixels a guard view sees outside its selection are never taken (the user saw them and did
 // not select them), nor are pixels beyond `limit` of the seeds.
 #pragma once
@@ -58,6 +59,13 @@ constexpr int kGuardMargin = 2;
 // How deep the outline a grow leaves (mixed pixels, highlights, silhouettes) joins the object:
 // pixels.
 constexpr int kOutlinePasses = 8;
+// Of those, the first passes in which a pixel of the object's color (within kGrowColorGap, and
+// under half the gap to every pixel outside) joins whatever its depth: a silhouette pixel whose
+// depth is the background's (blended, or filled by fusion). 1: the silhouette pixel alone,
+// since deeper a color alone would lead a chain into a neighbour of the object's color (5-view
+// room: the cup left 0.61% -> 0.31%, chair2 0.83% -> 0.70%; 64 views: the plate 1.33% ->
+// 1.14%; other pixels the same).
+constexpr int kColorOutlinePasses = 1;
 // With a display selection, pixels that land in it at most this fraction of the view's depth
 // behind the surface it shows, and have its hue there, seed too (edit/take.hpp): the back of
 // a chair's backrest, never seen with its front by any reference, is carried by nothing else.

@@ -80,8 +80,8 @@ Room* CutWhole::room_ = nullptr;
 
 // Each object selected by its ground-truth mask in one reference's view (640x480, 5 views).
 // Measured, object left per reference with --whole (plain cut): from ref0's view teapot
-// <= 0.10% (71%), plate0 <= 0.19% (4.3%), vase 0 (80%), cup <= 0.61% (44%); from ref3's,
-// teapot <= 0.58% (64%), chair2 <= 0.83% (75%); other pixels taken <= 0.084% (the plain
+// <= 0.08% (71%), plate0 <= 0.13% (4.3%), vase 0 (80%), cup <= 0.31% (44%); from ref3's,
+// teapot <= 0.55% (64%), chair2 <= 0.70% (75%); other pixels taken <= 0.084% (the plain
 // cut's own: the table the plate's outline hits). Without the guard views the plate's grow runs
 // over the table (4% of it); without core pixels, over mixed outlines (1.2-4%); without the hue
 // term the cup runs over the table.
@@ -110,10 +110,11 @@ TEST_F(CutWhole, OneSelectionTakesTheObjectFromEveryReference) {
 }
 
 // The same on captured depth: the room with ibr-synth's mvs noise (sigma 0.25% of z, flying
-// pixels and holes at edges), fused and packed. Measured, left per reference: teapot <= 0.58%,
-// plate0 <= 0.43%, vase <= 0.84% (from ref0's view); other pixels taken <= 0.010%. (Not met
-// there: the cup leaves up to 2.0%; the teapot selected from ref3's view takes 0.5% of the
-// others, the white plate next to it, which the noise joins to it.)
+// pixels and holes at edges), fused and packed. Measured, left per reference: teapot <= 0.45%,
+// plate0 <= 0.31%, vase <= 0.70% (from ref0's view); other pixels taken <= 0.013%. (Not met
+// there: the cup leaves up to 2.0%, rim pixels whose fused depth is the table's, which ref0's
+// view shows on the table outside the selection; the teapot selected from ref3's view takes
+// 0.5% of the others, the white plate next to it, which the noise joins to it.)
 TEST_F(CutWhole, CapturedDepthTakesTheObjectFromEveryReference) {
   const Room noisy =
       make_room(testdata::scratch("cut_whole_mvs"), synth::Layout::kArc, 5, *gl_, "mvs");
@@ -171,7 +172,7 @@ TEST_F(CutWhole, MoreThroughTheHoleTakesNothingBehindIt) {
 
 // --ref-mask: a reference's own pixels, the teapot's in ref2. Alone it takes exactly the
 // mask's pixels that are on; with whole it takes the teapot from every reference (measured:
-// 0.68-1.02% of it left in the other references, against 100% without whole).
+// 0.68-0.95% of it left in the other references, against 100% without whole).
 TEST_F(CutWhole, ReferenceMasksSelectTheirOwnPixels) {
   const State start = initial_state(room_->scene);
   const float id = object_id(*room_, "teapot");
@@ -193,7 +194,7 @@ TEST_F(CutWhole, ReferenceMasksSelectTheirOwnPixels) {
       if (!whole && c != 2) {
         EXPECT_EQ(s[c].left, s[c].object) << c;
       } else {
-        EXPECT_LE(s[c].left_fraction(), 0.015) << c;  // measured <= 1.02%
+        EXPECT_LE(s[c].left_fraction(), 0.01) << c;  // measured <= 0.95%
       }
     }
     EXPECT_EQ(s[2].left, 0u);
