@@ -259,9 +259,8 @@ Status classify_component(const State& state, const DrawList& list, const HitTes
       continue;
     }
     Image surfaced = *px.disparity;
-    for (std::size_t p = 0; p < made[q].on.size(); ++p) {
-      if (made[q].on[p]) surfaced.pixels[p] = made[q].disparity[p];
-    }
+    for (std::size_t p = 0; p < surfaced.pixels.size(); ++p)
+      surfaced.pixels[p] = drawn_disparity(made[q], p, surfaced.pixels[p]);
     IBR_CHECK(sublayer_hits(t, layer, q, c, info, surfaced, proxy, reach[q], o));
   }
   if (t.keep_read && px.disparity == &px.own) o.read = std::move(px.own);

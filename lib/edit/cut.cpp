@@ -57,7 +57,7 @@ void apply_cut(State& state, const Hits& hits, const CutOptions& o) {
         if (!p.empty()) clip.paint[std::uint32_t(c)] = std::move(p);
       }
       auto made = sub.surface.find(std::uint32_t(c));
-      if (made != sub.surface.end()) {  // so do the disparities ibr-fill made
+      if (made != sub.surface.end()) {  // so do the surfaces ibr-fill made
         std::string d = surface_where(made->second, hit, true, cr.width, cr.height);
         if (!d.empty()) clip.surface[std::uint32_t(c)] = std::move(d);
       }

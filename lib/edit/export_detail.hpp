@@ -70,7 +70,7 @@ struct FrameImages {
   Image z;      // z-depth in scene units along the frame camera's axis; 0 where no reference
                 // pixel landed, -1 where the sky did (core/conventions.hpp: no depth)
   // With FrameOptions::mask_filled, per pixel: 1 where the reference pixel drawn there has a
-  // disparity of its own (state/surface.hpp: a fill made it); else empty.
+  // surface of its own (state/surface.hpp: a fill made it); else empty.
   std::vector<std::uint8_t> filled;
 };
 // The frames through render_sequence (pipeline/sequence.hpp: every drawn reference loaded

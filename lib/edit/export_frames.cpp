@@ -238,7 +238,7 @@ Result<FrameExport> start_frame_export(std::span<const Scene> scenes, const Stat
 
 namespace {
 
-// Per state component, the pixels that some sublayer draws with a disparity of its own (empty
+// Per state component, the pixels that some sublayer draws with a surface of its own (empty
 // for a component with none).
 std::vector<Mask> surfaced_pixels(const State& state) {
   std::vector<Mask> out(state.components.size());

@@ -80,8 +80,7 @@ Result<SceneExtents> scene_extents(std::span<const Scene> scenes, const State& s
         for (int j = 0; j < h; ++j) {
           for (int i = 0; i < w; ++i) {
             const std::size_t p = std::size_t(j) * w + i;
-            const float disp =
-                made.on.empty() || !made.on[p] ? d.disparity.pixels[p] : made.disparity[p];
+            const float disp = drawn_disparity(made, p, d.disparity.pixels[p]);
             if (!(disp > 0) || is_sky(disp) || !mask[p]) continue;
             const glm::dvec3 o = world_point(info.camera, pixel_center(i), pixel_center(j), disp);
             const glm::dvec3 q(sub.world_from_object * glm::dvec4(o, 1.0));

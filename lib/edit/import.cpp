@@ -167,7 +167,7 @@ Result<ImportSummary> apply_import(Workspace& base, const Workspace& other,
     for (const auto& [c, text] : sub.paint) {  // paint comes with its pixels
       if (comp_map[c] >= 0) p.paint[std::uint32_t(comp_map[c])] = text;
     }
-    for (const auto& [c, text] : sub.surface) {  // and the disparities ibr-fill made
+    for (const auto& [c, text] : sub.surface) {  // and the surfaces ibr-fill made
       if (comp_map[c] >= 0) p.surface[std::uint32_t(comp_map[c])] = text;
     }
     return p;

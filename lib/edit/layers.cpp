@@ -110,8 +110,7 @@ Result<glm::dvec3> layer_centroid(std::span<const Scene> scenes, const State& s,
       for (int j = 0; j < d.disparity.height; ++j) {
         for (int i = 0; i < d.disparity.width; ++i) {
           const std::size_t p = std::size_t(j) * d.disparity.width + i;
-          const float disp =
-              made.on.empty() || !made.on[p] ? d.disparity.pixels[p] : made.disparity[p];
+          const float disp = drawn_disparity(made, p, d.disparity.pixels[p]);
           if (!(disp > 0) || !mask[p]) continue;
           const glm::dvec3 w = world_point(info->camera, pixel_center(i), pixel_center(j), disp);
           sum += glm::dvec3(sub.world_from_object * glm::dvec4(w, 1.0));

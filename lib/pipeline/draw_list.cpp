@@ -28,7 +28,7 @@ struct DrawGroup {
   bool dimmed;  // inactive while the state dims inactive layers: never merged with the active
   std::vector<const std::string*> masks;
   std::vector<const Sublayer*> subs;  // the sublayers of `masks`, for their paint
-  bool surfaced = false;              // a member has disparities of its own (state/surface.hpp)
+  bool surfaced = false;              // a member has surfaces of its own (state/surface.hpp)
 };
 // The candidates' proxies for the selection (pipeline/select.hpp). Packed: the stored proxy;
 // unpacked: from the component's depth, loaded whole and kept in `keep` for the load that
@@ -191,7 +191,7 @@ bool can_merge(const State& state, const DrawGroup& g, const Sublayer& sub) {
 
 // The sublayers the state draws, grouped by (component, transform, dimmed), in first-seen
 // order (layers, then sublayers, then components); masks "none" are no member. Sublayers with
-// disparities of their own join a group only where can_merge allows.
+// surfaces of their own join a group only where can_merge allows.
 std::vector<DrawGroup> group_sublayers(const State& state) {
   std::vector<DrawGroup> groups;
   for (std::size_t l = 0; l < state.layers.size(); ++l) {

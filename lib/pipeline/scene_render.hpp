@@ -35,7 +35,7 @@ struct SceneRender {
 // neither disabled (the state's list or `disabled`) nor skipped, with the mask decoded.
 // Sublayers of a component with equal transforms are drawn as one item, the union of their
 // masks (so a cut pasted back without a move leaves no seam); such an item's layer is the
-// lowest of theirs. Pixels with disparities of their own (state/surface.hpp) draw with them:
+// lowest of theirs. Pixels with surfaces of their own (state/surface.hpp) draw with them:
 // their item's data is a copy of the component's in `surfaced`, and a sublayer holding them
 // merges only where no pixel would have two disparities (a fill beside the surface around it). With
 // dim_inactive, inactive layers' items are drawn at kDimFactor of their color (and not merged with
@@ -47,7 +47,7 @@ struct DrawList {
   std::vector<ComponentData> data;  // loaded components
   std::vector<Mask> masks;          // decoded masks the items point to
   std::vector<Image> colors;        // reference colors with paint applied, for painted items
-  // Copies of components whose pixels some items draw with disparities of their own
+  // Copies of components whose pixels some items draw with surfaces of their own
   // (state/surface.hpp: what ibr-fill made), those items' data.
   std::vector<ComponentData> surfaced;
   std::vector<DrawItem> items;

@@ -42,11 +42,17 @@ std::string encode_packed_surface(const PackedSurface& surface);
 Result<PackedSurface> decode_packed_surface(const std::string& text, int width, int height);
 Result<Surface> decode_surface(const std::string& text, int width, int height);
 
+// The disparity pixel p draws with: the surface's where it has one (`s` may be empty), else
+// `own` (the reference's).
+inline float drawn_disparity(const Surface& s, std::size_t p, float own) {
+  return !s.on.empty() && s.on[p] ? s.disparity[p] : own;
+}
+
 struct Sublayer;  // state/state.hpp
 // The surface sublayer `sub` gives component c (w x h), decoded; empty (no pixels) when none.
 Result<Surface> surface_of(const Sublayer& sub, std::size_t c, int width, int height);
 
-// The pixels of component c that `sub` draws with a disparity of its own: on in its mask and in
+// The pixels of component c that `sub` draws with a surface of its own: on in its mask and in
 // its surface (w x h); all off when it has none. The sublayer must be valid (a state's).
 Mask surfaced_pixels(const Sublayer& sub, std::size_t c, int width, int height);
 
